@@ -1,0 +1,14 @@
+# The motion codec library. Public headers: include/motion/. Internals: src/.
+add_library(motion_codec STATIC
+  src/core/status.cc
+  src/core/version.cc
+  src/core/json_writer.cc
+  src/bvh/bvh_reader.cc
+  src/bvh/bvh_writer.cc
+  src/bvh/position_rule.cc
+  src/skeleton/skeleton.cc
+  src/skeleton/kinematics.cc
+  src/metrics/metrics.cc
+)
+target_include_directories(motion_codec PUBLIC include PRIVATE src)
+target_link_libraries(motion_codec PUBLIC Eigen3::Eigen PRIVATE motion_warnings)

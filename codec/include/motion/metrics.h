@@ -1,0 +1,38 @@
+// Error metrics of the paper (equations 25-28; METHOD.md section 6) and maxima.
+//
+// Position errors are Euclidean distances between world positions of the same
+// node (joints and End Sites) in the same frame, in file length units. The
+// angle error is the mean absolute difference of the rotation channel values,
+// in degrees, each difference wrapped to [-180, 180].
+#pragma once
+
+#include <vector>
+
+#include "motion/skeleton.h"
+#include "motion/status.h"
+
+namespace motion {
+
+struct NodeError {
+  int node = -1;
+  double mean_position_error = 0.0;  // eq. 25: mean over frames
+  double max_position_error = 0.0;
+  int max_frame = 0;                 // frame of the maximum
+};
+
+struct ErrorReport {
+  int frames = 0;
+  double mean_position_error = 0.0;  // eq. 26: mean over frames and nodes
+  double max_position_error = 0.0;
+  int max_frame = 0;
+  int max_node = -1;
+  double mean_angle_error = 0.0;     // eq. 27-28, degrees
+  std::vector<NodeError> per_node;   // every node, node order
+  std::vector<NodeError> end_effectors;  // the skeleton's end effectors, node order
+};
+
+// Compares `decoded` against `original`. Fails with kSkeletonMismatch when the
+// skeletons or frame counts differ.
+StatusOr<ErrorReport> compare_clips(const Clip& original, const Clip& decoded);
+
+}  // namespace motion

@@ -1,0 +1,28 @@
+// sqlite-motion: the loadable SQLite extension.
+//
+//   sqlite> .load build/lib/motion
+//   sqlite> SELECT motion_version();
+//   0.1.0
+//
+// How it works: this file only translates SQL values to codec calls and back;
+// no codec logic lives here. No C++ exception crosses into SQLite.
+#include <sqlite3ext.h>
+
+#include "motion/version.h"
+
+SQLITE_EXTENSION_INIT1
+
+namespace {
+
+void motion_version_func(sqlite3_context* ctx, int /*argc*/, sqlite3_value** /*argv*/) {
+  sqlite3_result_text(ctx, motion::version_string(), -1, SQLITE_STATIC);
+}
+
+}  // namespace
+
+extern "C" __attribute__((visibility("default"))) int sqlite3_motion_init(sqlite3* db, char** /*pzErrMsg*/,
+                                                                           const sqlite3_api_routines* pApi) {
+  SQLITE_EXTENSION_INIT2(pApi);
+  return sqlite3_create_function_v2(db, "motion_version", 0, SQLITE_UTF8 | SQLITE_DETERMINISTIC | SQLITE_INNOCUOUS,
+                                    nullptr, motion_version_func, nullptr, nullptr, nullptr);
+}

@@ -1,0 +1,1 @@
+SELECT motion_version();

@@ -1,0 +1,31 @@
+# Unit tests (GoogleTest). Every *_test.cc here is one test program; corpus
+# tests read ../shared/corpus beside the checkout (see test_support.h).
+set(MOTION_CORPUS_DIR "${PROJECT_SOURCE_DIR}/../shared/corpus" CACHE PATH "The shared motion corpus")
+include(GoogleTest)
+file(GLOB MOTION_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cc)
+foreach(src ${MOTION_TEST_SOURCES})
+  get_filename_component(name ${src} NAME_WE)
+  add_executable(${name} ${src})
+  target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/codec/src)
+  target_compile_definitions(${name} PRIVATE MOTION_CORPUS_DIR="${MOTION_CORPUS_DIR}")
+  target_link_libraries(${name} PRIVATE motion_codec motion_warnings GTest::gtest_main Threads::Threads)
+  set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit)
+endforeach()
+
+# Every public header compiles alone.
+file(GLOB MOTION_PUBLIC_HEADERS CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/codec/include/motion/*.h)
+set(header_sources)
+foreach(h ${MOTION_PUBLIC_HEADERS})
+  get_filename_component(hn ${h} NAME_WE)
+  set(out ${CMAKE_CURRENT_BINARY_DIR}/header_alone/${hn}.cc)
+  file(CONFIGURE OUTPUT ${out} CONTENT "#include \"motion/${hn}.h\"\n#include \"motion/${hn}.h\"\n")
+  list(APPEND header_sources ${out})
+endforeach()
+add_library(motion_headers_alone OBJECT ${header_sources})
+target_link_libraries(motion_headers_alone PRIVATE motion_codec motion_warnings)
+
+# Command-line tests: stdout, stderr and exit codes (tests/cli/).
+add_test(NAME cli COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/cli/run_cli_tests.py
+         $<TARGET_FILE:motion> ${MOTION_CORPUS_DIR})
+set_tests_properties(cli PROPERTIES LABELS cli)

@@ -1,0 +1,47 @@
+// Shared helpers for the unit tests: where the corpus is, and its files.
+#pragma once
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cstdlib>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+namespace motion_test {
+
+// ../shared/corpus beside the checkout, or "" when it is missing.
+inline std::string corpus_dir() {
+  std::filesystem::path p(MOTION_CORPUS_DIR);
+  std::error_code ec;
+  return std::filesystem::is_directory(p, ec) ? p.string() : std::string();
+}
+
+inline bool in_ci() {
+  const char* ci = std::getenv("CI");
+  return ci != nullptr && std::string(ci) == "true";
+}
+
+// Every .bvh file of the corpus, sorted.
+inline std::vector<std::string> corpus_files() {
+  std::vector<std::string> files;
+  std::string dir = corpus_dir();
+  if (dir.empty()) return files;
+  for (const auto& e : std::filesystem::recursive_directory_iterator(dir)) {
+    if (e.is_regular_file() && e.path().extension() == ".bvh") files.push_back(e.path().string());
+  }
+  std::sort(files.begin(), files.end());
+  return files;
+}
+
+}  // namespace motion_test
+
+// Skips the test when the corpus is missing; fails instead when CI=true.
+#define MOTION_REQUIRE_CORPUS()                                                        \
+  do {                                                                                 \
+    if (motion_test::corpus_dir().empty()) {                                           \
+      if (motion_test::in_ci()) FAIL() << "CI=true but the corpus is missing: " MOTION_CORPUS_DIR; \
+      GTEST_SKIP() << "corpus not found at " MOTION_CORPUS_DIR;                        \
+    }                                                                                  \
+  } while (0)

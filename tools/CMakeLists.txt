@@ -1,0 +1,11 @@
+# build/bin/motion: the command line. Uses only the codec's public API.
+add_executable(motion
+  motion/main.cc
+  motion/cli.cc
+  motion/cmd_info.cc
+  motion/cmd_convert.cc
+  motion/cmd_positions.cc
+  motion/cmd_compare.cc
+  motion/cmd_demo.cc
+)
+target_link_libraries(motion PRIVATE motion_codec motion_warnings Threads::Threads)

@@ -1,0 +1,95 @@
+#include "cli.h"
+
+#include <charconv>
+#include <cstdio>
+#include <iostream>
+
+namespace motion::cli {
+
+bool parse_args(const Command& cmd, int argc, char** argv, int first, Args* out) {
+  for (int i = first; i < argc; ++i) {
+    std::string a = argv[i];
+    if (a.size() > 2 && a.rfind("--", 0) == 0) {
+      std::string name = a;
+      std::string value;
+      bool inline_value = false;
+      if (auto eq = a.find('='); eq != std::string::npos) {
+        name = a.substr(0, eq);
+        value = a.substr(eq + 1);
+        inline_value = true;
+      }
+      if (cmd.value_options.count(name)) {
+        if (!inline_value) {
+          if (i + 1 >= argc) {
+            usage_error(cmd, "option " + name + " needs a value");
+            return false;
+          }
+          value = argv[++i];
+        }
+        out->options[name] = value;
+      } else if (cmd.flag_options.count(name) && !inline_value) {
+        out->options[name] = "";
+      } else {
+        usage_error(cmd, "unknown option " + name);
+        return false;
+      }
+    } else {
+      out->positional.push_back(a);
+    }
+  }
+  if (out->positional.size() < cmd.min_positional || out->positional.size() > cmd.max_positional) {
+    usage_error(cmd, "wrong number of arguments");
+    return false;
+  }
+  return true;
+}
+
+int fail(const Status& status) {
+  std::cerr << "motion: " << status.message() << "\n";
+  return kExitFailure;
+}
+
+int usage_error(const Command& cmd, const std::string& what) {
+  std::cerr << "motion: " << what << "\nusage: " << cmd.usage << "\n";
+  return kExitUsage;
+}
+
+StatusOr<Clip> load_bvh(const Args& args, const std::string& path) {
+  BvhReadOptions opt;
+  if (args.has("--position-rule")) {
+    std::string r = args.get("--position-rule");
+    if (r == "replace") {
+      opt.position_rule = PositionRule::kReplace;
+    } else if (r == "add") {
+      opt.position_rule = PositionRule::kAdd;
+    } else {
+      return Status(ErrorCode::kInvalidArgument, "--position-rule must be 'replace' or 'add', not '" + r + "'");
+    }
+  }
+  return read_bvh_file(path, opt);
+}
+
+bool parse_frame_option(const Args& args, const std::string& name, int fallback, int* out, std::string* error) {
+  if (!args.has(name)) {
+    *out = fallback;
+    return true;
+  }
+  std::string v = args.get(name);
+  int x = 0;
+  auto [ptr, ec] = std::from_chars(v.data(), v.data() + v.size(), x);
+  if (ec != std::errc() || ptr != v.data() + v.size() || x < 0) {
+    *error = name + " takes a frame number (0 or more), not '" + v + "'";
+    return false;
+  }
+  *out = x;
+  return true;
+}
+
+Status write_stdout(const std::string& text) {
+  if (std::fwrite(text.data(), 1, text.size(), stdout) != text.size() || std::fflush(stdout) != 0) {
+    return Status(ErrorCode::kIo, "<stdout>: write error");
+  }
+  return Status();
+}
+
+}  // namespace motion::cli

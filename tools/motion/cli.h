@@ -1,0 +1,63 @@
+// Shared pieces of the `motion` command line: arguments, errors, loading.
+#pragma once
+
+#include <map>
+#include <set>
+#include <string>
+#include <vector>
+
+#include "motion/bvh.h"
+#include "motion/status.h"
+
+namespace motion::cli {
+
+// Exit codes: 0 success, 1 an input or output failed, 2 wrong usage.
+inline constexpr int kExitFailure = 1;
+inline constexpr int kExitUsage = 2;
+
+struct Args {
+  std::vector<std::string> positional;
+  std::map<std::string, std::string> options;  // "--from" -> "10"; flags map to ""
+  bool has(const std::string& name) const { return options.count(name) != 0; }
+  std::string get(const std::string& name, const std::string& fallback = "") const {
+    auto it = options.find(name);
+    return it == options.end() ? fallback : it->second;
+  }
+};
+
+// A command's usage line, e.g. "motion info FILE [--position-rule replace|add]".
+struct Command {
+  const char* name;
+  const char* usage;
+  std::set<std::string> value_options;  // options that take a value
+  std::set<std::string> flag_options;   // options that take none
+  std::size_t min_positional;
+  std::size_t max_positional;
+  int (*run)(const Args&);
+};
+
+// Parses argv[first..] for `cmd`; on a usage error prints it and returns false.
+bool parse_args(const Command& cmd, int argc, char** argv, int first, Args* out);
+
+// Prints "motion: <message>" to stderr and returns kExitFailure.
+int fail(const Status& status);
+// Prints "motion: <what>" and the usage line to stderr and returns kExitUsage.
+int usage_error(const Command& cmd, const std::string& what);
+
+// Reads a BVH file honouring --position-rule.
+StatusOr<Clip> load_bvh(const Args& args, const std::string& path);
+
+// Parses a non-negative integer option (e.g. --from); false with a message when malformed.
+bool parse_frame_option(const Args& args, const std::string& name, int fallback, int* out, std::string* error);
+
+// Writes text to stdout in one call (fails with kIo on a short write).
+Status write_stdout(const std::string& text);
+
+// The commands.
+int run_info(const Args& args);
+int run_convert(const Args& args);
+int run_positions(const Args& args);
+int run_compare(const Args& args);
+int run_demo(const Args& args);
+
+}  // namespace motion::cli

@@ -1,0 +1,63 @@
+// motion: the command line of sqlite-motion. docs/cli.md describes every command.
+#include <csignal>
+#include <cstring>
+#include <iostream>
+
+#include "cli.h"
+#include "motion/version.h"
+
+namespace {
+
+using motion::cli::Command;
+
+const Command kCommands[] = {
+    {"info", "motion info FILE [--position-rule replace|add]", {"--position-rule"}, {}, 1, 1,
+     motion::cli::run_info},
+    {"convert", "motion convert IN.bvh OUT.bvh [--position-rule replace|add]", {"--position-rule"}, {}, 2, 2,
+     motion::cli::run_convert},
+    {"positions", "motion positions IN.bvh [--from A] [--to B] [--position-rule replace|add]",
+     {"--from", "--to", "--position-rule"}, {}, 1, 1, motion::cli::run_positions},
+    {"compare", "motion compare A.bvh B.bvh [--position-rule replace|add]", {"--position-rule"}, {}, 2, 2,
+     motion::cli::run_compare},
+    {"demo", "motion demo [DIR]", {}, {}, 0, 1, motion::cli::run_demo},
+};
+
+int print_usage(std::ostream& os) {
+  os << "usage: motion COMMAND [ARGS]\n\ncommands:\n";
+  for (const Command& c : kCommands) os << "  " << c.usage << "\n";
+  os << "  motion --version\n";
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  std::signal(SIGPIPE, SIG_IGN);  // a closed pipe is a write error, not a signal
+  if (argc < 2) {
+    print_usage(std::cerr);
+    return motion::cli::kExitUsage;
+  }
+  std::string name = argv[1];
+  if (name == "--help" || name == "-h" || name == "help") return print_usage(std::cout);
+  if (name == "--version") {
+    std::cout << "motion " << motion::version_string() << "\n";
+    return 0;
+  }
+  for (const Command& c : kCommands) {
+    if (name != c.name) continue;
+    motion::cli::Args args;
+    if (!motion::cli::parse_args(c, argc, argv, 2, &args)) return motion::cli::kExitUsage;
+    try {
+      return c.run(args);
+    } catch (const std::bad_alloc&) {
+      std::cerr << "motion: out of memory\n";
+      return motion::cli::kExitFailure;
+    } catch (const std::exception& e) {
+      std::cerr << "motion: internal error: " << e.what() << "\n";
+      return motion::cli::kExitFailure;
+    }
+  }
+  std::cerr << "motion: unknown command '" << name << "'\n";
+  print_usage(std::cerr);
+  return motion::cli::kExitUsage;
+}
