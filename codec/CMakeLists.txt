@@ -8,6 +8,8 @@ add_library(motion_codec STATIC
   src/bvh/position_rule.cc
   src/skeleton/skeleton.cc
   src/skeleton/kinematics.cc
+  src/skeleton/euler_angles.cc
+  src/skeleton/converted_angles.cc
   src/metrics/metrics.cc
 )
 target_include_directories(motion_codec PUBLIC include PRIVATE src)
