@@ -11,6 +11,7 @@ add_library(motion_codec STATIC
   src/skeleton/euler_angles.cc
   src/skeleton/converted_angles.cc
   src/metrics/metrics.cc
+  src/synth/synth_clips.cc
 )
 target_include_directories(motion_codec PUBLIC include PRIVATE src)
 target_link_libraries(motion_codec PUBLIC Eigen3::Eigen PRIVATE motion_warnings)

@@ -29,3 +29,7 @@ target_link_libraries(motion_headers_alone PRIVATE motion_codec motion_warnings)
 add_test(NAME cli COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/cli/run_cli_tests.py
          $<TARGET_FILE:motion> ${MOTION_CORPUS_DIR})
 set_tests_properties(cli PROPERTIES LABELS cli)
+
+# The README's main job on the bundled default clips.
+add_test(NAME main_job COMMAND motion demo ${CMAKE_BINARY_DIR}/demo-test)
+set_tests_properties(main_job PROPERTIES LABELS cli)

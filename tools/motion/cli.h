@@ -53,6 +53,13 @@ bool parse_frame_option(const Args& args, const std::string& name, int fallback,
 // Writes text to stdout in one call (fails with kIo on a short write).
 Status write_stdout(const std::string& text);
 
+// In a command: returns fail(status) when `expr` is not ok.
+#define MOTION_RETURN_IF_ERROR_CLI(expr)                      \
+  do {                                                        \
+    ::motion::Status motion_cli_status_ = (expr);             \
+    if (!motion_cli_status_.ok()) return ::motion::cli::fail(motion_cli_status_); \
+  } while (0)
+
 // The commands.
 int run_info(const Args& args);
 int run_convert(const Args& args);

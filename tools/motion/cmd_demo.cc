@@ -1,8 +1,55 @@
-// motion demo [DIR]: the main job on the bundled default clips (filled in below).
+// motion demo [DIR]: the main job on the bundled default clips.
+//
+// Generates the built-in clips (motion/synth.h) as BVH files in DIR (default
+// build/demo), reads each back, writes it again, checks that the values
+// survive exactly, and prints a per-clip table.
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+
 #include "cli.h"
+#include "motion/kinematics.h"
+#include "motion/synth.h"
 
 namespace motion::cli {
+namespace {
 
-int run_demo(const Args&) { return 0; }
+bool same_values(const Clip& a, const Clip& b) {
+  return a.values.size() == b.values.size() &&
+         (a.values.empty() || std::memcmp(a.values.data(), b.values.data(), a.values.size() * sizeof(double)) == 0);
+}
+
+}  // namespace
+
+int run_demo(const Args& args) {
+  const std::string dir = args.positional.empty() ? "build/demo" : args.positional[0];
+  std::error_code ec;
+  std::filesystem::create_directories(dir, ec);
+  if (ec) return fail(Status(ErrorCode::kIo, dir + ": cannot create directory: " + ec.message()));
+  std::printf("%-14s %7s %7s %9s %9s %10s %8s  %s\n", "clip", "frames", "joints", "channels", "height", "bytes",
+              "rule", "round trip");
+  int failures = 0;
+  for (const SynthClip& s : builtin_clips()) {
+    const std::string path = dir + "/" + s.name + ".bvh";
+    MOTION_RETURN_IF_ERROR_CLI(write_bvh_file(s.clip, path));
+    StatusOr<Clip> back = read_bvh_file(path);
+    if (!back.ok()) return fail(back.status());
+    const std::string again = path + ".copy";
+    MOTION_RETURN_IF_ERROR_CLI(write_bvh_file(*back, again));
+    StatusOr<std::string> a = read_file(path);
+    StatusOr<std::string> b = read_file(again);
+    if (!a.ok()) return fail(a.status());
+    if (!b.ok()) return fail(b.status());
+    std::filesystem::remove(again, ec);
+    const bool exact = same_values(s.clip, *back) && *a == *b && back->skeleton.same_as(s.clip.skeleton) &&
+                       back->position_rule == s.clip.position_rule;
+    failures += exact ? 0 : 1;
+    std::printf("%-14s %7d %7d %9d %9.2f %10zu %8s  %s\n", s.name.c_str(), back->frames, back->skeleton.joint_count(),
+                back->channel_count(), skeleton_height(*back), a->size(), position_rule_name(back->position_rule),
+                exact ? "exact" : "MISMATCH");
+  }
+  std::printf("wrote %s/*.bvh\n", dir.c_str());
+  return failures == 0 ? 0 : kExitFailure;
+}
 
 }  // namespace motion::cli

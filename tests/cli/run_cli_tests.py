@@ -1,0 +1,156 @@
+#!/usr/bin/env python3
+"""Command-line tests for `motion`: stdout, stderr and exit codes.
+
+usage: run_cli_tests.py MOTION CORPUS_DIR
+
+Cases with fixed expected output live in cases/NAME.{args,stdout,stderr,status}
+(args: one argument per line; "{tmp}" and "{cases}" are substituted). The rest
+are property checks written below. Corpus checks run when CORPUS_DIR exists and
+fail when CI=true and it does not.
+"""
+import json
+import os
+import re
+import subprocess
+import sys
+import tempfile
+
+MOTION = sys.argv[1]
+CORPUS = sys.argv[2]
+HERE = os.path.dirname(os.path.abspath(__file__))
+CASES = os.path.join(HERE, "cases")
+failures = []
+passed = 0
+
+
+def run(*args, timeout=120):
+    p = subprocess.run([MOTION, *args], capture_output=True, text=True, timeout=timeout)
+    if p.returncode < 0:
+        failures.append(f"motion {' '.join(args)}: killed by signal {-p.returncode}")
+    return p
+
+
+def check(cond, what):
+    global passed
+    if cond:
+        passed += 1
+    else:
+        failures.append(what)
+
+
+def golden_cases(tmp):
+    for name in sorted(os.listdir(CASES)):
+        if not name.endswith(".args"):
+            continue
+        base = os.path.join(CASES, name[:-5])
+        with open(base + ".args") as f:
+            args = [a.replace("{tmp}", tmp).replace("{cases}", CASES) for a in f.read().splitlines() if a]
+        p = run(*args)
+        for ext, got in (("stdout", p.stdout), ("stderr", p.stderr.replace(tmp, "{tmp}").replace(CASES, "{cases}"))):
+            path = f"{base}.{ext}"
+            want = open(path).read() if os.path.exists(path) else ""
+            check(got == want, f"{name[:-5]}: {ext} differs\n--- want\n{want}--- got\n{got}")
+        want_status = int(open(base + ".status").read()) if os.path.exists(base + ".status") else 0
+        check(p.returncode == want_status, f"{name[:-5]}: exit {p.returncode}, want {want_status}")
+
+
+MALFORMED = {
+    "empty": "",
+    "garbage": "\x00\x01binary\xff",
+    "no_motion": "HIERARCHY\nROOT a\n{\n OFFSET 0 0 0\n CHANNELS 0\n}\n",
+    "bad_number": "HIERARCHY\nROOT a\n{\n OFFSET 0 0 0\n CHANNELS 1 Xrotation\n}\nMOTION\nFrames: 1\nFrame Time: 0.1\nabc\n",
+    "short_row": "HIERARCHY\nROOT a\n{\n OFFSET 0 0 0\n CHANNELS 2 Xrotation Yrotation\n}\nMOTION\nFrames: 1\nFrame Time: 0.1\n1\n",
+    "huge_frames": "HIERARCHY\nROOT a\n{\n OFFSET 0 0 0\n CHANNELS 1 Xrotation\n}\nMOTION\nFrames: 1000000000000\nFrame Time: 0.1\n1\n",
+    "unbalanced": "HIERARCHY\nROOT a\n{\n OFFSET 0 0 0\n CHANNELS 1 Xrotation\nMOTION\nFrames: 1\nFrame Time: 0.1\n1\n",
+}
+
+
+def malformed_cases(tmp):
+    pattern = re.compile(r"^motion: .+:(\d+):(\d+): .+\n$")
+    for name, text in MALFORMED.items():
+        path = os.path.join(tmp, name + ".bvh")
+        with open(path, "w", encoding="latin-1") as f:
+            f.write(text)
+        for cmd in (["info", path], ["convert", path, os.path.join(tmp, "out.bvh")], ["positions", path]):
+            p = run(*cmd)
+            check(p.returncode == 1, f"{cmd[0]} {name}: exit {p.returncode}, want 1")
+            check(pattern.match(p.stderr) is not None, f"{cmd[0]} {name}: stderr not 'motion: FILE:LINE:COL: msg': {p.stderr!r}")
+            check(p.stdout == "", f"{cmd[0]} {name}: wrote stdout on failure")
+
+
+def usage_cases():
+    for args in ([], ["nosuch"], ["info"], ["info", "a", "b"], ["positions", "x.bvh", "--bogus"],
+                 ["positions", "x.bvh", "--from"], ["compare", "a.bvh"]):
+        p = run(*args)
+        check(p.returncode == 2, f"motion {' '.join(args)}: exit {p.returncode}, want 2")
+        check("usage: motion" in p.stderr, f"motion {' '.join(args)}: no usage line in stderr")
+    p = run("info", "/nonexistent/file.bvh")
+    check(p.returncode == 1 and p.stderr.startswith("motion: /nonexistent/file.bvh: "), "missing file: " + p.stderr)
+
+
+def builtin_cases(tmp):
+    demo = os.path.join(tmp, "demo")
+    p = run("demo", demo)
+    check(p.returncode == 0 and "exact" in p.stdout and "MISMATCH" not in p.stdout, "demo failed:\n" + p.stdout + p.stderr)
+    walk = os.path.join(demo, "walk_cmu.bvh")
+    info = json.loads(run("info", walk).stdout)
+    check(list(info) == ["format", "frames", "frame_time", "joints", "channels", "end_effectors", "height",
+                         "position_channels"], f"info keys: {list(info)}")
+    check(info["format"] == "bvh" and info["frames"] == 480 and info["joints"] == 27 and info["channels"] == 84,
+          f"info values: {info}")
+    # positions: header, row count, End Site names, range.
+    out = run("positions", walk, "--from", "10", "--to", "12").stdout.splitlines()
+    check(out[0] == "frame,joint,x,y,z", "positions header: " + out[0])
+    nodes = info["joints"] + 5  # 5 End Sites in the CMU-style skeleton
+    check(len(out) == 1 + 3 * nodes, f"positions rows: {len(out) - 1}, want {3 * nodes}")
+    check(out[1].startswith("10,Hips,") and out[-1].startswith("12,"), "positions frames: " + out[1] + " / " + out[-1])
+    check(any(",Head_end," in r for r in out), "positions: no Head_end row")
+    p = run("positions", walk, "--from", "5", "--to", "480")
+    check(p.returncode == 1 and "outside" in p.stderr, "positions out of range: " + p.stderr)
+    # compare: identical files give zero error; JSON shape.
+    copy = os.path.join(tmp, "copy.bvh")
+    check(run("convert", walk, copy).returncode == 0, "convert failed")
+    check(open(walk).read() == open(copy).read(), "convert of a written file is not byte-identical")
+    c = json.loads(run("compare", walk, copy).stdout)
+    for k in ("frames", "mean_position_error", "max_position_error", "max_at", "mean_angle_error", "per_joint"):
+        check(k in c, f"compare: no key {k}")
+    check(c["max_position_error"] == 0 and c["mean_angle_error"] == 0, f"compare of identical clips: {c}")
+    check(set(c["max_at"]) == {"frame", "joint"}, f"compare max_at: {c['max_at']}")
+    other = os.path.join(demo, "walk_bandai.bvh")
+    p = run("compare", walk, other)
+    check(p.returncode == 1 and "different skeletons" in p.stderr, "compare of different skeletons: " + p.stderr)
+
+
+def corpus_cases(tmp):
+    if not os.path.isdir(CORPUS):
+        check(os.environ.get("CI") != "true", f"CI=true but the corpus is missing: {CORPUS}")
+        return
+    files = []
+    for root, _, names in os.walk(CORPUS):
+        files += [os.path.join(root, n) for n in names if n.endswith(".bvh")]
+    for path in sorted(files):
+        p = run("info", path)
+        ok = p.returncode == 0
+        check(ok, f"info {path}: {p.stderr}")
+        if ok:
+            info = json.loads(p.stdout)
+            want = "replace" if "/bandai1/" in path else "add"
+            check(info["position_channels"] == want, f"{path}: position_channels {info['position_channels']}")
+    check(len(files) == 178, f"corpus has {len(files)} clips, want 178")
+
+
+def main():
+    with tempfile.TemporaryDirectory() as tmp:
+        golden_cases(tmp)
+        malformed_cases(tmp)
+        usage_cases()
+        builtin_cases(tmp)
+        corpus_cases(tmp)
+    for f in failures:
+        print("FAIL:", f)
+    print(f"{passed} passed, {len(failures)} failed")
+    return 1 if failures else 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
