@@ -15,7 +15,9 @@
 // The conversion is closed loop: each joint's psi is computed against the
 // parent rotation that the inverse conversion will rebuild, so errors do not
 // accumulate down a chain and Euler -> converted -> Euler returns every world
-// rotation to ~1e-15.
+// rotation to ~1e-14 (the corpus's worst is 2e-14). The swing is the minimal
+// rotation; when W_parent u0 and d are antiparallel it turns 180 degrees about
+// W_parent u0 x (the world axis least aligned with it).
 #pragma once
 
 #include <cstdint>
@@ -25,14 +27,10 @@
 
 #include "motion/skeleton.h"
 #include "motion/status.h"
+#include "motion/wire_ids.h"
 
 namespace motion {
 
-// Never renumber: streams store these values.
-enum class AngleKind : std::uint8_t {
-  kSwingTwist = 0,  // (theta, phi, psi), radians
-  kEuler = 1,       // the joint's rotation channel values, degrees, file order
-};
 
 struct JointAngleSpec {
   int node = -1;          // index into Skeleton::nodes (a joint, never an End Site)
@@ -71,11 +69,14 @@ struct ConvertedClip {
 AngleLayout choose_angle_layout(const Clip& clip);
 
 // Euler channels -> converted format under `layout` (from choose_angle_layout).
+// Fails with kInvalidArgument when the layout does not fit the clip's skeleton.
 StatusOr<ConvertedClip> to_converted(const Clip& clip, const AngleLayout& layout);
 
 // Converted format -> Euler channel values in each joint's own channel order,
 // written into `clip` (whose skeleton, frames and position rule must match).
-// Each frame's Euler angles are chosen near the previous frame's (unwrapped).
+// Each frame's Euler angles are chosen near the previous frame's (unwrapped);
+// frame 0 gets the principal ones (middle angle in [-90, 90]). kInvalidArgument
+// when the skeleton, frame count or array sizes do not match.
 Status from_converted(const ConvertedClip& converted, Clip* clip);
 
 // Euler angles (degrees) of rotation `r` for the rotation-channel axes

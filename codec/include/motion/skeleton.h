@@ -12,17 +12,9 @@
 
 #include <Eigen/Core>
 
-namespace motion {
+#include "motion/wire_ids.h"
 
-// A BVH channel. Never renumber: streams store these values.
-enum class Channel : std::uint8_t {
-  kXposition = 0,
-  kYposition = 1,
-  kZposition = 2,
-  kXrotation = 3,
-  kYrotation = 4,
-  kZrotation = 5,
-};
+namespace motion {
 
 // "Xposition", ...
 const char* channel_name(Channel c);
@@ -31,12 +23,6 @@ inline bool is_rotation(Channel c) { return static_cast<int>(c) >= 3; }
 // 0, 1, 2 for X, Y, Z.
 inline int channel_axis(Channel c) { return static_cast<int>(c) % 3; }
 
-// How position channels on a joint combine with its OFFSET (METHOD.md 1).
-// Never renumber: streams store these values.
-enum class PositionRule : std::uint8_t {
-  kReplace = 0,  // the channel replaces that OFFSET component (MotionBuilder, Blender)
-  kAdd = 1,      // the channel is added to OFFSET (three.js)
-};
 const char* position_rule_name(PositionRule r);  // "replace" / "add"
 
 struct Node {

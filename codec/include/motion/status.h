@@ -30,6 +30,11 @@ enum class ErrorCode : int {
   kInvalidArgument = 12,   // a caller passed something out of range
   kSkeletonMismatch = 13,  // two motions do not share a skeleton
   kUnsupported = 14,       // valid input this build does not handle
+  kBadMagic = 15,          // not a motion stream
+  kBadVersion = 16,        // a format version this build does not read
+  kTruncated = 17,         // a stream ends before what it declares
+  kChecksum = 18,          // a header or segment checksum does not match
+  kCorrupt = 19,           // a stream field is out of range or inconsistent
 };
 
 // Short stable name of an error code ("syntax", "frame_count", ...).

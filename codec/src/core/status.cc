@@ -19,6 +19,11 @@ const char* error_code_name(ErrorCode code) {
     case ErrorCode::kInvalidArgument: return "invalid_argument";
     case ErrorCode::kSkeletonMismatch: return "skeleton_mismatch";
     case ErrorCode::kUnsupported: return "unsupported";
+    case ErrorCode::kBadMagic: return "bad_magic";
+    case ErrorCode::kBadVersion: return "bad_version";
+    case ErrorCode::kTruncated: return "truncated";
+    case ErrorCode::kChecksum: return "checksum";
+    case ErrorCode::kCorrupt: return "corrupt";
   }
   return "unknown";
 }
