@@ -12,6 +12,16 @@ add_library(motion_codec STATIC
   src/skeleton/converted_angles.cc
   src/metrics/metrics.cc
   src/synth/synth_clips.cc
+  src/stream/crc32c.cc
+  src/stream/skeleton_blob.cc
+  src/stream/stream_header.cc
+  src/quant/decimal.cc
+  src/codecs/channel_coding_shared.cc
+  src/codecs/channel_encoder.cc
+  src/codecs/channel_decoder.cc
+  src/codecs/spblf.cc
+  src/codecs/codec_api.cc
+  src/codecs/stream_decode.cc
 )
 target_include_directories(motion_codec PUBLIC include PRIVATE src)
-target_link_libraries(motion_codec PUBLIC Eigen3::Eigen PRIVATE motion_warnings)
+target_link_libraries(motion_codec PUBLIC Eigen3::Eigen PRIVATE PkgConfig::ZSTD motion_warnings)

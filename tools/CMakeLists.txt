@@ -7,5 +7,8 @@ add_executable(motion
   motion/cmd_positions.cc
   motion/cmd_compare.cc
   motion/cmd_demo.cc
+  motion/cmd_encode.cc
+  motion/cmd_decode.cc
+  motion/cmd_trajectory.cc
 )
 target_link_libraries(motion PRIVATE motion_codec motion_warnings Threads::Threads)

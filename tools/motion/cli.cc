@@ -1,6 +1,7 @@
 #include "cli.h"
 
 #include <charconv>
+#include <cmath>
 #include <cstdio>
 #include <iostream>
 
@@ -83,6 +84,26 @@ bool parse_frame_option(const Args& args, const std::string& name, int fallback,
   }
   *out = x;
   return true;
+}
+
+bool parse_number_option(const Args& args, const std::string& name, double* out, std::string* error) {
+  const std::string v = args.get(name);
+  double x = 0;
+  auto [ptr, ec] = std::from_chars(v.data(), v.data() + v.size(), x);
+  if (v.empty() || ec != std::errc() || ptr != v.data() + v.size() || !std::isfinite(x) || x < 0) {
+    *error = name + " takes a number (0 or more), not '" + v + "'";
+    return false;
+  }
+  *out = x;
+  return true;
+}
+
+Status write_binary_file(const std::string& path, const std::vector<std::uint8_t>& bytes) {
+  std::FILE* f = std::fopen(path.c_str(), "wb");
+  if (!f) return Status(ErrorCode::kIo, path + ": cannot open for writing");
+  bool ok = std::fwrite(bytes.data(), 1, bytes.size(), f) == bytes.size();
+  ok = (std::fclose(f) == 0) && ok;
+  return ok ? Status() : Status(ErrorCode::kIo, path + ": write error");
 }
 
 Status write_stdout(const std::string& text) {

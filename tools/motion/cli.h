@@ -50,6 +50,12 @@ StatusOr<Clip> load_bvh(const Args& args, const std::string& path);
 // Parses a non-negative integer option (e.g. --from); false with a message when malformed.
 bool parse_frame_option(const Args& args, const std::string& name, int fallback, int* out, std::string* error);
 
+// Parses a finite number option (e.g. --step); false with a message when malformed.
+bool parse_number_option(const Args& args, const std::string& name, double* out, std::string* error);
+
+// Writes bytes to a file (kIo on failure).
+Status write_binary_file(const std::string& path, const std::vector<std::uint8_t>& bytes);
+
 // Writes text to stdout in one call (fails with kIo on a short write).
 Status write_stdout(const std::string& text);
 
@@ -66,5 +72,8 @@ int run_convert(const Args& args);
 int run_positions(const Args& args);
 int run_compare(const Args& args);
 int run_demo(const Args& args);
+int run_encode(const Args& args);
+int run_decode(const Args& args);
+int run_trajectory(const Args& args);
 
 }  // namespace motion::cli

@@ -19,6 +19,14 @@ const Command kCommands[] = {
      {"--from", "--to", "--position-rule"}, {}, 1, 1, motion::cli::run_positions},
     {"compare", "motion compare A.bvh B.bvh [--position-rule replace|add]", {"--position-rule"}, {}, 2, 2,
      motion::cli::run_compare},
+    {"encode",
+     "motion encode IN.bvh OUT.mot [--codec ikbp|spblf] [--lossless | --max-error E | --step S] [--segment N] "
+     "[--lambda L] [--shell D] [--position-rule replace|add]",
+     {"--codec", "--max-error", "--step", "--segment", "--lambda", "--shell", "--position-rule"}, {"--lossless"}, 2, 2,
+     motion::cli::run_encode},
+    {"decode", "motion decode IN.mot OUT.bvh [--from A] [--to B]", {"--from", "--to"}, {}, 2, 2, motion::cli::run_decode},
+    {"trajectory", "motion trajectory IN.mot JOINT [--from A] [--to B]", {"--from", "--to"}, {}, 2, 2,
+     motion::cli::run_trajectory},
     {"demo", "motion demo [DIR]", {}, {}, 0, 1, motion::cli::run_demo},
 };
 

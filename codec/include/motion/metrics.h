@@ -27,12 +27,15 @@ struct ErrorReport {
   int max_frame = 0;
   int max_node = -1;
   double mean_angle_error = 0.0;     // eq. 27-28, degrees
+  double max_shell_error = 0.0;      // at the virtual points (0 unless a shell distance is given)
   std::vector<NodeError> per_node;   // every node, node order
   std::vector<NodeError> end_effectors;  // the skeleton's end effectors, node order
 };
 
-// Compares `decoded` against `original`. Fails with kSkeletonMismatch when the
-// skeletons or frame counts differ.
-StatusOr<ErrorReport> compare_clips(const Clip& original, const Clip& decoded);
+// Compares `decoded` against `original`. With shell > 0, also the virtual
+// points of every joint j: p_j + W_j (shell e_k), k = X, Y, Z, which make the
+// bound cover rotations that move no joint. Fails with kSkeletonMismatch when
+// the skeletons or frame counts differ.
+StatusOr<ErrorReport> compare_clips(const Clip& original, const Clip& decoded, double shell = 0.0);
 
 }  // namespace motion

@@ -1,5 +1,6 @@
 // BVH parser: HIERARCHY (iterative, depth-limited) then MOTION (line-based rows).
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <fstream>
 #include <sstream>
@@ -63,9 +64,20 @@ class HierarchyParser {
       lx_.rewind_to(start + n.size());
     }
     if (n.empty()) return lx_.error_at(start, ErrorCode::kSyntax, "expected a joint name");
+    for (std::size_t i = 0; i < n.size(); ++i) {
+      unsigned char u = static_cast<unsigned char>(n[i]);
+      if ((u < 0x20 && u != '\t') || u == 0x7f) {
+        return lx_.error_at(start + i, ErrorCode::kSyntax,
+                            u == '\r' ? std::string("carriage return inside a joint name (a file with CR-only line ends?)")
+                                       : "control character in a joint name");
+      }
+    }
     *name = std::string(n);
     if (!names_.insert(*name).second) {
-      return lx_.error_at(start, ErrorCode::kDuplicateName, "duplicate joint name '" + *name + "'");
+      bool site = end_site_names_.count(*name) != 0;
+      return lx_.error_at(start, ErrorCode::kDuplicateName,
+                          site ? "joint name '" + *name + "' is already the name of an End Site (<joint>_end)"
+                               : "duplicate joint name '" + *name + "'");
     }
     return Status();
   }
@@ -75,7 +87,10 @@ class HierarchyParser {
     if (t != "OFFSET") return expected("'OFFSET'", t);
     for (int i = 0; i < 3; ++i) {
       lx_.skip_blank();
-      if (lx_.at_line_end()) return lx_.error_here(ErrorCode::kSyntax, "expected 3 numbers after OFFSET");
+      if (lx_.at_line_end()) {
+        return lx_.error_here(lx_.at_end() ? ErrorCode::kUnexpectedEnd : ErrorCode::kSyntax,
+                              "expected 3 numbers after OFFSET, found " + std::to_string(i));
+      }
       MOTION_RETURN_IF_ERROR(lx_.number(&node->offset[i]));
     }
     lx_.skip_blank();
@@ -92,9 +107,13 @@ class HierarchyParser {
     lx_.skip_blank();
     std::size_t at = lx_.pos();
     double count_d = 0;
-    if (lx_.at_line_end()) return lx_.error_here(ErrorCode::kBadChannel, "expected a channel count after CHANNELS");
+    if (lx_.at_line_end()) {
+      return lx_.error_here(lx_.at_end() ? ErrorCode::kUnexpectedEnd : ErrorCode::kBadChannel,
+                            "expected a channel count after CHANNELS");
+    }
     MOTION_RETURN_IF_ERROR(lx_.number(&count_d));
-    if (count_d != static_cast<int>(count_d) || count_d < 0 || count_d > 6) {
+    // Range first: casting an out-of-range double to int is undefined.
+    if (!(count_d >= 0 && count_d <= 6) || count_d != static_cast<int>(count_d)) {
       return lx_.error_at(at, ErrorCode::kBadChannel, "channel count must be an integer from 0 to 6, found '" + lx_.word_at(at) + "'");
     }
     int count = static_cast<int>(count_d);
@@ -102,7 +121,7 @@ class HierarchyParser {
     for (int i = 0; i < count; ++i) {
       lx_.skip_blank();
       if (lx_.at_line_end()) {
-        return lx_.error_here(ErrorCode::kBadChannel, "CHANNELS says " + std::to_string(count) + " but lists " +
+        return lx_.error_here(lx_.at_end() ? ErrorCode::kUnexpectedEnd : ErrorCode::kBadChannel, "CHANNELS says " + std::to_string(count) + " but lists " +
                                                           std::to_string(i) + " channel names");
       }
       std::string_view w = lx_.next_token();
@@ -128,9 +147,10 @@ class HierarchyParser {
     return Status();
   }
 
-  Status add_node(Node node, int* index) {
+  // `at` is where the node's ROOT, JOINT or End keyword starts.
+  Status add_node(Node node, int* index, const Lexer::Mark& at) {
     if (sk_.node_count() >= opt_.max_nodes) {
-      return lx_.error_at(lx_.token_start(), ErrorCode::kLimit,
+      return lx_.error_at(at, ErrorCode::kLimit,
                           "more than " + std::to_string(opt_.max_nodes) + " joints and End Sites");
     }
     *index = sk_.node_count();
@@ -140,6 +160,7 @@ class HierarchyParser {
 
   // ROOT name { OFFSET CHANNELS (JOINT|End Site)* } without recursion.
   Status parse_root() {
+    const Lexer::Mark root_at = lx_.mark_token();  // the ROOT keyword, just read
     Node root;
     MOTION_RETURN_IF_ERROR(read_name(&root.name));
     std::string_view t = lx_.next_token();
@@ -147,7 +168,7 @@ class HierarchyParser {
     MOTION_RETURN_IF_ERROR(read_offset(&root));
     MOTION_RETURN_IF_ERROR(read_channels(&root));
     int index = 0;
-    MOTION_RETURN_IF_ERROR(add_node(std::move(root), &index));
+    MOTION_RETURN_IF_ERROR(add_node(std::move(root), &index, root_at));
     std::vector<int> stack{index};  // open joint blocks
     std::vector<bool> has_end_site;
     has_end_site.push_back(false);
@@ -157,6 +178,7 @@ class HierarchyParser {
         stack.pop_back();
         has_end_site.pop_back();
       } else if (t == "JOINT") {
+        const Lexer::Mark joint_at = lx_.mark_token();
         if (static_cast<int>(stack.size()) >= opt_.max_depth) {
           return lx_.error_at(lx_.token_start(), ErrorCode::kTooDeep,
                               "joints nested more than " + std::to_string(opt_.max_depth) + " deep");
@@ -168,11 +190,11 @@ class HierarchyParser {
         if (t != "{") return expected("'{' after JOINT " + j.name, t);
         MOTION_RETURN_IF_ERROR(read_offset(&j));
         MOTION_RETURN_IF_ERROR(read_channels(&j));
-        MOTION_RETURN_IF_ERROR(add_node(std::move(j), &index));
+        MOTION_RETURN_IF_ERROR(add_node(std::move(j), &index, joint_at));
         stack.push_back(index);
         has_end_site.push_back(false);
       } else if (t == "End") {
-        std::size_t at = lx_.token_start();
+        const Lexer::Mark at = lx_.mark_token();
         t = lx_.next_token();
         if (t != "Site") return expected("'Site' after 'End'", t);
         if (has_end_site.back()) {
@@ -184,6 +206,13 @@ class HierarchyParser {
         e.parent = stack.back();
         e.is_end_site = true;
         e.name = sk_.nodes[static_cast<std::size_t>(stack.back())].name + "_end";
+        if (names_.count(e.name) != 0) {
+          return lx_.error_at(at, ErrorCode::kDuplicateName,
+                              "the End Site of '" + sk_.nodes[static_cast<std::size_t>(stack.back())].name +
+                                  "' would be named '" + e.name + "', which a joint already has");
+        }
+        names_.insert(e.name);
+        end_site_names_.insert(e.name);
         t = lx_.next_token();
         if (t != "{") return expected("'{' after End Site", t);
         MOTION_RETURN_IF_ERROR(read_offset(&e));
@@ -195,7 +224,7 @@ class HierarchyParser {
           }
           return expected("'}' closing the End Site", t);
         }
-        MOTION_RETURN_IF_ERROR(add_node(std::move(e), &index));
+        MOTION_RETURN_IF_ERROR(add_node(std::move(e), &index, at));
       } else if (t.empty()) {
         return lx_.error_here(ErrorCode::kUnexpectedEnd,
                               "the file ends inside joint '" + sk_.nodes[static_cast<std::size_t>(stack.back())].name +
@@ -214,7 +243,8 @@ class HierarchyParser {
   Lexer& lx_;
   Skeleton& sk_;
   const BvhReadOptions& opt_;
-  std::unordered_set<std::string> names_;
+  std::unordered_set<std::string> names_;           // joints and End Sites
+  std::unordered_set<std::string> end_site_names_;  // End Sites only, for messages
 };
 
 // "Frames:" / "Frames :" ; "Frame Time:" / "Frame Time :".
@@ -254,7 +284,8 @@ Status parse_motion(Lexer& lx, std::size_t text_size, Clip& clip) {
   int frames_line = lx.line();
   double frames_d = 0;
   MOTION_RETURN_IF_ERROR(lx.number(&frames_d));
-  if (frames_d != static_cast<double>(static_cast<long long>(frames_d)) || frames_d < 0) {
+  // Every test before the cast: casting an out-of-range double is undefined.
+  if (frames_d < 0 || frames_d != std::floor(frames_d)) {
     return lx.error_at(at, ErrorCode::kFrameCount, "Frames must be a whole number, found '" + lx.word_at(at) + "'");
   }
   if (frames_d < 1) return lx.error_at(at, ErrorCode::kFrameCount, "Frames is 0: a clip needs at least one frame");

@@ -1,12 +1,17 @@
 // BVH writer: tab indentation, shortest round-trip numbers (std::to_chars).
+#include <algorithm>
 #include <charconv>
 #include <cstdio>
 #include <string>
+#include <vector>
 
 #include "motion/bvh.h"
 
 namespace motion {
 namespace {
+
+// The longest shortest-round-trip form of a double: "-2.2250738585072014e-308".
+constexpr std::size_t kMaxDoubleChars = 24;
 
 void append_double(std::string& out, double v) {
   char buf[32];
@@ -16,63 +21,98 @@ void append_double(std::string& out, double v) {
 
 void append_indent(std::string& out, int depth) { out.append(static_cast<std::size_t>(depth), '\t'); }
 
-void write_node(const Skeleton& sk, int index, int depth, std::string& out) {
-  const Node& n = sk.nodes[static_cast<std::size_t>(index)];
-  append_indent(out, depth);
-  if (n.is_end_site) {
-    out += "End Site\n";
-  } else {
-    out += n.parent < 0 ? "ROOT " : "JOINT ";
-    out += n.name;
-    out += '\n';
-  }
-  append_indent(out, depth);
-  out += "{\n";
-  append_indent(out, depth + 1);
-  out += "OFFSET";
-  for (int i = 0; i < 3; ++i) {
-    out += ' ';
-    append_double(out, n.offset[i]);
-  }
-  out += '\n';
-  if (!n.is_end_site) {
+// The hierarchy, without recursion (a skeleton built in code can be deeper than
+// the reader's max_depth): an explicit stack of nodes to open and to close.
+void write_skeleton(const Skeleton& sk, std::string& out) {
+  struct Item {
+    int node;
+    int depth;
+    bool close;
+  };
+  std::vector<Item> stack;
+  const std::vector<int> roots = sk.roots();
+  for (auto it = roots.rbegin(); it != roots.rend(); ++it) stack.push_back({*it, 0, false});
+  while (!stack.empty()) {
+    const Item item = stack.back();
+    stack.pop_back();
+    const Node& n = sk.nodes[static_cast<std::size_t>(item.node)];
+    const int depth = item.depth;
+    if (item.close) {
+      append_indent(out, depth);
+      out += "}\n";
+      continue;
+    }
+    append_indent(out, depth);
+    if (n.is_end_site) {
+      out += "End Site\n";
+    } else {
+      out += n.parent < 0 ? "ROOT " : "JOINT ";
+      out += n.name;
+      out += '\n';
+    }
+    append_indent(out, depth);
+    out += "{\n";
     append_indent(out, depth + 1);
-    out += "CHANNELS ";
-    out += std::to_string(n.channels.size());
-    for (Channel c : n.channels) {
+    out += "OFFSET";
+    for (int i = 0; i < 3; ++i) {
       out += ' ';
-      out += channel_name(c);
+      append_double(out, n.offset[i]);
     }
     out += '\n';
+    if (!n.is_end_site) {
+      append_indent(out, depth + 1);
+      out += "CHANNELS ";
+      out += std::to_string(n.channels.size());
+      for (Channel c : n.channels) {
+        out += ' ';
+        out += channel_name(c);
+      }
+      out += '\n';
+    }
+    stack.push_back({item.node, depth, true});
+    for (auto it = n.children.rbegin(); it != n.children.rend(); ++it) stack.push_back({*it, depth + 1, false});
   }
-  for (int c : n.children) write_node(sk, c, depth + 1, out);
-  append_indent(out, depth);
-  out += "}\n";
 }
 
 }  // namespace
 
 std::string format_bvh(const Clip& clip) {
+  const int channels = clip.channel_count();
+  // Rows actually present: a Clip built in code with fewer values than
+  // frames x channels is written with the complete rows it has, never read
+  // past its end (and "Frames:" says how many were written).
+  int frames = clip.frames < 0 ? 0 : clip.frames;
+  if (channels > 0) {
+    const std::size_t have = clip.values.size() / static_cast<std::size_t>(channels);
+    if (have < static_cast<std::size_t>(frames)) frames = static_cast<int>(have);
+  }
   std::string out;
-  const std::size_t count = clip.values.size();
-  out.reserve(4096 + count * 10);
+  out.reserve(4096 + static_cast<std::size_t>(frames) * static_cast<std::size_t>(channels) * 10);
   out += "HIERARCHY\n";
-  for (int r : clip.skeleton.roots()) write_node(clip.skeleton, r, 0, out);
+  write_skeleton(clip.skeleton, out);
   out += "MOTION\nFrames: ";
-  out += std::to_string(clip.frames);
+  out += std::to_string(frames);
   out += "\nFrame Time: ";
   append_double(out, clip.frame_time);
   out += '\n';
-  const int channels = clip.channel_count();
   if (channels == 0) return out;
-  char buf[32];
-  for (int f = 0; f < clip.frames; ++f) {
-    const double* row = clip.frame(f);
+  // Each row goes straight into the string: grown by the longest a row can be
+  // (a shortest double is at most 24 characters, plus its separator), written
+  // with to_chars, then cut back to what was written.
+  const std::size_t row_max = static_cast<std::size_t>(channels) * (kMaxDoubleChars + 1);
+  for (int f = 0; f < frames; ++f) {
+    const double* row = clip.values.data() + static_cast<std::size_t>(f) * static_cast<std::size_t>(channels);
+    const std::size_t at = out.size();
+    if (out.capacity() < at + row_max) out.reserve(std::max(out.capacity() * 2, at + row_max));
+    out.resize(at + row_max);
+    char* p = out.data() + at;
+    char* const limit = out.data() + out.size();
     for (int c = 0; c < channels; ++c) {
-      auto r = std::to_chars(buf, buf + sizeof buf, row[c]);
-      out.append(buf, r.ptr);
-      out += c + 1 < channels ? ' ' : '\n';
+      p = std::to_chars(p, limit, row[c]).ptr;
+      *p++ = ' ';
     }
+    p[-1] = '\n';
+    out.resize(static_cast<std::size_t>(p - out.data()));
   }
   return out;
 }

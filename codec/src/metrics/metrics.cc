@@ -1,13 +1,14 @@
 // Position and angle errors between two clips of one skeleton.
 #include "motion/metrics.h"
 
+#include <algorithm>
 #include <cmath>
 
 #include "motion/kinematics.h"
 
 namespace motion {
 
-StatusOr<ErrorReport> compare_clips(const Clip& original, const Clip& decoded) {
+StatusOr<ErrorReport> compare_clips(const Clip& original, const Clip& decoded, double shell) {
   if (!original.skeleton.same_as(decoded.skeleton)) {
     return Status(ErrorCode::kSkeletonMismatch, "the two clips have different skeletons");
   }
@@ -41,6 +42,16 @@ StatusOr<ErrorReport> compare_clips(const Clip& original, const Clip& decoded) {
         r.max_position_error = e;
         r.max_frame = f;
         r.max_node = static_cast<int>(i);
+      }
+    }
+    if (shell > 0) {
+      for (std::size_t i = 0; i < nodes; ++i) {
+        if (sk.nodes[i].is_end_site) continue;
+        for (int k = 0; k < 3; ++k) {
+          const Eigen::Vector3d pa = wa[i].translation + shell * wa[i].rotation.col(k);
+          const Eigen::Vector3d pb = wb[i].translation + shell * wb[i].rotation.col(k);
+          r.max_shell_error = std::max(r.max_shell_error, (pa - pb).norm());
+        }
       }
     }
     const double* a = original.frame(f);

@@ -1,0 +1,97 @@
+// Encoding clips to motion streams and decoding them back.
+//
+//   motion::EncodeOptions opt;  opt.codec = motion::CodecId::kSpblf;  opt.mode = motion::CodingMode::kLossless;
+//   motion::EncodeReport report;
+//   motion::StatusOr<std::vector<std::uint8_t>> stream = motion::encode_clip(clip, opt, &report);
+//   motion::StatusOr<motion::Clip> back = motion::decode_stream(stream->data(), stream->size());
+//
+// docs/format.md describes the stream byte by byte; docs/codecs.md the codecs.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "motion/skeleton.h"
+#include "motion/status.h"
+#include "motion/wire_ids.h"
+
+namespace motion {
+
+// Default bound of kMaxError when none is given: this fraction of the skeleton height.
+inline constexpr double kDefaultMaxErrorFraction = 0.001;
+// Default virtual-point distance: this fraction of the skeleton height.
+inline constexpr double kDefaultShellFraction = 0.02;
+
+struct EncodeOptions {
+  CodecId codec = CodecId::kIkbp;
+  CodingMode mode = CodingMode::kMaxError;
+  double step = 0.0;       // kStep: base step (degrees for angles, file units for positions)
+  double max_error = 0.0;  // kMaxError: bound in file length units; <= 0: kDefaultMaxErrorFraction x height
+  double shell = -1.0;     // kMaxError: virtual point distance; < 0: kDefaultShellFraction x height
+  int segment = 0;         // frames per segment (intra frame every N); 0: the codec's default
+  double lambda = -1.0;    // IKBP damping; < 0: the default
+};
+
+struct EncodeReport {
+  std::size_t bytes = 0;
+  std::size_t values = 0;                // frames x channels
+  double bits_per_value = 0.0;           // 8 x bytes / values
+  double entropy_bits_per_value = 0.0;   // zeroth-order entropy of the coded residual symbols / values
+  double max_position_error = 0.0;       // of the decoded stream against the input, joints and End Sites
+  double mean_position_error = 0.0;
+  double max_shell_error = 0.0;          // at the virtual points (0 when shell is 0)
+  double step = 0.0;                     // the base step used
+  double shell = 0.0;
+  int attempts = 0;                      // kMaxError: encode-decode-check rounds
+};
+
+// Encodes `clip`. Fails with kInvalidArgument for bad options or kUnsupported.
+StatusOr<std::vector<std::uint8_t>> encode_clip(const Clip& clip, const EncodeOptions& options,
+                                                EncodeReport* report = nullptr);
+
+struct StreamInfo {
+  CodecId codec = CodecId::kSpblf;
+  CodingMode mode = CodingMode::kLossless;
+  int frames = 0;
+  double frame_time = 0.0;
+  int segment_frames = 0;
+  int segments = 0;
+  std::size_t bytes = 0;        // the whole stream
+  std::size_t header_bytes = 0;
+  double step = 0.0;
+  double max_error = 0.0;
+  double shell = 0.0;
+  double lambda = 0.0;
+  int levels = 0;
+  std::vector<std::size_t> level_bytes;  // bytes a decode at level L reads (progressive codecs)
+  PositionRule position_rule = PositionRule::kAdd;
+  Skeleton skeleton;
+};
+
+// Parses and checks a stream's header (magic, version, codec, checksum, counts).
+// `size` may cover only the header. Fails with kBadMagic, kBadVersion,
+// kTruncated, kChecksum or kCorrupt naming the byte offset.
+StatusOr<StreamInfo> read_stream_info(const std::uint8_t* data, std::size_t size);
+
+// Decodes the whole clip.
+StatusOr<Clip> decode_stream(const std::uint8_t* data, std::size_t size);
+
+// Decodes frames [from, to] (0-based, inclusive) as a clip of their own,
+// reading only the segments that cover them.
+StatusOr<Clip> decode_stream_range(const std::uint8_t* data, std::size_t size, int from, int to);
+
+// World positions of node `node` for frames [from, to].
+StatusOr<std::vector<Eigen::Vector3d>> decode_trajectory(const std::uint8_t* data, std::size_t size, int node, int from,
+                                                         int to);
+
+// "spblf", "ikbp", ... and back.
+const char* codec_name(CodecId codec);
+bool parse_codec_name(const std::string& name, CodecId* out);
+// "lossless", "step", "max_error".
+const char* mode_name(CodingMode mode);
+
+}  // namespace motion

@@ -1,0 +1,23 @@
+// Internal: codes one segment of channel values (see channel_coding_shared.h).
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include "codecs/channel_coding_shared.h"
+#include "motion/status.h"
+
+namespace motion::codecs {
+
+// The residual symbols coded, by class (for the zeroth-order entropy measure).
+struct SymbolLog {
+  std::vector<std::int64_t> by_class[kTrackClasses];
+};
+
+// Codes `frames` rows starting at `rows` (each row `stride` doubles; the
+// setup's channels are the first ones). Fails with kInvalidArgument when a
+// value cannot be quantised at its step.
+StatusOr<std::vector<std::uint8_t>> encode_channel_segment(const ChannelSetup& setup, const double* rows, int frames,
+                                                           int stride, SymbolLog* log);
+
+}  // namespace motion::codecs

@@ -1,0 +1,143 @@
+// The public codec API (motion/codec.h): option checks, the max-error loop,
+// and range decoding over the chunk index.
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+
+#include "codecs/spblf.h"
+#include "entropy/symbol_entropy.h"
+#include "motion/codec.h"
+#include "motion/kinematics.h"
+#include "motion/metrics.h"
+
+namespace motion {
+namespace {
+
+constexpr int kDefaultSegment = 120;
+
+struct Trial {
+  std::vector<std::uint8_t> bytes;
+  codecs::SymbolLog log;
+};
+
+StatusOr<Trial> encode_once(const Clip& clip, const stream::StreamHeader& base, const std::vector<int>& exponents) {
+  stream::StreamHeader header = base;
+  StatusOr<codecs::EncodedStream> enc = Status(ErrorCode::kUnsupported, "");
+  switch (header.codec) {
+    case CodecId::kSpblf: enc = codecs::encode_spblf(clip, header, exponents); break;
+    default:
+      return Status(ErrorCode::kUnsupported, std::string("codec '") + codec_name(header.codec) + "' is not implemented yet");
+  }
+  if (!enc.ok()) return enc.status();
+  Trial t;
+  t.bytes = stream::write_stream(enc->header, enc->chunks);
+  t.log = std::move(enc->log);
+  return t;
+}
+
+Status check_options(const Clip& clip, const EncodeOptions& o) {
+  if (clip.frames < 1) return Status(ErrorCode::kInvalidArgument, "the clip has no frames");
+  if (o.mode == CodingMode::kStep && !(o.step > 0 && std::isfinite(o.step))) {
+    return Status(ErrorCode::kInvalidArgument, "--step must be a positive number");
+  }
+  if (o.mode == CodingMode::kMaxError && !(o.max_error >= 0 && std::isfinite(o.max_error))) {
+    return Status(ErrorCode::kInvalidArgument, "--max-error must be a positive number");
+  }
+  if (!std::isfinite(o.shell)) return Status(ErrorCode::kInvalidArgument, "--shell must be a number");
+  if (o.segment < 0 || o.segment > static_cast<int>(stream::kMaxFrames)) {
+    return Status(ErrorCode::kInvalidArgument, "--segment must be a positive frame count");
+  }
+  return Status();
+}
+
+double entropy_bits(const codecs::SymbolLog& log) {
+  double bits = 0;
+  for (const auto& symbols : log.by_class) bits += entropy::zeroth_order_entropy_bits(symbols);
+  return bits;
+}
+
+}  // namespace
+
+StatusOr<std::vector<std::uint8_t>> encode_clip(const Clip& clip, const EncodeOptions& options, EncodeReport* report) {
+  MOTION_RETURN_IF_ERROR(check_options(clip, options));
+  const double height = skeleton_height(clip);
+  const double scale = height > 0 ? height : 1.0;
+  stream::StreamHeader header;
+  header.codec = options.codec;
+  header.mode = options.mode;
+  header.position_rule = clip.position_rule;
+  header.frames = static_cast<std::uint32_t>(clip.frames);
+  header.frame_time = clip.frame_time;
+  header.segment_frames = static_cast<std::uint32_t>(options.segment > 0 ? options.segment : kDefaultSegment);
+  header.skeleton = clip.skeleton;
+  header.shell = options.mode == CodingMode::kMaxError ? (options.shell >= 0 ? options.shell : kDefaultShellFraction * scale) : 0.0;
+  std::vector<int> exponents = codecs::default_step_exponents(clip.skeleton, header.shell);
+
+  StatusOr<Trial> trial = Status(ErrorCode::kUnsupported, "");
+  int attempts = 1;
+  if (options.mode == CodingMode::kLossless) {
+    trial = encode_once(clip, header, exponents);
+  } else if (options.mode == CodingMode::kStep) {
+    header.step = options.step;
+    trial = encode_once(clip, header, exponents);
+  } else {
+    header.max_error = options.max_error > 0 ? options.max_error : kDefaultMaxErrorFraction * scale;
+    const double bound = header.max_error;
+    // Position channels: steps about a quarter of the bound; rotations: found by search.
+    // Start from an estimate, then refine by encode - decode - measure rounds;
+    // only a stream whose measured maximum is within the bound is accepted.
+    double step = bound / (0.02 * scale) ;
+    std::optional<Trial> best;
+    double best_step = 0;
+    for (attempts = 1; attempts <= 24; ++attempts) {
+      header.step = step;
+      StatusOr<Trial> t = encode_once(clip, header, exponents);
+      if (!t.ok()) return t.status();
+      StatusOr<Clip> back = decode_stream(t->bytes.data(), t->bytes.size());
+      if (!back.ok()) return back.status();
+      MOTION_ASSIGN_OR_RETURN(ErrorReport err, compare_clips(clip, *back, header.shell));
+      const double worst = std::max(err.max_position_error, err.max_shell_error);
+      if (worst <= bound) {
+        if (!best || step > best_step) {
+          best = std::move(*t);
+          best_step = step;
+        }
+        if (worst > 0.8 * bound || attempts >= 6) break;
+        step *= std::min(4.0, 0.9 * bound / std::max(worst, bound * 1e-3));
+      } else {
+        step *= std::max(0.1, 0.9 * bound / worst);
+        if (best && step <= best_step) break;
+      }
+      if (step < 1e-12) break;
+    }
+    if (!best) {
+      // No quantised stream met the bound: lossless always does.
+      header.mode = CodingMode::kLossless;
+      header.step = 0;
+      trial = encode_once(clip, header, exponents);
+    } else {
+      trial = std::move(*best);
+    }
+  }
+  if (!trial.ok()) return trial.status();
+  if (report) {
+    *report = EncodeReport();
+    report->bytes = trial->bytes.size();
+    report->values = static_cast<std::size_t>(clip.frames) * static_cast<std::size_t>(clip.channel_count());
+    const double values = static_cast<double>(std::max<std::size_t>(report->values, 1));
+    report->bits_per_value = 8.0 * static_cast<double>(report->bytes) / values;
+    report->entropy_bits_per_value = entropy_bits(trial->log) / values;
+    report->shell = header.shell > 0 ? header.shell : kDefaultShellFraction * scale;
+    report->attempts = attempts;
+    MOTION_ASSIGN_OR_RETURN(StreamInfo info, read_stream_info(trial->bytes.data(), trial->bytes.size()));
+    report->step = info.step;
+    MOTION_ASSIGN_OR_RETURN(Clip back, decode_stream(trial->bytes.data(), trial->bytes.size()));
+    MOTION_ASSIGN_OR_RETURN(ErrorReport err, compare_clips(clip, back, report->shell));
+    report->max_position_error = err.max_position_error;
+    report->mean_position_error = err.mean_position_error;
+    report->max_shell_error = err.max_shell_error;
+  }
+  return std::move(trial->bytes);
+}
+
+}  // namespace motion

@@ -1,0 +1,101 @@
+#include "codecs/spblf.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "codecs/channel_decoder.h"
+#include "stream/byte_reader.h"
+#include "stream/byte_writer.h"
+
+namespace motion::codecs {
+namespace {
+
+// Longest path (sum of link lengths) from node to any node below it.
+std::vector<double> reaches(const Skeleton& sk) {
+  std::vector<double> reach(static_cast<std::size_t>(sk.node_count()), 0.0);
+  for (int i = sk.node_count() - 1; i >= 0; --i) {
+    const Node& n = sk.nodes[static_cast<std::size_t>(i)];
+    if (n.parent >= 0) {
+      double& pr = reach[static_cast<std::size_t>(n.parent)];
+      pr = std::max(pr, reach[static_cast<std::size_t>(i)] + n.offset.norm());
+    }
+  }
+  return reach;
+}
+
+StatusOr<ChannelSetup> setup_from_header(const stream::StreamHeader& h) {
+  ChannelSetup s;
+  s.mode = h.mode;
+  s.classes = channel_classes(h.skeleton);
+  stream::ByteReader r(h.params.data(), h.params.size(), 0);
+  const std::uint64_t channels = r.varint();
+  if (!r.ok() || channels != s.classes.size()) {
+    return Status(ErrorCode::kCorrupt, "SPBLF parameters: channel count does not match the skeleton");
+  }
+  if (h.mode != CodingMode::kLossless) {
+    if (!(h.step > 0)) return Status(ErrorCode::kCorrupt, "SPBLF parameters: the base step must be positive");
+    s.steps.resize(s.classes.size());
+    for (double& step : s.steps) {
+      const int e = static_cast<std::int8_t>(r.u8());
+      step = h.step * std::exp2(e / 4.0);
+    }
+    if (!r.ok()) return Status(ErrorCode::kCorrupt, "SPBLF parameters: " + r.status().message());
+  }
+  return s;
+}
+
+}  // namespace
+
+std::vector<int> default_step_exponents(const Skeleton& sk, double shell) {
+  const std::vector<double> reach = reaches(sk);
+  double ref = 0;
+  for (int r : sk.roots()) ref = std::max(ref, reach[static_cast<std::size_t>(r)]);
+  ref = std::max(ref * 0.5, 1e-9);
+  std::vector<int> e(static_cast<std::size_t>(sk.channel_count()), 0);
+  for (std::size_t i = 0; i < sk.nodes.size(); ++i) {
+    const Node& n = sk.nodes[i];
+    const double arm = std::max(reach[i], std::max(shell, ref * 1e-3));
+    for (std::size_t c = 0; c < n.channels.size(); ++c) {
+      int exp = 0;
+      if (is_rotation(n.channels[c])) {
+        exp = static_cast<int>(std::lround(4.0 * std::log2(std::clamp(ref / arm, 1.0 / 16.0, 16.0))));
+      }
+      e[static_cast<std::size_t>(n.first_channel) + c] = exp;
+    }
+  }
+  return e;
+}
+
+StatusOr<EncodedStream> encode_spblf(const Clip& clip, stream::StreamHeader header, const std::vector<int>& exponents) {
+  EncodedStream out;
+  stream::ByteWriter params;
+  const int channels = clip.channel_count();
+  params.varint(static_cast<std::uint64_t>(channels));
+  if (header.mode != CodingMode::kLossless) {
+    for (int e : exponents) params.u8(static_cast<std::uint8_t>(static_cast<std::int8_t>(std::clamp(e, -127, 127))));
+  }
+  header.params = params.take();
+  MOTION_ASSIGN_OR_RETURN(ChannelSetup setup, setup_from_header(header));
+  const int seg = static_cast<int>(header.segment_frames);
+  for (int first = 0; first < clip.frames; first += seg) {
+    const int frames = std::min(seg, clip.frames - first);
+    stream::ChunkEntry entry;
+    entry.first_frame = static_cast<std::uint32_t>(first);
+    entry.frames = static_cast<std::uint32_t>(frames);
+    header.chunks.push_back(entry);
+    MOTION_ASSIGN_OR_RETURN(std::vector<std::uint8_t> bytes,
+                            encode_channel_segment(setup, clip.frame(first), frames, channels, &out.log));
+    out.chunks.push_back(std::move(bytes));
+  }
+  out.header = std::move(header);
+  return out;
+}
+
+Status decode_spblf_chunk(const stream::StreamHeader& header, std::size_t index, const std::uint8_t* data,
+                          std::size_t size, double* rows) {
+  MOTION_ASSIGN_OR_RETURN(ChannelSetup setup, setup_from_header(header));
+  const stream::ChunkEntry& c = header.chunks[index];
+  return decode_channel_segment(setup, data, size, c.offset, static_cast<int>(c.frames), setup.channels(), rows);
+}
+
+}  // namespace motion::codecs

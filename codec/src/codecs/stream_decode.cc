@@ -1,0 +1,143 @@
+// Decoding streams: header info, whole clips, frame ranges, trajectories.
+#include <algorithm>
+
+#include "codecs/spblf.h"
+#include "motion/codec.h"
+#include "motion/kinematics.h"
+#include "stream/stream_header.h"
+
+namespace motion {
+namespace {
+
+Status decode_chunk(const stream::StreamHeader& h, std::size_t index, const std::uint8_t* data, std::size_t size,
+                    double* rows) {
+  switch (h.codec) {
+    case CodecId::kSpblf: return codecs::decode_spblf_chunk(h, index, data, size, rows);
+    default: return Status(ErrorCode::kUnsupported, std::string("decoding codec '") + codec_name(h.codec) + "' is not implemented yet");
+  }
+}
+
+Status check_range(int frames, int from, int to) {
+  if (from < 0 || to < from || to >= frames) {
+    return Status(ErrorCode::kInvalidArgument, "frame range " + std::to_string(from) + ".." + std::to_string(to) +
+                                                   " is outside the clip's frames 0.." + std::to_string(frames - 1));
+  }
+  return Status();
+}
+
+}  // namespace
+
+const char* codec_name(CodecId codec) {
+  switch (codec) {
+    case CodecId::kSpblf: return "spblf";
+    case CodecId::kIkbp: return "ikbp";
+    case CodecId::kFkbc: return "fkbc";
+    case CodecId::kIbkf: return "ibkf";
+    case CodecId::kDwt: return "dwt";
+  }
+  return "unknown";
+}
+
+bool parse_codec_name(const std::string& name, CodecId* out) {
+  for (CodecId c : {CodecId::kSpblf, CodecId::kIkbp, CodecId::kFkbc, CodecId::kIbkf, CodecId::kDwt}) {
+    if (name == codec_name(c)) {
+      *out = c;
+      return true;
+    }
+  }
+  return false;
+}
+
+const char* mode_name(CodingMode mode) {
+  switch (mode) {
+    case CodingMode::kLossless: return "lossless";
+    case CodingMode::kStep: return "step";
+    case CodingMode::kMaxError: return "max_error";
+  }
+  return "unknown";
+}
+
+StatusOr<StreamInfo> read_stream_info(const std::uint8_t* data, std::size_t size) {
+  MOTION_ASSIGN_OR_RETURN(stream::StreamHeader h, stream::parse_stream_header(data, size));
+  StreamInfo info;
+  info.codec = h.codec;
+  info.mode = h.mode;
+  info.frames = static_cast<int>(h.frames);
+  info.frame_time = h.frame_time;
+  info.segment_frames = static_cast<int>(h.segment_frames);
+  info.segments = static_cast<int>(h.chunks.size());
+  info.header_bytes = h.header_size;
+  info.bytes = h.header_size;
+  for (const stream::ChunkEntry& c : h.chunks) info.bytes += c.size;
+  info.step = h.step;
+  info.max_error = h.max_error;
+  info.shell = h.shell;
+  info.lambda = h.lambda;
+  info.levels = h.levels;
+  info.position_rule = h.position_rule;
+  info.skeleton = std::move(h.skeleton);
+  return info;
+}
+
+StatusOr<Clip> decode_stream_range(const std::uint8_t* data, std::size_t size, int from, int to) {
+  MOTION_ASSIGN_OR_RETURN(stream::StreamHeader h, stream::parse_stream_header(data, size));
+  MOTION_RETURN_IF_ERROR(check_range(static_cast<int>(h.frames), from, to));
+  Clip clip;
+  clip.skeleton = h.skeleton;
+  clip.frame_time = h.frame_time;
+  clip.position_rule = h.position_rule;
+  clip.frames = to - from + 1;
+  const std::size_t channels = static_cast<std::size_t>(clip.channel_count());
+  clip.values.assign(static_cast<std::size_t>(clip.frames) * channels, 0.0);
+  std::vector<double> rows;
+  int covered = 0;
+  for (std::size_t i = 0; i < h.chunks.size(); ++i) {
+    const stream::ChunkEntry& c = h.chunks[i];
+    const int first = static_cast<int>(c.first_frame);
+    const int last = first + static_cast<int>(c.frames) - 1;
+    if (c.level != 0 || last < from || first > to) continue;
+    if (c.offset > size) {
+      return Status(ErrorCode::kTruncated, "stream offset " + std::to_string(size) + ": truncated: chunk " +
+                                               std::to_string(i) + " starts at " + std::to_string(c.offset));
+    }
+    MOTION_RETURN_IF_ERROR(stream::verify_chunk(h, i, data + c.offset, size - static_cast<std::size_t>(c.offset)));
+    rows.assign(static_cast<std::size_t>(c.frames) * channels, 0.0);
+    MOTION_RETURN_IF_ERROR(decode_chunk(h, i, data + c.offset, c.size, rows.data()));
+    const int a = std::max(first, from);
+    const int b = std::min(last, to);
+    std::copy(rows.begin() + static_cast<std::ptrdiff_t>(static_cast<std::size_t>(a - first) * channels),
+              rows.begin() + static_cast<std::ptrdiff_t>(static_cast<std::size_t>(b - first + 1) * channels),
+              clip.values.begin() + static_cast<std::ptrdiff_t>(static_cast<std::size_t>(a - from) * channels));
+    covered += b - a + 1;
+  }
+  if (covered != clip.frames) {
+    return Status(ErrorCode::kCorrupt, "stream offset " + std::to_string(h.header_size) +
+                                           ": the chunk index does not cover frames " + std::to_string(from) + ".." +
+                                           std::to_string(to));
+  }
+  return clip;
+}
+
+StatusOr<Clip> decode_stream(const std::uint8_t* data, std::size_t size) {
+  MOTION_ASSIGN_OR_RETURN(std::size_t header_size, stream::read_header_size(data, size));
+  (void)header_size;
+  MOTION_ASSIGN_OR_RETURN(StreamInfo info, read_stream_info(data, size));
+  return decode_stream_range(data, size, 0, info.frames - 1);
+}
+
+StatusOr<std::vector<Eigen::Vector3d>> decode_trajectory(const std::uint8_t* data, std::size_t size, int node, int from,
+                                                         int to) {
+  MOTION_ASSIGN_OR_RETURN(Clip clip, decode_stream_range(data, size, from, to));
+  if (node < 0 || node >= clip.skeleton.node_count()) {
+    return Status(ErrorCode::kInvalidArgument, "no joint with index " + std::to_string(node));
+  }
+  std::vector<Eigen::Vector3d> out(static_cast<std::size_t>(clip.frames));
+  std::vector<Transform> w;
+  for (int f = 0; f < clip.frames; ++f) {
+    world_transforms(clip.skeleton, clip.frame(f), clip.position_rule, &w);
+    out[static_cast<std::size_t>(f)] = w[static_cast<std::size_t>(node)].translation;
+  }
+  return out;
+}
+
+}  // namespace motion

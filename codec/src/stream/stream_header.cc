@@ -1,0 +1,170 @@
+#include "stream/stream_header.h"
+
+#include <cmath>
+#include <cstring>
+
+#include "stream/byte_reader.h"
+#include "stream/byte_writer.h"
+#include "stream/crc32c.h"
+#include "stream/skeleton_blob.h"
+
+namespace motion::stream {
+namespace {
+
+constexpr std::uint64_t kMaxParams = std::uint64_t{1} << 28;
+
+std::string at(std::size_t offset) { return "stream offset " + std::to_string(offset) + ": "; }
+
+bool known_codec(std::uint8_t c) { return c >= 1 && c <= 5; }
+
+}  // namespace
+
+std::vector<std::uint8_t> write_stream(StreamHeader& h, const std::vector<std::vector<std::uint8_t>>& chunks) {
+  for (std::size_t i = 0; i < chunks.size(); ++i) {
+    h.chunks[i].size = static_cast<std::uint32_t>(chunks[i].size());
+    h.chunks[i].crc = crc32c(chunks[i].data(), chunks[i].size());
+  }
+  ByteWriter w;
+  for (std::uint8_t b : kStreamMagic) w.u8(b);
+  w.u8(kFormatVersion);
+  w.u8(static_cast<std::uint8_t>(h.codec));
+  w.u16(0);  // flags, reserved
+  w.u32(0);  // header size, patched below
+  w.u8(static_cast<std::uint8_t>(h.mode));
+  w.u8(static_cast<std::uint8_t>(h.position_rule));
+  w.f64(h.step);
+  w.f64(h.max_error);
+  w.f64(h.shell);
+  w.f64(h.lambda);
+  w.varint(h.frames);
+  w.f64(h.frame_time);
+  w.varint(h.segment_frames);
+  w.u8(h.levels);
+  const std::vector<std::uint8_t> skeleton = write_skeleton_blob(h.skeleton);
+  w.varint(skeleton.size());
+  w.bytes(skeleton);
+  w.varint(h.params.size());
+  w.bytes(h.params);
+  w.varint(h.chunks.size());
+  for (const ChunkEntry& c : h.chunks) {
+    w.varint(c.first_frame);
+    w.varint(c.frames);
+    w.u8(c.level);
+    w.varint(c.size);
+    w.u32(c.crc);
+  }
+  w.patch_u32(8, static_cast<std::uint32_t>(w.size() + 4));
+  w.u32(crc32c(w.data().data(), w.size()));
+  h.header_size = w.size();
+  std::uint64_t offset = h.header_size;
+  for (ChunkEntry& c : h.chunks) {
+    c.offset = offset;
+    offset += c.size;
+  }
+  for (const auto& c : chunks) w.bytes(c);
+  return w.take();
+}
+
+StatusOr<std::size_t> read_header_size(const std::uint8_t* data, std::size_t size) {
+  if (size < 4 || std::memcmp(data, kStreamMagic, 4) != 0) {
+    return Status(ErrorCode::kBadMagic, "not a motion value (bad magic)");
+  }
+  if (size < kPrefixSize) return Status(ErrorCode::kTruncated, at(size) + "truncated: the header prefix needs 12 bytes");
+  if (data[4] == 0 || data[4] > kFormatVersion) {
+    return Status(ErrorCode::kBadVersion, at(4) + "format version " + std::to_string(data[4]) +
+                                              " is not supported (this build reads 1.." + std::to_string(kFormatVersion) + ")");
+  }
+  if (!known_codec(data[5])) return Status(ErrorCode::kCorrupt, at(5) + "unknown codec id " + std::to_string(data[5]));
+  const std::uint32_t header_size = static_cast<std::uint32_t>(data[8]) | (static_cast<std::uint32_t>(data[9]) << 8) |
+                                    (static_cast<std::uint32_t>(data[10]) << 16) | (static_cast<std::uint32_t>(data[11]) << 24);
+  if (header_size < kPrefixSize + 4) return Status(ErrorCode::kCorrupt, at(8) + "header size " + std::to_string(header_size) + " is too small");
+  return static_cast<std::size_t>(header_size);
+}
+
+StatusOr<StreamHeader> parse_stream_header(const std::uint8_t* data, std::size_t size) {
+  MOTION_ASSIGN_OR_RETURN(std::size_t header_size, read_header_size(data, size));
+  if (size < header_size) {
+    return Status(ErrorCode::kTruncated, at(size) + "truncated: the header declares " + std::to_string(header_size) +
+                                             " bytes, " + std::to_string(size) + " present");
+  }
+  const std::size_t crc_at = header_size - 4;
+  const std::uint32_t stored = static_cast<std::uint32_t>(data[crc_at]) | (static_cast<std::uint32_t>(data[crc_at + 1]) << 8) |
+                               (static_cast<std::uint32_t>(data[crc_at + 2]) << 16) |
+                               (static_cast<std::uint32_t>(data[crc_at + 3]) << 24);
+  if (crc32c(data, crc_at) != stored) return Status(ErrorCode::kChecksum, at(crc_at) + "header checksum mismatch");
+
+  StreamHeader h;
+  h.codec = static_cast<CodecId>(data[5]);
+  if (data[6] != 0 || data[7] != 0) return Status(ErrorCode::kCorrupt, at(6) + "unknown header flags");
+  ByteReader r(data + kPrefixSize, crc_at - kPrefixSize, kPrefixSize);
+  const std::uint8_t mode = r.u8();
+  const std::uint8_t rule = r.u8();
+  h.step = r.f64();
+  h.max_error = r.f64();
+  h.shell = r.f64();
+  h.lambda = r.f64();
+  const std::size_t frames_at = r.offset();
+  h.frames = static_cast<std::uint32_t>(r.count(kMaxFrames, "frame count"));
+  h.frame_time = r.f64();
+  h.segment_frames = static_cast<std::uint32_t>(r.count(kMaxFrames, "segment length"));
+  h.levels = r.u8();
+  if (!r.ok()) return r.status();
+  if (mode > 2) return Status(ErrorCode::kCorrupt, at(kPrefixSize) + "unknown coding mode " + std::to_string(mode));
+  if (rule > 1) return Status(ErrorCode::kCorrupt, at(kPrefixSize + 1) + "unknown position rule " + std::to_string(rule));
+  h.mode = static_cast<CodingMode>(mode);
+  h.position_rule = static_cast<PositionRule>(rule);
+  if (h.frames < 1) return Status(ErrorCode::kCorrupt, at(frames_at) + "a stream needs at least one frame");
+  if (!(h.frame_time > 0) || !std::isfinite(h.frame_time)) return Status(ErrorCode::kCorrupt, at(frames_at) + "bad frame time");
+  for (double v : {h.step, h.max_error, h.shell, h.lambda}) {
+    if (!std::isfinite(v) || v < 0) return Status(ErrorCode::kCorrupt, at(kPrefixSize + 2) + "bad coding parameter");
+  }
+  const std::size_t skeleton_at = r.offset();
+  const std::uint64_t skeleton_size = r.count(r.remaining(), "skeleton section size");
+  const std::uint8_t* skeleton = r.skip(static_cast<std::size_t>(skeleton_size), "the skeleton section");
+  if (!r.ok()) return r.status();
+  MOTION_ASSIGN_OR_RETURN(h.skeleton, read_skeleton_blob(skeleton, static_cast<std::size_t>(skeleton_size), skeleton_at));
+  const std::uint64_t params_size = r.count(std::min<std::uint64_t>(r.remaining(), kMaxParams), "parameter block size");
+  const std::uint8_t* params = r.skip(static_cast<std::size_t>(params_size), "the parameter block");
+  if (!r.ok()) return r.status();
+  h.params.assign(params, params + params_size);
+  // Each index entry takes at least 8 bytes: a count beyond that is not backed by data.
+  const std::uint64_t chunk_count = r.count(r.remaining() / 8, "chunk count");
+  if (!r.ok()) return r.status();
+  h.chunks.resize(static_cast<std::size_t>(chunk_count));
+  std::uint64_t offset = header_size;
+  for (ChunkEntry& c : h.chunks) {
+    const std::size_t entry_at = r.offset();
+    c.first_frame = static_cast<std::uint32_t>(r.count(kMaxFrames, "chunk first frame"));
+    c.frames = static_cast<std::uint32_t>(r.count(kMaxFrames, "chunk frame count"));
+    c.level = r.u8();
+    c.size = static_cast<std::uint32_t>(r.count(0xFFFFFFFFu, "chunk size"));
+    c.crc = r.u32();
+    if (!r.ok()) return r.status();
+    if (c.frames == 0 || std::uint64_t{c.first_frame} + c.frames > h.frames) {
+      return Status(ErrorCode::kCorrupt, at(entry_at) + "chunk frames " + std::to_string(c.first_frame) + "+" +
+                                             std::to_string(c.frames) + " exceed the stream's " + std::to_string(h.frames));
+    }
+    if (c.level > h.levels) return Status(ErrorCode::kCorrupt, at(entry_at) + "chunk level beyond the stream's levels");
+    c.offset = offset;
+    offset += c.size;
+  }
+  if (r.remaining() != 0) return Status(ErrorCode::kCorrupt, at(r.offset()) + "unexpected bytes after the chunk index");
+  h.header_size = header_size;
+  return h;
+}
+
+Status verify_chunk(const StreamHeader& h, std::size_t index, const std::uint8_t* data, std::size_t size) {
+  const ChunkEntry& c = h.chunks[index];
+  if (size < c.size) {
+    return Status(ErrorCode::kTruncated, at(c.offset + size) + "truncated: chunk " + std::to_string(index) + " needs " +
+                                             std::to_string(c.size) + " bytes, " + std::to_string(size) + " present");
+  }
+  if (crc32c(data, c.size) != c.crc) {
+    return Status(ErrorCode::kChecksum, at(c.offset) + "chunk " + std::to_string(index) + " (frames " +
+                                            std::to_string(c.first_frame) + ".." +
+                                            std::to_string(c.first_frame + c.frames - 1) + ") checksum mismatch");
+  }
+  return Status();
+}
+
+}  // namespace motion::stream

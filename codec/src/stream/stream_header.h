@@ -1,0 +1,64 @@
+// Internal: the stream container (docs/format.md): header, chunk index, checksums.
+//
+//   [12-byte prefix][header body][u32 header CRC-32C][chunk 0][chunk 1]...
+//
+// A chunk is the unit a decoder fetches: one segment of frames (and, for
+// progressive codecs, one wavelet level of it). The header lists every chunk's
+// frames, level, size and CRC, so a reader can fetch exactly the chunks a
+// frame range or a level needs.
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include "motion/skeleton.h"
+#include "motion/status.h"
+#include "motion/wire_ids.h"
+
+namespace motion::stream {
+
+inline constexpr std::size_t kPrefixSize = 12;  // magic, version, codec, flags, header size
+inline constexpr std::uint32_t kMaxFrames = 0x7FFFFFFF;
+
+struct ChunkEntry {
+  std::uint32_t first_frame = 0;
+  std::uint32_t frames = 0;
+  std::uint8_t level = 0;   // 0 for codecs without levels
+  std::uint32_t size = 0;   // bytes
+  std::uint32_t crc = 0;    // CRC-32C of the chunk's bytes
+  std::uint64_t offset = 0;  // from the start of the stream (derived, not stored)
+};
+
+struct StreamHeader {
+  CodecId codec = CodecId::kSpblf;
+  CodingMode mode = CodingMode::kLossless;
+  PositionRule position_rule = PositionRule::kAdd;
+  double step = 0.0;       // kStep: the base step; otherwise the step the encoder settled on
+  double max_error = 0.0;  // kMaxError: the bound
+  double shell = 0.0;      // kMaxError: distance of the virtual points
+  double lambda = 0.0;     // IKBP damping
+  std::uint32_t frames = 0;
+  double frame_time = 0.0;
+  std::uint32_t segment_frames = 0;
+  std::uint8_t levels = 0;
+  Skeleton skeleton;
+  std::vector<std::uint8_t> params;  // codec-specific parameters
+  std::vector<ChunkEntry> chunks;
+  std::size_t header_size = 0;       // derived: bytes before chunk 0
+};
+
+// Serialises header and chunks; fills in sizes, CRCs and offsets.
+std::vector<std::uint8_t> write_stream(StreamHeader& header, const std::vector<std::vector<std::uint8_t>>& chunks);
+
+// The whole header's size from its first kPrefixSize bytes (checks magic and version).
+StatusOr<std::size_t> read_header_size(const std::uint8_t* data, std::size_t size);
+
+// Parses and checks the header; `size` must cover at least the header. Checks
+// the header CRC, every count against the bytes that back it, and that the
+// chunks cover the frames.
+StatusOr<StreamHeader> parse_stream_header(const std::uint8_t* data, std::size_t size);
+
+// Checks a chunk's bytes against the index (size and CRC).
+Status verify_chunk(const StreamHeader& header, std::size_t index, const std::uint8_t* data, std::size_t size);
+
+}  // namespace motion::stream
