@@ -37,7 +37,7 @@ target_compile_options(motion_warnings INTERFACE
 add_compile_options(-ffp-contract=off -fno-fast-math)
 
 if(MOTION_SANITIZE)
-  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
+  add_compile_options(-fsanitize=address,undefined,float-cast-overflow -fno-sanitize-recover=all -fno-omit-frame-pointer)
   add_link_options(-fsanitize=address,undefined)
 endif()
 

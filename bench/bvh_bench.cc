@@ -76,16 +76,20 @@ void BM_ParseCorpus(benchmark::State& state) {
     state.SkipWithError(c.error.c_str());
     return;
   }
+  bool failed = false;
   for (auto _ : state) {
-    for (std::size_t i = 0; i < c.texts.size(); ++i) {
+    for (std::size_t i = 0; i < c.texts.size() && !failed; ++i) {
       auto clip = motion::parse_bvh(c.texts[i], c.names[i]);
       if (!clip.ok()) {
         state.SkipWithError(clip.status().message().c_str());
-        return;
+        failed = true;
+      } else {
+        benchmark::DoNotOptimize(clip->values.data());
       }
-      benchmark::DoNotOptimize(clip->values.data());
     }
+    if (failed) break;
   }
+  if (failed) return;
   state.SetBytesProcessed(state.iterations() * c.text_bytes);
   state.counters["files"] = static_cast<double>(c.texts.size());
 }
@@ -128,6 +132,7 @@ void BM_ParseLargest(benchmark::State& state) {
   const std::size_t i = largest();
   for (auto _ : state) {
     auto clip = motion::parse_bvh(c.texts[i], c.names[i]);
+    benchmark::DoNotOptimize(clip.ok());  // every corpus file parsed when loaded
     benchmark::DoNotOptimize(clip->values.data());
   }
   state.SetBytesProcessed(state.iterations() * static_cast<std::int64_t>(c.texts[i].size()));

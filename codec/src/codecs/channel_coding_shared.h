@@ -13,7 +13,10 @@
 #pragma once
 
 #include <cstdint>
+#include <optional>
 #include <vector>
+
+#include <Eigen/Core>
 
 #include "entropy/residual_model.h"
 #include "motion/skeleton.h"
@@ -26,18 +29,51 @@ enum TrackClass : int { kRootPosition = 0, kPosition = 1, kRotation = 2, kTrackC
 // Per-channel class from the skeleton.
 std::vector<int> channel_classes(const Skeleton& sk);
 
+// A joint's three rotation channels on three distinct axes, in channel order.
+struct RotationTriple {
+  int channel[3] = {0, 0, 0};
+  int axes[3] = {0, 0, 0};
+};
+
 struct ChannelSetup {
   CodingMode mode = CodingMode::kLossless;
   std::vector<int> classes;   // per channel
   std::vector<double> steps;  // per channel, step modes only
+  std::vector<RotationTriple> triples;
+  std::vector<int> triple_of;  // per channel: index into triples, or -1
   int channels() const { return static_cast<int>(classes.size()); }
 };
+
+// Classes, triples and triple_of from the skeleton.
+void describe_channels(const Skeleton& sk, ChannelSetup* setup);
+
+// Rotation-space prediction of a joint's Euler angles (degrees) at frame t
+// from frames t-1 (`e1`) and t-2 (`e2`): constant angular velocity,
+// R^ = R1 R2^T R1. The angles are predicted in channel order, each given the
+// ones already decoded: a0 from R^; a1 as the angle about axis 1 that best
+// matches R^ once a0 is known; a2 likewise given a0 and a1. Near gimbal lock,
+// where the first and third angles trade off, this conditioning is what
+// makes the prediction good. Each angle is unwrapped near 2 e1 - e2.
+class RotationPredictor {
+ public:
+  RotationPredictor(const RotationTriple& t, const double* e1, const double* e2);
+  // Prediction of angle k (0, 1, 2) given decoded[0..k-1].
+  double predict(int k, const double* decoded) const;
+
+ private:
+  const RotationTriple& triple_;
+  Eigen::Matrix3d target_;
+  double near_[3];
+};
+
+// Predictor orders: 0..2 polynomial, kRotationOrder rotation-space (triples only).
+inline constexpr int kRotationOrder = 3;
 
 // Per channel, per segment, lossless only.
 struct LosslessPlan {
   DecimalMode mode = DecimalMode::kFixed;
   int scale = 0;  // kFixed: k; kRelative: P significant digits
-  int order = 1;  // predictor order 0..2
+  int order = 1;  // predictor order 0..2, or kRotationOrder
 };
 
 struct ChannelModels {
@@ -47,7 +83,13 @@ struct ChannelModels {
   entropy::ResidualModel exceptions;
   entropy::BitModel plan_mode;
   entropy::BitModel plan_order[3];
+  entropy::BitModel negative_zero[kTrackClasses];
 };
+
+// Decoded-value checksum that ends every channel chunk: CRC-32C of the
+// segment's decoded doubles (little-endian), so a decoder whose arithmetic
+// differs from the encoder's fails instead of returning wrong values.
+std::uint32_t values_checksum(const double* rows, int frames, int channels, int stride);
 
 // Scale k of value n-digits in kRelative mode: P - 1 - floor(log10 |v|).
 inline int relative_scale(int p, std::int64_t digits, int exponent) {
@@ -101,5 +143,26 @@ std::int64_t exception_history_value(double v, int scale);
 
 // Prediction at scale k from the history.
 std::int64_t predict_at(const History& h, int k, int order);
+
+// A double prediction on decimal scale k (0 when out of range).
+std::int64_t scaled_prediction(double v, int k);
+
+// The lossless prediction of a value at scale k: polynomial orders from the
+// history; kRotationOrder from `rotation` (the joint's rotation-space
+// prediction, valid from the segment's third frame; before it, order 1).
+inline std::int64_t predict_value(const History& h, int k, int order, const double* rotation) {
+  if (order == kRotationOrder) return rotation ? scaled_prediction(*rotation, k) : predict_at(h, k, 1);
+  return predict_at(h, k, order);
+}
+
+// For each channel of a wanted triple, the RotationPredictor of segment
+// frame f >= 2 (`rows` points at the segment's frame 0); others nullopt.
+void begin_triples(const ChannelSetup& setup, const double* rows, int f, int stride, const std::vector<bool>& wanted,
+                   std::vector<std::optional<RotationPredictor>>* out);
+
+// The prediction of channel c (a triple channel with a predictor) given the
+// current row's already-decoded values.
+double triple_prediction(const ChannelSetup& setup, const std::vector<std::optional<RotationPredictor>>& predictors,
+                         int c, const double* row);
 
 }  // namespace motion::codecs

@@ -44,8 +44,15 @@ Status decode_lossless(const ChannelSetup& setup, const std::uint8_t* data, std:
     p.scale = static_cast<int>(scale);
     p.order = rc.decode_bit(models->plan_order[0]);
     if (p.order == 1) p.order += rc.decode_bit(models->plan_order[1]);
+    const std::size_t c = static_cast<std::size_t>(&p - plans.data());
+    if (p.order == 2 && setup.triple_of[c] >= 0) p.order += rc.decode_bit(models->plan_order[2]);
     if (rc.overrun()) return finish(rc, base, size);
   }
+  std::vector<bool> wanted(setup.triples.size(), false);
+  for (std::size_t c = 0; c < plans.size(); ++c) {
+    if (plans[c].order == kRotationOrder) wanted[static_cast<std::size_t>(setup.triple_of[c])] = true;
+  }
+  std::vector<std::optional<RotationPredictor>> predictors;
   const std::int64_t total = static_cast<std::int64_t>(frames) * channels;
   const std::int64_t count = entropy::decode_residual(rc, models->exceptions);
   if (count < 0 || count > total) return corrupt(base, "exception count " + std::to_string(count) + " out of range");
@@ -75,6 +82,7 @@ Status decode_lossless(const ChannelSetup& setup, const std::uint8_t* data, std:
   for (int f = 0; f < frames; ++f) {
     int frame_bucket = 0;
     double* row = rows + static_cast<std::size_t>(f) * stride;
+    if (f >= 2) begin_triples(setup, rows, f, stride, wanted, &predictors);
     for (int c = 0; c < channels; ++c, ++index) {
       const std::size_t cu = static_cast<std::size_t>(c);
       History& h = hist[cu];
@@ -92,9 +100,12 @@ Status decode_lossless(const ChannelSetup& setup, const std::uint8_t* data, std:
         k = static_cast<int>(kk);
       }
       const std::int64_t r = entropy::decode_residual(rc, models->value[cls][prev_bucket[cu]][frame_bucket]);
-      const std::int64_t n = predict_at(h, k, pl.order) + r;
+      double rotation = 0.0;
+      if (f >= 2 && pl.order == kRotationOrder) rotation = triple_prediction(setup, predictors, c, row);
+      const std::int64_t n = predict_value(h, k, pl.order, f >= 2 ? &rotation : nullptr) + r;
       if (n >= quant::kMaxExact || n <= -quant::kMaxExact) return corrupt(base, "decoded value out of range");
       row[cu] = quant::from_scaled(n, k);
+      if (n == 0 && rc.decode_bit(models->negative_zero[cls])) row[cu] = -0.0;
       prev_bucket[cu] = entropy::residual_bucket(r);
       frame_bucket = prev_bucket[cu];
       h.push(n, k);
@@ -136,8 +147,18 @@ Status decode_quantised(const ChannelSetup& setup, const std::uint8_t* data, std
 
 Status decode_channel_segment(const ChannelSetup& setup, const std::uint8_t* data, std::size_t size, std::size_t base,
                               int frames, int stride, double* rows) {
-  if (setup.mode == CodingMode::kLossless) return decode_lossless(setup, data, size, base, frames, stride, rows);
-  return decode_quantised(setup, data, size, base, frames, stride, rows);
+  if (size < 4) return Status(ErrorCode::kTruncated, "stream offset " + std::to_string(base + size) + ": truncated segment");
+  const std::uint32_t expected = static_cast<std::uint32_t>(data[0]) | (static_cast<std::uint32_t>(data[1]) << 8) |
+                                 (static_cast<std::uint32_t>(data[2]) << 16) | (static_cast<std::uint32_t>(data[3]) << 24);
+  Status s = setup.mode == CodingMode::kLossless
+                 ? decode_lossless(setup, data + 4, size - 4, base + 4, frames, stride, rows)
+                 : decode_quantised(setup, data + 4, size - 4, base + 4, frames, stride, rows);
+  MOTION_RETURN_IF_ERROR(s);
+  if (values_checksum(rows, frames, setup.channels(), stride) != expected) {
+    return Status(ErrorCode::kChecksum, "stream offset " + std::to_string(base) +
+                                            ": decoded values differ from the encoder's (checksum mismatch)");
+  }
+  return Status();
 }
 
 }  // namespace motion::codecs

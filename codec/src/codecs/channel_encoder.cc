@@ -17,26 +17,36 @@ struct Scaled {
   std::int64_t n = 0;
   int k = 0;
   bool exception = false;
+  bool negative_zero = false;
 };
 
 // The channel's values under a lossless plan's mode and scale.
 std::vector<Scaled> scale_values(const double* rows, int frames, int stride, int c, DecimalMode mode, int scale) {
   std::vector<Scaled> out(static_cast<std::size_t>(frames));
+  int prev_k = mode == DecimalMode::kFixed ? scale : scale - 1;
   for (int f = 0; f < frames; ++f) {
     const double v = rows[static_cast<std::size_t>(f) * stride + c];
     Scaled& s = out[static_cast<std::size_t>(f)];
+    if (v == 0.0) {  // either sign: n = 0 at the previous scale, sign coded apart
+      s.k = prev_k;
+      s.negative_zero = std::signbit(v);
+      continue;
+    }
     int k = scale;
     if (mode == DecimalMode::kRelative) {
       std::int64_t digits = 0;
       int exponent = 0;
       if (!quant::shortest_decimal(v, &digits, &exponent)) {
         s.exception = true;
+        s.k = prev_k;
         continue;
       }
-      k = digits == 0 ? (f > 0 ? out[static_cast<std::size_t>(f - 1)].k : scale - 1) : relative_scale(scale, digits, exponent);
+      k = relative_scale(scale, digits, exponent);
     }
     s.k = k;
     s.exception = !quant::to_scaled(v, k, &s.n);
+    if (s.exception) s.k = prev_k;
+    prev_k = s.k;
   }
   return out;
 }
@@ -48,7 +58,7 @@ int bits_of(std::int64_t r) {
 
 // Approximate cost in bits of a scaled sequence with a predictor order.
 double plan_cost(const std::vector<Scaled>& seq, const double* rows, int stride, int c, DecimalMode mode, int scale,
-                 int order) {
+                 int order, const std::vector<double>& rotation) {
   History h;
   h.last_scale = mode == DecimalMode::kFixed ? scale : scale - 1;
   double bits = 0;
@@ -61,7 +71,8 @@ double plan_cost(const std::vector<Scaled>& seq, const double* rows, int stride,
       continue;
     }
     if (mode == DecimalMode::kRelative) bits += s.k == h.last_scale ? 0.2 : 4.0;
-    bits += bits_of(s.n - predict_at(h, s.k, order));
+    const double* rot = f >= 2 && !rotation.empty() ? &rotation[f] : nullptr;
+    bits += bits_of(s.n - predict_value(h, s.k, order, rot));
     h.push(s.n, s.k);
   }
   return bits;
@@ -72,13 +83,14 @@ struct ChannelPlanChoice {
   std::vector<Scaled> values;
 };
 
-ChannelPlanChoice choose_plan(const double* rows, int frames, int stride, int c) {
+// `rotation`: the channel's rotation-space predictions per frame (empty when not a triple channel).
+ChannelPlanChoice choose_plan(const double* rows, int frames, int stride, int c, const std::vector<double>& rotation) {
   int fixed_k = 0;
   int digits_max = 1;
   for (int f = 0; f < frames; ++f) {
     std::int64_t digits = 0;
     int exponent = 0;
-    if (!quant::shortest_decimal(rows[static_cast<std::size_t>(f) * stride + c], &digits, &exponent)) continue;
+    if (!quant::shortest_decimal(rows[static_cast<std::size_t>(f) * stride + c], &digits, &exponent) || digits == 0) continue;
     if (-exponent > fixed_k) fixed_k = -exponent;
     const int dc = quant::digit_count(digits);
     if (dc > digits_max) digits_max = dc;
@@ -87,11 +99,12 @@ ChannelPlanChoice choose_plan(const double* rows, int frames, int stride, int c)
   ChannelPlanChoice best;
   double best_cost = 0;
   bool have = false;
+  const int max_order = rotation.empty() ? 2 : kRotationOrder;
   for (DecimalMode mode : {DecimalMode::kFixed, DecimalMode::kRelative}) {
     const int scale = mode == DecimalMode::kFixed ? fixed_k : digits_max;
     std::vector<Scaled> seq = scale_values(rows, frames, stride, c, mode, scale);
-    for (int order = 0; order <= 2; ++order) {
-      const double cost = plan_cost(seq, rows, stride, c, mode, scale, order);
+    for (int order = 0; order <= max_order; ++order) {
+      const double cost = plan_cost(seq, rows, stride, c, mode, scale, order, rotation);
       if (!have || cost < best_cost) {
         have = true;
         best_cost = cost;
@@ -106,21 +119,53 @@ ChannelPlanChoice choose_plan(const double* rows, int frames, int stride, int c)
 // Context bucket of a residual.
 int bucket(std::int64_t r) { return entropy::residual_bucket(r); }
 
+void put_checksum(std::vector<std::uint8_t>* out, std::uint32_t crc) {
+  for (int i = 0; i < 4; ++i) out->push_back(static_cast<std::uint8_t>(crc >> (8 * i)));
+}
+
+std::vector<std::uint8_t> with_checksum(std::uint32_t crc, std::vector<std::uint8_t> coded) {
+  std::vector<std::uint8_t> out;
+  out.reserve(coded.size() + 4);
+  put_checksum(&out, crc);
+  out.insert(out.end(), coded.begin(), coded.end());
+  return out;
+}
+
 StatusOr<std::vector<std::uint8_t>> encode_lossless(const ChannelSetup& setup, const double* rows, int frames,
                                                     int stride, SymbolLog* log) {
   const int channels = setup.channels();
   auto models = std::make_unique<ChannelModels>();
   RangeEncoder rc;
+  // Rotation-space predictions of every triple channel, per frame.
+  std::vector<std::vector<double>> rotation(static_cast<std::size_t>(channels));
+  {
+    const std::vector<bool> all(setup.triples.size(), true);
+    std::vector<std::optional<RotationPredictor>> predictors;
+    for (int c = 0; c < channels; ++c) {
+      if (setup.triple_of[static_cast<std::size_t>(c)] >= 0) rotation[static_cast<std::size_t>(c)].assign(static_cast<std::size_t>(frames), 0.0);
+    }
+    for (int f = 2; f < frames; ++f) {
+      begin_triples(setup, rows, f, stride, all, &predictors);
+      const double* row = rows + static_cast<std::size_t>(f) * stride;
+      for (int c = 0; c < channels; ++c) {
+        std::vector<double>& r = rotation[static_cast<std::size_t>(c)];
+        if (!r.empty()) r[static_cast<std::size_t>(f)] = triple_prediction(setup, predictors, c, row);
+      }
+    }
+  }
   std::vector<ChannelPlanChoice> plans(static_cast<std::size_t>(channels));
   int prev_scale = 0;
   for (int c = 0; c < channels; ++c) {
     ChannelPlanChoice& p = plans[static_cast<std::size_t>(c)];
-    p = choose_plan(rows, frames, stride, c);
+    p = choose_plan(rows, frames, stride, c, rotation[static_cast<std::size_t>(c)]);
     rc.encode_bit(models->plan_mode, p.plan.mode == DecimalMode::kRelative ? 1 : 0);
     entropy::encode_residual(rc, models->plan_scale, p.plan.scale - prev_scale);
     prev_scale = p.plan.scale;
     rc.encode_bit(models->plan_order[0], p.plan.order >= 1 ? 1 : 0);
     if (p.plan.order >= 1) rc.encode_bit(models->plan_order[1], p.plan.order >= 2 ? 1 : 0);
+    if (p.plan.order >= 2 && setup.triple_of[static_cast<std::size_t>(c)] >= 0) {
+      rc.encode_bit(models->plan_order[2], p.plan.order == kRotationOrder ? 1 : 0);
+    }
   }
   // Exceptions, frame-major index order, raw 64-bit values.
   std::vector<std::int64_t> exception_index;
@@ -160,15 +205,17 @@ StatusOr<std::vector<std::uint8_t>> encode_lossless(const ChannelSetup& setup, c
         continue;
       }
       if (pl.mode == DecimalMode::kRelative) entropy::encode_residual(rc, models->scale[cls], s.k - h.last_scale);
-      const std::int64_t r = s.n - predict_at(h, s.k, pl.order);
+      const double* rot = f >= 2 && !rotation[cu].empty() ? &rotation[cu][static_cast<std::size_t>(f)] : nullptr;
+      const std::int64_t r = s.n - predict_value(h, s.k, pl.order, rot);
       entropy::encode_residual(rc, models->value[cls][prev_bucket[cu]][frame_bucket], r);
+      if (s.n == 0) rc.encode_bit(models->negative_zero[cls], s.negative_zero ? 1 : 0);
       if (log) log->by_class[cls].push_back(r);
       prev_bucket[cu] = bucket(r);
       frame_bucket = prev_bucket[cu];
       h.push(s.n, s.k);
     }
   }
-  return rc.finish();
+  return with_checksum(values_checksum(rows, frames, channels, stride), rc.finish());
 }
 
 StatusOr<std::vector<std::uint8_t>> encode_quantised(const ChannelSetup& setup, const double* rows, int frames,
@@ -178,6 +225,7 @@ StatusOr<std::vector<std::uint8_t>> encode_quantised(const ChannelSetup& setup, 
   RangeEncoder rc;
   std::vector<std::int64_t> prev(static_cast<std::size_t>(channels), 0);
   std::vector<int> prev_bucket(static_cast<std::size_t>(channels), 0);
+  std::vector<double> decoded(static_cast<std::size_t>(frames) * static_cast<std::size_t>(channels));
   for (int f = 0; f < frames; ++f) {
     int frame_bucket = 0;
     for (int c = 0; c < channels; ++c) {
@@ -195,9 +243,10 @@ StatusOr<std::vector<std::uint8_t>> encode_quantised(const ChannelSetup& setup, 
       prev[cu] = q;
       prev_bucket[cu] = bucket(r);
       frame_bucket = prev_bucket[cu];
+      decoded[static_cast<std::size_t>(f) * channels + cu] = static_cast<double>(q) * setup.steps[cu];
     }
   }
-  return rc.finish();
+  return with_checksum(values_checksum(decoded.data(), frames, channels, channels), rc.finish());
 }
 
 }  // namespace

@@ -26,7 +26,7 @@ std::vector<double> reaches(const Skeleton& sk) {
 StatusOr<ChannelSetup> setup_from_header(const stream::StreamHeader& h) {
   ChannelSetup s;
   s.mode = h.mode;
-  s.classes = channel_classes(h.skeleton);
+  describe_channels(h.skeleton, &s);
   stream::ByteReader r(h.params.data(), h.params.size(), 0);
   const std::uint64_t channels = r.varint();
   if (!r.ok() || channels != s.classes.size()) {
