@@ -20,8 +20,16 @@ struct Scaled {
   bool negative_zero = false;
 };
 
+// A value's shortest decimal, computed once.
+struct Decimal {
+  std::int64_t digits = 0;
+  int exponent = 0;
+  bool ok = false;  // false for -0 and non-finite values
+};
+
 // The channel's values under a lossless plan's mode and scale.
-std::vector<Scaled> scale_values(const double* rows, int frames, int stride, int c, DecimalMode mode, int scale) {
+std::vector<Scaled> scale_values(const double* rows, const std::vector<Decimal>& dec, int frames, int stride, int c,
+                                 DecimalMode mode, int scale) {
   std::vector<Scaled> out(static_cast<std::size_t>(frames));
   int prev_k = mode == DecimalMode::kFixed ? scale : scale - 1;
   for (int f = 0; f < frames; ++f) {
@@ -32,19 +40,15 @@ std::vector<Scaled> scale_values(const double* rows, int frames, int stride, int
       s.negative_zero = std::signbit(v);
       continue;
     }
-    int k = scale;
-    if (mode == DecimalMode::kRelative) {
-      std::int64_t digits = 0;
-      int exponent = 0;
-      if (!quant::shortest_decimal(v, &digits, &exponent)) {
-        s.exception = true;
-        s.k = prev_k;
-        continue;
-      }
-      k = relative_scale(scale, digits, exponent);
+    const Decimal& d = dec[static_cast<std::size_t>(f)];
+    if (!d.ok) {
+      s.exception = true;
+      s.k = prev_k;
+      continue;
     }
+    const int k = mode == DecimalMode::kRelative ? relative_scale(scale, d.digits, d.exponent) : scale;
     s.k = k;
-    s.exception = !quant::to_scaled(v, k, &s.n);
+    s.exception = !quant::to_scaled(v, d.digits, d.exponent, k, &s.n);
     if (s.exception) s.k = prev_k;
     prev_k = s.k;
   }
@@ -87,12 +91,13 @@ struct ChannelPlanChoice {
 ChannelPlanChoice choose_plan(const double* rows, int frames, int stride, int c, const std::vector<double>& rotation) {
   int fixed_k = 0;
   int digits_max = 1;
+  std::vector<Decimal> dec(static_cast<std::size_t>(frames));
   for (int f = 0; f < frames; ++f) {
-    std::int64_t digits = 0;
-    int exponent = 0;
-    if (!quant::shortest_decimal(rows[static_cast<std::size_t>(f) * stride + c], &digits, &exponent) || digits == 0) continue;
-    if (-exponent > fixed_k) fixed_k = -exponent;
-    const int dc = quant::digit_count(digits);
+    Decimal& d = dec[static_cast<std::size_t>(f)];
+    d.ok = quant::shortest_decimal(rows[static_cast<std::size_t>(f) * stride + c], &d.digits, &d.exponent);
+    if (!d.ok || d.digits == 0) continue;
+    if (-d.exponent > fixed_k) fixed_k = -d.exponent;
+    const int dc = quant::digit_count(d.digits);
     if (dc > digits_max) digits_max = dc;
   }
   if (fixed_k > quant::kMaxScale) fixed_k = quant::kMaxScale;
@@ -102,7 +107,7 @@ ChannelPlanChoice choose_plan(const double* rows, int frames, int stride, int c,
   const int max_order = rotation.empty() ? 2 : kRotationOrder;
   for (DecimalMode mode : {DecimalMode::kFixed, DecimalMode::kRelative}) {
     const int scale = mode == DecimalMode::kFixed ? fixed_k : digits_max;
-    std::vector<Scaled> seq = scale_values(rows, frames, stride, c, mode, scale);
+    std::vector<Scaled> seq = scale_values(rows, dec, frames, stride, c, mode, scale);
     for (int order = 0; order <= max_order; ++order) {
       const double cost = plan_cost(seq, rows, stride, c, mode, scale, order, rotation);
       if (!have || cost < best_cost) {

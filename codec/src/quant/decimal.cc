@@ -64,7 +64,12 @@ int digit_count(std::int64_t digits) {
 bool to_scaled(double v, int k, std::int64_t* n) {
   std::int64_t digits = 0;
   int exponent = 0;
-  if (k < 0 || k > kMaxScale || !shortest_decimal(v, &digits, &exponent)) return false;
+  if (!shortest_decimal(v, &digits, &exponent)) return false;
+  return to_scaled(v, digits, exponent, k, n);
+}
+
+bool to_scaled(double v, std::int64_t digits, int exponent, int k, std::int64_t* n) {
+  if (k < 0 || k > kMaxScale) return false;
   int shift = exponent + k;
   if (shift < 0) return false;
   std::int64_t x = digits;

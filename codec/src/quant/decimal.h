@@ -26,6 +26,8 @@ double pow10_exact(int k);
 
 // n at scale k for v, or false when v is not exactly n / 10^k with |n| < 2^53.
 bool to_scaled(double v, int k, std::int64_t* n);
+// The same from v's shortest decimal (digits, exponent), already computed.
+bool to_scaled(double v, std::int64_t digits, int exponent, int k, std::int64_t* n);
 
 // The value n / 10^k (k in 0..22).
 inline double from_scaled(std::int64_t n, int k) { return static_cast<double>(n) / pow10_exact(k); }

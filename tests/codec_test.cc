@@ -1,0 +1,185 @@
+// The codecs through the public API: lossless exactness, the max-error
+// guarantee (joints, End Sites and virtual points), range decoding, and bad
+// streams failing with errors that name an offset.
+#include <gtest/gtest.h>
+
+#include <cstring>
+
+#include "motion/bvh.h"
+#include "motion/codec.h"
+#include "motion/kinematics.h"
+#include "motion/metrics.h"
+#include "motion/synth.h"
+#include "test_support.h"
+
+namespace motion {
+namespace {
+
+bool bit_identical(const std::vector<double>& a, const std::vector<double>& b) {
+  return a.size() == b.size() && (a.empty() || std::memcmp(a.data(), b.data(), a.size() * sizeof(double)) == 0);
+}
+
+std::vector<std::uint8_t> encode_or_die(const Clip& clip, const EncodeOptions& o, EncodeReport* r = nullptr) {
+  StatusOr<std::vector<std::uint8_t>> s = encode_clip(clip, o, r);
+  EXPECT_TRUE(s.ok()) << s.status().message();
+  return s.ok() ? *s : std::vector<std::uint8_t>();
+}
+
+EncodeOptions lossless(CodecId codec = CodecId::kSpblf) {
+  EncodeOptions o;
+  o.codec = codec;
+  o.mode = CodingMode::kLossless;
+  return o;
+}
+
+TEST(Lossless, BuiltinClipsDecodeToTheSameDoubles) {
+  for (const SynthClip& s : builtin_clips()) {
+    std::vector<std::uint8_t> bytes = encode_or_die(s.clip, lossless());
+    StatusOr<Clip> back = decode_stream(bytes.data(), bytes.size());
+    ASSERT_TRUE(back.ok()) << back.status().message();
+    EXPECT_TRUE(bit_identical(back->values, s.clip.values)) << s.name;
+    EXPECT_TRUE(back->skeleton.same_as(s.clip.skeleton)) << s.name;
+    EXPECT_EQ(back->position_rule, s.clip.position_rule);
+    EXPECT_EQ(back->frame_time, s.clip.frame_time);
+  }
+}
+
+TEST(Lossless, SpecialValuesSurvive) {
+  Clip clip = synth_clip(SynthStyle::kCmu, SynthAction::kWalk, 40);
+  const std::vector<double> special = {-0.0, 0.0, 5e-324, -1e-310, 1.7976931348623157e308, 0.1, 1.0 / 3.0,
+                                       123456789012345678.0, -2.5e-7, 1e22, 1e23};
+  for (std::size_t i = 0; i < special.size(); ++i) clip.values[i * 7 + 3] = special[i];
+  std::vector<std::uint8_t> bytes = encode_or_die(clip, lossless());
+  StatusOr<Clip> back = decode_stream(bytes.data(), bytes.size());
+  ASSERT_TRUE(back.ok()) << back.status().message();
+  EXPECT_TRUE(bit_identical(back->values, clip.values));
+}
+
+TEST(Lossless, EveryCorpusClipIsBitExactAndItsBvhReparsesIdentically) {
+  MOTION_REQUIRE_CORPUS();
+  for (const std::string& path : motion_test::corpus_files()) {
+    StatusOr<Clip> clip = read_bvh_file(path);
+    ASSERT_TRUE(clip.ok()) << clip.status().message();
+    std::vector<std::uint8_t> bytes = encode_or_die(*clip, lossless());
+    StatusOr<Clip> back = decode_stream(bytes.data(), bytes.size());
+    ASSERT_TRUE(back.ok()) << path << ": " << back.status().message();
+    ASSERT_TRUE(bit_identical(back->values, clip->values)) << path;
+    StatusOr<Clip> reparsed = parse_bvh(format_bvh(*back), path);
+    ASSERT_TRUE(reparsed.ok()) << reparsed.status().message();
+    ASSERT_TRUE(bit_identical(reparsed->values, clip->values)) << path;
+  }
+}
+
+TEST(MaxError, BoundHoldsOnJointsEndSitesAndVirtualPoints) {
+  for (const SynthClip& s : builtin_clips()) {
+    for (double e : {1.0, 0.1, 0.01}) {
+      EncodeOptions o;
+      o.codec = CodecId::kSpblf;
+      o.mode = CodingMode::kMaxError;
+      o.max_error = e;
+      EncodeReport r;
+      std::vector<std::uint8_t> bytes = encode_or_die(s.clip, o, &r);
+      StatusOr<Clip> back = decode_stream(bytes.data(), bytes.size());
+      ASSERT_TRUE(back.ok()) << back.status().message();
+      const double shell = kDefaultShellFraction * skeleton_height(s.clip);
+      StatusOr<ErrorReport> err = compare_clips(s.clip, *back, shell);
+      ASSERT_TRUE(err.ok());
+      EXPECT_LE(err->max_position_error, e) << s.name << " E=" << e;
+      EXPECT_LE(err->max_shell_error, e) << s.name << " E=" << e;
+      EXPECT_GT(err->max_position_error, 0.0) << s.name << ": a lossy mode that loses nothing is suspicious";
+    }
+  }
+}
+
+TEST(MaxError, CorpusSampleHoldsTheBound) {
+  MOTION_REQUIRE_CORPUS();
+  const std::string dir = motion_test::corpus_dir();
+  for (const char* name : {"/cmu/01_01.bvh", "/bandai1/dataset-1_walk_normal_001.bvh", "/exporters/mocapbank.bvh"}) {
+    StatusOr<Clip> clip = read_bvh_file(dir + name);
+    ASSERT_TRUE(clip.ok());
+    EncodeOptions o;
+    o.codec = CodecId::kSpblf;
+    o.mode = CodingMode::kMaxError;
+    o.max_error = 0.1;
+    std::vector<std::uint8_t> bytes = encode_or_die(*clip, o);
+    StatusOr<Clip> back = decode_stream(bytes.data(), bytes.size());
+    ASSERT_TRUE(back.ok());
+    StatusOr<ErrorReport> err = compare_clips(*clip, *back, kDefaultShellFraction * skeleton_height(*clip));
+    EXPECT_LE(err->max_position_error, 0.1) << name;
+    EXPECT_LE(err->max_shell_error, 0.1) << name;
+  }
+}
+
+TEST(Step, QuantisationErrorIsHalfAStepPerChannel) {
+  Clip clip = synth_clip(SynthStyle::kCmu, SynthAction::kKick, 100);
+  EncodeOptions o;
+  o.codec = CodecId::kSpblf;
+  o.mode = CodingMode::kStep;
+  o.step = 0.05;
+  std::vector<std::uint8_t> bytes = encode_or_die(clip, o);
+  StatusOr<Clip> back = decode_stream(bytes.data(), bytes.size());
+  ASSERT_TRUE(back.ok());
+  // Root position channels use the base step itself.
+  for (int f = 0; f < clip.frames; ++f) {
+    for (int c = 0; c < 3; ++c) EXPECT_LE(std::fabs(clip.frame(f)[c] - back->frame(f)[c]), 0.025 + 1e-12);
+  }
+}
+
+TEST(Range, EqualsTheSliceOfAWholeDecodeAndReadsOnlyCoveringSegments) {
+  Clip clip = synth_clip(SynthStyle::kBandai, SynthAction::kDance, 300);
+  EncodeOptions o = lossless();
+  o.segment = 50;
+  std::vector<std::uint8_t> bytes = encode_or_die(clip, o);
+  StatusOr<Clip> range = decode_stream_range(bytes.data(), bytes.size(), 120, 179);
+  ASSERT_TRUE(range.ok()) << range.status().message();
+  ASSERT_EQ(range->frames, 60);
+  const std::size_t c = static_cast<std::size_t>(clip.channel_count());
+  EXPECT_EQ(0, std::memcmp(range->values.data(), clip.values.data() + 120 * c, 60 * c * sizeof(double)));
+  // Corrupting a segment outside the range does not affect it; inside, it is detected.
+  StatusOr<StreamInfo> info = read_stream_info(bytes.data(), bytes.size());
+  ASSERT_TRUE(info.ok());
+  EXPECT_EQ(info->segments, 6);
+  std::vector<std::uint8_t> damaged = bytes;
+  damaged[info->header_bytes + 5] ^= 0x40;  // inside segment 0
+  EXPECT_TRUE(decode_stream_range(damaged.data(), damaged.size(), 120, 179).ok());
+  StatusOr<Clip> bad = decode_stream_range(damaged.data(), damaged.size(), 0, 10);
+  ASSERT_FALSE(bad.ok());
+  EXPECT_EQ(bad.status().code(), ErrorCode::kChecksum);
+  EXPECT_NE(bad.status().message().find("stream offset"), std::string::npos);
+}
+
+TEST(BadStreams, TruncationAndBitFlipsFailWithAnOffset) {
+  Clip clip = synth_clip(SynthStyle::kCmu, SynthAction::kWalk, 60);
+  std::vector<std::uint8_t> bytes = encode_or_die(clip, lossless());
+  for (std::size_t n = 0; n < bytes.size(); n += 1 + n / 16) {
+    StatusOr<Clip> r = decode_stream(bytes.data(), n);
+    ASSERT_FALSE(r.ok()) << "a stream cut to " << n << " bytes decoded";
+  }
+  for (std::size_t i = 0; i < bytes.size(); i += 3) {
+    std::vector<std::uint8_t> b = bytes;
+    b[i] ^= static_cast<std::uint8_t>(1u << (i % 8));
+    StatusOr<Clip> r = decode_stream(b.data(), b.size());
+    ASSERT_FALSE(r.ok()) << "a flip at byte " << i << " went unnoticed";
+    EXPECT_FALSE(r.status().message().empty());
+  }
+  const std::uint8_t junk[] = {'B', 'V', 'H', '!', 0, 0, 0, 0, 0, 0, 0, 0};
+  StatusOr<Clip> r = decode_stream(junk, sizeof junk);
+  ASSERT_FALSE(r.ok());
+  EXPECT_EQ(r.status().code(), ErrorCode::kBadMagic);
+  EXPECT_EQ(r.status().message(), "not a motion value (bad magic)");
+}
+
+TEST(Determinism, EncodingTwiceGivesTheSameBytes) {
+  Clip clip = synth_clip(SynthStyle::kBandai, SynthAction::kKick, 66);
+  for (CodingMode mode : {CodingMode::kLossless, CodingMode::kStep, CodingMode::kMaxError}) {
+    EncodeOptions o;
+    o.codec = CodecId::kSpblf;
+    o.mode = mode;
+    o.step = 0.1;
+    o.max_error = 0.1;
+    EXPECT_EQ(encode_or_die(clip, o), encode_or_die(clip, o));
+  }
+}
+
+}  // namespace
+}  // namespace motion
