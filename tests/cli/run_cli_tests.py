@@ -121,6 +121,54 @@ def builtin_cases(tmp):
     check(p.returncode == 1 and "different skeletons" in p.stderr, "compare of different skeletons: " + p.stderr)
 
 
+def codec_cases(tmp):
+    demo = os.path.join(tmp, "demo")
+    walk = os.path.join(demo, "walk_cmu.bvh")
+    mot = os.path.join(tmp, "walk.mot")
+    p = run("encode", walk, mot, "--codec", "spblf", "--lossless")
+    check(p.returncode == 0, "encode --lossless: " + p.stderr)
+    if p.returncode != 0:
+        return
+    rep = json.loads(p.stdout)
+    for k in ("codec", "bytes", "bits_per_value", "entropy_bits_per_value", "max_position_error", "mean_position_error"):
+        check(k in rep, f"encode: no key {k}")
+    check(rep["codec"] == "spblf" and rep["max_position_error"] == 0 and rep["bytes"] == os.path.getsize(mot),
+          f"encode report: {rep}")
+    out = os.path.join(tmp, "back.bvh")
+    check(run("decode", mot, out).returncode == 0, "decode failed")
+    check(open(out).read() == open(walk).read(), "lossless decode is not byte-identical to the written BVH")
+    info = json.loads(run("info", mot).stdout)
+    for k in ("format", "codec", "frames", "frame_time", "joints", "segments", "bytes", "mode"):
+        check(k in info, f"info .mot: no key {k}")
+    check(info["format"] == "motion" and info["frames"] == 480 and info["mode"] == "lossless", f"info .mot: {info}")
+    p = run("decode", mot, out, "--from", "100", "--to", "109")
+    check(p.returncode == 0 and json.loads(run("info", out).stdout)["frames"] == 10, "decode --from/--to: " + p.stderr)
+    t = run("trajectory", mot, "LeftToeBase", "--from", "3", "--to", "5").stdout.splitlines()
+    check(t[0] == "frame,x,y,z" and len(t) == 4 and t[1].startswith("3,"), f"trajectory: {t}")
+    pos = [r for r in run("positions", walk, "--from", "3", "--to", "5").stdout.splitlines() if ",LeftToeBase," in r]
+    check([r.split(",", 2)[2] for r in pos] == [r.split(",", 1)[1] for r in t[1:]], "trajectory differs from positions")
+    p = run("trajectory", mot, "NoSuchJoint")
+    check(p.returncode == 1 and "no joint named" in p.stderr, "trajectory of an unknown joint: " + p.stderr)
+    p = run("encode", walk, os.path.join(tmp, "e.mot"), "--codec", "spblf", "--max-error", "0.05")
+    rep = json.loads(p.stdout) if p.returncode == 0 else {}
+    check(rep.get("max_position_error", 1) <= 0.05 and rep.get("max_shell_error", 1) <= 0.05, f"max-error: {rep} {p.stderr}")
+    p = run("encode", walk, os.path.join(tmp, "e.mot"), "--codec", "nosuch")
+    check(p.returncode == 1 and "unknown codec" in p.stderr, "unknown codec: " + p.stderr)
+    p = run("encode", walk, os.path.join(tmp, "e.mot"), "--lossless", "--step", "1")
+    check(p.returncode == 1, "two modes accepted")
+    data = bytearray(open(mot, "rb").read())
+    cut = os.path.join(tmp, "cut.mot")
+    open(cut, "wb").write(data[: len(data) // 2])
+    p = run("decode", cut, out)
+    check(p.returncode == 1 and "stream offset" in p.stderr, "truncated stream: " + p.stderr)
+    data[len(data) // 2] ^= 0x10
+    open(cut, "wb").write(data)
+    p = run("decode", cut, out)
+    check(p.returncode == 1 and "checksum" in p.stderr, "corrupted stream: " + p.stderr)
+    p = run("decode", walk, out)
+    check(p.returncode == 1 and "bad magic" in p.stderr, "BVH given to decode: " + p.stderr)
+
+
 def corpus_cases(tmp):
     if not os.path.isdir(CORPUS):
         check(os.environ.get("CI") != "true", f"CI=true but the corpus is missing: {CORPUS}")
@@ -145,6 +193,7 @@ def main():
         malformed_cases(tmp)
         usage_cases()
         builtin_cases(tmp)
+        codec_cases(tmp)
         corpus_cases(tmp)
     for f in failures:
         print("FAIL:", f)

@@ -55,7 +55,9 @@ int usage_error(const Command& cmd, const std::string& what) {
   return kExitUsage;
 }
 
-StatusOr<Clip> load_bvh(const Args& args, const std::string& path) {
+namespace {
+
+StatusOr<BvhReadOptions> read_options(const Args& args) {
   BvhReadOptions opt;
   if (args.has("--position-rule")) {
     std::string r = args.get("--position-rule");
@@ -67,7 +69,19 @@ StatusOr<Clip> load_bvh(const Args& args, const std::string& path) {
       return Status(ErrorCode::kInvalidArgument, "--position-rule must be 'replace' or 'add', not '" + r + "'");
     }
   }
+  return opt;
+}
+
+}  // namespace
+
+StatusOr<Clip> load_bvh(const Args& args, const std::string& path) {
+  MOTION_ASSIGN_OR_RETURN(BvhReadOptions opt, read_options(args));
   return read_bvh_file(path, opt);
+}
+
+StatusOr<Clip> parse_bvh_text(const Args& args, const std::string& path, const std::string& text) {
+  MOTION_ASSIGN_OR_RETURN(BvhReadOptions opt, read_options(args));
+  return parse_bvh(text, path, opt);
 }
 
 bool parse_frame_option(const Args& args, const std::string& name, int fallback, int* out, std::string* error) {

@@ -46,6 +46,8 @@ int usage_error(const Command& cmd, const std::string& what);
 
 // Reads a BVH file honouring --position-rule.
 StatusOr<Clip> load_bvh(const Args& args, const std::string& path);
+// Parses BVH text already read from `path`, honouring --position-rule.
+StatusOr<Clip> parse_bvh_text(const Args& args, const std::string& path, const std::string& text);
 
 // Parses a non-negative integer option (e.g. --from); false with a message when malformed.
 bool parse_frame_option(const Args& args, const std::string& name, int fallback, int* out, std::string* error);
