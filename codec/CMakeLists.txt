@@ -19,7 +19,12 @@ add_library(motion_codec STATIC
   src/codecs/channel_coding_shared.cc
   src/codecs/channel_encoder.cc
   src/codecs/channel_decoder.cc
+  src/codecs/step_hierarchy.cc
   src/codecs/spblf.cc
+  src/predict/ik_predictor.cc
+  src/codecs/ikbp_shared.cc
+  src/codecs/ikbp_encoder.cc
+  src/codecs/ikbp_decoder.cc
   src/codecs/codec_api.cc
   src/codecs/stream_decode.cc
 )

@@ -79,6 +79,18 @@ StatusOr<ConvertedClip> to_converted(const Clip& clip, const AngleLayout& layout
 // when the skeleton, frame count or array sizes do not match.
 Status from_converted(const ConvertedClip& converted, Clip* clip);
 
+// The pieces from_converted is made of, for codecs that rebuild joint by joint
+// (IKBP): the same arithmetic, so encoder and decoder agree bit for bit.
+//
+// d(theta, phi) in the joint's spherical basis (pole = axis 0, 1 or 2).
+Eigen::Vector3d link_direction(double theta, double phi, int pole);
+// theta in [0, pi] and phi (unwrapped within pi of prev_phi) of direction d.
+void direction_angles(const Eigen::Vector3d& d, int pole, double prev_phi, double* theta, double* phi);
+// A joint's rebuilt world rotation from its converted angles (or Euler values
+// for kEuler) and its parent's rebuilt world rotation.
+Eigen::Matrix3d rebuild_joint_rotation(const Node& node, const JointAngleSpec& spec, const Eigen::Matrix3d& parent_world,
+                                       const double* angles);
+
 // Euler angles (degrees) of rotation `r` for the rotation-channel axes
 // `axes[0..2]` (three distinct axes, 0/1/2 = X/Y/Z), so that
 // axis_rotation(axes[0], a0) * axis_rotation(axes[1], a1) * axis_rotation(axes[2], a2) == r.

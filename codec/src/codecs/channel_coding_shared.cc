@@ -134,7 +134,7 @@ std::uint32_t values_checksum(const double* rows, int frames, int channels, int 
 std::int64_t exception_history_value(double v, int scale) {
   if (!std::isfinite(v)) return 0;
   const double x = v * quant::pow10_exact(scale);
-  if (!(std::fabs(x) < 4.0e18)) return 0;
+  if (!(std::fabs(x) < 2.8e17)) return 0;  // below 2^58, like rescale()
   return std::llround(x);
 }
 

@@ -11,7 +11,8 @@ namespace motion::codecs {
 
 // The residual symbols coded, by class (for the zeroth-order entropy measure).
 struct SymbolLog {
-  std::vector<std::int64_t> by_class[kTrackClasses];
+  static constexpr int kStreams = 8;
+  std::vector<std::int64_t> by_class[kStreams];
 };
 
 // Codes `frames` rows starting at `rows` (each row `stride` doubles; the

@@ -4,7 +4,7 @@
 #include <cmath>
 #include <cstring>
 
-#include "codecs/spblf.h"
+#include "codecs/ikbp.h"
 #include "entropy/symbol_entropy.h"
 #include "motion/codec.h"
 #include "motion/kinematics.h"
@@ -20,11 +20,11 @@ struct Trial {
   codecs::SymbolLog log;
 };
 
-StatusOr<Trial> encode_once(const Clip& clip, const stream::StreamHeader& base, const std::vector<int>& exponents) {
-  stream::StreamHeader header = base;
+StatusOr<Trial> encode_once(const Clip& clip, const stream::StreamHeader& header) {
   StatusOr<codecs::EncodedStream> enc = Status(ErrorCode::kUnsupported, "");
   switch (header.codec) {
-    case CodecId::kSpblf: enc = codecs::encode_spblf(clip, header, exponents); break;
+    case CodecId::kSpblf: enc = codecs::encode_spblf(clip, header); break;
+    case CodecId::kIkbp: enc = codecs::encode_ikbp(clip, header); break;
     default:
       return Status(ErrorCode::kUnsupported, std::string("codec '") + codec_name(header.codec) + "' is not implemented yet");
   }
@@ -44,6 +44,7 @@ Status check_options(const Clip& clip, const EncodeOptions& o) {
     return Status(ErrorCode::kInvalidArgument, "--max-error must be a positive number");
   }
   if (!std::isfinite(o.shell)) return Status(ErrorCode::kInvalidArgument, "--shell must be a number");
+  if (!std::isfinite(o.lambda)) return Status(ErrorCode::kInvalidArgument, "--lambda must be a number");
   if (o.segment < 0 || o.segment > static_cast<int>(stream::kMaxFrames)) {
     return Status(ErrorCode::kInvalidArgument, "--segment must be a positive frame count");
   }
@@ -71,15 +72,17 @@ StatusOr<std::vector<std::uint8_t>> encode_clip(const Clip& clip, const EncodeOp
   header.segment_frames = static_cast<std::uint32_t>(options.segment > 0 ? options.segment : kDefaultSegment);
   header.skeleton = clip.skeleton;
   header.shell = options.mode == CodingMode::kMaxError ? (options.shell >= 0 ? options.shell : kDefaultShellFraction * scale) : 0.0;
-  std::vector<int> exponents = codecs::default_step_exponents(clip.skeleton, header.shell);
+  if (options.codec == CodecId::kIkbp) {
+    header.lambda = options.lambda >= 0 ? options.lambda : codecs::kDefaultLambdaFraction * scale;
+  }
 
   StatusOr<Trial> trial = Status(ErrorCode::kUnsupported, "");
   int attempts = 1;
   if (options.mode == CodingMode::kLossless) {
-    trial = encode_once(clip, header, exponents);
+    trial = encode_once(clip, header);
   } else if (options.mode == CodingMode::kStep) {
     header.step = options.step;
-    trial = encode_once(clip, header, exponents);
+    trial = encode_once(clip, header);
   } else {
     header.max_error = options.max_error > 0 ? options.max_error : kDefaultMaxErrorFraction * scale;
     const double bound = header.max_error;
@@ -91,7 +94,7 @@ StatusOr<std::vector<std::uint8_t>> encode_clip(const Clip& clip, const EncodeOp
     double best_step = 0;
     for (attempts = 1; attempts <= 24; ++attempts) {
       header.step = step;
-      StatusOr<Trial> t = encode_once(clip, header, exponents);
+      StatusOr<Trial> t = encode_once(clip, header);
       if (!t.ok()) return t.status();
       StatusOr<Clip> back = decode_stream(t->bytes.data(), t->bytes.size());
       if (!back.ok()) return back.status();
@@ -114,7 +117,7 @@ StatusOr<std::vector<std::uint8_t>> encode_clip(const Clip& clip, const EncodeOp
       // No quantised stream met the bound: lossless always does.
       header.mode = CodingMode::kLossless;
       header.step = 0;
-      trial = encode_once(clip, header, exponents);
+      trial = encode_once(clip, header);
     } else {
       trial = std::move(*best);
     }

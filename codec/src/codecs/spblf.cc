@@ -4,24 +4,12 @@
 #include <cmath>
 
 #include "codecs/channel_decoder.h"
+#include "codecs/step_hierarchy.h"
 #include "stream/byte_reader.h"
 #include "stream/byte_writer.h"
 
 namespace motion::codecs {
 namespace {
-
-// Longest path (sum of link lengths) from node to any node below it.
-std::vector<double> reaches(const Skeleton& sk) {
-  std::vector<double> reach(static_cast<std::size_t>(sk.node_count()), 0.0);
-  for (int i = sk.node_count() - 1; i >= 0; --i) {
-    const Node& n = sk.nodes[static_cast<std::size_t>(i)];
-    if (n.parent >= 0) {
-      double& pr = reach[static_cast<std::size_t>(n.parent)];
-      pr = std::max(pr, reach[static_cast<std::size_t>(i)] + n.offset.norm());
-    }
-  }
-  return reach;
-}
 
 StatusOr<ChannelSetup> setup_from_header(const stream::StreamHeader& h) {
   ChannelSetup s;
@@ -47,26 +35,21 @@ StatusOr<ChannelSetup> setup_from_header(const stream::StreamHeader& h) {
 }  // namespace
 
 std::vector<int> default_step_exponents(const Skeleton& sk, double shell) {
-  const std::vector<double> reach = reaches(sk);
-  double ref = 0;
-  for (int r : sk.roots()) ref = std::max(ref, reach[static_cast<std::size_t>(r)]);
-  ref = std::max(ref * 0.5, 1e-9);
+  const std::vector<double> reach = node_reaches(sk);
+  const double ref = reference_arm(sk, reach);
   std::vector<int> e(static_cast<std::size_t>(sk.channel_count()), 0);
   for (std::size_t i = 0; i < sk.nodes.size(); ++i) {
     const Node& n = sk.nodes[i];
-    const double arm = std::max(reach[i], std::max(shell, ref * 1e-3));
     for (std::size_t c = 0; c < n.channels.size(); ++c) {
-      int exp = 0;
-      if (is_rotation(n.channels[c])) {
-        exp = static_cast<int>(std::lround(4.0 * std::log2(std::clamp(ref / arm, 1.0 / 16.0, 16.0))));
-      }
-      e[static_cast<std::size_t>(n.first_channel) + c] = exp;
+      e[static_cast<std::size_t>(n.first_channel) + c] =
+          is_rotation(n.channels[c]) ? step_exponent(ref, std::max(reach[i], shell)) : 0;
     }
   }
   return e;
 }
 
-StatusOr<EncodedStream> encode_spblf(const Clip& clip, stream::StreamHeader header, const std::vector<int>& exponents) {
+StatusOr<EncodedStream> encode_spblf(const Clip& clip, stream::StreamHeader header) {
+  const std::vector<int> exponents = default_step_exponents(clip.skeleton, header.shell);
   EncodedStream out;
   stream::ByteWriter params;
   const int channels = clip.channel_count();

@@ -25,9 +25,9 @@ struct EncodedStream {
 // Per-channel step exponents from the skeleton's lever arms (docs/codecs.md).
 std::vector<int> default_step_exponents(const Skeleton& sk, double shell);
 
-// Encodes with SPBLF. `header` carries mode, steps, segment length and frame
-// data already; `exponents` is used in step modes.
-StatusOr<EncodedStream> encode_spblf(const Clip& clip, stream::StreamHeader header, const std::vector<int>& exponents);
+// Encodes with SPBLF. `header` carries mode, step, shell, segment length and
+// frame data already; step modes use default_step_exponents.
+StatusOr<EncodedStream> encode_spblf(const Clip& clip, stream::StreamHeader header);
 
 // Decodes chunk `index` of an SPBLF stream into `rows` (the chunk's frames, stride = channels).
 Status decode_spblf_chunk(const stream::StreamHeader& header, std::size_t index, const std::uint8_t* data,

@@ -1,7 +1,7 @@
 // Decoding streams: header info, whole clips, frame ranges, trajectories.
 #include <algorithm>
 
-#include "codecs/spblf.h"
+#include "codecs/ikbp.h"
 #include "motion/codec.h"
 #include "motion/kinematics.h"
 #include "stream/stream_header.h"
@@ -13,6 +13,7 @@ Status decode_chunk(const stream::StreamHeader& h, std::size_t index, const std:
                     double* rows) {
   switch (h.codec) {
     case CodecId::kSpblf: return codecs::decode_spblf_chunk(h, index, data, size, rows);
+    case CodecId::kIkbp: return codecs::decode_ikbp_chunk(h, index, data, size, rows);
     default: return Status(ErrorCode::kUnsupported, std::string("decoding codec '") + codec_name(h.codec) + "' is not implemented yet");
   }
 }

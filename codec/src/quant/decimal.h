@@ -32,7 +32,7 @@ bool to_scaled(double v, std::int64_t digits, int exponent, int k, std::int64_t*
 // The value n / 10^k (k in 0..22).
 inline double from_scaled(std::int64_t n, int k) { return static_cast<double>(n) / pow10_exact(k); }
 
-// n * 10^(to - from) with rounding half away from zero when to < from, saturating at +-2^62.
+// n * 10^(to - from) with rounding half away from zero when to < from, saturating at +-2^58.
 std::int64_t rescale(std::int64_t n, int from, int to);
 
 }  // namespace motion::quant

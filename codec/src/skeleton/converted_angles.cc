@@ -103,16 +103,6 @@ int position_channel_count(const Skeleton& sk) {
 // x plus the multiple of 2 pi that brings it within pi of prev.
 double unwrap(double x, double prev) { return x + kTwoPi * std::round((prev - x) / kTwoPi); }
 
-// d(theta, phi) in the basis e1 = axis pole+1, e2 = axis pole+2, e3 = pole.
-Eigen::Vector3d link_direction(double theta, double phi, int pole) {
-  const double st = std::sin(theta);
-  Eigen::Vector3d d;
-  d[pole] = std::cos(theta);
-  d[(pole + 1) % 3] = st * std::cos(phi);
-  d[(pole + 2) % 3] = st * std::sin(phi);
-  return d.normalized();
-}
-
 Eigen::Matrix3d reflection(const Eigen::Vector3d& v) {
   return Eigen::Matrix3d::Identity() - (2.0 / v.squaredNorm()) * (v * v.transpose());
 }
@@ -200,24 +190,36 @@ Eigen::Matrix3d convert_joint(const Node& node, const JointAngleSpec& spec, cons
     read_rotations(node, row, out);
     return wp * euler_local(node, out);
   }
-  const Eigen::Vector3d d = w * spec.u0;
-  const int p = spec.pole_axis;
-  const double x = d[(p + 1) % 3];
-  const double y = d[(p + 2) % 3];
-  out[0] = std::atan2(std::hypot(x, y), d[p]);
-  out[1] = unwrap(std::atan2(y, x), prev[1]);
+  direction_angles(w * spec.u0, spec.pole_axis, prev[1], &out[0], &out[1]);
   const Swing sw = swing_to(wp, spec, out[0], out[1]);
   out[2] = unwrap(twist_angle(w * wp.transpose() * sw.s.transpose(), sw.d), prev[2]);
   return twisted(sw, out[2], wp);
 }
 
-// One joint of one frame, converted -> W'_j.
-Eigen::Matrix3d rebuild_joint(const Node& node, const JointAngleSpec& spec, const Eigen::Matrix3d& wp, const double* angles) {
+}  // namespace
+
+// d(theta, phi) in the basis e1 = axis pole+1, e2 = axis pole+2, e3 = pole.
+Eigen::Vector3d link_direction(double theta, double phi, int pole) {
+  const double st = std::sin(theta);
+  Eigen::Vector3d d;
+  d[pole] = std::cos(theta);
+  d[(pole + 1) % 3] = st * std::cos(phi);
+  d[(pole + 2) % 3] = st * std::sin(phi);
+  return d.normalized();
+}
+
+void direction_angles(const Eigen::Vector3d& d, int pole, double prev_phi, double* theta, double* phi) {
+  const double x = d[(pole + 1) % 3];
+  const double y = d[(pole + 2) % 3];
+  *theta = std::atan2(std::hypot(x, y), d[pole]);
+  *phi = unwrap(std::atan2(y, x), prev_phi);
+}
+
+Eigen::Matrix3d rebuild_joint_rotation(const Node& node, const JointAngleSpec& spec, const Eigen::Matrix3d& wp,
+                                       const double* angles) {
   if (spec.kind == AngleKind::kEuler) return wp * euler_local(node, angles);
   return twisted(swing_to(wp, spec, angles[0], angles[1]), angles[2], wp);
 }
-
-}  // namespace
 
 AngleLayout choose_angle_layout(const Clip& clip) {
   const Skeleton& sk = clip.skeleton;
@@ -308,7 +310,7 @@ Status from_converted(const ConvertedClip& converted, Clip* clip) {
       const Node& node = sk.nodes[at(spec.node)];
       const double* angles = converted.at(f, static_cast<int>(k));
       const Eigen::Matrix3d wp = parent_world(node, rebuilt);
-      rebuilt[at(spec.node)] = rebuild_joint(node, spec, wp, angles);
+      rebuilt[at(spec.node)] = rebuild_joint_rotation(node, spec, wp, angles);
       if (spec.kind == AngleKind::kEuler) {
         write_rotations(node, angles, row);
         continue;

@@ -1,0 +1,22 @@
+// Internal: the IKBP codec (ikbp_shared.h): one chunk per segment, each a
+// u32 CRC-32C of the segment's decoded converted values, then the range coder
+// data of the closed loop. Lossless IKBP streams are coded as SPBLF lossless
+// (the channel coder), under the IKBP codec id.
+//
+// Parameter block (lossy): the angle layout and the per-track step exponents
+// (write_ikbp_params).
+#pragma once
+
+#include "codecs/spblf.h"
+
+namespace motion::codecs {
+
+// Default IKBP damping when none is given: this fraction of the skeleton height.
+inline constexpr double kDefaultLambdaFraction = 0.01;
+
+StatusOr<EncodedStream> encode_ikbp(const Clip& clip, stream::StreamHeader header);
+
+Status decode_ikbp_chunk(const stream::StreamHeader& header, std::size_t index, const std::uint8_t* data,
+                         std::size_t size, double* rows);
+
+}  // namespace motion::codecs

@@ -1,0 +1,96 @@
+// IKBP encoding: targets from the clip, residuals chosen in the closed loop.
+#include <cmath>
+#include <numbers>
+
+#include "codecs/channel_coding_shared.h"
+#include "codecs/ikbp.h"
+#include "codecs/ikbp_shared.h"
+#include "entropy/range_encoder.h"
+#include "entropy/residual_encoder.h"
+#include "motion/kinematics.h"
+
+namespace motion::codecs {
+namespace {
+
+class EncoderIO : public ResidualIO {
+ public:
+  EncoderIO(const IkbpModel& m, const ConvertedClip& target, const std::vector<std::vector<Eigen::Vector3d>>& tips,
+            int first, SymbolLog* log)
+      : m_(m), target_(target), tips_(tips), first_(first), log_(log) {}
+
+  std::int64_t residual(int frame, int track, double predicted, double step, entropy::ResidualModel& model) override {
+    const IkbpTrack& t = m_.tracks[static_cast<std::size_t>(track)];
+    const int f = first_ + frame;
+    double actual = 0.0;
+    switch (t.kind) {
+      case kTrackPosition: actual = target_.positions[static_cast<std::size_t>(f) * m_.position_channels.size() + static_cast<std::size_t>(t.position)]; break;
+      case kTrackTip: actual = tips_[static_cast<std::size_t>(f)][static_cast<std::size_t>(t.tip)][t.component]; break;
+      default: actual = target_.at(f, t.joint)[t.component]; break;
+    }
+    // Angles are periodic: code the representative nearest the prediction.
+    const bool periodic = t.kind == kTrackEuler || t.kind == kTrackPsi || (t.component == 1 && t.kind != kTrackTip && t.kind != kTrackPosition);
+    if (periodic) {
+      const double period = t.kind == kTrackEuler ? 360.0 : 2.0 * std::numbers::pi;
+      actual += period * std::round((predicted - actual) / period);
+    }
+    const double x = (actual - predicted) / step;
+    std::int64_t r = 0;
+    if (std::fabs(x) < 4.0e15) {
+      r = std::llround(x);
+    } else {
+      overflow_ = true;
+    }
+    entropy::encode_residual(rc_, model, r);
+    if (log_) log_->by_class[t.kind].push_back(r);
+    return r;
+  }
+
+  bool overflow() const { return overflow_; }
+  std::vector<std::uint8_t> finish() { return rc_.finish(); }
+
+ private:
+  const IkbpModel& m_;
+  const ConvertedClip& target_;
+  const std::vector<std::vector<Eigen::Vector3d>>& tips_;
+  int first_;
+  SymbolLog* log_;
+  entropy::RangeEncoder rc_;
+  bool overflow_ = false;
+};
+
+}  // namespace
+
+StatusOr<EncodedStream> encode_ikbp(const Clip& clip, stream::StreamHeader header) {
+  if (header.mode == CodingMode::kLossless) return encode_spblf(clip, std::move(header));
+  const AngleLayout layout = choose_angle_layout(clip);
+  const IkbpModel model = make_ikbp_model(clip.skeleton, layout, clip.position_rule, header.lambda);
+  const std::vector<int> exponents = ikbp_default_exponents(model, header.shell);
+  const std::vector<double> steps = ikbp_steps(model, header.step, exponents);
+  MOTION_ASSIGN_OR_RETURN(ConvertedClip target, to_converted(clip, layout));
+  std::vector<std::vector<Eigen::Vector3d>> tips(static_cast<std::size_t>(clip.frames));
+  for (int f = 0; f < clip.frames; ++f) tips[static_cast<std::size_t>(f)] = tip_positions(model, clip, f);
+  header.params = write_ikbp_params(model, exponents);
+  EncodedStream out;
+  const int seg = static_cast<int>(header.segment_frames);
+  for (int first = 0; first < clip.frames; first += seg) {
+    const int frames = std::min(seg, clip.frames - first);
+    stream::ChunkEntry entry;
+    entry.first_frame = static_cast<std::uint32_t>(first);
+    entry.frames = static_cast<std::uint32_t>(frames);
+    header.chunks.push_back(entry);
+    EncoderIO io(model, target, tips, first, &out.log);
+    ConvertedClip decoded;
+    MOTION_RETURN_IF_ERROR(run_ikbp_segment(model, steps, frames, io, &decoded));
+    if (io.overflow()) return Status(ErrorCode::kInvalidArgument, "a value is too large for the step " + std::to_string(header.step));
+    std::vector<std::uint8_t> bytes;
+    const std::uint32_t crc = converted_checksum(decoded);
+    for (int i = 0; i < 4; ++i) bytes.push_back(static_cast<std::uint8_t>(crc >> (8 * i)));
+    const std::vector<std::uint8_t> coded = io.finish();
+    bytes.insert(bytes.end(), coded.begin(), coded.end());
+    out.chunks.push_back(std::move(bytes));
+  }
+  out.header = std::move(header);
+  return out;
+}
+
+}  // namespace motion::codecs

@@ -1,0 +1,372 @@
+#include "codecs/ikbp_shared.h"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+
+#include "codecs/channel_coding_shared.h"
+#include "codecs/step_hierarchy.h"
+#include "motion/kinematics.h"
+#include "predict/ik_predictor.h"
+#include "stream/byte_reader.h"
+#include "stream/byte_writer.h"
+
+namespace motion::codecs {
+namespace {
+
+std::size_t at(int i) { return static_cast<std::size_t>(i); }
+
+// The tip of end effector e: its first End Site with a non-zero OFFSET, else e itself.
+int tip_of(const Skeleton& sk, int e) {
+  for (int c : sk.nodes[at(e)].children) {
+    if (sk.nodes[at(c)].is_end_site && sk.nodes[at(c)].offset.norm() > 0) return c;
+  }
+  return e;
+}
+
+bool linked_to(const AngleLayout& layout, int joint, int child) {
+  const JointAngleSpec& s = layout.joints[at(joint)];
+  return s.kind == AngleKind::kSwingTwist && s.primary_child == child;
+}
+
+}  // namespace
+
+IkbpModel make_ikbp_model(const Skeleton& sk, const AngleLayout& layout, PositionRule rule, double lambda) {
+  IkbpModel m;
+  m.skeleton = sk;
+  m.layout = layout;
+  m.rule = rule;
+  m.lambda = lambda;
+  m.joint_of_node.assign(at(sk.node_count()), -1);
+  for (std::size_t k = 0; k < layout.joints.size(); ++k) m.joint_of_node[at(layout.joints[k].node)] = static_cast<int>(k);
+  for (const Node& n : sk.nodes) {
+    for (std::size_t i = 0; i < n.channels.size(); ++i) {
+      if (is_position(n.channels[i])) m.position_channels.push_back(n.first_channel + static_cast<int>(i));
+    }
+  }
+  const std::size_t joints = layout.joints.size();
+  m.derived.assign(joints, false);
+  m.var_of_joint.assign(joints, -1);
+  // Tips and the joint whose link reaches each.
+  std::vector<std::vector<int>> paths;
+  for (int e : sk.end_effectors()) {
+    const int tip = tip_of(sk, e);
+    const int last = tip == e ? sk.nodes[at(e)].parent : e;
+    if (last < 0) continue;
+    const int jl = m.joint_of_node[at(last)];
+    if (jl < 0 || !linked_to(layout, jl, tip) || m.derived[at(jl)]) continue;
+    m.tips.push_back(tip);
+    m.last_link.push_back(jl);
+    m.derived[at(jl)] = true;
+    paths.push_back(sk.chain_to(tip));
+  }
+  // IK variables: swing-twist joints whose primary link lies on a tip's path.
+  std::vector<bool> is_var(joints, false);
+  for (const std::vector<int>& path : paths) {
+    for (std::size_t i = 0; i + 1 < path.size(); ++i) {
+      const int j = m.joint_of_node[at(path[i])];
+      if (j >= 0 && linked_to(layout, j, path[i + 1])) is_var[at(j)] = true;
+    }
+  }
+  for (std::size_t j = 0; j < joints; ++j) {
+    if (!is_var[j]) continue;
+    m.var_of_joint[j] = static_cast<int>(m.chain_vars.size());
+    m.chain_vars.push_back(static_cast<int>(j));
+  }
+  for (const std::vector<int>& path : paths) {
+    std::vector<int> vars;
+    for (std::size_t i = 0; i + 1 < path.size(); ++i) {
+      const int j = m.joint_of_node[at(path[i])];
+      if (j >= 0 && linked_to(layout, j, path[i + 1])) vars.push_back(m.var_of_joint[at(j)]);
+    }
+    m.tip_path_vars.push_back(vars);
+  }
+  // Tracks, in coding order.
+  for (std::size_t p = 0; p < m.position_channels.size(); ++p) m.tracks.push_back({kTrackPosition, -1, 0, static_cast<int>(p), -1});
+  for (std::size_t j = 0; j < joints; ++j) {
+    const JointAngleSpec& s = layout.joints[j];
+    if (s.kind != AngleKind::kEuler) continue;
+    for (int c = 0; c < s.rotation_channels && c < 3; ++c) m.tracks.push_back({kTrackEuler, static_cast<int>(j), c, -1, -1});
+  }
+  for (std::size_t j = 0; j < joints; ++j) {
+    if (layout.joints[j].kind == AngleKind::kSwingTwist) m.tracks.push_back({kTrackPsi, static_cast<int>(j), 2, -1, -1});
+  }
+  for (std::size_t t = 0; t < m.tips.size(); ++t) {
+    for (int a = 0; a < 3; ++a) m.tracks.push_back({kTrackTip, -1, a, -1, static_cast<int>(t)});
+  }
+  for (int j : m.chain_vars) {
+    if (m.derived[at(j)]) continue;
+    for (int c = 0; c < 2; ++c) m.tracks.push_back({kTrackChain, j, c, -1, -1});
+  }
+  for (std::size_t j = 0; j < joints; ++j) {
+    if (layout.joints[j].kind != AngleKind::kSwingTwist || is_var[j] || m.derived[j]) continue;
+    for (int c = 0; c < 2; ++c) m.tracks.push_back({kTrackFree, static_cast<int>(j), c, -1, -1});
+  }
+  return m;
+}
+
+std::vector<int> ikbp_default_exponents(const IkbpModel& m, double shell) {
+  const Skeleton& sk = m.skeleton;
+  const std::vector<double> reach = node_reaches(sk);
+  const double ref = reference_arm(sk, reach);
+  std::vector<int> e;
+  for (const IkbpTrack& t : m.tracks) {
+    const JointAngleSpec* s = t.joint >= 0 ? &m.layout.joints[at(t.joint)] : nullptr;
+    switch (t.kind) {
+      case kTrackPosition: e.push_back(0); break;
+      case kTrackTip: e.push_back(-4); break;  // tips finer than the base
+      case kTrackEuler: e.push_back(step_exponent(ref, std::max(reach[at(s->node)], shell))); break;
+      case kTrackPsi: {
+        double arm = shell;
+        const Node& n = sk.nodes[at(s->node)];
+        for (int c : n.children) {
+          const Eigen::Vector3d o = sk.nodes[at(c)].offset;
+          arm = std::max(arm, (o - o.dot(s->u0) * s->u0).norm() + 0.25 * reach[at(c)]);
+        }
+        e.push_back(step_exponent(ref, arm));
+        break;
+      }
+      default: e.push_back(step_exponent(ref, sk.nodes[at(s->primary_child)].offset.norm())); break;
+    }
+  }
+  return e;
+}
+
+std::vector<double> ikbp_steps(const IkbpModel& m, double base, const std::vector<int>& exponents) {
+  const double ref = reference_arm(m.skeleton, node_reaches(m.skeleton));
+  const double radians = std::numbers::pi / 180.0;
+  std::vector<double> steps(m.tracks.size());
+  for (std::size_t i = 0; i < m.tracks.size(); ++i) {
+    const int k = m.tracks[i].kind;
+    double unit = base;                                                   // file units, degrees
+    if (k == kTrackPsi || k == kTrackChain || k == kTrackFree) unit = base * radians;
+    if (k == kTrackTip) unit = base * radians * ref;                      // the position error of a base-step rotation at the reference arm
+    steps[i] = unit * std::exp2(exponents[i] / 4.0);
+  }
+  return steps;
+}
+
+std::vector<std::uint8_t> write_ikbp_params(const IkbpModel& m, const std::vector<int>& exponents) {
+  stream::ByteWriter w;
+  w.varint(m.layout.joints.size());
+  for (const JointAngleSpec& s : m.layout.joints) {
+    w.u8(static_cast<std::uint8_t>(s.kind));
+    w.varint(static_cast<std::uint64_t>(s.primary_child + 1));
+    w.u8(static_cast<std::uint8_t>(s.pole_axis));
+  }
+  w.varint(exponents.size());
+  for (int e : exponents) w.u8(static_cast<std::uint8_t>(static_cast<std::int8_t>(std::clamp(e, -127, 127))));
+  return w.take();
+}
+
+Status read_ikbp_params(const Skeleton& sk, const std::vector<std::uint8_t>& params, AngleLayout* layout,
+                        std::vector<int>* exponents) {
+  stream::ByteReader r(params.data(), params.size(), 0);
+  auto bad = [](const std::string& what) { return Status(ErrorCode::kCorrupt, "IKBP parameters: " + what); };
+  const std::uint64_t joints = r.varint();
+  if (!r.ok() || joints != static_cast<std::uint64_t>(sk.joint_count())) return bad("joint count does not match the skeleton");
+  layout->joints.clear();
+  for (int i = 0; i < sk.node_count(); ++i) {
+    const Node& n = sk.nodes[at(i)];
+    if (n.is_end_site) continue;
+    JointAngleSpec s;
+    s.node = i;
+    const std::uint8_t kind = r.u8();
+    const std::uint64_t child = r.varint();
+    s.pole_axis = r.u8();
+    if (!r.ok()) return bad(r.status().message());
+    int axes[3] = {0, 0, 0};
+    bool seen[3] = {false, false, false};
+    bool distinct = true;
+    for (Channel c : n.channels) {
+      if (!is_rotation(c)) continue;
+      const int a = channel_axis(c);
+      if (s.rotation_channels < 3) axes[s.rotation_channels] = a;
+      distinct = distinct && !seen[a];
+      seen[a] = true;
+      ++s.rotation_channels;
+    }
+    if (kind > 1 || s.pole_axis > 2) return bad("joint " + n.name + ": bad kind or pole");
+    s.kind = static_cast<AngleKind>(kind);
+    if (s.kind == AngleKind::kSwingTwist) {
+      s.primary_child = static_cast<int>(child) - 1;
+      const bool is_child = child >= 1 && child <= static_cast<std::uint64_t>(sk.node_count()) &&
+                            std::find(n.children.begin(), n.children.end(), s.primary_child) != n.children.end();
+      if (!is_child || s.rotation_channels != 3 || !distinct || !(sk.nodes[at(s.primary_child)].offset.norm() > 0)) {
+        return bad("joint " + n.name + ": not a valid swing-twist joint");
+      }
+      s.u0 = sk.nodes[at(s.primary_child)].offset.normalized();
+    }
+    (void)axes;
+    layout->joints.push_back(s);
+  }
+  const std::uint64_t count = r.count(params.size(), "track count");
+  exponents->clear();
+  for (std::uint64_t i = 0; i < count; ++i) exponents->push_back(static_cast<std::int8_t>(r.u8()));
+  if (!r.ok()) return bad(r.status().message());
+  return Status();
+}
+
+std::uint32_t converted_checksum(const ConvertedClip& c) {
+  return values_checksum(c.angles.data(), static_cast<int>(c.angles.size()), 1, 1) ^
+         (values_checksum(c.positions.data(), static_cast<int>(c.positions.size()), 1, 1) * 0x9E3779B1u);
+}
+
+std::vector<Eigen::Vector3d> tip_positions(const IkbpModel& m, const Clip& clip, int f) {
+  const std::vector<Eigen::Vector3d> p = world_positions(clip, f);
+  std::vector<Eigen::Vector3d> out;
+  for (int t : m.tips) out.push_back(p[at(t)]);
+  return out;
+}
+
+namespace {
+
+// The decoded state of the segment.
+struct Segment {
+  const IkbpModel& m;
+  ConvertedClip& conv;
+  std::vector<std::vector<Eigen::Vector3d>> tips;  // per frame
+  std::vector<int> prev_bucket;
+
+  double& slot(int frame, const IkbpTrack& t) {
+    if (t.kind == kTrackPosition) return conv.positions[at(frame) * m.position_channels.size() + at(t.position)];
+    if (t.kind == kTrackTip) return tips[at(frame)][at(t.tip)][t.component];
+    return conv.at(frame, t.joint)[t.component];
+  }
+};
+
+// Constant-velocity or last-frame prediction of a track from decoded frames.
+double history_prediction(Segment& s, int f, const IkbpTrack& t, bool velocity) {
+  if (f == 0) return 0.0;
+  const double x1 = s.slot(f - 1, t);
+  if (!velocity || f == 1) return x1;
+  return 2.0 * x1 - s.slot(f - 2, t);
+}
+
+// IK prediction of every chain variable's (theta, phi) at frame f >= 1.
+std::vector<double> ik_prediction(Segment& s, int f) {
+  const IkbpModel& m = s.m;
+  const int n = static_cast<int>(2 * m.chain_vars.size());
+  const int rows = static_cast<int>(3 * m.tips.size());
+  std::vector<double> jac(at(rows) * at(n), 0.0);
+  std::vector<double> v(at(n), 0.0);
+  std::vector<double> dx(at(rows), 0.0);
+  for (std::size_t k = 0; k < m.chain_vars.size(); ++k) {
+    const double* a1 = s.conv.at(f - 1, m.chain_vars[k]);
+    if (f >= 2) {
+      const double* a2 = s.conv.at(f - 2, m.chain_vars[k]);
+      v[2 * k] = a1[0] - a2[0];
+      v[2 * k + 1] = a1[1] - a2[1];
+    }
+  }
+  for (std::size_t e = 0; e < m.tips.size(); ++e) {
+    for (int a = 0; a < 3; ++a) dx[3 * e + at(a)] = s.tips[at(f)][e][a] - s.tips[at(f - 1)][e][a];
+    for (int var : m.tip_path_vars[e]) {
+      const JointAngleSpec& spec = m.layout.joints[at(m.chain_vars[at(var)])];
+      const double* a1 = s.conv.at(f - 1, m.chain_vars[at(var)]);
+      const double r = m.skeleton.nodes[at(spec.primary_child)].offset.norm();
+      const double st = std::sin(a1[0]), ct = std::cos(a1[0]), sp = std::sin(a1[1]), cp = std::cos(a1[1]);
+      const int p = spec.pole_axis;
+      Eigen::Vector3d dt = Eigen::Vector3d::Zero();
+      Eigen::Vector3d dp = Eigen::Vector3d::Zero();
+      dt[(p + 1) % 3] = ct * cp;
+      dt[(p + 2) % 3] = ct * sp;
+      dt[p] = -st;
+      dp[(p + 1) % 3] = -st * sp;
+      dp[(p + 2) % 3] = st * cp;
+      for (int a = 0; a < 3; ++a) {
+        jac[(3 * e + at(a)) * at(n) + 2 * at(var)] = r * dt[a];
+        jac[(3 * e + at(a)) * at(n) + 2 * at(var) + 1] = r * dp[a];
+      }
+    }
+  }
+  std::vector<double> da = predict::damped_least_squares_step(jac, rows, n, dx, v, m.lambda);
+  std::vector<double> pred(at(n));
+  for (std::size_t k = 0; k < m.chain_vars.size(); ++k) {
+    const double* a1 = s.conv.at(f - 1, m.chain_vars[k]);
+    pred[2 * k] = a1[0] + da[2 * k];
+    pred[2 * k + 1] = a1[1] + da[2 * k + 1];
+  }
+  return pred;
+}
+
+// Rebuilds frame f's world rotations and positions, setting each derived
+// joint's direction toward its decoded tip on the way.
+void rebuild_frame(Segment& s, int f) {
+  const IkbpModel& m = s.m;
+  const Skeleton& sk = m.skeleton;
+  std::vector<double> row(at(sk.channel_count()), 0.0);
+  for (std::size_t p = 0; p < m.position_channels.size(); ++p) {
+    row[at(m.position_channels[p])] = s.conv.positions[at(f) * m.position_channels.size() + p];
+  }
+  std::vector<Eigen::Matrix3d> w(at(sk.node_count()), Eigen::Matrix3d::Identity());
+  std::vector<Eigen::Vector3d> pos(at(sk.node_count()), Eigen::Vector3d::Zero());
+  std::vector<int> tip_of_last(m.layout.joints.size(), -1);
+  for (std::size_t e = 0; e < m.last_link.size(); ++e) tip_of_last[at(m.last_link[e])] = static_cast<int>(e);
+  for (int i = 0; i < sk.node_count(); ++i) {
+    const Node& node = sk.nodes[at(i)];
+    const Eigen::Matrix3d wp = node.parent < 0 ? Eigen::Matrix3d::Identity() : w[at(node.parent)];
+    const Eigen::Vector3d t = local_translation(node, row.data(), m.rule);
+    pos[at(i)] = node.parent < 0 ? t : Eigen::Vector3d(pos[at(node.parent)] + wp * t);
+    const int j = m.joint_of_node[at(i)];
+    if (j < 0) {
+      w[at(i)] = wp;
+      continue;
+    }
+    double* a = s.conv.at(f, j);
+    const int e = tip_of_last[at(j)];
+    if (e >= 0) {
+      if (f > 0) {  // the direction stays as it was when the tip coincides with the joint
+        a[0] = s.conv.at(f - 1, j)[0];
+        a[1] = s.conv.at(f - 1, j)[1];
+      }
+      const Eigen::Vector3d d = s.tips[at(f)][at(e)] - pos[at(i)];
+      if (d.norm() > 0) {
+        const double prev_phi = f > 0 ? s.conv.at(f - 1, j)[1] : 0.0;
+        direction_angles(d.normalized(), m.layout.joints[at(j)].pole_axis, prev_phi, &a[0], &a[1]);
+      }
+    }
+    w[at(i)] = rebuild_joint_rotation(node, m.layout.joints[at(j)], wp, a);
+  }
+}
+
+}  // namespace
+
+Status run_ikbp_segment(const IkbpModel& m, const std::vector<double>& steps, int frames, ResidualIO& io,
+                        ConvertedClip* decoded) {
+  decoded->layout = m.layout;
+  decoded->frames = frames;
+  decoded->angles.assign(at(frames) * m.layout.joints.size() * 3, 0.0);
+  decoded->positions.assign(at(frames) * m.position_channels.size(), 0.0);
+  Segment s{m, *decoded, std::vector<std::vector<Eigen::Vector3d>>(at(frames), std::vector<Eigen::Vector3d>(m.tips.size(), Eigen::Vector3d::Zero())),
+            std::vector<int>(m.tracks.size(), 0)};
+  auto models = std::make_unique<IkbpModels>();
+  for (int f = 0; f < frames; ++f) {
+    int frame_bucket = 0;
+    std::vector<double> ik;
+    for (std::size_t i = 0; i < m.tracks.size(); ++i) {
+      const IkbpTrack& t = m.tracks[i];
+      double pred = 0.0;
+      switch (t.kind) {
+        case kTrackPsi:
+        case kTrackTip: pred = history_prediction(s, f, t, false); break;
+        case kTrackChain:
+          if (f >= 1) {
+            if (ik.empty()) ik = ik_prediction(s, f);
+            pred = ik[2 * at(m.var_of_joint[at(t.joint)]) + at(t.component)];
+          }
+          break;
+        default: pred = history_prediction(s, f, t, true); break;
+      }
+      entropy::ResidualModel& model = models->value[t.kind][s.prev_bucket[i]][frame_bucket];
+      const std::int64_t r = io.residual(f, static_cast<int>(i), pred, steps[i], model);
+      s.slot(f, t) = pred + static_cast<double>(r) * steps[i];
+      s.prev_bucket[i] = entropy::residual_bucket(r);
+      frame_bucket = s.prev_bucket[i];
+    }
+    rebuild_frame(s, f);
+  }
+  return Status();
+}
+
+}  // namespace motion::codecs

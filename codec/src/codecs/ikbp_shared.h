@@ -1,0 +1,103 @@
+// Internal: IKBP, inverse-kinematics-based prediction (paper section 5;
+// METHOD.md section 4), the part its encoder and decoder share.
+//
+// Per frame, from the decoded previous frames, in this order:
+//   1. position channels and the Euler values of fallback joints: constant
+//      velocity (2 x1 - x2) prediction;
+//   2. psi of every swing-twist joint: last-frame prediction;
+//   3. the tips of the end effectors (the End Site, or the joint itself when
+//      its End Site is at 0 0 0): last-frame prediction, a finer step;
+//   4. (theta, phi) of the chain joints: the damped least-squares IK step
+//      from the decoded change of the tips and the last decoded change of the
+//      angles (predict/ik_predictor.h); joints off every chain: constant velocity;
+//   5. the last link of each chain, whose direction is not coded: it points
+//      from its joint's decoded position to the decoded tip.
+// Each coded value's residual is round((actual - predicted) / step); the loop
+// below is run by both sides, the encoder's ResidualIO choosing residuals and
+// the decoder's reading them, so both compute the same values bit for bit.
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <vector>
+
+#include "entropy/residual_model.h"
+#include "motion/converted_angles.h"
+#include "motion/skeleton.h"
+#include "motion/status.h"
+
+namespace motion::codecs {
+
+enum IkbpTrackKind : int {
+  kTrackPosition = 0,  // a position channel (file units)
+  kTrackEuler = 1,     // a rotation channel of a fallback joint (degrees)
+  kTrackPsi = 2,       // twist of a swing-twist joint (radians)
+  kTrackTip = 3,       // one axis of an end effector's tip (file units)
+  kTrackChain = 4,     // theta or phi of a chain joint, IK-predicted (radians)
+  kTrackFree = 5,      // theta or phi of a joint off every chain (radians)
+  kTrackKinds = 6,
+};
+
+struct IkbpTrack {
+  int kind = 0;
+  int joint = -1;      // layout index (Euler, psi, chain, free)
+  int component = 0;   // 0..2 (angle slot, or tip axis)
+  int position = -1;   // index among the skeleton's position channels
+  int tip = -1;        // index into IkbpModel::tips
+};
+
+// Everything derived from skeleton + angle layout: tracks, chains, tips.
+struct IkbpModel {
+  Skeleton skeleton;
+  AngleLayout layout;
+  PositionRule rule = PositionRule::kAdd;
+  std::vector<int> joint_of_node;       // node -> layout index, -1 for End Sites
+  std::vector<int> position_channels;   // channel index of each position channel
+  std::vector<IkbpTrack> tracks;        // coding order within a frame
+  std::vector<int> tips;                // tip node of each IK end effector
+  std::vector<int> last_link;           // layout index of the joint whose direction each tip sets
+  std::vector<int> chain_vars;          // layout indices of the IK variables (2 angles each)
+  std::vector<int> var_of_joint;        // layout index -> index into chain_vars, or -1
+  std::vector<std::vector<int>> tip_path_vars;  // per tip: chain_vars indices along its path
+  std::vector<bool> derived;            // per layout joint: direction set from a tip
+  double lambda = 0.0;
+};
+
+// Builds the model. Deterministic: encoder and decoder call it with the same inputs.
+IkbpModel make_ikbp_model(const Skeleton& sk, const AngleLayout& layout, PositionRule rule, double lambda);
+
+// Default per-track step exponents (step = unit * 2^(e / 4)).
+std::vector<int> ikbp_default_exponents(const IkbpModel& model, double shell);
+
+// The step of each track from the base step and exponents (radians for angles).
+std::vector<double> ikbp_steps(const IkbpModel& model, double base_step, const std::vector<int>& exponents);
+
+// Parameter block: angle layout (per joint: kind, primary child + 1, pole) and exponents.
+std::vector<std::uint8_t> write_ikbp_params(const IkbpModel& model, const std::vector<int>& exponents);
+Status read_ikbp_params(const Skeleton& sk, const std::vector<std::uint8_t>& params, AngleLayout* layout,
+                        std::vector<int>* exponents);
+
+struct IkbpModels {
+  entropy::ResidualModel value[kTrackKinds][entropy::kResidualBuckets][entropy::kResidualBuckets];
+};
+
+// Chooses the residual of one track value; the encoder quantises and codes
+// it, the decoder reads it.
+class ResidualIO {
+ public:
+  virtual ~ResidualIO() = default;
+  virtual std::int64_t residual(int frame, int track, double predicted, double step, entropy::ResidualModel& model) = 0;
+};
+
+// Runs the closed loop over one segment of `frames` frames; fills
+// `decoded` (converted angles and position channels) and the decoded tips.
+Status run_ikbp_segment(const IkbpModel& model, const std::vector<double>& steps, int frames, ResidualIO& io,
+                        ConvertedClip* decoded);
+
+// Checksum of a segment's decoded converted values, stored at the start of each chunk.
+std::uint32_t converted_checksum(const ConvertedClip& c);
+
+// The tip positions of frame `f` of a clip (for the encoder's targets).
+std::vector<Eigen::Vector3d> tip_positions(const IkbpModel& model, const Clip& clip, int f);
+
+}  // namespace motion::codecs
