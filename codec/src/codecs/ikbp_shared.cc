@@ -348,8 +348,8 @@ Status run_ikbp_segment(const IkbpModel& m, const std::vector<double>& steps, in
       const IkbpTrack& t = m.tracks[i];
       double pred = 0.0;
       switch (t.kind) {
-        case kTrackPsi:
-        case kTrackTip: pred = history_prediction(s, f, t, false); break;
+        case kTrackPsi: pred = history_prediction(s, f, t, false); break;
+        case kTrackTip: pred = history_prediction(s, f, t, true); break;
         case kTrackChain:
           if (f >= 1) {
             if (ik.empty()) ik = ik_prediction(s, f);

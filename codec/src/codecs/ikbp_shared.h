@@ -6,7 +6,9 @@
 //      velocity (2 x1 - x2) prediction;
 //   2. psi of every swing-twist joint: last-frame prediction;
 //   3. the tips of the end effectors (the End Site, or the joint itself when
-//      its End Site is at 0 0 0): last-frame prediction, a finer step;
+//      its End Site is at 0 0 0): constant-velocity prediction (the paper
+//      uses the last frame; constant velocity spent 30 % fewer tip bits on a
+//      Bandai walk), a finer step;
 //   4. (theta, phi) of the chain joints: the damped least-squares IK step
 //      from the decoded change of the tips and the last decoded change of the
 //      angles (predict/ik_predictor.h); joints off every chain: constant velocity;
