@@ -18,6 +18,7 @@ struct NodeError {
   double mean_position_error = 0.0;  // eq. 25: mean over frames
   double max_position_error = 0.0;
   int max_frame = 0;                 // frame of the maximum
+  double max_shell_error = 0.0;      // at this joint's virtual points (when a shell is given)
 };
 
 struct ErrorReport {

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <optional>
 
 #include "codecs/ikbp.h"
 #include "entropy/symbol_entropy.h"
@@ -14,17 +15,19 @@ namespace motion {
 namespace {
 
 constexpr int kDefaultSegment = 120;
+constexpr int kMaxErrorRounds = 16;
 
 struct Trial {
   std::vector<std::uint8_t> bytes;
   codecs::SymbolLog log;
 };
 
-StatusOr<Trial> encode_once(const Clip& clip, const stream::StreamHeader& header) {
+StatusOr<Trial> encode_once(const Clip& clip, const stream::StreamHeader& header,
+                            const std::vector<int>* exponents = nullptr) {
   StatusOr<codecs::EncodedStream> enc = Status(ErrorCode::kUnsupported, "");
   switch (header.codec) {
-    case CodecId::kSpblf: enc = codecs::encode_spblf(clip, header); break;
-    case CodecId::kIkbp: enc = codecs::encode_ikbp(clip, header); break;
+    case CodecId::kSpblf: enc = codecs::encode_spblf(clip, header, exponents); break;
+    case CodecId::kIkbp: enc = codecs::encode_ikbp(clip, header, exponents); break;
     default:
       return Status(ErrorCode::kUnsupported, std::string("codec '") + codec_name(header.codec) + "' is not implemented yet");
   }
@@ -57,6 +60,61 @@ double entropy_bits(const codecs::SymbolLog& log) {
   return bits;
 }
 
+codecs::StepPlan step_plan(const Clip& clip, const stream::StreamHeader& h) {
+  if (h.codec == CodecId::kIkbp) return codecs::ikbp_step_plan(clip, h.shell, h.lambda);
+  return codecs::spblf_step_plan(clip.skeleton, h.shell);
+}
+
+// The max-error search. Each round encodes, decodes what it wrote and measures
+// every joint, End Site and virtual point; a stream is kept only when its
+// measured maximum is within the bound (the smallest such stream wins). Between
+// rounds the base step is scaled by the margin, and the values whose subtree
+// shows less than half the worst error get a coarser step (those near it a finer one), so that the error
+// budget is spread over the skeleton instead of set by its worst joint.
+StatusOr<std::optional<Trial>> search_max_error(const Clip& clip, stream::StreamHeader header, double scale,
+                                                int* attempts) {
+  const double bound = header.max_error;
+  codecs::StepPlan plan = step_plan(clip, header);
+  const Skeleton& sk = clip.skeleton;
+  std::optional<Trial> best;
+  double step = bound / (0.02 * scale);
+  int since_best = 0;
+  for (*attempts = 1; *attempts <= kMaxErrorRounds; ++*attempts) {
+    header.step = step;
+    MOTION_ASSIGN_OR_RETURN(Trial t, encode_once(clip, header, &plan.exponents));
+    MOTION_ASSIGN_OR_RETURN(Clip back, decode_stream(t.bytes.data(), t.bytes.size()));
+    MOTION_ASSIGN_OR_RETURN(ErrorReport err, compare_clips(clip, back, header.shell));
+    const double worst = std::max(err.max_position_error, err.max_shell_error);
+    if (worst <= bound && (!best || t.bytes.size() < best->bytes.size())) {
+      best = std::move(t);
+      since_best = 0;
+    } else if (++since_best >= 4) {
+      break;
+    }
+    if (!(worst > 0)) {
+      step *= 2.0;
+      continue;
+    }
+    step *= std::clamp(0.97 * bound / worst, 0.25, 2.0);
+    // Worst error in each node's subtree (its own position and virtual points included).
+    std::vector<double> sub(static_cast<std::size_t>(sk.node_count()), 0.0);
+    for (int i = sk.node_count() - 1; i >= 0; --i) {
+      const NodeError& ne = err.per_node[static_cast<std::size_t>(i)];
+      double& si = sub[static_cast<std::size_t>(i)];
+      si = std::max(si, std::max(ne.max_position_error, ne.max_shell_error));
+      const int parent = sk.nodes[static_cast<std::size_t>(i)].parent;
+      if (parent >= 0) sub[static_cast<std::size_t>(parent)] = std::max(sub[static_cast<std::size_t>(parent)], si);
+    }
+    for (std::size_t k = 0; k < plan.exponents.size(); ++k) {
+      const double rel = sub[static_cast<std::size_t>(plan.owners[k])] / worst;
+      if (rel < 0.5 && plan.exponents[k] < 60) plan.exponents[k] += rel < 0.25 ? 2 : 1;
+      if (rel > 0.9 && plan.exponents[k] > -60) plan.exponents[k] -= 1;
+    }
+    if (step < 1e-12) break;
+  }
+  return best;
+}
+
 }  // namespace
 
 StatusOr<std::vector<std::uint8_t>> encode_clip(const Clip& clip, const EncodeOptions& options, EncodeReport* report) {
@@ -85,34 +143,7 @@ StatusOr<std::vector<std::uint8_t>> encode_clip(const Clip& clip, const EncodeOp
     trial = encode_once(clip, header);
   } else {
     header.max_error = options.max_error > 0 ? options.max_error : kDefaultMaxErrorFraction * scale;
-    const double bound = header.max_error;
-    // Position channels: steps about a quarter of the bound; rotations: found by search.
-    // Start from an estimate, then refine by encode - decode - measure rounds;
-    // only a stream whose measured maximum is within the bound is accepted.
-    double step = bound / (0.02 * scale) ;
-    std::optional<Trial> best;
-    double best_step = 0;
-    for (attempts = 1; attempts <= 24; ++attempts) {
-      header.step = step;
-      StatusOr<Trial> t = encode_once(clip, header);
-      if (!t.ok()) return t.status();
-      StatusOr<Clip> back = decode_stream(t->bytes.data(), t->bytes.size());
-      if (!back.ok()) return back.status();
-      MOTION_ASSIGN_OR_RETURN(ErrorReport err, compare_clips(clip, *back, header.shell));
-      const double worst = std::max(err.max_position_error, err.max_shell_error);
-      if (worst <= bound) {
-        if (!best || step > best_step) {
-          best = std::move(*t);
-          best_step = step;
-        }
-        if (worst > 0.8 * bound || attempts >= 6) break;
-        step *= std::min(4.0, 0.9 * bound / std::max(worst, bound * 1e-3));
-      } else {
-        step *= std::max(0.1, 0.9 * bound / worst);
-        if (best && step <= best_step) break;
-      }
-      if (step < 1e-12) break;
-    }
+    MOTION_ASSIGN_OR_RETURN(std::optional<Trial> best, search_max_error(clip, header, scale, &attempts));
     if (!best) {
       // No quantised stream met the bound: lossless always does.
       header.mode = CodingMode::kLossless;

@@ -14,7 +14,11 @@ namespace motion::codecs {
 // Default IKBP damping when none is given: this fraction of the skeleton height.
 inline constexpr double kDefaultLambdaFraction = 0.01;
 
-StatusOr<EncodedStream> encode_ikbp(const Clip& clip, stream::StreamHeader header);
+// One exponent per IKBP track (ikbp_shared.h), owners as StepPlan says.
+StepPlan ikbp_step_plan(const Clip& clip, double shell, double lambda);
+
+StatusOr<EncodedStream> encode_ikbp(const Clip& clip, stream::StreamHeader header,
+                                    const std::vector<int>* exponents = nullptr);
 
 Status decode_ikbp_chunk(const stream::StreamHeader& header, std::size_t index, const std::uint8_t* data,
                          std::size_t size, double* rows);

@@ -60,11 +60,34 @@ class EncoderIO : public ResidualIO {
 
 }  // namespace
 
-StatusOr<EncodedStream> encode_ikbp(const Clip& clip, stream::StreamHeader header) {
+StepPlan ikbp_step_plan(const Clip& clip, double shell, double lambda) {
+  const IkbpModel model = make_ikbp_model(clip.skeleton, choose_angle_layout(clip), clip.position_rule, lambda);
+  StepPlan plan;
+  plan.exponents = ikbp_default_exponents(model, shell);
+  for (const IkbpTrack& t : model.tracks) {
+    int owner = 0;
+    if (t.kind == kTrackTip) {
+      owner = model.tips[static_cast<std::size_t>(t.tip)];
+    } else if (t.kind == kTrackPosition) {
+      const int channel = model.position_channels[static_cast<std::size_t>(t.position)];
+      for (const Node& n : clip.skeleton.nodes) {
+        if (channel >= n.first_channel && channel < n.first_channel + static_cast<int>(n.channels.size())) {
+          owner = static_cast<int>(&n - clip.skeleton.nodes.data());
+        }
+      }
+    } else {
+      owner = model.layout.joints[static_cast<std::size_t>(t.joint)].node;
+    }
+    plan.owners.push_back(owner);
+  }
+  return plan;
+}
+
+StatusOr<EncodedStream> encode_ikbp(const Clip& clip, stream::StreamHeader header, const std::vector<int>* given) {
   if (header.mode == CodingMode::kLossless) return encode_spblf(clip, std::move(header));
   const AngleLayout layout = choose_angle_layout(clip);
   const IkbpModel model = make_ikbp_model(clip.skeleton, layout, clip.position_rule, header.lambda);
-  const std::vector<int> exponents = ikbp_default_exponents(model, header.shell);
+  const std::vector<int> exponents = given ? *given : ikbp_default_exponents(model, header.shell);
   const std::vector<double> steps = ikbp_steps(model, header.step, exponents);
   MOTION_ASSIGN_OR_RETURN(ConvertedClip target, to_converted(clip, layout));
   std::vector<std::vector<Eigen::Vector3d>> tips(static_cast<std::size_t>(clip.frames));

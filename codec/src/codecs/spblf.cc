@@ -34,22 +34,25 @@ StatusOr<ChannelSetup> setup_from_header(const stream::StreamHeader& h) {
 
 }  // namespace
 
-std::vector<int> default_step_exponents(const Skeleton& sk, double shell) {
+StepPlan spblf_step_plan(const Skeleton& sk, double shell) {
   const std::vector<double> reach = node_reaches(sk);
   const double ref = reference_arm(sk, reach);
-  std::vector<int> e(static_cast<std::size_t>(sk.channel_count()), 0);
+  StepPlan plan;
+  plan.exponents.assign(static_cast<std::size_t>(sk.channel_count()), 0);
+  plan.owners.assign(static_cast<std::size_t>(sk.channel_count()), 0);
   for (std::size_t i = 0; i < sk.nodes.size(); ++i) {
     const Node& n = sk.nodes[i];
     for (std::size_t c = 0; c < n.channels.size(); ++c) {
-      e[static_cast<std::size_t>(n.first_channel) + c] =
-          is_rotation(n.channels[c]) ? step_exponent(ref, std::max(reach[i], shell)) : 0;
+      const std::size_t k = static_cast<std::size_t>(n.first_channel) + c;
+      plan.exponents[k] = is_rotation(n.channels[c]) ? step_exponent(ref, std::max(reach[i], shell)) : 0;
+      plan.owners[k] = static_cast<int>(i);
     }
   }
-  return e;
+  return plan;
 }
 
-StatusOr<EncodedStream> encode_spblf(const Clip& clip, stream::StreamHeader header) {
-  const std::vector<int> exponents = default_step_exponents(clip.skeleton, header.shell);
+StatusOr<EncodedStream> encode_spblf(const Clip& clip, stream::StreamHeader header, const std::vector<int>* given) {
+  const std::vector<int> exponents = given ? *given : spblf_step_plan(clip.skeleton, header.shell).exponents;
   EncodedStream out;
   stream::ByteWriter params;
   const int channels = clip.channel_count();

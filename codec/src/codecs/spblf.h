@@ -22,12 +22,21 @@ struct EncodedStream {
   SymbolLog log;
 };
 
-// Per-channel step exponents from the skeleton's lever arms (docs/codecs.md).
-std::vector<int> default_step_exponents(const Skeleton& sk, double shell);
+// The values whose steps an encoder chooses: each one's default exponent
+// (step = base * 2^(e / 4), from the lever arms, docs/codecs.md) and the node
+// whose subtree shows its error first.
+struct StepPlan {
+  std::vector<int> exponents;
+  std::vector<int> owners;
+};
+
+// One exponent per channel.
+StepPlan spblf_step_plan(const Skeleton& sk, double shell);
 
 // Encodes with SPBLF. `header` carries mode, step, shell, segment length and
-// frame data already; step modes use default_step_exponents.
-StatusOr<EncodedStream> encode_spblf(const Clip& clip, stream::StreamHeader header);
+// frame data already; step modes use `exponents` (default: spblf_step_plan's).
+StatusOr<EncodedStream> encode_spblf(const Clip& clip, stream::StreamHeader header,
+                                     const std::vector<int>* exponents = nullptr);
 
 // Decodes chunk `index` of an SPBLF stream into `rows` (the chunk's frames, stride = channels).
 Status decode_spblf_chunk(const stream::StreamHeader& header, std::size_t index, const std::uint8_t* data,

@@ -50,7 +50,9 @@ StatusOr<ErrorReport> compare_clips(const Clip& original, const Clip& decoded, d
         for (int k = 0; k < 3; ++k) {
           const Eigen::Vector3d pa = wa[i].translation + shell * wa[i].rotation.col(k);
           const Eigen::Vector3d pb = wb[i].translation + shell * wb[i].rotation.col(k);
-          r.max_shell_error = std::max(r.max_shell_error, (pa - pb).norm());
+          const double e = (pa - pb).norm();
+          r.max_shell_error = std::max(r.max_shell_error, e);
+          r.per_node[i].max_shell_error = std::max(r.per_node[i].max_shell_error, e);
         }
       }
     }
