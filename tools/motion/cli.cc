@@ -112,6 +112,25 @@ bool parse_number_option(const Args& args, const std::string& name, double* out,
   return true;
 }
 
+Status parse_range(const Args& args, int frames, int* from, int* to) {
+  std::string error;
+  if (!parse_frame_option(args, "--from", 0, from, &error) || !parse_frame_option(args, "--to", frames - 1, to, &error)) {
+    return Status(ErrorCode::kInvalidArgument, error);
+  }
+  return Status();
+}
+
+Status at_path(const std::string& path, const Status& status) { return Status(status.code(), path + ": " + status.message()); }
+
+StatusOr<LoadedStream> load_stream(const std::string& path) {
+  LoadedStream s;
+  MOTION_ASSIGN_OR_RETURN(s.bytes, read_file(path));
+  StatusOr<StreamInfo> info = read_stream_info(s.data(), s.size());
+  if (!info.ok()) return at_path(path, info.status());
+  s.info = std::move(info).value();
+  return s;
+}
+
 Status write_binary_file(const std::string& path, const std::vector<std::uint8_t>& bytes) {
   std::FILE* f = std::fopen(path.c_str(), "wb");
   if (!f) return Status(ErrorCode::kIo, path + ": cannot open for writing");

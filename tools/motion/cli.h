@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "motion/bvh.h"
+#include "motion/codec.h"
 #include "motion/status.h"
 
 namespace motion::cli {
@@ -54,6 +55,21 @@ bool parse_frame_option(const Args& args, const std::string& name, int fallback,
 
 // Parses a finite number option (e.g. --step); false with a message when malformed.
 bool parse_number_option(const Args& args, const std::string& name, double* out, std::string* error);
+
+// --from/--to as an inclusive frame range, defaulting to the whole clip.
+Status parse_range(const Args& args, int frames, int* from, int* to);
+
+// A motion stream read from a file, with its parsed header.
+struct LoadedStream {
+  std::string bytes;
+  StreamInfo info;
+  const std::uint8_t* data() const { return reinterpret_cast<const std::uint8_t*>(bytes.data()); }
+  std::size_t size() const { return bytes.size(); }
+};
+// Reads `path` and its header; errors are prefixed with the path.
+StatusOr<LoadedStream> load_stream(const std::string& path);
+// `status` with its message prefixed by "path: ".
+Status at_path(const std::string& path, const Status& status);
 
 // Writes bytes to a file (kIo on failure).
 Status write_binary_file(const std::string& path, const std::vector<std::uint8_t>& bytes);

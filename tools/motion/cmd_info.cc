@@ -11,7 +11,7 @@ namespace {
 int stream_info(const std::string& path, const std::string& data) {
   const auto* bytes = reinterpret_cast<const std::uint8_t*>(data.data());
   StatusOr<StreamInfo> info = read_stream_info(bytes, data.size());
-  if (!info.ok()) return fail(Status(info.status().code(), path + ": " + info.status().message()));
+  if (!info.ok()) return fail(at_path(path, info.status()));
   JsonWriter j;
   j.begin_object();
   j.key("format").value("motion");

@@ -20,13 +20,9 @@ int run_positions(const Args& args) {
   if (!clip.ok()) return fail(clip.status());
   int from = 0;
   int to = 0;
-  std::string error;
-  if (!parse_frame_option(args, "--from", 0, &from, &error) ||
-      !parse_frame_option(args, "--to", clip->frames - 1, &to, &error)) {
-    return fail(Status(ErrorCode::kInvalidArgument, error));
-  }
+  MOTION_RETURN_IF_ERROR_CLI(parse_range(args, clip->frames, &from, &to));
   StatusOr<std::vector<Eigen::Vector3d>> p = world_positions(*clip, from, to);
-  if (!p.ok()) return fail(Status(p.status().code(), args.positional[0] + ": " + p.status().message()));
+  if (!p.ok()) return fail(at_path(args.positional[0], p.status()));
   const Skeleton& sk = clip->skeleton;
   const std::size_t nodes = static_cast<std::size_t>(sk.node_count());
   std::string out = "frame,joint,x,y,z\n";

@@ -2,27 +2,20 @@
 #include <charconv>
 
 #include "cli.h"
-#include "motion/codec.h"
 
 namespace motion::cli {
 
 int run_trajectory(const Args& args) {
-  StatusOr<std::string> data = read_file(args.positional[0]);
-  if (!data.ok()) return fail(data.status());
-  const auto* bytes = reinterpret_cast<const std::uint8_t*>(data->data());
-  StatusOr<StreamInfo> info = read_stream_info(bytes, data->size());
-  if (!info.ok()) return fail(Status(info.status().code(), args.positional[0] + ": " + info.status().message()));
-  const int node = info->skeleton.find(args.positional[1]);
-  if (node < 0) return fail(Status(ErrorCode::kInvalidArgument, args.positional[0] + ": no joint named '" + args.positional[1] + "'"));
+  const std::string& path = args.positional[0];
+  StatusOr<LoadedStream> s = load_stream(path);
+  if (!s.ok()) return fail(s.status());
+  const int node = s->info.skeleton.find(args.positional[1]);
+  if (node < 0) return fail(Status(ErrorCode::kInvalidArgument, path + ": no joint named '" + args.positional[1] + "'"));
   int from = 0;
   int to = 0;
-  std::string error;
-  if (!parse_frame_option(args, "--from", 0, &from, &error) ||
-      !parse_frame_option(args, "--to", info->frames - 1, &to, &error)) {
-    return fail(Status(ErrorCode::kInvalidArgument, error));
-  }
-  StatusOr<std::vector<Eigen::Vector3d>> p = decode_trajectory(bytes, data->size(), node, from, to);
-  if (!p.ok()) return fail(Status(p.status().code(), args.positional[0] + ": " + p.status().message()));
+  MOTION_RETURN_IF_ERROR_CLI(parse_range(args, s->info.frames, &from, &to));
+  StatusOr<std::vector<Eigen::Vector3d>> p = decode_trajectory(s->data(), s->size(), node, from, to);
+  if (!p.ok()) return fail(at_path(path, p.status()));
   std::string out = "frame,x,y,z\n";
   char buf[32];
   for (std::size_t i = 0; i < p->size(); ++i) {
@@ -34,8 +27,8 @@ int run_trajectory(const Args& args) {
     }
     out += '\n';
   }
-  Status s = write_stdout(out);
-  return s.ok() ? 0 : fail(s);
+  MOTION_RETURN_IF_ERROR_CLI(write_stdout(out));
+  return 0;
 }
 
 }  // namespace motion::cli

@@ -131,6 +131,19 @@ std::uint32_t values_checksum(const double* rows, int frames, int channels, int 
   return crc;
 }
 
+std::vector<std::uint8_t> with_checksum(std::uint32_t crc, const std::vector<std::uint8_t>& coded) {
+  std::vector<std::uint8_t> out;
+  out.reserve(coded.size() + 4);
+  for (int i = 0; i < 4; ++i) out.push_back(static_cast<std::uint8_t>(crc >> (8 * i)));
+  out.insert(out.end(), coded.begin(), coded.end());
+  return out;
+}
+
+std::uint32_t chunk_checksum(const std::uint8_t* data) {
+  return static_cast<std::uint32_t>(data[0]) | (static_cast<std::uint32_t>(data[1]) << 8) |
+         (static_cast<std::uint32_t>(data[2]) << 16) | (static_cast<std::uint32_t>(data[3]) << 24);
+}
+
 std::int64_t exception_history_value(double v, int scale) {
   if (!std::isfinite(v)) return 0;
   const double x = v * quant::pow10_exact(scale);

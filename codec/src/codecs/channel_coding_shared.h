@@ -91,6 +91,11 @@ struct ChannelModels {
 // differs from the encoder's fails instead of returning wrong values.
 std::uint32_t values_checksum(const double* rows, int frames, int channels, int stride);
 
+// A chunk: the u32 checksum of its decoded values, then the coded bytes.
+std::vector<std::uint8_t> with_checksum(std::uint32_t crc, const std::vector<std::uint8_t>& coded);
+// The checksum at the start of a chunk of at least 4 bytes.
+std::uint32_t chunk_checksum(const std::uint8_t* data);
+
 // Scale k of value n-digits in kRelative mode: P - 1 - floor(log10 |v|).
 inline int relative_scale(int p, std::int64_t digits, int exponent) {
   int count = 1;

@@ -148,8 +148,7 @@ Status decode_quantised(const ChannelSetup& setup, const std::uint8_t* data, std
 Status decode_channel_segment(const ChannelSetup& setup, const std::uint8_t* data, std::size_t size, std::size_t base,
                               int frames, int stride, double* rows) {
   if (size < 4) return Status(ErrorCode::kTruncated, "stream offset " + std::to_string(base + size) + ": truncated segment");
-  const std::uint32_t expected = static_cast<std::uint32_t>(data[0]) | (static_cast<std::uint32_t>(data[1]) << 8) |
-                                 (static_cast<std::uint32_t>(data[2]) << 16) | (static_cast<std::uint32_t>(data[3]) << 24);
+  const std::uint32_t expected = chunk_checksum(data);
   Status s = setup.mode == CodingMode::kLossless
                  ? decode_lossless(setup, data + 4, size - 4, base + 4, frames, stride, rows)
                  : decode_quantised(setup, data + 4, size - 4, base + 4, frames, stride, rows);

@@ -124,18 +124,6 @@ ChannelPlanChoice choose_plan(const double* rows, int frames, int stride, int c,
 // Context bucket of a residual.
 int bucket(std::int64_t r) { return entropy::residual_bucket(r); }
 
-void put_checksum(std::vector<std::uint8_t>* out, std::uint32_t crc) {
-  for (int i = 0; i < 4; ++i) out->push_back(static_cast<std::uint8_t>(crc >> (8 * i)));
-}
-
-std::vector<std::uint8_t> with_checksum(std::uint32_t crc, std::vector<std::uint8_t> coded) {
-  std::vector<std::uint8_t> out;
-  out.reserve(coded.size() + 4);
-  put_checksum(&out, crc);
-  out.insert(out.end(), coded.begin(), coded.end());
-  return out;
-}
-
 StatusOr<std::vector<std::uint8_t>> encode_lossless(const ChannelSetup& setup, const double* rows, int frames,
                                                     int stride, SymbolLog* log) {
   const int channels = setup.channels();

@@ -46,8 +46,7 @@ Status decode_ikbp_chunk(const stream::StreamHeader& h, std::size_t index, const
   if (!(h.step > 0)) return Status(ErrorCode::kCorrupt, "IKBP parameters: the base step must be positive");
   const std::vector<double> steps = ikbp_steps(model, h.step, exponents);
   if (size < 4) return Status(ErrorCode::kTruncated, "stream offset " + std::to_string(c.offset + size) + ": truncated segment");
-  const std::uint32_t expected = static_cast<std::uint32_t>(data[0]) | (static_cast<std::uint32_t>(data[1]) << 8) |
-                                 (static_cast<std::uint32_t>(data[2]) << 16) | (static_cast<std::uint32_t>(data[3]) << 24);
+  const std::uint32_t expected = chunk_checksum(data);
   DecoderIO io(data + 4, size - 4);
   ConvertedClip decoded;
   MOTION_RETURN_IF_ERROR(run_ikbp_segment(model, steps, static_cast<int>(c.frames), io, &decoded));

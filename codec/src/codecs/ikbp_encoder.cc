@@ -94,24 +94,14 @@ StatusOr<EncodedStream> encode_ikbp(const Clip& clip, stream::StreamHeader heade
   for (int f = 0; f < clip.frames; ++f) tips[static_cast<std::size_t>(f)] = tip_positions(model, clip, f);
   header.params = write_ikbp_params(model, exponents);
   EncodedStream out;
-  const int seg = static_cast<int>(header.segment_frames);
-  for (int first = 0; first < clip.frames; first += seg) {
-    const int frames = std::min(seg, clip.frames - first);
-    stream::ChunkEntry entry;
-    entry.first_frame = static_cast<std::uint32_t>(first);
-    entry.frames = static_cast<std::uint32_t>(frames);
-    header.chunks.push_back(entry);
+  const Status coded = encode_segments(clip.frames, header, out, [&](int first, int frames) -> StatusOr<std::vector<std::uint8_t>> {
     EncoderIO io(model, target, tips, first, &out.log);
     ConvertedClip decoded;
     MOTION_RETURN_IF_ERROR(run_ikbp_segment(model, steps, frames, io, &decoded));
     if (io.overflow()) return Status(ErrorCode::kInvalidArgument, "a value is too large for the step " + std::to_string(header.step));
-    std::vector<std::uint8_t> bytes;
-    const std::uint32_t crc = converted_checksum(decoded);
-    for (int i = 0; i < 4; ++i) bytes.push_back(static_cast<std::uint8_t>(crc >> (8 * i)));
-    const std::vector<std::uint8_t> coded = io.finish();
-    bytes.insert(bytes.end(), coded.begin(), coded.end());
-    out.chunks.push_back(std::move(bytes));
-  }
+    return with_checksum(converted_checksum(decoded), io.finish());
+  });
+  MOTION_RETURN_IF_ERROR(coded);
   out.header = std::move(header);
   return out;
 }

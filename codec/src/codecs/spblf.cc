@@ -62,17 +62,9 @@ StatusOr<EncodedStream> encode_spblf(const Clip& clip, stream::StreamHeader head
   }
   header.params = params.take();
   MOTION_ASSIGN_OR_RETURN(ChannelSetup setup, setup_from_header(header));
-  const int seg = static_cast<int>(header.segment_frames);
-  for (int first = 0; first < clip.frames; first += seg) {
-    const int frames = std::min(seg, clip.frames - first);
-    stream::ChunkEntry entry;
-    entry.first_frame = static_cast<std::uint32_t>(first);
-    entry.frames = static_cast<std::uint32_t>(frames);
-    header.chunks.push_back(entry);
-    MOTION_ASSIGN_OR_RETURN(std::vector<std::uint8_t> bytes,
-                            encode_channel_segment(setup, clip.frame(first), frames, channels, &out.log));
-    out.chunks.push_back(std::move(bytes));
-  }
+  MOTION_RETURN_IF_ERROR(encode_segments(clip.frames, header, out, [&](int first, int frames) {
+    return encode_channel_segment(setup, clip.frame(first), frames, channels, &out.log);
+  }));
   out.header = std::move(header);
   return out;
 }
