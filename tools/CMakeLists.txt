@@ -10,5 +10,6 @@ add_executable(motion
   motion/cmd_encode.cc
   motion/cmd_decode.cc
   motion/cmd_trajectory.cc
+  motion/cmd_bench.cc
 )
 target_link_libraries(motion PRIVATE motion_codec motion_warnings Threads::Threads)

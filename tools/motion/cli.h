@@ -93,5 +93,6 @@ int run_demo(const Args& args);
 int run_encode(const Args& args);
 int run_decode(const Args& args);
 int run_trajectory(const Args& args);
+int run_bench(const Args& args);
 
 }  // namespace motion::cli

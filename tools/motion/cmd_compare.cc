@@ -1,4 +1,4 @@
-// motion compare A.bvh B.bvh: position and angle errors of B against A, as JSON.
+// motion compare A.bvh B.bvh [--shell D]: position and angle errors of B against A, as JSON.
 #include "cli.h"
 #include "motion/json_writer.h"
 #include "motion/metrics.h"
@@ -10,7 +10,12 @@ int run_compare(const Args& args) {
   if (!a.ok()) return fail(a.status());
   StatusOr<Clip> b = load_bvh(args, args.positional[1]);
   if (!b.ok()) return fail(b.status());
-  StatusOr<ErrorReport> r = compare_clips(*a, *b);
+  double shell = 0.0;
+  std::string error;
+  if (args.has("--shell") && !parse_number_option(args, "--shell", &shell, &error)) {
+    return fail(Status(ErrorCode::kInvalidArgument, error));
+  }
+  StatusOr<ErrorReport> r = compare_clips(*a, *b, shell);
   if (!r.ok()) {
     return fail(Status(r.status().code(), args.positional[0] + " and " + args.positional[1] + ": " + r.status().message()));
   }
@@ -23,6 +28,7 @@ int run_compare(const Args& args) {
   j.key("max_position_error").value(r->max_position_error);
   j.key("max_at").begin_object().key("frame").value(r->max_frame).key("joint").value(name(r->max_node)).end_object();
   j.key("mean_angle_error").value(r->mean_angle_error);
+  if (args.has("--shell")) j.key("max_shell_error").value(r->max_shell_error);
   auto write_nodes = [&](const std::vector<NodeError>& list) {
     j.begin_array();
     for (const NodeError& e : list) {

@@ -17,7 +17,7 @@ const Command kCommands[] = {
      motion::cli::run_convert},
     {"positions", "motion positions IN.bvh [--from A] [--to B] [--position-rule replace|add]",
      {"--from", "--to", "--position-rule"}, {}, 1, 1, motion::cli::run_positions},
-    {"compare", "motion compare A.bvh B.bvh [--position-rule replace|add]", {"--position-rule"}, {}, 2, 2,
+    {"compare", "motion compare A.bvh B.bvh [--shell D] [--position-rule replace|add]", {"--position-rule", "--shell"}, {}, 2, 2,
      motion::cli::run_compare},
     {"encode",
      "motion encode IN.bvh OUT.mot [--codec ikbp|spblf] [--lossless | --max-error E | --step S] [--segment N] "
@@ -27,6 +27,10 @@ const Command kCommands[] = {
     {"decode", "motion decode IN.mot OUT.bvh [--from A] [--to B]", {"--from", "--to"}, {}, 2, 2, motion::cli::run_decode},
     {"trajectory", "motion trajectory IN.mot JOINT [--from A] [--to B]", {"--from", "--to"}, {}, 2, 2,
      motion::cli::run_trajectory},
+    {"bench",
+     "motion bench rd|archive PATH... [--codec ikbp,spblf] [--steps S,...] [--max-errors E,...] "
+     "[--position-rule replace|add]",
+     {"--codec", "--steps", "--max-errors", "--position-rule"}, {}, 2, 100000, motion::cli::run_bench},
     {"demo", "motion demo [DIR]", {}, {}, 0, 1, motion::cli::run_demo},
 };
 

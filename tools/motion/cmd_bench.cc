@@ -1,0 +1,186 @@
+// motion bench rd PATH... [--codec ikbp,spblf] [--steps S,...] [--max-errors E,...]
+// motion bench archive PATH...
+//
+// rd: one CSV row per clip, codec and setting: rate, entropy, errors and speed.
+// archive: lossless against xz -9e and zstd -19 on the same files, side by
+// side in one run, and decode speed against zstd -d.
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <sstream>
+
+#include "cli.h"
+#include "motion/kinematics.h"
+#include "motion/metrics.h"
+
+namespace motion::cli {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double seconds_since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+
+std::vector<std::string> split(const std::string& s) {
+  std::vector<std::string> out;
+  std::stringstream ss(s);
+  std::string item;
+  while (std::getline(ss, item, ',')) {
+    if (!item.empty()) out.push_back(item);
+  }
+  return out;
+}
+
+// Every .bvh file under the paths (folders recursively), sorted.
+StatusOr<std::vector<std::string>> collect(const std::vector<std::string>& paths) {
+  std::vector<std::string> files;
+  for (const std::string& p : paths) {
+    std::error_code ec;
+    if (std::filesystem::is_directory(p, ec)) {
+      for (const auto& e : std::filesystem::recursive_directory_iterator(p, ec)) {
+        if (e.is_regular_file() && e.path().extension() == ".bvh") files.push_back(e.path().string());
+      }
+    } else if (std::filesystem::is_regular_file(p, ec)) {
+      files.push_back(p);
+    } else {
+      return Status(ErrorCode::kIo, p + ": no such file or folder");
+    }
+  }
+  std::sort(files.begin(), files.end());
+  return files;
+}
+
+// Bytes a shell command writes to stdout, and the seconds it took (-1 on failure).
+std::pair<std::size_t, double> run_command(const std::string& cmd) {
+  const Clock::time_point t0 = Clock::now();
+  std::FILE* p = popen(cmd.c_str(), "r");
+  if (!p) return {0, -1.0};
+  char buf[1 << 16];
+  std::size_t total = 0;
+  std::size_t n;
+  while ((n = std::fread(buf, 1, sizeof buf, p)) > 0) total += n;
+  const int rc = pclose(p);
+  return {total, rc == 0 ? seconds_since(t0) : -1.0};
+}
+
+std::string quote(const std::string& s) {
+  std::string q = "'";
+  for (char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return q + "'";
+}
+
+int bench_rd(const Args& args, const std::vector<std::string>& files) {
+  std::vector<CodecId> codecs;
+  for (const std::string& name : split(args.get("--codec", "ikbp,spblf"))) {
+    CodecId c;
+    if (!parse_codec_name(name, &c)) return fail(Status(ErrorCode::kInvalidArgument, "unknown codec '" + name + "'"));
+    codecs.push_back(c);
+  }
+  struct Setting {
+    CodingMode mode;
+    double value;
+  };
+  std::vector<Setting> settings;
+  for (const std::string& s : split(args.get("--steps", args.has("--max-errors") ? "" : "0.05,0.1,0.2,0.5,1,2")))
+    settings.push_back({CodingMode::kStep, std::stod(s)});
+  for (const std::string& s : split(args.get("--max-errors", ""))) settings.push_back({CodingMode::kMaxError, std::stod(s)});
+  std::printf("clip,codec,mode,setting,frames,joints,bytes,bits_per_value,entropy_bits_per_value,bits_per_joint_frame,"
+              "mean_position_error,max_position_error,max_shell_error,mean_angle_error,encode_fps,decode_fps\n");
+  for (const std::string& path : files) {
+    StatusOr<Clip> clip = load_bvh(args, path);
+    if (!clip.ok()) return fail(clip.status());
+    for (CodecId codec : codecs) {
+      for (const Setting& st : settings) {
+        EncodeOptions o;
+        o.codec = codec;
+        o.mode = st.mode;
+        o.step = st.value;
+        o.max_error = st.value;
+        EncodeReport rep;
+        const Clock::time_point t0 = Clock::now();
+        StatusOr<std::vector<std::uint8_t>> bytes = encode_clip(*clip, o, nullptr);
+        const double enc = seconds_since(t0);
+        if (!bytes.ok()) return fail(at_path(path, bytes.status()));
+        const Clock::time_point t1 = Clock::now();
+        StatusOr<Clip> back = decode_stream(bytes->data(), bytes->size());
+        const double dec = seconds_since(t1);
+        if (!back.ok()) return fail(at_path(path, back.status()));
+        StatusOr<ErrorReport> err = compare_clips(*clip, *back, kDefaultShellFraction * skeleton_height(*clip));
+        if (!err.ok()) return fail(err.status());
+        StatusOr<std::vector<std::uint8_t>> again = encode_clip(*clip, o, &rep);  // for the entropy figure
+        if (!again.ok()) return fail(again.status());
+        const double values = static_cast<double>(clip->frames) * clip->channel_count();
+        const double joint_frames = static_cast<double>(clip->frames) * clip->skeleton.joint_count();
+        const double bits = 8.0 * static_cast<double>(bytes->size());
+        std::printf("%s,%s,%s,%g,%d,%d,%zu,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g\n",
+                    std::filesystem::path(path).filename().c_str(), codec_name(codec), mode_name(st.mode), st.value,
+                    clip->frames, clip->skeleton.joint_count(), bytes->size(), bits / values,
+                    rep.entropy_bits_per_value, bits / joint_frames, err->mean_position_error,
+                    err->max_position_error, err->max_shell_error, err->mean_angle_error, clip->frames / enc,
+                    clip->frames / dec);
+      }
+    }
+  }
+  return 0;
+}
+
+int bench_archive(const Args& args, const std::vector<std::string>& files) {
+  std::printf("file,bvh_bytes,motion_bytes,xz_bytes,zstd_bytes,motion_vs_xz,motion_encode_s,xz_encode_s,"
+              "zstd_encode_s,motion_decode_s,zstd_decode_s\n");
+  std::size_t total[4] = {0, 0, 0, 0};
+  double times[5] = {0, 0, 0, 0, 0};
+  const std::string tmp = (std::filesystem::temp_directory_path() / "motion-bench-archive.zst").string();
+  for (const std::string& path : files) {
+    StatusOr<std::string> text = read_file(path);
+    if (!text.ok()) return fail(text.status());
+    const Clock::time_point t0 = Clock::now();
+    StatusOr<Clip> clip = parse_bvh_text(args, path, *text);
+    if (!clip.ok()) return fail(clip.status());
+    EncodeOptions o;
+    o.codec = CodecId::kSpblf;
+    o.mode = CodingMode::kLossless;
+    StatusOr<std::vector<std::uint8_t>> bytes = encode_clip(*clip, o, nullptr);
+    const double enc = seconds_since(t0);
+    if (!bytes.ok()) return fail(at_path(path, bytes.status()));
+    const Clock::time_point t1 = Clock::now();
+    StatusOr<Clip> back = decode_stream(bytes->data(), bytes->size());
+    const double dec = seconds_since(t1);
+    if (!back.ok()) return fail(at_path(path, back.status()));
+    const auto xz = run_command("xz -9e -c " + quote(path));
+    const auto zs = run_command("zstd -19 -q -c " + quote(path));
+    run_command("zstd -19 -q -f -o " + quote(tmp) + " " + quote(path));
+    const auto zd = run_command("zstd -d -q -c " + quote(tmp));
+    if (xz.second < 0 || zs.second < 0 || zd.second < 0) return fail(Status(ErrorCode::kIo, "xz or zstd failed on " + path));
+    std::printf("%s,%zu,%zu,%zu,%zu,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f\n", std::filesystem::path(path).filename().c_str(),
+                text->size(), bytes->size(), xz.first, zs.first, static_cast<double>(bytes->size()) / static_cast<double>(xz.first), enc,
+                xz.second, zs.second, dec, zd.second);
+    total[0] += text->size();
+    total[1] += bytes->size();
+    total[2] += xz.first;
+    total[3] += zs.first;
+    times[0] += enc;
+    times[1] += xz.second;
+    times[2] += zs.second;
+    times[3] += dec;
+    times[4] += zd.second;
+  }
+  std::filesystem::remove(tmp);
+  std::printf("TOTAL,%zu,%zu,%zu,%zu,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f\n", total[0], total[1], total[2], total[3],
+              total[2] ? static_cast<double>(total[1]) / static_cast<double>(total[2]) : 0.0, times[0], times[1], times[2], times[3], times[4]);
+  return 0;
+}
+
+}  // namespace
+
+int run_bench(const Args& args) {
+  const std::string& kind = args.positional[0];
+  std::vector<std::string> paths(args.positional.begin() + 1, args.positional.end());
+  if (paths.empty()) return fail(Status(ErrorCode::kInvalidArgument, "bench " + kind + " needs at least one PATH"));
+  StatusOr<std::vector<std::string>> files = collect(paths);
+  if (!files.ok()) return fail(files.status());
+  if (kind == "rd") return bench_rd(args, *files);
+  if (kind == "archive") return bench_archive(args, *files);
+  return fail(Status(ErrorCode::kInvalidArgument, "unknown bench '" + kind + "' (rd or archive)"));
+}
+
+}  // namespace motion::cli
