@@ -1,0 +1,111 @@
+// IKBP on the corpus and on the built-in clips: the bound holds, every trap
+// joint (zero-length links, End Sites at 0 0 0, branching chests, position
+// channels on every joint) decodes, ranges agree with whole decodes.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstring>
+
+#include "motion/bvh.h"
+#include "motion/codec.h"
+#include "motion/kinematics.h"
+#include "motion/metrics.h"
+#include "motion/synth.h"
+#include "test_support.h"
+
+namespace motion {
+namespace {
+
+EncodeOptions ikbp(CodingMode mode, double value) {
+  EncodeOptions o;
+  o.codec = CodecId::kIkbp;
+  o.mode = mode;
+  o.step = value;
+  o.max_error = value;
+  return o;
+}
+
+// Encodes, decodes and returns the errors (shell at the default distance).
+ErrorReport round_trip(const Clip& clip, const EncodeOptions& o, std::vector<std::uint8_t>* out = nullptr) {
+  StatusOr<std::vector<std::uint8_t>> bytes = encode_clip(clip, o);
+  EXPECT_TRUE(bytes.ok()) << bytes.status().message();
+  if (!bytes.ok()) return {};
+  StatusOr<Clip> back = decode_stream(bytes->data(), bytes->size());
+  EXPECT_TRUE(back.ok()) << back.status().message();
+  if (!back.ok()) return {};
+  StatusOr<ErrorReport> err = compare_clips(clip, *back, kDefaultShellFraction * skeleton_height(clip));
+  EXPECT_TRUE(err.ok());
+  if (out) *out = std::move(*bytes);
+  return err.ok() ? *err : ErrorReport();
+}
+
+TEST(Ikbp, BuiltinClipsHoldTheBound) {
+  for (const SynthClip& s : builtin_clips()) {
+    for (double e : {1.0, 0.1}) {
+      ErrorReport err = round_trip(s.clip, ikbp(CodingMode::kMaxError, e));
+      EXPECT_LE(err.max_position_error, e) << s.name;
+      EXPECT_LE(err.max_shell_error, e) << s.name;
+    }
+  }
+}
+
+TEST(Ikbp, StepModeDecodesEveryCorpusClip) {
+  MOTION_REQUIRE_CORPUS();
+  for (const std::string& path : motion_test::corpus_files()) {
+    StatusOr<Clip> clip = read_bvh_file(path);
+    ASSERT_TRUE(clip.ok());
+    ErrorReport err = round_trip(*clip, ikbp(CodingMode::kStep, 0.2));
+    // A 0.2-degree step keeps every joint within a few percent of the height.
+    EXPECT_TRUE(std::isfinite(err.max_position_error)) << path;
+    EXPECT_LE(err.max_position_error, 0.05 * skeleton_height(*clip)) << path;
+  }
+}
+
+TEST(Ikbp, CorpusSampleHoldsTheBound) {
+  MOTION_REQUIRE_CORPUS();
+  const std::vector<std::string> files = motion_test::corpus_files();
+  for (std::size_t i = 0; i < files.size(); i += 12) {
+    StatusOr<Clip> clip = read_bvh_file(files[i]);
+    ASSERT_TRUE(clip.ok());
+    ErrorReport err = round_trip(*clip, ikbp(CodingMode::kMaxError, 0.1));
+    EXPECT_LE(err.max_position_error, 0.1) << files[i];
+    EXPECT_LE(err.max_shell_error, 0.1) << files[i];
+  }
+}
+
+TEST(Ikbp, LosslessIsExact) {
+  Clip clip = synth_clip(SynthStyle::kBandai, SynthAction::kDance, 90);
+  std::vector<std::uint8_t> bytes;
+  ErrorReport err = round_trip(clip, ikbp(CodingMode::kLossless, 0), &bytes);
+  EXPECT_EQ(err.max_position_error, 0.0);
+  StatusOr<StreamInfo> info = read_stream_info(bytes.data(), bytes.size());
+  ASSERT_TRUE(info.ok());
+  EXPECT_EQ(info->codec, CodecId::kIkbp);
+}
+
+TEST(Ikbp, RangeEqualsTheSliceOfTheWholeDecode) {
+  Clip clip = synth_clip(SynthStyle::kCmu, SynthAction::kWalk, 400);
+  EncodeOptions o = ikbp(CodingMode::kStep, 0.1);
+  o.segment = 64;
+  StatusOr<std::vector<std::uint8_t>> bytes = encode_clip(clip, o);
+  ASSERT_TRUE(bytes.ok());
+  StatusOr<Clip> whole = decode_stream(bytes->data(), bytes->size());
+  StatusOr<Clip> range = decode_stream_range(bytes->data(), bytes->size(), 130, 259);
+  ASSERT_TRUE(whole.ok() && range.ok());
+  const std::size_t c = static_cast<std::size_t>(clip.channel_count());
+  EXPECT_EQ(0, std::memcmp(range->values.data(), whole->values.data() + 130 * c, 130 * c * sizeof(double)));
+}
+
+TEST(Ikbp, CorruptedSegmentIsDetected) {
+  Clip clip = synth_clip(SynthStyle::kBandai, SynthAction::kWalk, 120);
+  StatusOr<std::vector<std::uint8_t>> bytes = encode_clip(clip, ikbp(CodingMode::kStep, 0.1));
+  ASSERT_TRUE(bytes.ok());
+  for (std::size_t i = 0; i < bytes->size(); i += 7) {
+    std::vector<std::uint8_t> b = *bytes;
+    b[i] ^= 0x08;
+    EXPECT_FALSE(decode_stream(b.data(), b.size()).ok()) << "flip at " << i;
+  }
+}
+
+}  // namespace
+}  // namespace motion
