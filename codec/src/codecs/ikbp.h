@@ -20,6 +20,13 @@ StepPlan ikbp_step_plan(const Clip& clip, double shell, double lambda);
 StatusOr<EncodedStream> encode_ikbp(const Clip& clip, stream::StreamHeader header,
                                     const std::vector<int>* exponents = nullptr);
 
+// The tip index of `node` in a lossy IKBP stream, or -1 (not a tip, or lossless).
+StatusOr<int> ikbp_tip_index(const stream::StreamHeader& header, int node);
+
+// The decoded positions of tip `tip` over chunk `index`'s frames, from its tip stream alone.
+StatusOr<std::vector<Eigen::Vector3d>> decode_ikbp_tip(const stream::StreamHeader& header, std::size_t index, int tip,
+                                                       const std::uint8_t* data, std::size_t size);
+
 Status decode_ikbp_chunk(const stream::StreamHeader& header, std::size_t index, const std::uint8_t* data,
                          std::size_t size, double* rows);
 

@@ -4,16 +4,20 @@
 #include "codecs/ikbp_shared.h"
 #include "entropy/range_decoder.h"
 #include "entropy/residual_decoder.h"
+#include "stream/byte_reader.h"
 
 namespace motion::codecs {
 namespace {
 
 class DecoderIO : public ResidualIO {
  public:
-  DecoderIO(const std::uint8_t* data, std::size_t size) : rc_(data, size) {}
+  DecoderIO(const IkbpModel& m, const std::uint8_t* tips, std::size_t tip_size, const std::uint8_t* main,
+            std::size_t main_size)
+      : m_(m), tip_rc_(tips, tip_size), rc_(main, main_size) {}
 
-  std::int64_t residual(int, int, double, double, entropy::ResidualModel& model) override {
-    const std::int64_t r = entropy::decode_residual(rc_, model);
+  std::int64_t residual(int, int track, double, double, entropy::ResidualModel& model) override {
+    const bool tip = m_.tracks[static_cast<std::size_t>(track)].kind == kTrackTip;
+    const std::int64_t r = entropy::decode_residual(tip ? tip_rc_ : rc_, model);
     constexpr std::int64_t kLimit = std::int64_t{1} << 52;
     if (r > kLimit || r < -kLimit) {
       bad_ = true;
@@ -22,32 +26,95 @@ class DecoderIO : public ResidualIO {
     return r;
   }
   bool bad() const { return bad_; }
-  bool overrun() const { return rc_.overrun(); }
+  bool overrun() const { return rc_.overrun() || tip_rc_.overrun(); }
 
  private:
+  const IkbpModel& m_;
+  entropy::RangeDecoder tip_rc_;
   entropy::RangeDecoder rc_;
   bool bad_ = false;
 };
 
 }  // namespace
 
+namespace {
+
+struct Decoding {
+  IkbpModel model;
+  std::vector<double> steps;
+};
+
+StatusOr<Decoding> decoding_for(const stream::StreamHeader& h) {
+  AngleLayout layout;
+  std::vector<int> exponents;
+  MOTION_RETURN_IF_ERROR(read_ikbp_params(h.skeleton, h.params, &layout, &exponents));
+  Decoding d{make_ikbp_model(h.skeleton, layout, h.position_rule, h.lambda), {}};
+  if (exponents.size() != d.model.tracks.size()) {
+    return Status(ErrorCode::kCorrupt, "IKBP parameters: " + std::to_string(exponents.size()) + " step exponents for " +
+                                           std::to_string(d.model.tracks.size()) + " tracks");
+  }
+  if (!(h.step > 0)) return Status(ErrorCode::kCorrupt, "IKBP parameters: the base step must be positive");
+  d.steps = ikbp_steps(d.model, h.step, exponents);
+  return d;
+}
+
+// The chunk's two range-coder streams (after the checksum).
+struct Streams {
+  const std::uint8_t* tips;
+  std::size_t tip_size;
+  const std::uint8_t* main;
+  std::size_t main_size;
+};
+
+StatusOr<Streams> split_chunk(const stream::ChunkEntry& c, const std::uint8_t* data, std::size_t size) {
+  if (size < 4) return Status(ErrorCode::kTruncated, "stream offset " + std::to_string(c.offset + size) + ": truncated segment");
+  stream::ByteReader r(data + 4, size - 4, c.offset + 4);
+  const std::uint64_t tip_size = r.count(r.remaining(), "tip stream size");
+  if (!r.ok()) return r.status();
+  Streams s;
+  s.tips = data + 4 + r.pos();
+  s.tip_size = static_cast<std::size_t>(tip_size);
+  s.main = s.tips + s.tip_size;
+  s.main_size = size - 4 - r.pos() - s.tip_size;
+  return s;
+}
+
+}  // namespace
+
+StatusOr<int> ikbp_tip_index(const stream::StreamHeader& h, int node) {
+  if (h.mode == CodingMode::kLossless) return -1;
+  MOTION_ASSIGN_OR_RETURN(Decoding d, decoding_for(h));
+  for (std::size_t t = 0; t < d.model.tips.size(); ++t) {
+    if (d.model.tips[t] == node) return static_cast<int>(t);
+  }
+  return -1;
+}
+
+StatusOr<std::vector<Eigen::Vector3d>> decode_ikbp_tip(const stream::StreamHeader& h, std::size_t index, int tip,
+                                                       const std::uint8_t* data, std::size_t size) {
+  const stream::ChunkEntry& c = h.chunks[index];
+  MOTION_ASSIGN_OR_RETURN(Decoding d, decoding_for(h));
+  MOTION_ASSIGN_OR_RETURN(Streams s, split_chunk(c, data, size));
+  entropy::RangeDecoder rc(s.tips, s.tip_size);
+  const std::vector<std::vector<Eigen::Vector3d>> tips = decode_ikbp_tip_stream(d.model, d.steps, static_cast<int>(c.frames), rc);
+  if (rc.overrun()) {
+    return Status(ErrorCode::kTruncated, "stream offset " + std::to_string(c.offset) + ": truncated: the tip stream ends early");
+  }
+  std::vector<Eigen::Vector3d> out;
+  for (const auto& frame : tips) out.push_back(frame[static_cast<std::size_t>(tip)]);
+  return out;
+}
+
 Status decode_ikbp_chunk(const stream::StreamHeader& h, std::size_t index, const std::uint8_t* data, std::size_t size,
                          double* rows) {
   if (h.mode == CodingMode::kLossless) return decode_spblf_chunk(h, index, data, size, rows);
   const stream::ChunkEntry& c = h.chunks[index];
-  AngleLayout layout;
-  std::vector<int> exponents;
-  MOTION_RETURN_IF_ERROR(read_ikbp_params(h.skeleton, h.params, &layout, &exponents));
-  const IkbpModel model = make_ikbp_model(h.skeleton, layout, h.position_rule, h.lambda);
-  if (exponents.size() != model.tracks.size()) {
-    return Status(ErrorCode::kCorrupt, "IKBP parameters: " + std::to_string(exponents.size()) + " step exponents for " +
-                                           std::to_string(model.tracks.size()) + " tracks");
-  }
-  if (!(h.step > 0)) return Status(ErrorCode::kCorrupt, "IKBP parameters: the base step must be positive");
-  const std::vector<double> steps = ikbp_steps(model, h.step, exponents);
-  if (size < 4) return Status(ErrorCode::kTruncated, "stream offset " + std::to_string(c.offset + size) + ": truncated segment");
+  MOTION_ASSIGN_OR_RETURN(Decoding d, decoding_for(h));
+  const IkbpModel& model = d.model;
+  const std::vector<double>& steps = d.steps;
+  MOTION_ASSIGN_OR_RETURN(Streams s, split_chunk(c, data, size));
   const std::uint32_t expected = chunk_checksum(data);
-  DecoderIO io(data + 4, size - 4);
+  DecoderIO io(model, s.tips, s.tip_size, s.main, s.main_size);
   ConvertedClip decoded;
   MOTION_RETURN_IF_ERROR(run_ikbp_segment(model, steps, static_cast<int>(c.frames), io, &decoded));
   if (io.overrun()) {

@@ -8,6 +8,7 @@
 #include "entropy/range_encoder.h"
 #include "entropy/residual_encoder.h"
 #include "motion/kinematics.h"
+#include "stream/byte_writer.h"
 
 namespace motion::codecs {
 namespace {
@@ -40,13 +41,22 @@ class EncoderIO : public ResidualIO {
     } else {
       overflow_ = true;
     }
-    entropy::encode_residual(rc_, model, r);
+    entropy::encode_residual(t.kind == kTrackTip ? tip_rc_ : rc_, model, r);
     if (log_) log_->by_class[t.kind].push_back(r);
     return r;
   }
 
   bool overflow() const { return overflow_; }
-  std::vector<std::uint8_t> finish() { return rc_.finish(); }
+  // varint size of the tip stream, the tip stream, the main stream.
+  std::vector<std::uint8_t> finish() {
+    const std::vector<std::uint8_t> tips = tip_rc_.finish();
+    const std::vector<std::uint8_t> main = rc_.finish();
+    stream::ByteWriter w;
+    w.varint(tips.size());
+    w.bytes(tips);
+    w.bytes(main);
+    return w.take();
+  }
 
  private:
   const IkbpModel& m_;
@@ -55,6 +65,7 @@ class EncoderIO : public ResidualIO {
   int first_;
   SymbolLog* log_;
   entropy::RangeEncoder rc_;
+  entropy::RangeEncoder tip_rc_;
   bool overflow_ = false;
 };
 

@@ -5,6 +5,7 @@
 #include <numbers>
 
 #include "codecs/channel_coding_shared.h"
+#include "entropy/residual_decoder.h"
 #include "codecs/step_hierarchy.h"
 #include "motion/kinematics.h"
 #include "predict/ik_predictor.h"
@@ -207,6 +208,28 @@ Status read_ikbp_params(const Skeleton& sk, const std::vector<std::uint8_t>& par
   return Status();
 }
 
+std::vector<std::vector<Eigen::Vector3d>> decode_ikbp_tip_stream(const IkbpModel& m, const std::vector<double>& steps,
+                                                                  int frames, entropy::RangeDecoder& rc) {
+  std::vector<std::vector<Eigen::Vector3d>> tips(at(frames), std::vector<Eigen::Vector3d>(m.tips.size()));
+  auto models = std::make_unique<IkbpModels>();
+  std::vector<int> prev_bucket(m.tracks.size(), 0);
+  for (int f = 0; f < frames; ++f) {
+    int fb = 0;
+    for (std::size_t i = 0; i < m.tracks.size(); ++i) {
+      const IkbpTrack& t = m.tracks[i];
+      if (t.kind != kTrackTip) continue;
+      double pred = 0.0;
+      if (f == 1) pred = tips[at(f - 1)][at(t.tip)][t.component];
+      if (f > 1) pred = velocity_prediction(tips[at(f - 1)][at(t.tip)][t.component], tips[at(f - 2)][at(t.tip)][t.component]);
+      const std::int64_t r = entropy::decode_residual(rc, models->value[kTrackTip][prev_bucket[i]][fb]);
+      tips[at(f)][at(t.tip)][t.component] = pred + static_cast<double>(r) * steps[i];
+      prev_bucket[i] = entropy::residual_bucket(r);
+      fb = prev_bucket[i];
+    }
+  }
+  return tips;
+}
+
 std::uint32_t converted_checksum(const ConvertedClip& c) {
   return values_checksum(c.angles.data(), static_cast<int>(c.angles.size()), 1, 1) ^
          (values_checksum(c.positions.data(), static_cast<int>(c.positions.size()), 1, 1) * 0x9E3779B1u);
@@ -239,8 +262,7 @@ struct Segment {
 double history_prediction(Segment& s, int f, const IkbpTrack& t, bool velocity) {
   if (f == 0) return 0.0;
   const double x1 = s.slot(f - 1, t);
-  if (!velocity || f == 1) return x1;
-  return 2.0 * x1 - s.slot(f - 2, t);
+  return velocity && f > 1 ? velocity_prediction(x1, s.slot(f - 2, t)) : x1;
 }
 
 // IK prediction of every chain variable's (theta, phi) at frame f >= 1.
@@ -342,7 +364,7 @@ Status run_ikbp_segment(const IkbpModel& m, const std::vector<double>& steps, in
             std::vector<int>(m.tracks.size(), 0)};
   auto models = std::make_unique<IkbpModels>();
   for (int f = 0; f < frames; ++f) {
-    int frame_bucket = 0;
+    int frame_bucket[2] = {0, 0};  // previous residual in this frame: [0] main stream, [1] tip stream
     std::vector<double> ik;
     for (std::size_t i = 0; i < m.tracks.size(); ++i) {
       const IkbpTrack& t = m.tracks[i];
@@ -358,11 +380,12 @@ Status run_ikbp_segment(const IkbpModel& m, const std::vector<double>& steps, in
           break;
         default: pred = history_prediction(s, f, t, true); break;
       }
-      entropy::ResidualModel& model = models->value[t.kind][s.prev_bucket[i]][frame_bucket];
+      int& fb = frame_bucket[t.kind == kTrackTip ? 1 : 0];
+      entropy::ResidualModel& model = models->value[t.kind][s.prev_bucket[i]][fb];
       const std::int64_t r = io.residual(f, static_cast<int>(i), pred, steps[i], model);
       s.slot(f, t) = pred + static_cast<double>(r) * steps[i];
       s.prev_bucket[i] = entropy::residual_bucket(r);
-      frame_bucket = s.prev_bucket[i];
+      fb = s.prev_bucket[i];
     }
     rebuild_frame(s, f);
   }

@@ -14,8 +14,10 @@
 //      angles (predict/ik_predictor.h); joints off every chain: constant velocity;
 //   5. the last link of each chain, whose direction is not coded: it points
 //      from its joint's decoded position to the decoded tip.
-// Each coded value's residual is round((actual - predicted) / step); the loop
-// below is run by both sides, the encoder's ResidualIO choosing residuals and
+// Each coded value's residual is round((actual - predicted) / step). The tips'
+// residuals go to a range-coder stream of their own (contexts from tips only),
+// so end-effector trajectories decode without the rest. The loop below is run
+// by both sides, the encoder's ResidualIO choosing residuals and
 // the decoder's reading them, so both compute the same values bit for bit.
 #pragma once
 
@@ -23,6 +25,7 @@
 #include <memory>
 #include <vector>
 
+#include "entropy/range_decoder.h"
 #include "entropy/residual_model.h"
 #include "motion/converted_angles.h"
 #include "motion/skeleton.h"
@@ -95,6 +98,15 @@ class ResidualIO {
 // `decoded` (converted angles and position channels) and the decoded tips.
 Status run_ikbp_segment(const IkbpModel& model, const std::vector<double>& steps, int frames, ResidualIO& io,
                         ConvertedClip* decoded);
+
+// Constant-velocity extrapolation, shared by the loop and the tip-only decoder.
+inline double velocity_prediction(double x1, double x2) { return 2.0 * x1 - x2; }
+
+// The tips of one segment from its tip stream alone (the chunk's first range
+// coder stream): what trajectories of end effectors read without decoding the
+// other joints. The values equal those the full loop decodes.
+std::vector<std::vector<Eigen::Vector3d>> decode_ikbp_tip_stream(const IkbpModel& m, const std::vector<double>& steps,
+                                                                  int frames, entropy::RangeDecoder& rc);
 
 // Checksum of a segment's decoded converted values, stored at the start of each chunk.
 std::uint32_t converted_checksum(const ConvertedClip& c);

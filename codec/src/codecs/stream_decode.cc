@@ -26,6 +26,44 @@ Status check_range(int frames, int from, int to) {
   return Status();
 }
 
+// The chunks of level 0 that cover [from, to], each checked against its CRC.
+StatusOr<std::vector<std::size_t>> covering_chunks(const stream::StreamHeader& h, const std::uint8_t* data,
+                                                   std::size_t size, int from, int to) {
+  std::vector<std::size_t> out;
+  for (std::size_t i = 0; i < h.chunks.size(); ++i) {
+    const stream::ChunkEntry& c = h.chunks[i];
+    const int first = static_cast<int>(c.first_frame);
+    const int last = first + static_cast<int>(c.frames) - 1;
+    if (c.level != 0 || last < from || first > to) continue;
+    if (c.offset > size) {
+      return Status(ErrorCode::kTruncated, "stream offset " + std::to_string(size) + ": truncated: chunk " +
+                                               std::to_string(i) + " starts at " + std::to_string(c.offset));
+    }
+    MOTION_RETURN_IF_ERROR(stream::verify_chunk(h, i, data + c.offset, size - static_cast<std::size_t>(c.offset)));
+    out.push_back(i);
+  }
+  return out;
+}
+
+// IKBP codes its end effectors' tips directly: read them from the tip streams alone.
+StatusOr<std::vector<Eigen::Vector3d>> tip_trajectory(const stream::StreamHeader& h, const std::uint8_t* data,
+                                                      std::size_t size, int tip, int from, int to) {
+  MOTION_ASSIGN_OR_RETURN(std::vector<std::size_t> chunks, covering_chunks(h, data, size, from, to));
+  std::vector<Eigen::Vector3d> out;
+  for (std::size_t i : chunks) {
+    const stream::ChunkEntry& c = h.chunks[i];
+    MOTION_ASSIGN_OR_RETURN(std::vector<Eigen::Vector3d> p, codecs::decode_ikbp_tip(h, i, tip, data + c.offset, c.size));
+    const int first = static_cast<int>(c.first_frame);
+    for (int f = std::max(first, from); f <= std::min(first + static_cast<int>(c.frames) - 1, to); ++f) {
+      out.push_back(p[static_cast<std::size_t>(f - first)]);
+    }
+  }
+  if (out.size() != static_cast<std::size_t>(to - from + 1)) {
+    return Status(ErrorCode::kCorrupt, "stream offset " + std::to_string(h.header_size) + ": the chunk index does not cover the range");
+  }
+  return out;
+}
+
 }  // namespace
 
 const char* codec_name(CodecId codec) {
@@ -92,16 +130,11 @@ StatusOr<Clip> decode_stream_range(const std::uint8_t* data, std::size_t size, i
   clip.values.assign(static_cast<std::size_t>(clip.frames) * channels, 0.0);
   std::vector<double> rows;
   int covered = 0;
-  for (std::size_t i = 0; i < h.chunks.size(); ++i) {
+  MOTION_ASSIGN_OR_RETURN(std::vector<std::size_t> chunks, covering_chunks(h, data, size, from, to));
+  for (std::size_t i : chunks) {
     const stream::ChunkEntry& c = h.chunks[i];
     const int first = static_cast<int>(c.first_frame);
     const int last = first + static_cast<int>(c.frames) - 1;
-    if (c.level != 0 || last < from || first > to) continue;
-    if (c.offset > size) {
-      return Status(ErrorCode::kTruncated, "stream offset " + std::to_string(size) + ": truncated: chunk " +
-                                               std::to_string(i) + " starts at " + std::to_string(c.offset));
-    }
-    MOTION_RETURN_IF_ERROR(stream::verify_chunk(h, i, data + c.offset, size - static_cast<std::size_t>(c.offset)));
     rows.assign(static_cast<std::size_t>(c.frames) * channels, 0.0);
     MOTION_RETURN_IF_ERROR(decode_chunk(h, i, data + c.offset, c.size, rows.data()));
     const int a = std::max(first, from);
@@ -128,6 +161,15 @@ StatusOr<Clip> decode_stream(const std::uint8_t* data, std::size_t size) {
 
 StatusOr<std::vector<Eigen::Vector3d>> decode_trajectory(const std::uint8_t* data, std::size_t size, int node, int from,
                                                          int to) {
+  MOTION_ASSIGN_OR_RETURN(stream::StreamHeader h, stream::parse_stream_header(data, size));
+  MOTION_RETURN_IF_ERROR(check_range(static_cast<int>(h.frames), from, to));
+  if (node < 0 || node >= h.skeleton.node_count()) {
+    return Status(ErrorCode::kInvalidArgument, "no joint with index " + std::to_string(node));
+  }
+  if (h.codec == CodecId::kIkbp) {
+    MOTION_ASSIGN_OR_RETURN(int tip, codecs::ikbp_tip_index(h, node));
+    if (tip >= 0) return tip_trajectory(h, data, size, tip, from, to);
+  }
   MOTION_ASSIGN_OR_RETURN(Clip clip, decode_stream_range(data, size, from, to));
   if (node < 0 || node >= clip.skeleton.node_count()) {
     return Status(ErrorCode::kInvalidArgument, "no joint with index " + std::to_string(node));
