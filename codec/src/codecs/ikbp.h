@@ -12,7 +12,7 @@
 namespace motion::codecs {
 
 // Default IKBP damping when none is given: this fraction of the skeleton height.
-inline constexpr double kDefaultLambdaFraction = 0.01;
+inline constexpr double kDefaultLambdaFraction = 1.0;
 
 // One exponent per IKBP track (ikbp_shared.h), owners as StepPlan says.
 StepPlan ikbp_step_plan(const Clip& clip, double shell, double lambda);

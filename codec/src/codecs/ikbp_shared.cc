@@ -265,66 +265,21 @@ double history_prediction(Segment& s, int f, const IkbpTrack& t, bool velocity) 
   return velocity && f > 1 ? velocity_prediction(x1, s.slot(f - 2, t)) : x1;
 }
 
-// IK prediction of every chain variable's (theta, phi) at frame f >= 1.
-std::vector<double> ik_prediction(Segment& s, int f) {
-  const IkbpModel& m = s.m;
-  const int n = static_cast<int>(2 * m.chain_vars.size());
-  const int rows = static_cast<int>(3 * m.tips.size());
-  std::vector<double> jac(at(rows) * at(n), 0.0);
-  std::vector<double> v(at(n), 0.0);
-  std::vector<double> dx(at(rows), 0.0);
-  for (std::size_t k = 0; k < m.chain_vars.size(); ++k) {
-    const double* a1 = s.conv.at(f - 1, m.chain_vars[k]);
-    if (f >= 2) {
-      const double* a2 = s.conv.at(f - 2, m.chain_vars[k]);
-      v[2 * k] = a1[0] - a2[0];
-      v[2 * k + 1] = a1[1] - a2[1];
-    }
-  }
-  for (std::size_t e = 0; e < m.tips.size(); ++e) {
-    for (int a = 0; a < 3; ++a) dx[3 * e + at(a)] = s.tips[at(f)][e][a] - s.tips[at(f - 1)][e][a];
-    for (int var : m.tip_path_vars[e]) {
-      const JointAngleSpec& spec = m.layout.joints[at(m.chain_vars[at(var)])];
-      const double* a1 = s.conv.at(f - 1, m.chain_vars[at(var)]);
-      const double r = m.skeleton.nodes[at(spec.primary_child)].offset.norm();
-      const double st = std::sin(a1[0]), ct = std::cos(a1[0]), sp = std::sin(a1[1]), cp = std::cos(a1[1]);
-      const int p = spec.pole_axis;
-      Eigen::Vector3d dt = Eigen::Vector3d::Zero();
-      Eigen::Vector3d dp = Eigen::Vector3d::Zero();
-      dt[(p + 1) % 3] = ct * cp;
-      dt[(p + 2) % 3] = ct * sp;
-      dt[p] = -st;
-      dp[(p + 1) % 3] = -st * sp;
-      dp[(p + 2) % 3] = st * cp;
-      for (int a = 0; a < 3; ++a) {
-        jac[(3 * e + at(a)) * at(n) + 2 * at(var)] = r * dt[a];
-        jac[(3 * e + at(a)) * at(n) + 2 * at(var) + 1] = r * dp[a];
-      }
-    }
-  }
-  std::vector<double> da = predict::damped_least_squares_step(jac, rows, n, dx, v, m.lambda);
-  std::vector<double> pred(at(n));
-  for (std::size_t k = 0; k < m.chain_vars.size(); ++k) {
-    const double* a1 = s.conv.at(f - 1, m.chain_vars[k]);
-    pred[2 * k] = a1[0] + da[2 * k];
-    pred[2 * k + 1] = a1[1] + da[2 * k + 1];
-  }
-  return pred;
-}
-
-// Rebuilds frame f's world rotations and positions, setting each derived
-// joint's direction toward its decoded tip on the way.
-void rebuild_frame(Segment& s, int f) {
+// World positions of frame f's nodes from `angles` (joints x 3, converted
+// values) and the frame's decoded position channels. With `tips`, each derived
+// joint's direction is first set to point at its tip (written into `angles`).
+std::vector<Eigen::Vector3d> frame_positions(const Segment& s, int f, double* angles,
+                                             const std::vector<Eigen::Vector3d>* tips) {
   const IkbpModel& m = s.m;
   const Skeleton& sk = m.skeleton;
   std::vector<double> row(at(sk.channel_count()), 0.0);
   for (std::size_t p = 0; p < m.position_channels.size(); ++p) {
     row[at(m.position_channels[p])] = s.conv.positions[at(f) * m.position_channels.size() + p];
   }
-  std::vector<Eigen::Matrix3d> w(at(sk.node_count()), Eigen::Matrix3d::Identity());
-  std::vector<Eigen::Vector3d> pos(at(sk.node_count()), Eigen::Vector3d::Zero());
   std::vector<int> tip_of_last(m.layout.joints.size(), -1);
   for (std::size_t e = 0; e < m.last_link.size(); ++e) tip_of_last[at(m.last_link[e])] = static_cast<int>(e);
+  std::vector<Eigen::Matrix3d> w(at(sk.node_count()), Eigen::Matrix3d::Identity());
+  std::vector<Eigen::Vector3d> pos(at(sk.node_count()), Eigen::Vector3d::Zero());
   for (int i = 0; i < sk.node_count(); ++i) {
     const Node& node = sk.nodes[at(i)];
     const Eigen::Matrix3d wp = node.parent < 0 ? Eigen::Matrix3d::Identity() : w[at(node.parent)];
@@ -335,21 +290,88 @@ void rebuild_frame(Segment& s, int f) {
       w[at(i)] = wp;
       continue;
     }
-    double* a = s.conv.at(f, j);
+    double* a = angles + 3 * at(j);
     const int e = tip_of_last[at(j)];
-    if (e >= 0) {
-      if (f > 0) {  // the direction stays as it was when the tip coincides with the joint
-        a[0] = s.conv.at(f - 1, j)[0];
-        a[1] = s.conv.at(f - 1, j)[1];
-      }
-      const Eigen::Vector3d d = s.tips[at(f)][at(e)] - pos[at(i)];
-      if (d.norm() > 0) {
-        const double prev_phi = f > 0 ? s.conv.at(f - 1, j)[1] : 0.0;
-        direction_angles(d.normalized(), m.layout.joints[at(j)].pole_axis, prev_phi, &a[0], &a[1]);
-      }
+    if (tips && e >= 0) {
+      const Eigen::Vector3d d = (*tips)[at(e)] - pos[at(i)];
+      if (d.norm() > 0) direction_angles(d.normalized(), m.layout.joints[at(j)].pole_axis, a[1], &a[0], &a[1]);
     }
     w[at(i)] = rebuild_joint_rotation(node, m.layout.joints[at(j)], wp, a);
   }
+  return pos;
+}
+
+// d(link direction)/d(theta) and /d(phi), times the link length, at (theta, phi).
+void direction_jacobian(const JointAngleSpec& spec, double r, const double* a, Eigen::Vector3d* dt, Eigen::Vector3d* dp) {
+  const double st = std::sin(a[0]), ct = std::cos(a[0]), sp = std::sin(a[1]), cp = std::cos(a[1]);
+  const int p = spec.pole_axis;
+  dt->setZero();
+  dp->setZero();
+  (*dt)[(p + 1) % 3] = r * ct * cp;
+  (*dt)[(p + 2) % 3] = r * ct * sp;
+  (*dt)[p] = -r * st;
+  (*dp)[(p + 1) % 3] = -r * st * sp;
+  (*dp)[(p + 2) % 3] = r * st * cp;
+}
+
+// IK prediction of every chain variable's (theta, phi) at frame f >= 1: the
+// constant-velocity angles a(t-1) + v, corrected by the damped least-squares
+// step that moves the tips, as forward kinematics of frame f's decoded values
+// (positions, fallback joints, twists) and those angles places them, onto the
+// decoded tips. With v the last decoded change, this is the paper's
+// minimum-acceleration step da = v + J^T (J J^T + lambda^2 I)^-1 (dx - J v),
+// with J v replaced by the exact forward kinematics of the extrapolation (so
+// root translation, fallback joints and twists are not mistaken for chain motion).
+std::vector<double> ik_prediction(Segment& s, int f) {
+  const IkbpModel& m = s.m;
+  const std::size_t joints = m.layout.joints.size();
+  std::vector<double> angles(s.conv.at(f, 0), s.conv.at(f, 0) + 3 * joints);
+  for (std::size_t j = 0; j < joints; ++j) {
+    if (m.layout.joints[j].kind != AngleKind::kSwingTwist) continue;
+    for (int c = 0; c < 2; ++c) {
+      const double x1 = s.conv.at(f - 1, static_cast<int>(j))[c];
+      angles[3 * j + at(c)] = f >= 2 ? velocity_prediction(x1, s.conv.at(f - 2, static_cast<int>(j))[c]) : x1;
+    }
+  }
+  const std::vector<Eigen::Vector3d> pos = frame_positions(s, f, angles.data(), nullptr);
+  const int n = static_cast<int>(2 * m.chain_vars.size());
+  const int rows = static_cast<int>(3 * m.tips.size());
+  std::vector<double> jac(at(rows) * at(n), 0.0);
+  std::vector<double> e(at(rows), 0.0);
+  for (std::size_t k = 0; k < m.tips.size(); ++k) {
+    for (int a = 0; a < 3; ++a) e[3 * k + at(a)] = s.tips[at(f)][k][a] - pos[at(m.tips[k])][a];
+    for (int var : m.tip_path_vars[k]) {
+      const int j = m.chain_vars[at(var)];
+      const JointAngleSpec& spec = m.layout.joints[at(j)];
+      Eigen::Vector3d dt;
+      Eigen::Vector3d dp;
+      direction_jacobian(spec, m.skeleton.nodes[at(spec.primary_child)].offset.norm(), &angles[3 * at(j)], &dt, &dp);
+      for (int a = 0; a < 3; ++a) {
+        jac[(3 * k + at(a)) * at(n) + 2 * at(var)] = dt[a];
+        jac[(3 * k + at(a)) * at(n) + 2 * at(var) + 1] = dp[a];
+      }
+    }
+  }
+  const std::vector<double> da = predict::damped_least_squares_step(jac, rows, n, e, std::vector<double>(at(n), 0.0), m.lambda);
+  std::vector<double> pred(at(n));
+  for (std::size_t k = 0; k < m.chain_vars.size(); ++k) {
+    pred[2 * k] = angles[3 * at(m.chain_vars[k])] + da[2 * k];
+    pred[2 * k + 1] = angles[3 * at(m.chain_vars[k]) + 1] + da[2 * k + 1];
+  }
+  return pred;
+}
+
+// Sets each derived joint's direction toward its decoded tip (keeping the
+// previous frame's when the tip coincides with the joint).
+void rebuild_frame(Segment& s, int f) {
+  const IkbpModel& m = s.m;
+  if (f > 0) {
+    for (int j : m.last_link) {
+      s.conv.at(f, j)[0] = s.conv.at(f - 1, j)[0];
+      s.conv.at(f, j)[1] = s.conv.at(f - 1, j)[1];
+    }
+  }
+  frame_positions(s, f, s.conv.at(f, 0), &s.tips[at(f)]);
 }
 
 }  // namespace
