@@ -3,8 +3,6 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
-#include <cstdio>
-#include <cstdlib>
 #include <optional>
 
 #include "codecs/ikbp.h"
@@ -58,7 +56,6 @@ Status check_options(const Clip& clip, const EncodeOptions& o) {
 
 double entropy_bits(const codecs::SymbolLog& log) {
   double bits = 0;
-  if (std::getenv("MOTION_DEBUG_KINDS")) for (const auto& symbols : log.by_class) if (!symbols.empty()) std::fprintf(stderr, "kind n=%zu H=%.0f bytes\n", symbols.size(), entropy::zeroth_order_entropy_bits(symbols)/8);
   for (const auto& symbols : log.by_class) bits += entropy::zeroth_order_entropy_bits(symbols);
   return bits;
 }
