@@ -6,3 +6,7 @@ set(MOTION_BENCH_CORPUS_DIR "${PROJECT_SOURCE_DIR}/../shared/corpus" CACHE PATH 
 add_executable(motion_bench_bvh bvh_bench.cc)
 target_compile_definitions(motion_bench_bvh PRIVATE MOTION_BENCH_CORPUS_DIR="${MOTION_BENCH_CORPUS_DIR}")
 target_link_libraries(motion_bench_bvh PRIVATE motion_codec motion_warnings benchmark::benchmark)
+
+add_executable(motion_bench_entropy entropy_bench.cc)
+target_include_directories(motion_bench_entropy PRIVATE ${PROJECT_SOURCE_DIR}/codec/src)
+target_link_libraries(motion_bench_entropy PRIVATE motion_codec motion_warnings benchmark::benchmark)
