@@ -14,7 +14,7 @@
 namespace motion {
 namespace {
 
-constexpr int kDefaultSegment = 120;
+constexpr int kDefaultSegment = 240;  // by measurement: docs/results.md
 constexpr int kMaxErrorRounds = 16;
 
 struct Trial {
