@@ -22,6 +22,7 @@ add_library(motion_codec STATIC
   src/codecs/step_hierarchy.cc
   src/codecs/spblf.cc
   src/predict/ik_predictor.cc
+  src/wavelet/cdf97.cc
   src/codecs/ikbp_shared.cc
   src/codecs/ikbp_encoder.cc
   src/codecs/ikbp_decoder.cc
