@@ -16,8 +16,27 @@ namespace {
 class EncoderIO : public ResidualIO {
  public:
   EncoderIO(const IkbpModel& m, const ConvertedClip& target, const std::vector<std::vector<Eigen::Vector3d>>& tips,
-            int first, SymbolLog* log)
-      : m_(m), target_(target), tips_(tips), first_(first), log_(log) {}
+            const std::vector<std::vector<Eigen::Vector3d>>& positions, int first, SymbolLog* log)
+      : m_(m), target_(target), tips_(tips), positions_(positions), first_(first), log_(log),
+        aimed_(m.layout.joints.size(), Eigen::Vector2d::Zero()), has_aim_(m.layout.joints.size(), false) {}
+
+  // FK compensation: the link of joint j aims from its decoded position at its
+  // primary child's true one, so errors do not add up down the chain.
+  void begin_joint(int frame, int joint, const ConvertedClip& decoded) override {
+    const JointAngleSpec& spec = m_.layout.joints[static_cast<std::size_t>(joint)];
+    has_aim_[static_cast<std::size_t>(joint)] = false;
+    // Only where the child sits along the link: W_j t_c then points where d_j does.
+    const Eigen::Vector3d t = decoded_translation(m_, decoded, frame, spec.primary_child);
+    if (!(t.norm() > 0) || t.normalized().cross(spec.u0).norm() > 1e-3) return;
+    const Eigen::Vector3d from = decoded_joint_position(m_, decoded, frame, spec.node);
+    const Eigen::Vector3d d = positions_[static_cast<std::size_t>(first_ + frame)][static_cast<std::size_t>(spec.primary_child)] - from;
+    has_aim_[static_cast<std::size_t>(joint)] = d.norm() > 0;
+    if (!has_aim_[static_cast<std::size_t>(joint)]) return;
+    double theta = 0.0;
+    double phi = 0.0;
+    direction_angles(d.normalized(), spec.pole_axis, target_.at(first_ + frame, joint)[1], &theta, &phi);
+    aimed_[static_cast<std::size_t>(joint)] = Eigen::Vector2d(theta, phi);
+  }
 
   std::int64_t residual(int frame, int track, double predicted, double step, entropy::ResidualModel& model) override {
     const IkbpTrack& t = m_.tracks[static_cast<std::size_t>(track)];
@@ -26,6 +45,11 @@ class EncoderIO : public ResidualIO {
     switch (t.kind) {
       case kTrackPosition: actual = target_.positions[static_cast<std::size_t>(f) * m_.position_channels.size() + static_cast<std::size_t>(t.position)]; break;
       case kTrackTip: actual = tips_[static_cast<std::size_t>(f)][static_cast<std::size_t>(t.tip)][t.component]; break;
+      case kTrackChain:
+      case kTrackFree:
+        actual = has_aim_[static_cast<std::size_t>(t.joint)] ? aimed_[static_cast<std::size_t>(t.joint)][t.component]
+                                                              : target_.at(f, t.joint)[t.component];
+        break;
       default: actual = target_.at(f, t.joint)[t.component]; break;
     }
     // Angles are periodic: code the representative nearest the prediction.
@@ -62,8 +86,11 @@ class EncoderIO : public ResidualIO {
   const IkbpModel& m_;
   const ConvertedClip& target_;
   const std::vector<std::vector<Eigen::Vector3d>>& tips_;
+  const std::vector<std::vector<Eigen::Vector3d>>& positions_;
   int first_;
   SymbolLog* log_;
+  std::vector<Eigen::Vector2d> aimed_;
+  std::vector<bool> has_aim_;
   entropy::RangeEncoder rc_;
   entropy::RangeEncoder tip_rc_;
   bool overflow_ = false;
@@ -102,11 +129,15 @@ StatusOr<EncodedStream> encode_ikbp(const Clip& clip, stream::StreamHeader heade
   const std::vector<double> steps = ikbp_steps(model, header.step, exponents);
   MOTION_ASSIGN_OR_RETURN(ConvertedClip target, to_converted(clip, layout));
   std::vector<std::vector<Eigen::Vector3d>> tips(static_cast<std::size_t>(clip.frames));
-  for (int f = 0; f < clip.frames; ++f) tips[static_cast<std::size_t>(f)] = tip_positions(model, clip, f);
+  std::vector<std::vector<Eigen::Vector3d>> positions(static_cast<std::size_t>(clip.frames));
+  for (int f = 0; f < clip.frames; ++f) {
+    positions[static_cast<std::size_t>(f)] = world_positions(clip, f);
+    for (int t : model.tips) tips[static_cast<std::size_t>(f)].push_back(positions[static_cast<std::size_t>(f)][static_cast<std::size_t>(t)]);
+  }
   header.params = write_ikbp_params(model, exponents);
   EncodedStream out;
   const Status coded = encode_segments(clip.frames, header, out, [&](int first, int frames) -> StatusOr<std::vector<std::uint8_t>> {
-    EncoderIO io(model, target, tips, first, &out.log);
+    EncoderIO io(model, target, tips, positions, first, &out.log);
     ConvertedClip decoded;
     MOTION_RETURN_IF_ERROR(run_ikbp_segment(model, steps, frames, io, &decoded));
     if (io.overflow()) return Status(ErrorCode::kInvalidArgument, "a value is too large for the step " + std::to_string(header.step));

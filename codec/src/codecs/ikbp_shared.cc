@@ -230,6 +230,49 @@ std::vector<std::vector<Eigen::Vector3d>> decode_ikbp_tip_stream(const IkbpModel
   return tips;
 }
 
+namespace {
+
+// A frame row holding only the frame's decoded position channels.
+std::vector<double> position_row(const IkbpModel& m, const ConvertedClip& decoded, int f) {
+  std::vector<double> row(at(m.skeleton.channel_count()), 0.0);
+  for (std::size_t p = 0; p < m.position_channels.size(); ++p) {
+    row[at(m.position_channels[p])] = decoded.positions[at(f) * m.position_channels.size() + p];
+  }
+  return row;
+}
+
+}  // namespace
+
+Eigen::Vector3d decoded_translation(const IkbpModel& m, const ConvertedClip& decoded, int f, int node) {
+  return local_translation(m.skeleton.nodes[at(node)], position_row(m, decoded, f).data(), m.rule);
+}
+
+Eigen::Vector3d decoded_joint_position(const IkbpModel& m, const ConvertedClip& decoded, int f, int node) {
+  const Skeleton& sk = m.skeleton;
+  const std::vector<double> row = position_row(m, decoded, f);
+  const std::vector<int> chain = sk.chain_to(node);
+  Eigen::Matrix3d w = Eigen::Matrix3d::Identity();
+  Eigen::Vector3d pos = Eigen::Vector3d::Zero();
+  for (std::size_t i = 0; i < chain.size(); ++i) {
+    const Node& n = sk.nodes[at(chain[i])];
+    const Eigen::Vector3d t = local_translation(n, row.data(), m.rule);
+    pos = i == 0 ? t : Eigen::Vector3d(pos + w * t);
+    if (i + 1 == chain.size()) break;
+    const int j = m.joint_of_node[at(chain[i])];
+    if (j < 0) continue;
+    const JointAngleSpec& spec = m.layout.joints[at(j)];
+    const bool late = spec.kind == AngleKind::kSwingTwist && (m.derived[at(j)] || m.var_of_joint[at(j)] < 0);
+    double a[3];
+    const double* now = decoded.at(f, j);
+    const double* before = f > 0 ? decoded.at(f - 1, j) : now;
+    a[0] = late ? before[0] : now[0];
+    a[1] = late ? before[1] : now[1];
+    a[2] = now[2];
+    w = rebuild_joint_rotation(n, spec, w, a);
+  }
+  return pos;
+}
+
 std::uint32_t converted_checksum(const ConvertedClip& c) {
   return values_checksum(c.angles.data(), static_cast<int>(c.angles.size()), 1, 1) ^
          (values_checksum(c.positions.data(), static_cast<int>(c.positions.size()), 1, 1) * 0x9E3779B1u);
@@ -391,6 +434,7 @@ Status run_ikbp_segment(const IkbpModel& m, const std::vector<double>& steps, in
     for (std::size_t i = 0; i < m.tracks.size(); ++i) {
       const IkbpTrack& t = m.tracks[i];
       double pred = 0.0;
+      if ((t.kind == kTrackChain || t.kind == kTrackFree) && t.component == 0) io.begin_joint(f, t.joint, *decoded);
       switch (t.kind) {
         case kTrackPsi: pred = history_prediction(s, f, t, false); break;
         case kTrackTip: pred = history_prediction(s, f, t, true); break;

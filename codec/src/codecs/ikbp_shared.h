@@ -92,7 +92,21 @@ class ResidualIO {
  public:
   virtual ~ResidualIO() = default;
   virtual std::int64_t residual(int frame, int track, double predicted, double step, entropy::ResidualModel& model) = 0;
+  // Called before the (theta, phi) of swing-twist joint `joint` (layout index)
+  // are coded in `frame`, with what is decoded so far: the encoder's chance to
+  // aim the link at the child's true position from the joint's decoded one
+  // (forward-kinematics compensation). The decoder ignores it.
+  virtual void begin_joint(int /*frame*/, int /*joint*/, const ConvertedClip& /*decoded*/) {}
 };
+
+// The position of `node` in frame f from the values decoded so far: each
+// ancestor's frame-f values, except those of joints whose (theta, phi) are
+// not coded yet when chain joints are (free and derived joints), whose
+// previous-frame values stand in.
+Eigen::Vector3d decoded_joint_position(const IkbpModel& m, const ConvertedClip& decoded, int f, int node);
+
+// The local translation of `node` in frame f (OFFSET and decoded position channels).
+Eigen::Vector3d decoded_translation(const IkbpModel& m, const ConvertedClip& decoded, int f, int node);
 
 // Runs the closed loop over one segment of `frames` frames; fills
 // `decoded` (converted angles and position channels) and the decoded tips.
