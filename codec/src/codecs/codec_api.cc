@@ -88,8 +88,8 @@ StatusOr<std::optional<Trial>> search_max_error(const Clip& clip, stream::Stream
     if (worst <= bound && (!best || t.bytes.size() < best->bytes.size())) {
       best = std::move(t);
       since_best = 0;
-    } else if (++since_best >= 4) {
-      break;
+    } else if (best && ++since_best >= 4) {
+      break;  // four rounds without a smaller stream that holds the bound
     }
     if (!(worst > 0)) {
       step *= 2.0;

@@ -16,22 +16,40 @@ namespace {
 class EncoderIO : public ResidualIO {
  public:
   EncoderIO(const IkbpModel& m, const ConvertedClip& target, const std::vector<std::vector<Eigen::Vector3d>>& tips,
-            const std::vector<std::vector<Eigen::Vector3d>>& positions, int first, SymbolLog* log)
-      : m_(m), target_(target), tips_(tips), positions_(positions), first_(first), log_(log),
-        aimed_(m.layout.joints.size(), Eigen::Vector2d::Zero()), has_aim_(m.layout.joints.size(), false) {}
+            const std::vector<std::vector<Transform>>& world, int first, SymbolLog* log)
+      : m_(m), target_(target), tips_(tips), world_(world), first_(first), log_(log),
+        aimed_(m.layout.joints.size(), Eigen::Vector2d::Zero()), has_aim_(m.layout.joints.size(), false),
+        coded_frame_(m.layout.joints.size(), -1) {}
 
   // FK compensation: the link of joint j aims from its decoded position at its
   // primary child's true one, so errors do not add up down the chain.
   void begin_joint(int frame, int joint, const ConvertedClip& decoded) override {
     const JointAngleSpec& spec = m_.layout.joints[static_cast<std::size_t>(joint)];
     has_aim_[static_cast<std::size_t>(joint)] = false;
-    // Only where the child sits along the link: W_j t_c then points where d_j does.
+    // Only once every ancestor's direction of this frame is decoded (derived
+    // links and joints coded later are not): the aim must use what the decoder has.
+    for (int a = m_.skeleton.nodes[static_cast<std::size_t>(spec.node)].parent; a >= 0;
+         a = m_.skeleton.nodes[static_cast<std::size_t>(a)].parent) {
+      const int ja = m_.joint_of_node[static_cast<std::size_t>(a)];
+      if (ja >= 0 && m_.layout.joints[static_cast<std::size_t>(ja)].kind == AngleKind::kSwingTwist &&
+          coded_frame_[static_cast<std::size_t>(ja)] != frame) {
+        return;
+      }
+    }
+    // Only where the child sits along the link (its translation t_c within 3
+    // degrees of u0): W_j t_c must point from the decoded joint at the true
+    // child, and W_j u0 differs from W_j t_c by W_j (u0 - t_c/|t_c|), taken at
+    // the true rotation (exact to first order in that small angle).
     const Eigen::Vector3d t = decoded_translation(m_, decoded, frame, spec.primary_child);
-    if (!(t.norm() > 0) || t.normalized().cross(spec.u0).norm() > 1e-3) return;
+    if (!(t.norm() > 0) || t.normalized().cross(spec.u0).norm() > 0.05) return;
+    const std::vector<Transform>& w = world_[static_cast<std::size_t>(first_ + frame)];
     const Eigen::Vector3d from = decoded_joint_position(m_, decoded, frame, spec.node);
-    const Eigen::Vector3d d = positions_[static_cast<std::size_t>(first_ + frame)][static_cast<std::size_t>(spec.primary_child)] - from;
-    has_aim_[static_cast<std::size_t>(joint)] = d.norm() > 0;
-    if (!has_aim_[static_cast<std::size_t>(joint)]) return;
+    const Eigen::Vector3d to = w[static_cast<std::size_t>(spec.primary_child)].translation - from;
+    if (!(to.norm() > 0)) return;
+    const Eigen::Vector3d d =
+        to.normalized() + w[static_cast<std::size_t>(spec.node)].rotation * (spec.u0 - t.normalized());
+    if (!(d.norm() > 0)) return;
+    has_aim_[static_cast<std::size_t>(joint)] = true;
     double theta = 0.0;
     double phi = 0.0;
     direction_angles(d.normalized(), spec.pole_axis, target_.at(first_ + frame, joint)[1], &theta, &phi);
@@ -66,6 +84,7 @@ class EncoderIO : public ResidualIO {
       overflow_ = true;
     }
     entropy::encode_residual(t.kind == kTrackTip ? tip_rc_ : rc_, model, r);
+    if ((t.kind == kTrackChain || t.kind == kTrackFree) && t.component == 1) coded_frame_[static_cast<std::size_t>(t.joint)] = frame;
     if (log_) log_->by_class[t.kind].push_back(r);
     return r;
   }
@@ -86,11 +105,12 @@ class EncoderIO : public ResidualIO {
   const IkbpModel& m_;
   const ConvertedClip& target_;
   const std::vector<std::vector<Eigen::Vector3d>>& tips_;
-  const std::vector<std::vector<Eigen::Vector3d>>& positions_;
+  const std::vector<std::vector<Transform>>& world_;
   int first_;
   SymbolLog* log_;
   std::vector<Eigen::Vector2d> aimed_;
   std::vector<bool> has_aim_;
+  std::vector<int> coded_frame_;  // per joint: the last frame whose (theta, phi) were coded
   entropy::RangeEncoder rc_;
   entropy::RangeEncoder tip_rc_;
   bool overflow_ = false;
@@ -129,15 +149,15 @@ StatusOr<EncodedStream> encode_ikbp(const Clip& clip, stream::StreamHeader heade
   const std::vector<double> steps = ikbp_steps(model, header.step, exponents);
   MOTION_ASSIGN_OR_RETURN(ConvertedClip target, to_converted(clip, layout));
   std::vector<std::vector<Eigen::Vector3d>> tips(static_cast<std::size_t>(clip.frames));
-  std::vector<std::vector<Eigen::Vector3d>> positions(static_cast<std::size_t>(clip.frames));
+  std::vector<std::vector<Transform>> world(static_cast<std::size_t>(clip.frames));
   for (int f = 0; f < clip.frames; ++f) {
-    positions[static_cast<std::size_t>(f)] = world_positions(clip, f);
-    for (int t : model.tips) tips[static_cast<std::size_t>(f)].push_back(positions[static_cast<std::size_t>(f)][static_cast<std::size_t>(t)]);
+    world_transforms(clip.skeleton, clip.frame(f), clip.position_rule, &world[static_cast<std::size_t>(f)]);
+    for (int t : model.tips) tips[static_cast<std::size_t>(f)].push_back(world[static_cast<std::size_t>(f)][static_cast<std::size_t>(t)].translation);
   }
   header.params = write_ikbp_params(model, exponents);
   EncodedStream out;
   const Status coded = encode_segments(clip.frames, header, out, [&](int first, int frames) -> StatusOr<std::vector<std::uint8_t>> {
-    EncoderIO io(model, target, tips, positions, first, &out.log);
+    EncoderIO io(model, target, tips, world, first, &out.log);
     ConvertedClip decoded;
     MOTION_RETURN_IF_ERROR(run_ikbp_segment(model, steps, frames, io, &decoded));
     if (io.overflow()) return Status(ErrorCode::kInvalidArgument, "a value is too large for the step " + std::to_string(header.step));

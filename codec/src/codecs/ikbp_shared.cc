@@ -260,15 +260,7 @@ Eigen::Vector3d decoded_joint_position(const IkbpModel& m, const ConvertedClip& 
     if (i + 1 == chain.size()) break;
     const int j = m.joint_of_node[at(chain[i])];
     if (j < 0) continue;
-    const JointAngleSpec& spec = m.layout.joints[at(j)];
-    const bool late = spec.kind == AngleKind::kSwingTwist && (m.derived[at(j)] || m.var_of_joint[at(j)] < 0);
-    double a[3];
-    const double* now = decoded.at(f, j);
-    const double* before = f > 0 ? decoded.at(f - 1, j) : now;
-    a[0] = late ? before[0] : now[0];
-    a[1] = late ? before[1] : now[1];
-    a[2] = now[2];
-    w = rebuild_joint_rotation(n, spec, w, a);
+    w = rebuild_joint_rotation(n, m.layout.joints[at(j)], w, decoded.at(f, j));
   }
   return pos;
 }

@@ -99,10 +99,8 @@ class ResidualIO {
   virtual void begin_joint(int /*frame*/, int /*joint*/, const ConvertedClip& /*decoded*/) {}
 };
 
-// The position of `node` in frame f from the values decoded so far: each
-// ancestor's frame-f values, except those of joints whose (theta, phi) are
-// not coded yet when chain joints are (free and derived joints), whose
-// previous-frame values stand in.
+// The position of `node` in frame f from its ancestors' frame-f decoded values
+// (meaningful once all of them are decoded).
 Eigen::Vector3d decoded_joint_position(const IkbpModel& m, const ConvertedClip& decoded, int f, int node);
 
 // The local translation of `node` in frame f (OFFSET and decoded position channels).
