@@ -84,7 +84,12 @@ StatusOr<Clip> decode_stream(const std::uint8_t* data, std::size_t size);
 // reading only the segments that cover them.
 StatusOr<Clip> decode_stream_range(const std::uint8_t* data, std::size_t size, int from, int to);
 
-// World positions of node `node` for frames [from, to].
+// World positions of node `node` for frames [from, to]. For the end-effector
+// tips of a lossy IKBP stream these are the coded tip positions, read from the
+// tip streams alone without decoding the other joints; they can differ from
+// forward kinematics of decode_stream's clip by the error bound's order (both
+// are within it of the original). Other nodes: forward kinematics of the
+// covering segments.
 StatusOr<std::vector<Eigen::Vector3d>> decode_trajectory(const std::uint8_t* data, std::size_t size, int node, int from,
                                                          int to);
 

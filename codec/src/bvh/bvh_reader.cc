@@ -14,6 +14,9 @@ namespace {
 
 using bvh_internal::Lexer;
 
+// The longest joint name accepted (streams store names up to this length).
+constexpr std::size_t kMaxNameLength = 4096;
+
 bool parse_channel(std::string_view w, Channel* out) {
   static constexpr std::string_view kNames[] = {"Xposition", "Yposition", "Zposition",
                                                 "Xrotation", "Yrotation", "Zrotation"};
@@ -64,6 +67,9 @@ class HierarchyParser {
       lx_.rewind_to(start + n.size());
     }
     if (n.empty()) return lx_.error_at(start, ErrorCode::kSyntax, "expected a joint name");
+    if (n.size() > kMaxNameLength) {
+      return lx_.error_at(start, ErrorCode::kLimit, "a joint name longer than " + std::to_string(kMaxNameLength) + " characters");
+    }
     for (std::size_t i = 0; i < n.size(); ++i) {
       unsigned char u = static_cast<unsigned char>(n[i]);
       if ((u < 0x20 && u != '\t') || u == 0x7f) {

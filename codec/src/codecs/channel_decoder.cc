@@ -18,6 +18,9 @@ Status corrupt(std::size_t base, const std::string& what) {
   return Status(ErrorCode::kCorrupt, "stream offset " + std::to_string(base) + ": " + what);
 }
 
+// Residuals beyond this are corrupt: predictions stay within 7 x 2^58, values within 2^53.
+constexpr std::int64_t kResidualLimit = std::int64_t{1} << 61;
+
 Status finish(const RangeDecoder& rc, std::size_t base, std::size_t size) {
   if (rc.overrun()) {
     return Status(ErrorCode::kTruncated, "stream offset " + std::to_string(base + size) +
@@ -35,7 +38,9 @@ Status decode_lossless(const ChannelSetup& setup, const std::uint8_t* data, std:
   std::int64_t prev_scale = 0;
   for (LosslessPlan& p : plans) {
     p.mode = rc.decode_bit(models->plan_mode) ? DecimalMode::kRelative : DecimalMode::kFixed;
-    const std::int64_t scale = prev_scale + entropy::decode_residual(rc, models->plan_scale);
+    const std::int64_t ds = entropy::decode_residual(rc, models->plan_scale);
+    if (ds < -64 || ds > 64) return corrupt(base, "channel plan scale step " + std::to_string(ds) + " out of range");
+    const std::int64_t scale = prev_scale + ds;
     const std::int64_t limit = p.mode == DecimalMode::kFixed ? quant::kMaxScale : 17;
     if (scale < (p.mode == DecimalMode::kFixed ? 0 : 1) || scale > limit) {
       return corrupt(base, "channel plan has scale " + std::to_string(scale));
@@ -95,11 +100,14 @@ Status decode_lossless(const ChannelSetup& setup, const std::uint8_t* data, std:
       const int cls = setup.classes[cu];
       int k = pl.scale;
       if (pl.mode == DecimalMode::kRelative) {
-        const std::int64_t kk = h.last_scale + entropy::decode_residual(rc, models->scale[cls]);
+        const std::int64_t dk = entropy::decode_residual(rc, models->scale[cls]);
+        if (dk < -64 || dk > 64) return corrupt(base, "decimal scale step " + std::to_string(dk) + " out of range");
+        const std::int64_t kk = h.last_scale + dk;
         if (kk < 0 || kk > quant::kMaxScale) return corrupt(base, "decimal scale " + std::to_string(kk) + " out of range");
         k = static_cast<int>(kk);
       }
       const std::int64_t r = entropy::decode_residual(rc, models->value[cls][prev_bucket[cu]][frame_bucket]);
+      if (r > kResidualLimit || r < -kResidualLimit) return corrupt(base, "residual out of range");
       double rotation = 0.0;
       if (f >= 2 && pl.order == kRotationOrder) rotation = triple_prediction(setup, predictors, c, row);
       const std::int64_t n = predict_value(h, k, pl.order, f >= 2 ? &rotation : nullptr) + r;

@@ -224,7 +224,7 @@ StatusOr<std::vector<std::uint8_t>> encode_quantised(const ChannelSetup& setup, 
     for (int c = 0; c < channels; ++c) {
       const std::size_t cu = static_cast<std::size_t>(c);
       const double x = rows[static_cast<std::size_t>(f) * stride + cu] / setup.steps[cu];
-      if (!(std::fabs(x) < 4.0e15)) {
+      if (!(std::fabs(x) < 2.0e15)) {  // |Q| < 2^51, so |Q - Q_prev| < 2^52 (the decoder's limit)
         return Status(ErrorCode::kInvalidArgument, "channel " + std::to_string(c) + " frame " + std::to_string(f) +
                                                        ": value too large for step " + std::to_string(setup.steps[cu]));
       }

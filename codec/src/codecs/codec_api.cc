@@ -120,7 +120,7 @@ StatusOr<std::optional<Trial>> search_max_error(const Clip& clip, stream::Stream
 StatusOr<std::vector<std::uint8_t>> encode_clip(const Clip& clip, const EncodeOptions& options, EncodeReport* report) {
   MOTION_RETURN_IF_ERROR(check_options(clip, options));
   const double height = skeleton_height(clip);
-  const double scale = height > 0 ? height : 1.0;
+  const double scale = std::isfinite(height) && height > 0 ? height : 1.0;
   stream::StreamHeader header;
   header.codec = options.codec;
   header.mode = options.mode;

@@ -188,11 +188,12 @@ Status read_ikbp_params(const Skeleton& sk, const std::vector<std::uint8_t>& par
       ++s.rotation_channels;
     }
     if (kind > 1 || s.pole_axis > 2) return bad("joint " + n.name + ": bad kind or pole");
+    if (s.rotation_channels > 3) return bad("joint " + n.name + ": more than 3 rotation channels");
     s.kind = static_cast<AngleKind>(kind);
     if (s.kind == AngleKind::kSwingTwist) {
-      s.primary_child = static_cast<int>(child) - 1;
-      const bool is_child = child >= 1 && child <= static_cast<std::uint64_t>(sk.node_count()) &&
-                            std::find(n.children.begin(), n.children.end(), s.primary_child) != n.children.end();
+      const bool in_range = child >= 1 && child <= static_cast<std::uint64_t>(sk.node_count());
+      s.primary_child = in_range ? static_cast<int>(child) - 1 : -1;
+      const bool is_child = in_range && std::find(n.children.begin(), n.children.end(), s.primary_child) != n.children.end();
       if (!is_child || s.rotation_channels != 3 || !distinct || !(sk.nodes[at(s.primary_child)].offset.norm() > 0)) {
         return bad("joint " + n.name + ": not a valid swing-twist joint");
       }

@@ -118,8 +118,9 @@ StatusOr<StreamInfo> read_stream_info(const std::uint8_t* data, std::size_t size
   return info;
 }
 
-StatusOr<Clip> decode_stream_range(const std::uint8_t* data, std::size_t size, int from, int to) {
-  MOTION_ASSIGN_OR_RETURN(stream::StreamHeader h, stream::parse_stream_header(data, size));
+namespace {
+
+StatusOr<Clip> decode_range(const stream::StreamHeader& h, const std::uint8_t* data, std::size_t size, int from, int to) {
   MOTION_RETURN_IF_ERROR(check_range(static_cast<int>(h.frames), from, to));
   Clip clip;
   clip.skeleton = h.skeleton;
@@ -152,11 +153,16 @@ StatusOr<Clip> decode_stream_range(const std::uint8_t* data, std::size_t size, i
   return clip;
 }
 
+}  // namespace
+
+StatusOr<Clip> decode_stream_range(const std::uint8_t* data, std::size_t size, int from, int to) {
+  MOTION_ASSIGN_OR_RETURN(stream::StreamHeader h, stream::parse_stream_header(data, size));
+  return decode_range(h, data, size, from, to);
+}
+
 StatusOr<Clip> decode_stream(const std::uint8_t* data, std::size_t size) {
-  MOTION_ASSIGN_OR_RETURN(std::size_t header_size, stream::read_header_size(data, size));
-  (void)header_size;
-  MOTION_ASSIGN_OR_RETURN(StreamInfo info, read_stream_info(data, size));
-  return decode_stream_range(data, size, 0, info.frames - 1);
+  MOTION_ASSIGN_OR_RETURN(stream::StreamHeader h, stream::parse_stream_header(data, size));
+  return decode_range(h, data, size, 0, static_cast<int>(h.frames) - 1);
 }
 
 StatusOr<std::vector<Eigen::Vector3d>> decode_trajectory(const std::uint8_t* data, std::size_t size, int node, int from,
@@ -170,7 +176,7 @@ StatusOr<std::vector<Eigen::Vector3d>> decode_trajectory(const std::uint8_t* dat
     MOTION_ASSIGN_OR_RETURN(int tip, codecs::ikbp_tip_index(h, node));
     if (tip >= 0) return tip_trajectory(h, data, size, tip, from, to);
   }
-  MOTION_ASSIGN_OR_RETURN(Clip clip, decode_stream_range(data, size, from, to));
+  MOTION_ASSIGN_OR_RETURN(Clip clip, decode_range(h, data, size, from, to));
   if (node < 0 || node >= clip.skeleton.node_count()) {
     return Status(ErrorCode::kInvalidArgument, "no joint with index " + std::to_string(node));
   }

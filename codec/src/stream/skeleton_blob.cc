@@ -42,7 +42,11 @@ StatusOr<Skeleton> read_skeleton_blob(const std::uint8_t* data, std::size_t size
   ByteReader head(data, size, base);
   const std::uint64_t raw_size = head.count(kMaxRawSize, "skeleton size");
   if (!head.ok()) return head.status();
-  // A real skeleton compresses at most ~100:1 here; refuse claims beyond what zstd could expand to.
+  // A serialised skeleton compresses a few times at most: refuse claims far beyond (zstd RLE could expand much more).
+  if (raw_size > 64 * std::uint64_t{head.remaining()} + 65536) {
+    return Status(ErrorCode::kCorrupt, "stream offset " + std::to_string(base) + ": the skeleton section claims " +
+                                           std::to_string(raw_size) + " bytes from " + std::to_string(head.remaining()));
+  }
   const unsigned long long frame_size = ZSTD_getFrameContentSize(data + head.pos(), head.remaining());
   if (frame_size == ZSTD_CONTENTSIZE_ERROR || frame_size != raw_size) {
     return Status(ErrorCode::kCorrupt, "stream offset " + std::to_string(base + head.pos()) +
@@ -73,9 +77,12 @@ StatusOr<Skeleton> read_skeleton_blob(const std::uint8_t* data, std::size_t size
     if (parent > i) return fail("node " + std::to_string(i) + " has parent " + std::to_string(parent - 1) + " (must precede it)");
     n.parent = static_cast<int>(parent) - 1;
     if (channels > 6 || (n.is_end_site && channels != 0)) return fail("node " + std::to_string(i) + " has " + std::to_string(channels) + " channels");
+    bool seen_position[3] = {false, false, false};
     for (std::uint8_t c = 0; c < channels; ++c) {
       const std::uint8_t id = r.u8();
       if (id > 5) return fail("node " + std::to_string(i) + ": unknown channel id " + std::to_string(id));
+      if (id < 3 && seen_position[id]) return fail("node " + std::to_string(i) + ": a position channel listed twice");
+      if (id < 3) seen_position[id] = true;
       n.channels.push_back(static_cast<Channel>(id));
     }
     if (n.parent >= 0 && sk.nodes[static_cast<std::size_t>(n.parent)].is_end_site) {

@@ -1,5 +1,6 @@
 #include "stream/stream_header.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 
@@ -149,6 +150,29 @@ StatusOr<StreamHeader> parse_stream_header(const std::uint8_t* data, std::size_t
     offset += c.size;
   }
   if (r.remaining() != 0) return Status(ErrorCode::kCorrupt, at(r.offset()) + "unexpected bytes after the chunk index");
+  // Level-0 chunks cover the frames once, in order; and no chunk claims more
+  // values than its bytes can carry (a coded value takes at least one binary
+  // decision, >= 0.011 bits), so no claim sizes an allocation by itself.
+  const std::uint64_t per_frame = std::max<std::uint64_t>(1, static_cast<std::uint64_t>(h.skeleton.channel_count()));
+  std::uint32_t next = 0;
+  for (std::size_t i = 0; i < h.chunks.size(); ++i) {
+    const ChunkEntry& c = h.chunks[i];
+    if (std::uint64_t{c.frames} * per_frame > 728 * std::uint64_t{c.size} + 65536) {
+      return Status(ErrorCode::kCorrupt, at(header_size) + "chunk " + std::to_string(i) + " claims " +
+                                             std::to_string(c.frames) + " frames, more than its " + std::to_string(c.size) +
+                                             " bytes can hold");
+    }
+    if (c.level != 0) continue;
+    if (c.first_frame != next) {
+      return Status(ErrorCode::kCorrupt, at(header_size) + "chunk " + std::to_string(i) + " starts at frame " +
+                                             std::to_string(c.first_frame) + ", expected " + std::to_string(next));
+    }
+    next = c.first_frame + c.frames;
+  }
+  if (next != h.frames) {
+    return Status(ErrorCode::kCorrupt, at(header_size) + "the chunks cover frames 0.." + std::to_string(next) +
+                                           " of " + std::to_string(h.frames));
+  }
   h.header_size = header_size;
   return h;
 }

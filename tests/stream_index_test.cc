@@ -1,0 +1,113 @@
+// The chunk index is checked before anything is allocated from it: chunks
+// cover the frames once and in order, and no chunk claims more values than its
+// bytes can carry. Streams rebuilt with valid checksums reach these checks.
+#include <gtest/gtest.h>
+
+#include <string>
+
+#include "motion/bvh.h"
+#include "motion/codec.h"
+#include "motion/synth.h"
+#include "stream/stream_header.h"
+
+namespace motion {
+namespace {
+
+std::vector<std::uint8_t> lossless_stream(const Clip& clip, int segment) {
+  EncodeOptions o;
+  o.codec = CodecId::kSpblf;
+  o.mode = CodingMode::kLossless;
+  o.segment = segment;
+  StatusOr<std::vector<std::uint8_t>> s = encode_clip(clip, o);
+  EXPECT_TRUE(s.ok());
+  return s.ok() ? *s : std::vector<std::uint8_t>();
+}
+
+// Re-serialises a stream after `edit` changes its header, with fresh checksums.
+template <typename Edit>
+std::vector<std::uint8_t> rewrite(const std::vector<std::uint8_t>& bytes, Edit edit) {
+  StatusOr<stream::StreamHeader> h = stream::parse_stream_header(bytes.data(), bytes.size());
+  EXPECT_TRUE(h.ok());
+  std::vector<std::vector<std::uint8_t>> chunks;
+  for (const stream::ChunkEntry& c : h->chunks) {
+    chunks.emplace_back(bytes.begin() + static_cast<std::ptrdiff_t>(c.offset),
+                        bytes.begin() + static_cast<std::ptrdiff_t>(c.offset + c.size));
+  }
+  edit(*h);
+  return stream::write_stream(*h, chunks);
+}
+
+TEST(StreamIndex, OverlappingChunksAreRefused) {
+  const std::vector<std::uint8_t> bytes = lossless_stream(synth_clip(SynthStyle::kCmu, SynthAction::kWalk, 60), 20);
+  const std::vector<std::uint8_t> bad = rewrite(bytes, [](stream::StreamHeader& h) { h.chunks[1].first_frame = 0; });
+  StatusOr<Clip> r = decode_stream(bad.data(), bad.size());
+  ASSERT_FALSE(r.ok());
+  EXPECT_EQ(r.status().code(), ErrorCode::kCorrupt);
+  EXPECT_NE(r.status().message().find("starts at frame 0, expected 20"), std::string::npos) << r.status().message();
+}
+
+TEST(StreamIndex, AHugeFrameClaimIsRefusedBeforeAllocating) {
+  const std::vector<std::uint8_t> bytes = lossless_stream(synth_clip(SynthStyle::kCmu, SynthAction::kWalk, 60), 240);
+  const std::vector<std::uint8_t> bad = rewrite(bytes, [](stream::StreamHeader& h) {
+    h.frames = 0x7FFFFFFF;
+    h.chunks[0].frames = 0x7FFFFFFF;
+  });
+  StatusOr<Clip> r = decode_stream(bad.data(), bad.size());
+  ASSERT_FALSE(r.ok());
+  EXPECT_EQ(r.status().code(), ErrorCode::kCorrupt);
+  EXPECT_NE(r.status().message().find("more than its"), std::string::npos) << r.status().message();
+}
+
+TEST(StreamIndex, MissingFramesAreRefused) {
+  const std::vector<std::uint8_t> bytes = lossless_stream(synth_clip(SynthStyle::kCmu, SynthAction::kWalk, 60), 20);
+  const std::vector<std::uint8_t> bad = rewrite(bytes, [](stream::StreamHeader& h) { h.frames = 61; });
+  StatusOr<Clip> r = decode_stream(bad.data(), bad.size());
+  ASSERT_FALSE(r.ok());
+  EXPECT_EQ(r.status().code(), ErrorCode::kCorrupt);
+}
+
+TEST(Limits, ValuesTooLargeForTheStepFailToEncodeRatherThanDecode) {
+  Clip clip = synth_clip(SynthStyle::kCmu, SynthAction::kWalk, 4);
+  clip.values[0] = -3e14;
+  clip.values[static_cast<std::size_t>(clip.channel_count())] = 3e14;
+  EncodeOptions o;
+  o.codec = CodecId::kSpblf;
+  o.mode = CodingMode::kStep;
+  o.step = 0.1;
+  StatusOr<std::vector<std::uint8_t>> s = encode_clip(clip, o);
+  if (s.ok()) {
+    EXPECT_TRUE(decode_stream(s->data(), s->size()).ok()) << "the encoder wrote a stream its decoder refuses";
+  } else {
+    EXPECT_EQ(s.status().code(), ErrorCode::kInvalidArgument);
+  }
+}
+
+TEST(Limits, JointNamesLongerThanStreamsStoreAreRefusedByTheReader) {
+  const std::string name(5000, 'a');
+  const std::string bvh = "HIERARCHY\nROOT " + name + "\n{\n OFFSET 0 0 0\n CHANNELS 1 Xrotation\n}\nMOTION\nFrames: 1\nFrame Time: 0.1\n0\n";
+  StatusOr<Clip> c = parse_bvh(bvh, "long.bvh");
+  ASSERT_FALSE(c.ok());
+  EXPECT_EQ(c.status().code(), ErrorCode::kLimit);
+  EXPECT_EQ(c.status().message().rfind("long.bvh:2:6: ", 0), 0u) << c.status().message();
+}
+
+TEST(Limits, IkbpRefusesJointsWithMoreThanThreeRotationChannels) {
+  const std::string bvh =
+      "HIERARCHY\nROOT a\n{\n OFFSET 0 0 0\n CHANNELS 4 Zrotation Xrotation Zrotation Yrotation\n JOINT b\n {\n  OFFSET 0 1 0\n"
+      "  CHANNELS 3 Zrotation Xrotation Yrotation\n  End Site\n  {\n   OFFSET 0 1 0\n  }\n }\n}\nMOTION\nFrames: 2\n"
+      "Frame Time: 0.1\n1 2 3 4 5 6 7\n1 2 3 4 5 6 7\n";
+  StatusOr<Clip> c = parse_bvh(bvh, "four.bvh");
+  ASSERT_TRUE(c.ok()) << c.status().message();
+  EncodeOptions o;
+  o.codec = CodecId::kIkbp;
+  o.mode = CodingMode::kStep;
+  o.step = 0.1;
+  StatusOr<std::vector<std::uint8_t>> s = encode_clip(*c, o);
+  ASSERT_FALSE(s.ok());
+  EXPECT_EQ(s.status().code(), ErrorCode::kUnsupported);
+  o.codec = CodecId::kSpblf;
+  EXPECT_TRUE(encode_clip(*c, o).ok());
+}
+
+}  // namespace
+}  // namespace motion
