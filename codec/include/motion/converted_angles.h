@@ -86,6 +86,11 @@ Status from_converted(const ConvertedClip& converted, Clip* clip);
 Eigen::Vector3d link_direction(double theta, double phi, int pole);
 // theta in [0, pi] and phi (unwrapped within pi of prev_phi) of direction d.
 void direction_angles(const Eigen::Vector3d& d, int pole, double prev_phi, double* theta, double* phi);
+// The twist psi that, with (theta, phi) and the parent's rebuilt world rotation,
+// rebuilds world rotation `world` as closely as a rotation with that link
+// direction can (what to_converted computes, against any parent).
+double closed_loop_twist(const JointAngleSpec& spec, const Eigen::Matrix3d& parent_world, double theta, double phi,
+                         const Eigen::Matrix3d& world);
 // A joint's rebuilt world rotation from its converted angles (or Euler values
 // for kEuler) and its parent's rebuilt world rotation.
 Eigen::Matrix3d rebuild_joint_rotation(const Node& node, const JointAngleSpec& spec, const Eigen::Matrix3d& parent_world,

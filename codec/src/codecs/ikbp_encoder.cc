@@ -17,8 +17,8 @@ namespace {
 class EncoderIO : public ResidualIO {
  public:
   EncoderIO(const IkbpModel& m, const ConvertedClip& target, const std::vector<std::vector<Eigen::Vector3d>>& tips,
-            const std::vector<std::vector<Transform>>& world, int first, SymbolLog* log)
-      : m_(m), target_(target), tips_(tips), world_(world), first_(first), log_(log),
+            const std::vector<std::vector<Transform>>& world, int first, const ConvertedClip* decoded, SymbolLog* log)
+      : m_(m), target_(target), tips_(tips), world_(world), first_(first), decoded_(decoded), log_(log),
         aimed_(m.layout.joints.size(), Eigen::Vector2d::Zero()), has_aim_(m.layout.joints.size(), false),
         coded_frame_(m.layout.joints.size(), -1) {}
 
@@ -44,7 +44,7 @@ class EncoderIO : public ResidualIO {
     const Eigen::Vector3d t = decoded_translation(m_, decoded, frame, spec.primary_child);
     if (!(t.norm() > 0) || t.normalized().cross(spec.u0).norm() > 0.05) return;
     const std::vector<Transform>& w = world_[static_cast<std::size_t>(first_ + frame)];
-    const Eigen::Vector3d from = decoded_joint_position(m_, decoded, frame, spec.node);
+    const Eigen::Vector3d from = decoded_place(m_, decoded, frame, spec.node).position;
     const Eigen::Vector3d to = w[static_cast<std::size_t>(spec.primary_child)].translation - from;
     if (!(to.norm() > 0)) return;
     const Eigen::Vector3d d =
@@ -64,6 +64,15 @@ class EncoderIO : public ResidualIO {
     switch (t.kind) {
       case kTrackPosition: actual = target_.positions[static_cast<std::size_t>(f) * m_.position_channels.size() + static_cast<std::size_t>(t.position)]; break;
       case kTrackTip: actual = tips_[static_cast<std::size_t>(f)][static_cast<std::size_t>(t.tip)][t.component]; break;
+      case kTrackPsi: {
+        // Closed loop: the twist against the decoded parent and direction.
+        const JointAngleSpec& spec = m_.layout.joints[static_cast<std::size_t>(t.joint)];
+        const DecodedPlace place = decoded_place(m_, *decoded_, frame, spec.node);
+        const double* a = decoded_->at(frame, t.joint);
+        actual = closed_loop_twist(spec, place.parent_rotation, a[0], a[1],
+                                   world_[static_cast<std::size_t>(f)][static_cast<std::size_t>(spec.node)].rotation);
+        break;
+      }
       case kTrackChain:
       case kTrackFree:
         actual = has_aim_[static_cast<std::size_t>(t.joint)] ? aimed_[static_cast<std::size_t>(t.joint)][t.component]
@@ -108,6 +117,7 @@ class EncoderIO : public ResidualIO {
   const std::vector<std::vector<Eigen::Vector3d>>& tips_;
   const std::vector<std::vector<Transform>>& world_;
   int first_;
+  const ConvertedClip* decoded_;  // the segment the loop is decoding
   SymbolLog* log_;
   std::vector<Eigen::Vector2d> aimed_;
   std::vector<bool> has_aim_;
@@ -165,8 +175,8 @@ StatusOr<EncodedStream> encode_ikbp(const Clip& clip, stream::StreamHeader heade
   header.params = write_ikbp_params(model, exponents);
   EncodedStream out;
   const Status coded = encode_segments(clip.frames, header, out, [&](int first, int frames) -> StatusOr<std::vector<std::uint8_t>> {
-    EncoderIO io(model, target, tips, world, first, &out.log);
     ConvertedClip decoded;
+    EncoderIO io(model, target, tips, world, first, &decoded, &out.log);
     MOTION_RETURN_IF_ERROR(run_ikbp_segment(model, steps, frames, io, &decoded));
     if (io.overflow()) return Status(ErrorCode::kInvalidArgument, "a value is too large for the step " + std::to_string(header.step));
     return with_checksum(converted_checksum(decoded), io.finish());

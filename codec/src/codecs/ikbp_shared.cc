@@ -89,19 +89,18 @@ IkbpModel make_ikbp_model(const Skeleton& sk, const AngleLayout& layout, Positio
     if (s.kind != AngleKind::kEuler) continue;
     for (int c = 0; c < s.rotation_channels && c < 3; ++c) m.tracks.push_back({kTrackEuler, static_cast<int>(j), c, -1, -1});
   }
-  for (std::size_t j = 0; j < joints; ++j) {
-    if (layout.joints[j].kind == AngleKind::kSwingTwist) m.tracks.push_back({kTrackPsi, static_cast<int>(j), 2, -1, -1});
-  }
   for (std::size_t t = 0; t < m.tips.size(); ++t) {
     for (int a = 0; a < 3; ++a) m.tracks.push_back({kTrackTip, -1, a, -1, static_cast<int>(t)});
   }
-  for (int j : m.chain_vars) {
-    if (m.derived[at(j)]) continue;
-    for (int c = 0; c < 2; ++c) m.tracks.push_back({kTrackChain, j, c, -1, -1});
-  }
+  // Swing-twist joints in node order (parents first): (theta, phi) unless
+  // derived from a tip, then psi, coded against the decoded direction.
   for (std::size_t j = 0; j < joints; ++j) {
-    if (layout.joints[j].kind != AngleKind::kSwingTwist || is_var[j] || m.derived[j]) continue;
-    for (int c = 0; c < 2; ++c) m.tracks.push_back({kTrackFree, static_cast<int>(j), c, -1, -1});
+    if (layout.joints[j].kind != AngleKind::kSwingTwist) continue;
+    if (!m.derived[j]) {
+      const int kind = is_var[j] ? kTrackChain : kTrackFree;
+      for (int c = 0; c < 2; ++c) m.tracks.push_back({kind, static_cast<int>(j), c, -1, -1});
+    }
+    m.tracks.push_back({kTrackPsi, static_cast<int>(j), 2, -1, -1});
   }
   return m;
 }
@@ -248,22 +247,22 @@ Eigen::Vector3d decoded_translation(const IkbpModel& m, const ConvertedClip& dec
   return local_translation(m.skeleton.nodes[at(node)], position_row(m, decoded, f).data(), m.rule);
 }
 
-Eigen::Vector3d decoded_joint_position(const IkbpModel& m, const ConvertedClip& decoded, int f, int node) {
+DecodedPlace decoded_place(const IkbpModel& m, const ConvertedClip& decoded, int f, int node) {
   const Skeleton& sk = m.skeleton;
   const std::vector<double> row = position_row(m, decoded, f);
   const std::vector<int> chain = sk.chain_to(node);
+  DecodedPlace place;
   Eigen::Matrix3d w = Eigen::Matrix3d::Identity();
-  Eigen::Vector3d pos = Eigen::Vector3d::Zero();
   for (std::size_t i = 0; i < chain.size(); ++i) {
     const Node& n = sk.nodes[at(chain[i])];
     const Eigen::Vector3d t = local_translation(n, row.data(), m.rule);
-    pos = i == 0 ? t : Eigen::Vector3d(pos + w * t);
+    place.position = i == 0 ? t : Eigen::Vector3d(place.position + w * t);
     if (i + 1 == chain.size()) break;
     const int j = m.joint_of_node[at(chain[i])];
-    if (j < 0) continue;
-    w = rebuild_joint_rotation(n, m.layout.joints[at(j)], w, decoded.at(f, j));
+    if (j >= 0) w = rebuild_joint_rotation(n, m.layout.joints[at(j)], w, decoded.at(f, j));
   }
-  return pos;
+  place.parent_rotation = w;
+  return place;
 }
 
 std::uint32_t converted_checksum(const ConvertedClip& c) {
@@ -302,18 +301,14 @@ double history_prediction(Segment& s, int f, const IkbpTrack& t, bool velocity) 
 }
 
 // World positions of frame f's nodes from `angles` (joints x 3, converted
-// values) and the frame's decoded position channels. With `tips`, each derived
-// joint's direction is first set to point at its tip (written into `angles`).
-std::vector<Eigen::Vector3d> frame_positions(const Segment& s, int f, double* angles,
-                                             const std::vector<Eigen::Vector3d>* tips) {
+// values) and the frame's decoded position channels.
+std::vector<Eigen::Vector3d> frame_positions(const Segment& s, int f, const double* angles) {
   const IkbpModel& m = s.m;
   const Skeleton& sk = m.skeleton;
   std::vector<double> row(at(sk.channel_count()), 0.0);
   for (std::size_t p = 0; p < m.position_channels.size(); ++p) {
     row[at(m.position_channels[p])] = s.conv.positions[at(f) * m.position_channels.size() + p];
   }
-  std::vector<int> tip_of_last(m.layout.joints.size(), -1);
-  for (std::size_t e = 0; e < m.last_link.size(); ++e) tip_of_last[at(m.last_link[e])] = static_cast<int>(e);
   std::vector<Eigen::Matrix3d> w(at(sk.node_count()), Eigen::Matrix3d::Identity());
   std::vector<Eigen::Vector3d> pos(at(sk.node_count()), Eigen::Vector3d::Zero());
   for (int i = 0; i < sk.node_count(); ++i) {
@@ -326,13 +321,7 @@ std::vector<Eigen::Vector3d> frame_positions(const Segment& s, int f, double* an
       w[at(i)] = wp;
       continue;
     }
-    double* a = angles + 3 * at(j);
-    const int e = tip_of_last[at(j)];
-    if (tips && e >= 0) {
-      const Eigen::Vector3d d = (*tips)[at(e)] - pos[at(i)];
-      if (d.norm() > 0) direction_angles(d.normalized(), m.layout.joints[at(j)].pole_axis, a[1], &a[0], &a[1]);
-    }
-    w[at(i)] = rebuild_joint_rotation(node, m.layout.joints[at(j)], wp, a);
+    w[at(i)] = rebuild_joint_rotation(node, m.layout.joints[at(j)], wp, angles + 3 * at(j));
   }
   return pos;
 }
@@ -368,8 +357,9 @@ std::vector<double> ik_prediction(Segment& s, int f) {
       const double x1 = s.conv.at(f - 1, static_cast<int>(j))[c];
       angles[3 * j + at(c)] = f >= 2 ? velocity_prediction(x1, s.conv.at(f - 2, static_cast<int>(j))[c]) : x1;
     }
+    angles[3 * j + 2] = s.conv.at(f - 1, static_cast<int>(j))[2];  // psi is decoded after the directions
   }
-  const std::vector<Eigen::Vector3d> pos = frame_positions(s, f, angles.data(), nullptr);
+  const std::vector<Eigen::Vector3d> pos = frame_positions(s, f, angles.data());
   const int n = static_cast<int>(2 * m.chain_vars.size());
   const int rows = static_cast<int>(3 * m.tips.size());
   std::vector<double> jac(at(rows) * at(n), 0.0);
@@ -397,17 +387,17 @@ std::vector<double> ik_prediction(Segment& s, int f) {
   return pred;
 }
 
-// Sets each derived joint's direction toward its decoded tip (keeping the
-// previous frame's when the tip coincides with the joint).
-void rebuild_frame(Segment& s, int f) {
-  const IkbpModel& m = s.m;
+// Points derived joint j (the last link of tip e) from its decoded position at
+// the decoded tip; keeps the previous frame's direction when they coincide.
+void derive_direction(Segment& s, int f, int j, int e) {
+  double* a = s.conv.at(f, j);
   if (f > 0) {
-    for (int j : m.last_link) {
-      s.conv.at(f, j)[0] = s.conv.at(f - 1, j)[0];
-      s.conv.at(f, j)[1] = s.conv.at(f - 1, j)[1];
-    }
+    a[0] = s.conv.at(f - 1, j)[0];
+    a[1] = s.conv.at(f - 1, j)[1];
   }
-  frame_positions(s, f, s.conv.at(f, 0), &s.tips[at(f)]);
+  const JointAngleSpec& spec = s.m.layout.joints[at(j)];
+  const Eigen::Vector3d d = s.tips[at(f)][at(e)] - decoded_place(s.m, s.conv, f, spec.node).position;
+  if (d.norm() > 0) direction_angles(d.normalized(), spec.pole_axis, a[1], &a[0], &a[1]);
 }
 
 }  // namespace
@@ -421,6 +411,8 @@ Status run_ikbp_segment(const IkbpModel& m, const std::vector<double>& steps, in
   Segment s{m, *decoded, std::vector<std::vector<Eigen::Vector3d>>(at(frames), std::vector<Eigen::Vector3d>(m.tips.size(), Eigen::Vector3d::Zero())),
             std::vector<int>(m.tracks.size(), 0)};
   auto models = std::make_unique<IkbpModels>();
+  std::vector<int> tip_of_last(m.layout.joints.size(), -1);
+  for (std::size_t e = 0; e < m.last_link.size(); ++e) tip_of_last[at(m.last_link[e])] = static_cast<int>(e);
   for (int f = 0; f < frames; ++f) {
     int frame_bucket[2] = {0, 0};  // previous residual in this frame: [0] main stream, [1] tip stream
     std::vector<double> ik;
@@ -428,6 +420,7 @@ Status run_ikbp_segment(const IkbpModel& m, const std::vector<double>& steps, in
       const IkbpTrack& t = m.tracks[i];
       double pred = 0.0;
       if ((t.kind == kTrackChain || t.kind == kTrackFree) && t.component == 0) io.begin_joint(f, t.joint, *decoded);
+      if (t.kind == kTrackPsi && m.derived[at(t.joint)]) derive_direction(s, f, t.joint, tip_of_last[at(t.joint)]);
       switch (t.kind) {
         case kTrackPsi: pred = history_prediction(s, f, t, false); break;
         case kTrackTip: pred = history_prediction(s, f, t, true); break;
@@ -446,7 +439,6 @@ Status run_ikbp_segment(const IkbpModel& m, const std::vector<double>& steps, in
       s.prev_bucket[i] = entropy::residual_bucket(r);
       fb = s.prev_bucket[i];
     }
-    rebuild_frame(s, f);
   }
   return Status();
 }

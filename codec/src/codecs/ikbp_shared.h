@@ -4,16 +4,18 @@
 // Per frame, from the decoded previous frames, in this order:
 //   1. position channels and the Euler values of fallback joints: constant
 //      velocity (2 x1 - x2) prediction;
-//   2. psi of every swing-twist joint: last-frame prediction;
-//   3. the tips of the end effectors (the End Site, or the joint itself when
+//   2. the tips of the end effectors (the End Site, or the joint itself when
 //      its End Site is at 0 0 0): constant-velocity prediction (the paper
 //      uses the last frame; constant velocity spent 30 % fewer tip bits on a
 //      Bandai walk), a finer step;
-//   4. (theta, phi) of the chain joints: the damped least-squares IK step
-//      from the decoded change of the tips and the last decoded change of the
-//      angles (predict/ik_predictor.h); joints off every chain: constant velocity;
-//   5. the last link of each chain, whose direction is not coded: it points
-//      from its joint's decoded position to the decoded tip.
+//   3. per swing-twist joint, parents first: (theta, phi) of chain joints by
+//      the damped least-squares IK step from the decoded tips and the last
+//      decoded change of the angles (predict/ik_predictor.h), of joints off
+//      every chain by constant velocity; the last link of each chain is not
+//      coded but points from its joint's decoded position to the decoded tip;
+//      then psi, last-frame prediction, coded against the decoded direction and
+//      parent (so a swing near 180 degrees, where the swing's own twist is
+//      ill-conditioned, still rebuilds the rotation).
 // Each coded value's residual is round((actual - predicted) / step). The tips'
 // residuals go to a range-coder stream of their own (contexts from tips only),
 // so end-effector trajectories decode without the rest. The loop below is run
@@ -99,9 +101,13 @@ class ResidualIO {
   virtual void begin_joint(int /*frame*/, int /*joint*/, const ConvertedClip& /*decoded*/) {}
 };
 
-// The position of `node` in frame f from its ancestors' frame-f decoded values
-// (meaningful once all of them are decoded).
-Eigen::Vector3d decoded_joint_position(const IkbpModel& m, const ConvertedClip& decoded, int f, int node);
+// Where `node` is in frame f by its ancestors' frame-f decoded values
+// (meaningful once they are all decoded: joints are coded parents first).
+struct DecodedPlace {
+  Eigen::Vector3d position = Eigen::Vector3d::Zero();
+  Eigen::Matrix3d parent_rotation = Eigen::Matrix3d::Identity();
+};
+DecodedPlace decoded_place(const IkbpModel& m, const ConvertedClip& decoded, int f, int node);
 
 // The local translation of `node` in frame f (OFFSET and decoded position channels).
 Eigen::Vector3d decoded_translation(const IkbpModel& m, const ConvertedClip& decoded, int f, int node);

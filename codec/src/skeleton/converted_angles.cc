@@ -215,6 +215,12 @@ void direction_angles(const Eigen::Vector3d& d, int pole, double prev_phi, doubl
   *phi = unwrap(std::atan2(y, x), prev_phi);
 }
 
+double closed_loop_twist(const JointAngleSpec& spec, const Eigen::Matrix3d& wp, double theta, double phi,
+                         const Eigen::Matrix3d& w) {
+  const Swing sw = swing_to(wp, spec, theta, phi);
+  return twist_angle(w * wp.transpose() * sw.s.transpose(), sw.d);
+}
+
 Eigen::Matrix3d rebuild_joint_rotation(const Node& node, const JointAngleSpec& spec, const Eigen::Matrix3d& wp,
                                        const double* angles) {
   if (spec.kind == AngleKind::kEuler) return wp * euler_local(node, angles);
