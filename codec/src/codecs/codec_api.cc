@@ -144,14 +144,13 @@ StatusOr<std::vector<std::uint8_t>> encode_clip(const Clip& clip, const EncodeOp
   } else {
     header.max_error = options.max_error > 0 ? options.max_error : kDefaultMaxErrorFraction * scale;
     MOTION_ASSIGN_OR_RETURN(std::optional<Trial> best, search_max_error(clip, header, scale, &attempts));
-    if (!best) {
-      // No quantised stream met the bound: lossless always does.
-      header.mode = CodingMode::kLossless;
-      header.step = 0;
-      trial = encode_once(clip, header);
-    } else {
-      trial = std::move(*best);
-    }
+    // Lossless meets every bound: it is the stream when no quantised one held,
+    // or when it is the smaller (smooth synthetic clips printed to few digits).
+    stream::StreamHeader exact = header;
+    exact.mode = CodingMode::kLossless;
+    exact.step = 0;
+    trial = encode_once(clip, exact);
+    if (trial.ok() && best && best->bytes.size() < trial->bytes.size()) trial = std::move(*best);
   }
   if (!trial.ok()) return trial.status();
   if (report) {
