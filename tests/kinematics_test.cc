@@ -29,28 +29,8 @@ using motion::Skeleton;
 
 constexpr double kTight = 1e-12;
 
-// Appends a joint (or ROOT when parent is -1) and returns its index.
-int add_joint(Skeleton* sk, const std::string& name, int parent, double x, double y, double z,
-              std::vector<Channel> channels) {
-  motion::Node n;
-  n.name = name;
-  n.parent = parent;
-  n.offset = Eigen::Vector3d(x, y, z);
-  n.channels = std::move(channels);
-  sk->nodes.push_back(n);
-  return sk->node_count() - 1;
-}
-
-// Appends an End Site below `parent`, named "<parent>_end".
-int add_end_site(Skeleton* sk, int parent, double x, double y, double z) {
-  motion::Node n;
-  n.name = sk->nodes[static_cast<std::size_t>(parent)].name + "_end";
-  n.parent = parent;
-  n.is_end_site = true;
-  n.offset = Eigen::Vector3d(x, y, z);
-  sk->nodes.push_back(n);
-  return sk->node_count() - 1;
-}
+using motion_test::add_end_site;
+using motion_test::add_joint;
 
 // A clip of `rows` (one per frame) on `sk`, which is finalized here.
 Clip make_clip(Skeleton sk, const std::vector<std::vector<double>>& rows, PositionRule rule = PositionRule::kAdd) {

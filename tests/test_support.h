@@ -9,7 +9,32 @@
 #include <string>
 #include <vector>
 
+#include "motion/skeleton.h"
+
 namespace motion_test {
+
+// Appends a joint (or ROOT when parent is -1) to a hand-built skeleton; returns its index.
+inline int add_joint(motion::Skeleton* sk, const std::string& name, int parent, double x, double y, double z,
+                     std::vector<motion::Channel> channels) {
+  motion::Node n;
+  n.name = name;
+  n.parent = parent;
+  n.offset = Eigen::Vector3d(x, y, z);
+  n.channels = std::move(channels);
+  sk->nodes.push_back(n);
+  return sk->node_count() - 1;
+}
+
+// Appends an End Site below `parent`, named "<parent>_end"; returns its index.
+inline int add_end_site(motion::Skeleton* sk, int parent, double x, double y, double z) {
+  motion::Node n;
+  n.name = sk->nodes[static_cast<std::size_t>(parent)].name + "_end";
+  n.parent = parent;
+  n.is_end_site = true;
+  n.offset = Eigen::Vector3d(x, y, z);
+  sk->nodes.push_back(n);
+  return sk->node_count() - 1;
+}
 
 // ../shared/corpus beside the checkout, or "" when it is missing.
 inline std::string corpus_dir() {

@@ -63,6 +63,29 @@ std::pair<std::size_t, double> run_command(const std::string& cmd) {
   return {total, rc == 0 ? seconds_since(t0) : -1.0};
 }
 
+// One encode and one decode, timed.
+struct RoundTrip {
+  std::vector<std::uint8_t> bytes;
+  Clip back;
+  double encode_s = 0.0;
+  double decode_s = 0.0;
+};
+
+StatusOr<RoundTrip> timed_round_trip(const Clip& clip, const EncodeOptions& o, const std::string& path) {
+  RoundTrip rt;
+  const Clock::time_point t0 = Clock::now();
+  StatusOr<std::vector<std::uint8_t>> bytes = encode_clip(clip, o, nullptr);
+  rt.encode_s = seconds_since(t0);
+  if (!bytes.ok()) return at_path(path, bytes.status());
+  rt.bytes = std::move(bytes).value();
+  const Clock::time_point t1 = Clock::now();
+  StatusOr<Clip> back = decode_stream(rt.bytes.data(), rt.bytes.size());
+  rt.decode_s = seconds_since(t1);
+  if (!back.ok()) return at_path(path, back.status());
+  rt.back = std::move(back).value();
+  return rt;
+}
+
 std::string quote(const std::string& s) {
   std::string q = "'";
   for (char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
@@ -97,15 +120,12 @@ int bench_rd(const Args& args, const std::vector<std::string>& files) {
         o.step = st.value;
         o.max_error = st.value;
         EncodeReport rep;
-        const Clock::time_point t0 = Clock::now();
-        StatusOr<std::vector<std::uint8_t>> bytes = encode_clip(*clip, o, nullptr);
-        const double enc = seconds_since(t0);
-        if (!bytes.ok()) return fail(at_path(path, bytes.status()));
-        const Clock::time_point t1 = Clock::now();
-        StatusOr<Clip> back = decode_stream(bytes->data(), bytes->size());
-        const double dec = seconds_since(t1);
-        if (!back.ok()) return fail(at_path(path, back.status()));
-        StatusOr<ErrorReport> err = compare_clips(*clip, *back, kDefaultShellFraction * skeleton_height(*clip));
+        StatusOr<RoundTrip> rt = timed_round_trip(*clip, o, path);
+        if (!rt.ok()) return fail(rt.status());
+        const std::vector<std::uint8_t>* bytes = &rt->bytes;
+        const double enc = rt->encode_s;
+        const double dec = rt->decode_s;
+        StatusOr<ErrorReport> err = compare_clips(*clip, rt->back, kDefaultShellFraction * skeleton_height(*clip));
         if (!err.ok()) return fail(err.status());
         StatusOr<std::vector<std::uint8_t>> again = encode_clip(*clip, o, &rep);  // for the entropy figure
         if (!again.ok()) return fail(again.status());
@@ -136,16 +156,15 @@ int bench_archive(const Args& args, const std::vector<std::string>& files) {
     const Clock::time_point t0 = Clock::now();
     StatusOr<Clip> clip = parse_bvh_text(args, path, *text);
     if (!clip.ok()) return fail(clip.status());
+    const double parse_s = seconds_since(t0);
     EncodeOptions o;
     o.codec = CodecId::kSpblf;
     o.mode = CodingMode::kLossless;
-    StatusOr<std::vector<std::uint8_t>> bytes = encode_clip(*clip, o, nullptr);
-    const double enc = seconds_since(t0);
-    if (!bytes.ok()) return fail(at_path(path, bytes.status()));
-    const Clock::time_point t1 = Clock::now();
-    StatusOr<Clip> back = decode_stream(bytes->data(), bytes->size());
-    const double dec = seconds_since(t1);
-    if (!back.ok()) return fail(at_path(path, back.status()));
+    StatusOr<RoundTrip> rt = timed_round_trip(*clip, o, path);
+    if (!rt.ok()) return fail(rt.status());
+    const std::vector<std::uint8_t>* bytes = &rt->bytes;
+    const double enc = parse_s + rt->encode_s;  // like xz, from the BVH text
+    const double dec = rt->decode_s;
     const auto xz = run_command("xz -9e -c " + quote(path));
     const auto zs = run_command("zstd -19 -q -c " + quote(path));
     run_command("zstd -19 -q -f -o " + quote(tmp) + " " + quote(path));

@@ -270,12 +270,6 @@ std::uint32_t converted_checksum(const ConvertedClip& c) {
          (values_checksum(c.positions.data(), static_cast<int>(c.positions.size()), 1, 1) * 0x9E3779B1u);
 }
 
-std::vector<Eigen::Vector3d> tip_positions(const IkbpModel& m, const Clip& clip, int f) {
-  const std::vector<Eigen::Vector3d> p = world_positions(clip, f);
-  std::vector<Eigen::Vector3d> out;
-  for (int t : m.tips) out.push_back(p[at(t)]);
-  return out;
-}
 
 namespace {
 

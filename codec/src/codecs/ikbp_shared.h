@@ -129,7 +129,5 @@ std::vector<std::vector<Eigen::Vector3d>> decode_ikbp_tip_stream(const IkbpModel
 // Checksum of a segment's decoded converted values, stored at the start of each chunk.
 std::uint32_t converted_checksum(const ConvertedClip& c);
 
-// The tip positions of frame `f` of a clip (for the encoder's targets).
-std::vector<Eigen::Vector3d> tip_positions(const IkbpModel& model, const Clip& clip, int f);
 
 }  // namespace motion::codecs
