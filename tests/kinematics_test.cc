@@ -32,22 +32,7 @@ constexpr double kTight = 1e-12;
 using motion_test::add_end_site;
 using motion_test::add_joint;
 
-// A clip of `rows` (one per frame) on `sk`, which is finalized here.
-Clip make_clip(Skeleton sk, const std::vector<std::vector<double>>& rows, PositionRule rule = PositionRule::kAdd) {
-  Clip clip;
-  clip.skeleton = std::move(sk);
-  clip.skeleton.finalize();
-  clip.frame_time = 1.0 / 30.0;
-  clip.frames = static_cast<int>(rows.size());
-  clip.position_rule = rule;
-  for (const std::vector<double>& r : rows) {
-    EXPECT_EQ(static_cast<int>(r.size()), clip.skeleton.channel_count()) << "test row has the wrong length";
-    std::vector<double> row = r;
-    row.resize(static_cast<std::size_t>(clip.skeleton.channel_count()), 0.0);
-    clip.values.insert(clip.values.end(), row.begin(), row.end());
-  }
-  return clip;
-}
+using motion_test::make_clip;
 
 // Rotation channels for "XYZ", "ZXY", ...
 std::vector<Channel> rotation_channels(const std::string& order) {
@@ -88,17 +73,21 @@ M3 m3_axis(int axis, double degrees) {
   return {c, -s, 0, s, c, 0, 0, 0, 1};
 }
 
-M3 m3_mul(const M3& a, const M3& b) {
-  M3 r{};
-  for (std::size_t i = 0; i < 3; ++i) {
-    for (std::size_t j = 0; j < 3; ++j) {
+// Product of two row-major N x N matrices.
+template <std::size_t N>
+std::array<double, N * N> mat_mul(const std::array<double, N * N>& a, const std::array<double, N * N>& b) {
+  std::array<double, N * N> r{};
+  for (std::size_t i = 0; i < N; ++i) {
+    for (std::size_t j = 0; j < N; ++j) {
       double s = 0.0;
-      for (std::size_t k = 0; k < 3; ++k) s += a[i * 3 + k] * b[k * 3 + j];
-      r[i * 3 + j] = s;
+      for (std::size_t k = 0; k < N; ++k) s += a[i * N + k] * b[k * N + j];
+      r[i * N + j] = s;
     }
   }
   return r;
 }
+
+M3 m3_mul(const M3& a, const M3& b) { return mat_mul<3>(a, b); }
 
 using Order = std::array<int, 3>;  // axes in the listed order, 0/1/2 = X/Y/Z
 
@@ -140,17 +129,7 @@ double m3_max_diff(const M3& a, const M3& b) {
 
 M4 m4_identity() { return {1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1}; }
 
-M4 m4_mul(const M4& a, const M4& b) {
-  M4 r{};
-  for (std::size_t i = 0; i < 4; ++i) {
-    for (std::size_t j = 0; j < 4; ++j) {
-      double s = 0.0;
-      for (std::size_t k = 0; k < 4; ++k) s += a[i * 4 + k] * b[k * 4 + j];
-      r[i * 4 + j] = s;
-    }
-  }
-  return r;
-}
+M4 m4_mul(const M4& a, const M4& b) { return mat_mul<4>(a, b); }
 
 M4 m4_translation(double x, double y, double z) {
   M4 m = m4_identity();

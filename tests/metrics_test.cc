@@ -23,20 +23,7 @@ constexpr double kTight = 1e-12;
 using motion_test::add_end_site;
 using motion_test::add_joint;
 
-Clip make_clip(Skeleton sk, const std::vector<std::vector<double>>& rows) {
-  Clip clip;
-  clip.skeleton = std::move(sk);
-  clip.skeleton.finalize();
-  clip.frame_time = 1.0 / 30.0;
-  clip.frames = static_cast<int>(rows.size());
-  for (const std::vector<double>& r : rows) {
-    EXPECT_EQ(static_cast<int>(r.size()), clip.skeleton.channel_count()) << "test row has the wrong length";
-    std::vector<double> row = r;
-    row.resize(static_cast<std::size_t>(clip.skeleton.channel_count()), 0.0);
-    clip.values.insert(clip.values.end(), row.begin(), row.end());
-  }
-  return clip;
-}
+using motion_test::make_clip;
 
 const std::vector<Channel> kPosZXY = {Channel::kXposition, Channel::kYposition, Channel::kZposition,
                                       Channel::kZrotation, Channel::kXrotation, Channel::kYrotation};

@@ -25,6 +25,24 @@ inline int add_joint(motion::Skeleton* sk, const std::string& name, int parent, 
   return sk->node_count() - 1;
 }
 
+// A clip of `rows` (one per frame, channel values) on `sk`, which is finalized here.
+inline motion::Clip make_clip(motion::Skeleton sk, const std::vector<std::vector<double>>& rows,
+                              motion::PositionRule rule = motion::PositionRule::kAdd) {
+  motion::Clip clip;
+  clip.skeleton = std::move(sk);
+  clip.skeleton.finalize();
+  clip.frame_time = 1.0 / 30.0;
+  clip.frames = static_cast<int>(rows.size());
+  clip.position_rule = rule;
+  for (const std::vector<double>& r : rows) {
+    EXPECT_EQ(static_cast<int>(r.size()), clip.skeleton.channel_count()) << "test row has the wrong length";
+    std::vector<double> row = r;
+    row.resize(static_cast<std::size_t>(clip.skeleton.channel_count()), 0.0);
+    clip.values.insert(clip.values.end(), row.begin(), row.end());
+  }
+  return clip;
+}
+
 // Appends an End Site below `parent`, named "<parent>_end"; returns its index.
 inline int add_end_site(motion::Skeleton* sk, int parent, double x, double y, double z) {
   motion::Node n;
