@@ -148,6 +148,34 @@ TEST(Range, EqualsTheSliceOfAWholeDecodeAndReadsOnlyCoveringSegments) {
   EXPECT_NE(bad.status().message().find("stream offset"), std::string::npos);
 }
 
+TEST(Level, NonProgressiveLevelKeepsEveryFrameMultipleOfTheStride) {
+  Clip clip = synth_clip(SynthStyle::kCmu, SynthAction::kWalk, 101);
+  EncodeOptions o = lossless();
+  o.segment = 40;
+  std::vector<std::uint8_t> bytes = encode_or_die(clip, o);
+  StatusOr<StreamInfo> info = read_stream_info(bytes.data(), bytes.size());
+  ASSERT_TRUE(info.ok());
+  ASSERT_EQ(info->chunks.size(), 3u);
+  ASSERT_EQ(info->level_bytes.size(), 1u);
+  EXPECT_EQ(info->level_bytes[0], bytes.size());
+  EXPECT_EQ(needed_chunks(*info, 0, 45, 85), (std::vector<int>{1, 2}));
+  StatusOr<Clip> lv = decode_stream_level(bytes.data(), bytes.size(), 2, 3, 100);
+  ASSERT_TRUE(lv.ok()) << lv.status().message();
+  ASSERT_EQ(lv->frames, 25);  // frames 4, 8, ..., 100
+  EXPECT_DOUBLE_EQ(lv->frame_time, clip.frame_time * 4);
+  const std::size_t c = static_cast<std::size_t>(clip.channel_count());
+  EXPECT_EQ(0, std::memcmp(lv->frame(0), clip.frame(4), c * sizeof(double)));
+  EXPECT_EQ(0, std::memcmp(lv->frame(24), clip.frame(100), c * sizeof(double)));
+  EXPECT_FALSE(decode_stream_level(bytes.data(), bytes.size(), 2, 5, 7).ok());
+  EXPECT_FALSE(decode_stream_level(bytes.data(), bytes.size(), 7, 0, 100).ok());
+  StatusOr<std::vector<std::uint8_t>> pv = preview_stream(bytes.data(), bytes.size(), 1);
+  ASSERT_TRUE(pv.ok()) << pv.status().message();
+  StatusOr<Clip> back = decode_stream(pv->data(), pv->size());
+  ASSERT_TRUE(back.ok());
+  ASSERT_EQ(back->frames, 51);
+  EXPECT_EQ(0, std::memcmp(back->frame(50), clip.frame(100), c * sizeof(double)));
+}
+
 TEST(BadStreams, TruncationAndBitFlipsFailWithAnOffset) {
   Clip clip = synth_clip(SynthStyle::kCmu, SynthAction::kWalk, 60);
   std::vector<std::uint8_t> bytes = encode_or_die(clip, lossless());

@@ -53,6 +53,19 @@ struct EncodeReport {
 StatusOr<std::vector<std::uint8_t>> encode_clip(const Clip& clip, const EncodeOptions& options,
                                                 EncodeReport* report = nullptr);
 
+// One entry of a stream's chunk index: the unit a reader fetches. A chunk
+// holds one segment of frames; in progressive codecs one wavelet level of it
+// (`level` K holds the approximation band of a K-level transform, level l < K
+// the detail band that refines level l + 1 to level l). Chunks of non-progressive
+// codecs have level 0.
+struct ChunkInfo {
+  int first_frame = 0;
+  int frames = 0;
+  int level = 0;
+  std::size_t offset = 0;  // from the start of the stream
+  std::size_t size = 0;
+};
+
 struct StreamInfo {
   CodecId codec = CodecId::kSpblf;
   CodingMode mode = CodingMode::kLossless;
@@ -67,7 +80,8 @@ struct StreamInfo {
   double shell = 0.0;
   double lambda = 0.0;
   int levels = 0;
-  std::vector<std::size_t> level_bytes;  // bytes a decode at level L reads (progressive codecs)
+  std::vector<std::size_t> level_bytes;  // [0..max(levels,0)]: stream bytes a decode at level L reads
+  std::vector<ChunkInfo> chunks;         // in stream order
   PositionRule position_rule = PositionRule::kAdd;
   Skeleton skeleton;
 };
@@ -92,6 +106,30 @@ StatusOr<Clip> decode_stream_range(const std::uint8_t* data, std::size_t size, i
 // covering segments.
 StatusOr<std::vector<Eigen::Vector3d>> decode_trajectory(const std::uint8_t* data, std::size_t size, int node, int from,
                                                          int to);
+
+// The chunks (indices into info.chunks) a decode at `level` of frames
+// [from, to] reads. Together with the header (info.header_bytes), these are
+// all the bytes that decode_stream_level needs: the other chunks' bytes may be
+// absent (any content) in the buffer passed to it.
+std::vector<int> needed_chunks(const StreamInfo& info, int level, int from, int to);
+
+// Decodes at wavelet level `level` (0 = full rate): the frames f = k x 2^level
+// of [from, to] (0-based, inclusive, in the clip's own frame numbers), as a
+// clip with frame time x 2^level. Progressive codecs (FKBC, DWT) read their
+// approximation band and the detail bands above `level` only; the others
+// decode the covering segments and keep every 2^level-th frame.
+// `level` in 0..max_preview_level(info).
+StatusOr<Clip> decode_stream_level(const std::uint8_t* data, std::size_t size, int level, int from, int to);
+
+// The highest level decode_stream_level accepts: the stream's wavelet level
+// count for progressive codecs, otherwise floor(log2 frames).
+int max_preview_level(const StreamInfo& info);
+
+// A stream of the clip at 1/2^level of the frame rate (frames 0, 2^level, ...).
+// Progressive codecs: the header rewritten and the chunks above `level`
+// copied (no decoding). Others: decoded, subsampled and encoded again with the
+// same codec (lossless streams losslessly, others at the stream's step).
+StatusOr<std::vector<std::uint8_t>> preview_stream(const std::uint8_t* data, std::size_t size, int level);
 
 // "spblf", "ikbp", ... and back.
 const char* codec_name(CodecId codec);

@@ -115,7 +115,39 @@ StatusOr<StreamInfo> read_stream_info(const std::uint8_t* data, std::size_t size
   info.levels = h.levels;
   info.position_rule = h.position_rule;
   info.skeleton = std::move(h.skeleton);
+  for (const stream::ChunkEntry& c : h.chunks) {
+    ChunkInfo ci;
+    ci.first_frame = static_cast<int>(c.first_frame);
+    ci.frames = static_cast<int>(c.frames);
+    ci.level = c.level;
+    ci.offset = static_cast<std::size_t>(c.offset);
+    ci.size = c.size;
+    info.chunks.push_back(ci);
+  }
+  for (int level = 0; level <= info.levels; ++level) {
+    std::size_t bytes = info.header_bytes;
+    for (int i : needed_chunks(info, level, 0, info.frames - 1)) bytes += info.chunks[static_cast<std::size_t>(i)].size;
+    info.level_bytes.push_back(bytes);
+  }
   return info;
+}
+
+std::vector<int> needed_chunks(const StreamInfo& info, int level, int from, int to) {
+  const int lowest = std::min(std::max(level, 0), info.levels);
+  std::vector<int> out;
+  for (std::size_t i = 0; i < info.chunks.size(); ++i) {
+    const ChunkInfo& c = info.chunks[i];
+    if (c.level < lowest || c.first_frame > to || c.first_frame + c.frames - 1 < from) continue;
+    out.push_back(static_cast<int>(i));
+  }
+  return out;
+}
+
+int max_preview_level(const StreamInfo& info) {
+  if (info.levels > 0) return info.levels;
+  int level = 0;
+  while (level < 30 && (std::int64_t{2} << level) <= info.frames) ++level;
+  return level;
 }
 
 namespace {
@@ -163,6 +195,67 @@ StatusOr<Clip> decode_stream_range(const std::uint8_t* data, std::size_t size, i
 StatusOr<Clip> decode_stream(const std::uint8_t* data, std::size_t size) {
   MOTION_ASSIGN_OR_RETURN(stream::StreamHeader h, stream::parse_stream_header(data, size));
   return decode_range(h, data, size, 0, static_cast<int>(h.frames) - 1);
+}
+
+namespace {
+
+// Frames k x 2^level of a decoded [from, to] clip, as a clip of their own.
+Clip subsample(const Clip& clip, int from, int level) {
+  const int stride = 1 << level;
+  Clip out;
+  out.skeleton = clip.skeleton;
+  out.position_rule = clip.position_rule;
+  out.frame_time = clip.frame_time * stride;
+  const std::size_t channels = static_cast<std::size_t>(clip.channel_count());
+  const int first = (from + stride - 1) / stride * stride;
+  for (int f = first; f < from + clip.frames; f += stride) {
+    const auto row = clip.values.begin() + static_cast<std::ptrdiff_t>(static_cast<std::size_t>(f - from) * channels);
+    out.values.insert(out.values.end(), row, row + static_cast<std::ptrdiff_t>(channels));
+    ++out.frames;
+  }
+  return out;
+}
+
+Status check_level(const stream::StreamHeader& h, int level) {
+  StreamInfo limits;
+  limits.levels = h.levels;
+  limits.frames = static_cast<int>(h.frames);
+  const int top = max_preview_level(limits);
+  if (level < 0 || level > top) {
+    return Status(ErrorCode::kInvalidArgument,
+                  "level " + std::to_string(level) + " is outside this stream's levels 0.." + std::to_string(top));
+  }
+  return Status();
+}
+
+}  // namespace
+
+StatusOr<Clip> decode_stream_level(const std::uint8_t* data, std::size_t size, int level, int from, int to) {
+  MOTION_ASSIGN_OR_RETURN(stream::StreamHeader h, stream::parse_stream_header(data, size));
+  MOTION_RETURN_IF_ERROR(check_range(static_cast<int>(h.frames), from, to));
+  MOTION_RETURN_IF_ERROR(check_level(h, level));
+  if (level == 0) return decode_range(h, data, size, from, to);
+  const int stride = 1 << level;
+  if ((from + stride - 1) / stride * stride > to) {
+    return Status(ErrorCode::kInvalidArgument, "frames " + std::to_string(from) + ".." + std::to_string(to) +
+                                                   " hold no frame of level " + std::to_string(level) +
+                                                   " (a multiple of " + std::to_string(stride) + ")");
+  }
+  MOTION_ASSIGN_OR_RETURN(Clip clip, decode_range(h, data, size, from, to));
+  return subsample(clip, from, level);
+}
+
+StatusOr<std::vector<std::uint8_t>> preview_stream(const std::uint8_t* data, std::size_t size, int level) {
+  MOTION_ASSIGN_OR_RETURN(stream::StreamHeader h, stream::parse_stream_header(data, size));
+  MOTION_RETURN_IF_ERROR(check_level(h, level));
+  MOTION_ASSIGN_OR_RETURN(Clip clip, decode_stream_level(data, size, level, 0, static_cast<int>(h.frames) - 1));
+  EncodeOptions o;
+  o.codec = h.codec;
+  o.mode = h.mode == CodingMode::kLossless ? CodingMode::kLossless : CodingMode::kStep;
+  o.step = h.step;
+  o.segment = static_cast<int>(h.segment_frames);
+  if (h.codec == CodecId::kIkbp) o.lambda = h.lambda;
+  return encode_clip(clip, o);
 }
 
 StatusOr<std::vector<Eigen::Vector3d>> decode_trajectory(const std::uint8_t* data, std::size_t size, int node, int from,
