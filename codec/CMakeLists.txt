@@ -26,8 +26,14 @@ add_library(motion_codec STATIC
   src/codecs/ikbp_shared.cc
   src/codecs/ikbp_encoder.cc
   src/codecs/ikbp_decoder.cc
+  src/codecs/wavelet_tracks.cc
+  src/codecs/progressive.cc
+  src/codecs/fkbc_shared.cc
+  src/codecs/fkbc_encoder.cc
+  src/codecs/dwt.cc
   src/codecs/codec_api.cc
   src/codecs/stream_decode.cc
+  src/codecs/info_json.cc
 )
 target_include_directories(motion_codec PUBLIC include PRIVATE src)
 target_link_libraries(motion_codec PUBLIC Eigen3::Eigen PRIVATE PkgConfig::ZSTD motion_warnings)

@@ -8,3 +8,20 @@ foreach(script ${MOTION_SQL_TESTS})
                    $<TARGET_FILE:motion_extension> ${script})
   set_tests_properties(sql_${name} PROPERTIES LABELS sql)
 endforeach()
+
+# The extension loaded into Python's sqlite3, on synthetic clips and a corpus clip.
+add_test(NAME sql_python_load
+         COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/tests/sql/python_load_test.py
+                 $<TARGET_FILE:motion_extension> $<TARGET_FILE:motion> ${MOTION_CORPUS_DIR})
+set_tests_properties(sql_python_load PROPERTIES LABELS sql TIMEOUT 900)
+
+# The Node example (better-sqlite3), skipped (exit 77) until scripts/setup has
+# run `npm install` in examples/node.
+find_program(NODE_EXECUTABLE node)
+if(NODE_EXECUTABLE)
+  add_test(NAME sql_node_example
+           COMMAND ${NODE_EXECUTABLE} ${PROJECT_SOURCE_DIR}/examples/node/example.js $<TARGET_FILE:motion_extension>)
+else()
+  add_test(NAME sql_node_example COMMAND /usr/bin/python3 -c "print('skip: node not found'); raise SystemExit(77)")
+endif()
+set_tests_properties(sql_node_example PROPERTIES LABELS sql SKIP_RETURN_CODE 77)

@@ -11,5 +11,18 @@ add_executable(motion
   motion/cmd_decode.cc
   motion/cmd_trajectory.cc
   motion/cmd_bench.cc
+  # The library commands (docs/library.md): SQLite with the extension loaded.
+  motion/cmd_import.cc
+  motion/cmd_ls.cc
+  motion/cmd_export.cc
+  motion/library_db.cc
+  motion/library_import.cc
+  motion/library_progress.cc
+  motion/library_counting_vfs.cc
+  motion/bench_library.cc
 )
-target_link_libraries(motion PRIVATE motion_codec motion_warnings Threads::Threads)
+target_link_libraries(motion PRIVATE motion_codec motion_warnings Threads::Threads PkgConfig::SQLITE3)
+# extension/shared/: what the CLI shares with the extension (the content hash).
+target_include_directories(motion PRIVATE ${PROJECT_SOURCE_DIR}/extension)
+# import and export load build/lib/motion.so.
+add_dependencies(motion motion_extension)

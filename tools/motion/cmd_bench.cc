@@ -11,6 +11,7 @@
 #include <sstream>
 
 #include "cli.h"
+#include "library_db.h"
 #include "motion/kinematics.h"
 #include "motion/metrics.h"
 
@@ -199,7 +200,8 @@ int run_bench(const Args& args) {
   if (!files.ok()) return fail(files.status());
   if (kind == "rd") return bench_rd(args, *files);
   if (kind == "archive") return bench_archive(args, *files);
-  return fail(Status(ErrorCode::kInvalidArgument, "unknown bench '" + kind + "' (rd or archive)"));
+  if (kind == "library") return bench_library(args, *files);
+  return fail(Status(ErrorCode::kInvalidArgument, "unknown bench '" + kind + "' (rd, archive or library)"));
 }
 
 }  // namespace motion::cli

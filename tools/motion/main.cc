@@ -4,6 +4,7 @@
 #include <iostream>
 
 #include "cli.h"
+#include "library_db.h"
 #include "motion/version.h"
 
 namespace {
@@ -20,15 +21,27 @@ const Command kCommands[] = {
     {"compare", "motion compare A.bvh B.bvh [--shell D] [--position-rule replace|add]", {"--position-rule", "--shell"}, {}, 2, 2,
      motion::cli::run_compare},
     {"encode",
-     "motion encode IN.bvh OUT.mot [--codec ikbp|spblf] [--lossless | --max-error E | --step S] [--segment N] "
-     "[--lambda L] [--shell D] [--position-rule replace|add]",
-     {"--codec", "--max-error", "--step", "--segment", "--lambda", "--shell", "--position-rule"}, {"--lossless"}, 2, 2,
+     "motion encode IN.bvh OUT.mot [--codec ikbp|fkbc|spblf|ibkf|dwt] [--lossless | --max-error E | --step S] "
+     "[--segment N] [--lambda L] [--shell D] [--levels K] [--roi-joints a,b,...] [--roi-frames 10-40,100-120] "
+     "[--no-fk-compensation] [--position-rule replace|add]",
+     {"--codec", "--max-error", "--step", "--segment", "--lambda", "--shell", "--levels", "--roi-joints", "--roi-frames",
+      "--position-rule"},
+     {"--lossless", "--no-fk-compensation"}, 2, 2,
      motion::cli::run_encode},
-    {"decode", "motion decode IN.mot OUT.bvh [--from A] [--to B]", {"--from", "--to"}, {}, 2, 2, motion::cli::run_decode},
+    {"decode", "motion decode IN.mot OUT.bvh [--from A] [--to B] [--level L]", {"--from", "--to", "--level"}, {}, 2, 2,
+     motion::cli::run_decode},
     {"trajectory", "motion trajectory IN.mot JOINT [--from A] [--to B]", {"--from", "--to"}, {}, 2, 2,
      motion::cli::run_trajectory},
+    {"import",
+     "motion import DB PATH... [--codec C] [--lossless | --max-error E | --step S] [--segment N] [--jobs N] "
+     "[--table T]",
+     {"--codec", "--max-error", "--step", "--segment", "--jobs", "--table"}, {"--lossless"}, 2, 100000,
+     motion::cli::run_import},
+    {"ls", "motion ls DB [--table T]", {"--table"}, {}, 1, 1, motion::cli::run_ls},
+    {"export", "motion export DB NAME OUT.bvh [--from A] [--to B] [--level L] [--table T]",
+     {"--from", "--to", "--level", "--table"}, {}, 3, 3, motion::cli::run_export},
     {"bench",
-     "motion bench rd|archive PATH... [--codec ikbp,spblf] [--steps S,...] [--max-errors E,...] "
+     "motion bench rd|archive|library PATH... [--codec ikbp,spblf] [--steps S,...] [--max-errors E,...] "
      "[--position-rule replace|add]",
      {"--codec", "--steps", "--max-errors", "--position-rule"}, {}, 2, 100000, motion::cli::run_bench},
     {"demo", "motion demo [DIR]", {}, {}, 0, 1, motion::cli::run_demo},

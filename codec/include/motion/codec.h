@@ -11,6 +11,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <Eigen/Core>
@@ -34,7 +35,19 @@ struct EncodeOptions {
   double shell = -1.0;     // kMaxError: virtual point distance; < 0: kDefaultShellFraction x height
   int segment = 0;         // frames per segment (intra frame every N); 0: the codec's default
   double lambda = -1.0;    // IKBP damping; < 0: the default
+  // FKBC and DWT:
+  int levels = -1;         // wavelet levels K (0..8); < 0: the default (kDefaultWaveletLevels)
+  std::vector<std::string> roi_joints;             // FKBC: constraint joints (node names, End Sites as "<joint>_end")
+  std::vector<std::pair<int, int>> roi_frames;     // FKBC: constraint frames, inclusive 0-based ranges
+  bool fk_compensation = true;                     // FKBC: off only for the ablation
 };
+
+// Default wavelet levels of FKBC and DWT, and their default segment length
+// (a multiple of 2^levels, so that every level's frames are k x 2^level).
+inline constexpr int kDefaultWaveletLevels = 4;
+inline constexpr int kDefaultWaveletSegment = 256;
+// ROI max-shift of FKBC: constraint coefficients get steps 2^-shift finer.
+inline constexpr int kRoiShift = 2;
 
 struct EncodeReport {
   std::size_t bytes = 0;

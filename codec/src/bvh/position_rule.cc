@@ -11,21 +11,22 @@ PositionRule detect_position_rule(const Clip& clip) {
   const double* row = clip.frame(0);
   int with_position = 0;
   int repeating = 0;
+  // A joint repeats its OFFSET when its frame-0 position channels lie nearer
+  // the OFFSET than the origin (robust to a lossy decode's small errors);
+  // joints at a zero OFFSET read the same under both rules and say nothing.
   for (const Node& n : sk.nodes) {
-    if (n.parent < 0 || n.is_end_site) continue;
+    if (n.parent < 0 || n.is_end_site || !(n.offset.norm() > 0)) continue;
     bool has = false;
-    bool repeats = true;
+    Eigen::Vector3d p = n.offset;
     for (std::size_t i = 0; i < n.channels.size(); ++i) {
       Channel c = n.channels[i];
       if (!is_position(c)) continue;
       has = true;
-      double off = n.offset[channel_axis(c)];
-      double v = row[n.first_channel + static_cast<int>(i)];
-      if (!(std::fabs(v - off) <= 1e-3 * (1.0 + std::fabs(off)))) repeats = false;
+      p[channel_axis(c)] = row[n.first_channel + static_cast<int>(i)];
     }
     if (has) {
       ++with_position;
-      if (repeats) ++repeating;
+      if ((p - n.offset).norm() < p.norm()) ++repeating;
     }
   }
   // No evidence (only roots carry positions): "add", under which a root's OFFSET

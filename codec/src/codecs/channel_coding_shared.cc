@@ -118,8 +118,7 @@ double triple_prediction(const ChannelSetup& setup, const std::vector<std::optio
   return predictors[static_cast<std::size_t>(ti)]->predict(k, decoded);
 }
 
-std::uint32_t values_checksum(const double* rows, int frames, int channels, int stride) {
-  std::uint32_t crc = 0;
+std::uint32_t values_checksum(const double* rows, int frames, int channels, int stride, std::uint32_t crc) {
   std::uint8_t buf[8];
   for (int f = 0; f < frames; ++f) {
     for (int c = 0; c < channels; ++c) {

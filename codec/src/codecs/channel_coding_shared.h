@@ -89,7 +89,8 @@ struct ChannelModels {
 // Decoded-value checksum that ends every channel chunk: CRC-32C of the
 // segment's decoded doubles (little-endian), so a decoder whose arithmetic
 // differs from the encoder's fails instead of returning wrong values.
-std::uint32_t values_checksum(const double* rows, int frames, int channels, int stride);
+// `crc` continues an earlier checksum.
+std::uint32_t values_checksum(const double* rows, int frames, int channels, int stride, std::uint32_t crc = 0);
 
 // A chunk: the u32 checksum of its decoded values, then the coded bytes.
 std::vector<std::uint8_t> with_checksum(std::uint32_t crc, const std::vector<std::uint8_t>& coded);

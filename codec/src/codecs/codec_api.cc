@@ -5,6 +5,7 @@
 #include <cstring>
 #include <optional>
 
+#include "codecs/fkbc.h"
 #include "codecs/ikbp.h"
 #include "entropy/symbol_entropy.h"
 #include "motion/codec.h"
@@ -22,12 +23,20 @@ struct Trial {
   codecs::SymbolLog log;
 };
 
-StatusOr<Trial> encode_once(const Clip& clip, const stream::StreamHeader& header,
+// What an encode needs beyond the header.
+struct Extras {
+  codecs::RoiSpec roi;
+  bool fk_compensation = true;
+};
+
+StatusOr<Trial> encode_once(const Clip& clip, const stream::StreamHeader& header, const Extras& extras,
                             const std::vector<int>* exponents = nullptr) {
   StatusOr<codecs::EncodedStream> enc = Status(ErrorCode::kUnsupported, "");
   switch (header.codec) {
     case CodecId::kSpblf: enc = codecs::encode_spblf(clip, header, exponents); break;
     case CodecId::kIkbp: enc = codecs::encode_ikbp(clip, header, exponents); break;
+    case CodecId::kFkbc: enc = codecs::encode_fkbc(clip, header, extras.roi, extras.fk_compensation, exponents); break;
+    case CodecId::kDwt: enc = codecs::encode_dwt(clip, header, exponents); break;
     default:
       return Status(ErrorCode::kUnsupported, std::string("codec '") + codec_name(header.codec) + "' is not implemented yet");
   }
@@ -51,7 +60,34 @@ Status check_options(const Clip& clip, const EncodeOptions& o) {
   if (o.segment < 0 || o.segment > static_cast<int>(stream::kMaxFrames)) {
     return Status(ErrorCode::kInvalidArgument, "--segment must be a positive frame count");
   }
+  const bool wavelet = o.codec == CodecId::kFkbc || o.codec == CodecId::kDwt;
+  if (o.levels > 8 || (o.levels >= 0 && !wavelet)) {
+    return Status(ErrorCode::kInvalidArgument, wavelet ? "--levels must be 0..8" : "--levels applies to the fkbc and dwt codecs");
+  }
+  if ((!o.roi_joints.empty() || !o.roi_frames.empty()) && o.codec != CodecId::kFkbc) {
+    return Status(ErrorCode::kInvalidArgument, "--roi-joints and --roi-frames apply to the fkbc codec");
+  }
+  for (const auto& [a, b] : o.roi_frames) {
+    if (a < 0 || b < a || b >= clip.frames) {
+      return Status(ErrorCode::kInvalidArgument, "ROI frames " + std::to_string(a) + "-" + std::to_string(b) +
+                                                     " are not a range within the clip's frames 0.." +
+                                                     std::to_string(clip.frames - 1));
+    }
+  }
   return Status();
+}
+
+StatusOr<Extras> resolve_extras(const Clip& clip, const EncodeOptions& o) {
+  Extras e;
+  e.fk_compensation = o.fk_compensation;
+  for (const std::string& name : o.roi_joints) {
+    const int node = clip.skeleton.find(name);
+    if (node < 0) return Status(ErrorCode::kInvalidArgument, "--roi-joints: no joint named '" + name + "'");
+    e.roi.nodes.push_back(node);
+  }
+  e.roi.frames = o.roi_frames;
+  if (!e.roi.nodes.empty() || !e.roi.frames.empty()) e.roi.shift = kRoiShift;
+  return e;
 }
 
 double entropy_bits(const codecs::SymbolLog& log) {
@@ -61,8 +97,12 @@ double entropy_bits(const codecs::SymbolLog& log) {
 }
 
 codecs::StepPlan step_plan(const Clip& clip, const stream::StreamHeader& h) {
-  if (h.codec == CodecId::kIkbp) return codecs::ikbp_step_plan(clip, h.shell, h.lambda);
-  return codecs::spblf_step_plan(clip.skeleton, h.shell);
+  switch (h.codec) {
+    case CodecId::kIkbp: return codecs::ikbp_step_plan(clip, h.shell, h.lambda);
+    case CodecId::kFkbc: return codecs::fkbc_step_plan(clip, h.shell);
+    case CodecId::kDwt: return codecs::dwt_step_plan(clip);
+    default: return codecs::spblf_step_plan(clip.skeleton, h.shell);
+  }
 }
 
 // The max-error search. Each round encodes, decodes what it wrote and measures
@@ -71,8 +111,8 @@ codecs::StepPlan step_plan(const Clip& clip, const stream::StreamHeader& h) {
 // rounds the base step is scaled by the margin, and the values whose subtree
 // shows less than half the worst error get a coarser step (those near it a finer one), so that the error
 // budget is spread over the skeleton instead of set by its worst joint.
-StatusOr<std::optional<Trial>> search_max_error(const Clip& clip, stream::StreamHeader header, double scale,
-                                                int* attempts) {
+StatusOr<std::optional<Trial>> search_max_error(const Clip& clip, stream::StreamHeader header, const Extras& extras,
+                                                double scale, int* attempts) {
   const double bound = header.max_error;
   codecs::StepPlan plan = step_plan(clip, header);
   const Skeleton& sk = clip.skeleton;
@@ -81,7 +121,7 @@ StatusOr<std::optional<Trial>> search_max_error(const Clip& clip, stream::Stream
   int since_best = 0;
   for (*attempts = 1; *attempts <= kMaxErrorRounds; ++*attempts) {
     header.step = step;
-    MOTION_ASSIGN_OR_RETURN(Trial t, encode_once(clip, header, &plan.exponents));
+    MOTION_ASSIGN_OR_RETURN(Trial t, encode_once(clip, header, extras, &plan.exponents));
     MOTION_ASSIGN_OR_RETURN(Clip back, decode_stream(t.bytes.data(), t.bytes.size()));
     MOTION_ASSIGN_OR_RETURN(ErrorReport err, compare_clips(clip, back, header.shell));
     const double worst = std::max(err.max_position_error, err.max_shell_error);
@@ -127,7 +167,19 @@ StatusOr<std::vector<std::uint8_t>> encode_clip(const Clip& clip, const EncodeOp
   header.position_rule = clip.position_rule;
   header.frames = static_cast<std::uint32_t>(clip.frames);
   header.frame_time = clip.frame_time;
-  header.segment_frames = static_cast<std::uint32_t>(options.segment > 0 ? options.segment : kDefaultSegment);
+  const bool wavelet = (options.codec == CodecId::kFkbc || options.codec == CodecId::kDwt) &&
+                       options.mode != CodingMode::kLossless;
+  header.segment_frames = static_cast<std::uint32_t>(
+      options.segment > 0 ? options.segment : wavelet ? kDefaultWaveletSegment : kDefaultSegment);
+  if (wavelet) {
+    header.levels = static_cast<std::uint8_t>(options.levels >= 0 ? options.levels : kDefaultWaveletLevels);
+    if (header.segment_frames % (1u << header.levels) != 0) {
+      return Status(ErrorCode::kInvalidArgument, "--segment " + std::to_string(header.segment_frames) +
+                                                     " must be a multiple of 2^levels = " +
+                                                     std::to_string(1u << header.levels));
+    }
+  }
+  MOTION_ASSIGN_OR_RETURN(const Extras extras, resolve_extras(clip, options));
   header.skeleton = clip.skeleton;
   header.shell = options.mode == CodingMode::kMaxError ? (options.shell >= 0 ? options.shell : kDefaultShellFraction * scale) : 0.0;
   if (options.codec == CodecId::kIkbp) {
@@ -137,19 +189,21 @@ StatusOr<std::vector<std::uint8_t>> encode_clip(const Clip& clip, const EncodeOp
   StatusOr<Trial> trial = Status(ErrorCode::kUnsupported, "");
   int attempts = 1;
   if (options.mode == CodingMode::kLossless) {
-    trial = encode_once(clip, header);
+    trial = encode_once(clip, header, extras);
   } else if (options.mode == CodingMode::kStep) {
     header.step = options.step;
-    trial = encode_once(clip, header);
+    trial = encode_once(clip, header, extras);
   } else {
     header.max_error = options.max_error > 0 ? options.max_error : kDefaultMaxErrorFraction * scale;
-    MOTION_ASSIGN_OR_RETURN(std::optional<Trial> best, search_max_error(clip, header, scale, &attempts));
+    MOTION_ASSIGN_OR_RETURN(std::optional<Trial> best, search_max_error(clip, header, extras, scale, &attempts));
     // Lossless meets every bound: it is the stream when no quantised one held,
     // or when it is the smaller (smooth synthetic clips printed to few digits).
     stream::StreamHeader exact = header;
     exact.mode = CodingMode::kLossless;
     exact.step = 0;
-    trial = encode_once(clip, exact);
+    exact.levels = 0;
+    exact.segment_frames = static_cast<std::uint32_t>(options.segment > 0 ? options.segment : kDefaultSegment);
+    trial = encode_once(clip, exact, extras);
     if (trial.ok() && best && best->bytes.size() < trial->bytes.size()) trial = std::move(*best);
   }
   if (!trial.ok()) return trial.status();

@@ -37,23 +37,14 @@ class EncoderIO : public ResidualIO {
         return;
       }
     }
-    // Only where the child sits along the link (its translation t_c within 3
-    // degrees of u0): W_j t_c must point from the decoded joint at the true
-    // child, and W_j u0 differs from W_j t_c by W_j (u0 - t_c/|t_c|), taken at
-    // the true rotation (exact to first order in that small angle).
-    const Eigen::Vector3d t = decoded_translation(m_, decoded, frame, spec.primary_child);
-    if (!(t.norm() > 0) || t.normalized().cross(spec.u0).norm() > 0.05) return;
-    const std::vector<Transform>& w = world_[static_cast<std::size_t>(first_ + frame)];
-    const Eigen::Vector3d from = decoded_place(m_, decoded, frame, spec.node).position;
-    const Eigen::Vector3d to = w[static_cast<std::size_t>(spec.primary_child)].translation - from;
-    if (!(to.norm() > 0)) return;
-    const Eigen::Vector3d d =
-        to.normalized() + w[static_cast<std::size_t>(spec.node)].rotation * (spec.u0 - t.normalized());
-    if (!(d.norm() > 0)) return;
-    has_aim_[static_cast<std::size_t>(joint)] = true;
     double theta = 0.0;
     double phi = 0.0;
-    direction_angles(d.normalized(), spec.pole_axis, target_.at(first_ + frame, joint)[1], &theta, &phi);
+    if (!aim_link(spec, decoded_place(m_, decoded, frame, spec.node).position,
+                  decoded_translation(m_, decoded, frame, spec.primary_child),
+                  world_[static_cast<std::size_t>(first_ + frame)], target_.at(first_ + frame, joint)[1], &theta, &phi)) {
+      return;
+    }
+    has_aim_[static_cast<std::size_t>(joint)] = true;
     aimed_[static_cast<std::size_t>(joint)] = Eigen::Vector2d(theta, phi);
   }
 
@@ -131,25 +122,7 @@ class EncoderIO : public ResidualIO {
 
 StepPlan ikbp_step_plan(const Clip& clip, double shell, double lambda) {
   const IkbpModel model = make_ikbp_model(clip.skeleton, choose_angle_layout(clip), clip.position_rule, lambda);
-  StepPlan plan;
-  plan.exponents = ikbp_default_exponents(model, shell);
-  for (const IkbpTrack& t : model.tracks) {
-    int owner = 0;
-    if (t.kind == kTrackTip) {
-      owner = model.tips[static_cast<std::size_t>(t.tip)];
-    } else if (t.kind == kTrackPosition) {
-      const int channel = model.position_channels[static_cast<std::size_t>(t.position)];
-      for (const Node& n : clip.skeleton.nodes) {
-        if (channel >= n.first_channel && channel < n.first_channel + static_cast<int>(n.channels.size())) {
-          owner = static_cast<int>(&n - clip.skeleton.nodes.data());
-        }
-      }
-    } else {
-      owner = model.layout.joints[static_cast<std::size_t>(t.joint)].node;
-    }
-    plan.owners.push_back(owner);
-  }
-  return plan;
+  return StepPlan{ikbp_default_exponents(model, shell), track_owners(model)};
 }
 
 StatusOr<EncodedStream> encode_ikbp(const Clip& clip, stream::StreamHeader header, const std::vector<int>* given) {

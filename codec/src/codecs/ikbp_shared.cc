@@ -132,6 +132,27 @@ std::vector<int> ikbp_default_exponents(const IkbpModel& m, double shell) {
   return e;
 }
 
+std::vector<int> track_owners(const IkbpModel& m) {
+  std::vector<int> owners;
+  for (const IkbpTrack& t : m.tracks) {
+    int owner = 0;
+    if (t.kind == kTrackTip) {
+      owner = m.tips[at(t.tip)];
+    } else if (t.kind == kTrackPosition) {
+      const int channel = m.position_channels[at(t.position)];
+      for (const Node& n : m.skeleton.nodes) {
+        if (channel >= n.first_channel && channel < n.first_channel + static_cast<int>(n.channels.size())) {
+          owner = static_cast<int>(&n - m.skeleton.nodes.data());
+        }
+      }
+    } else {
+      owner = m.layout.joints[at(t.joint)].node;
+    }
+    owners.push_back(owner);
+  }
+  return owners;
+}
+
 std::vector<double> ikbp_steps(const IkbpModel& m, double base, const std::vector<int>& exponents) {
   const double ref = reference_arm(m.skeleton, node_reaches(m.skeleton));
   const double radians = std::numbers::pi / 180.0;
@@ -146,23 +167,22 @@ std::vector<double> ikbp_steps(const IkbpModel& m, double base, const std::vecto
   return steps;
 }
 
-std::vector<std::uint8_t> write_ikbp_params(const IkbpModel& m, const std::vector<int>& exponents) {
-  stream::ByteWriter w;
-  w.varint(m.layout.joints.size());
-  for (const JointAngleSpec& s : m.layout.joints) {
+void write_angle_layout(stream::ByteWriter& w, const AngleLayout& layout) {
+  w.varint(layout.joints.size());
+  for (const JointAngleSpec& s : layout.joints) {
     w.u8(static_cast<std::uint8_t>(s.kind));
     w.varint(static_cast<std::uint64_t>(s.primary_child + 1));
     w.u8(static_cast<std::uint8_t>(s.pole_axis));
   }
-  w.varint(exponents.size());
-  for (int e : exponents) w.u8(static_cast<std::uint8_t>(static_cast<std::int8_t>(std::clamp(e, -127, 127))));
-  return w.take();
 }
 
-Status read_ikbp_params(const Skeleton& sk, const std::vector<std::uint8_t>& params, AngleLayout* layout,
-                        std::vector<int>* exponents) {
-  stream::ByteReader r(params.data(), params.size(), 0);
-  auto bad = [](const std::string& what) { return Status(ErrorCode::kCorrupt, "IKBP parameters: " + what); };
+void write_exponents(stream::ByteWriter& w, const std::vector<int>& exponents) {
+  w.varint(exponents.size());
+  for (int e : exponents) w.u8(static_cast<std::uint8_t>(static_cast<std::int8_t>(std::clamp(e, -127, 127))));
+}
+
+Status read_angle_layout(const Skeleton& sk, stream::ByteReader& r, AngleLayout* layout) {
+  auto bad = [](const std::string& what) { return Status(ErrorCode::kCorrupt, "angle layout: " + what); };
   const std::uint64_t joints = r.varint();
   if (!r.ok() || joints != static_cast<std::uint64_t>(sk.joint_count())) return bad("joint count does not match the skeleton");
   layout->joints.clear();
@@ -175,13 +195,11 @@ Status read_ikbp_params(const Skeleton& sk, const std::vector<std::uint8_t>& par
     const std::uint64_t child = r.varint();
     s.pole_axis = r.u8();
     if (!r.ok()) return bad(r.status().message());
-    int axes[3] = {0, 0, 0};
     bool seen[3] = {false, false, false};
     bool distinct = true;
     for (Channel c : n.channels) {
       if (!is_rotation(c)) continue;
       const int a = channel_axis(c);
-      if (s.rotation_channels < 3) axes[s.rotation_channels] = a;
       distinct = distinct && !seen[a];
       seen[a] = true;
       ++s.rotation_channels;
@@ -198,13 +216,31 @@ Status read_ikbp_params(const Skeleton& sk, const std::vector<std::uint8_t>& par
       }
       s.u0 = sk.nodes[at(s.primary_child)].offset.normalized();
     }
-    (void)axes;
     layout->joints.push_back(s);
   }
-  const std::uint64_t count = r.count(params.size(), "track count");
+  return Status();
+}
+
+Status read_exponents(stream::ByteReader& r, std::vector<int>* exponents) {
+  const std::uint64_t count = r.count(r.remaining(), "track count");
   exponents->clear();
   for (std::uint64_t i = 0; i < count; ++i) exponents->push_back(static_cast<std::int8_t>(r.u8()));
-  if (!r.ok()) return bad(r.status().message());
+  return r.ok() ? Status() : r.status();
+}
+
+std::vector<std::uint8_t> write_ikbp_params(const IkbpModel& m, const std::vector<int>& exponents) {
+  stream::ByteWriter w;
+  write_angle_layout(w, m.layout);
+  write_exponents(w, exponents);
+  return w.take();
+}
+
+Status read_ikbp_params(const Skeleton& sk, const std::vector<std::uint8_t>& params, AngleLayout* layout,
+                        std::vector<int>* exponents) {
+  stream::ByteReader r(params.data(), params.size(), 0);
+  Status st = read_angle_layout(sk, r, layout);
+  if (st.ok()) st = read_exponents(r, exponents);
+  if (!st.ok()) return Status(ErrorCode::kCorrupt, "IKBP parameters: " + st.message());
   return Status();
 }
 
@@ -263,6 +299,17 @@ DecodedPlace decoded_place(const IkbpModel& m, const ConvertedClip& decoded, int
   }
   place.parent_rotation = w;
   return place;
+}
+
+bool aim_link(const JointAngleSpec& spec, const Eigen::Vector3d& from, const Eigen::Vector3d& t,
+              const std::vector<Transform>& world, double prev_phi, double* theta, double* phi) {
+  if (!(t.norm() > 0) || t.normalized().cross(spec.u0).norm() > 0.05) return false;
+  const Eigen::Vector3d to = world[at(spec.primary_child)].translation - from;
+  if (!(to.norm() > 0)) return false;
+  const Eigen::Vector3d d = to.normalized() + world[at(spec.node)].rotation * (spec.u0 - t.normalized());
+  if (!(d.norm() > 0)) return false;
+  direction_angles(d.normalized(), spec.pole_axis, prev_phi, theta, phi);
+  return true;
 }
 
 std::uint32_t converted_checksum(const ConvertedClip& c) {

@@ -30,8 +30,11 @@
 #include "entropy/range_decoder.h"
 #include "entropy/residual_model.h"
 #include "motion/converted_angles.h"
+#include "motion/kinematics.h"
 #include "motion/skeleton.h"
 #include "motion/status.h"
+#include "stream/byte_reader.h"
+#include "stream/byte_writer.h"
 
 namespace motion::codecs {
 
@@ -76,8 +79,19 @@ IkbpModel make_ikbp_model(const Skeleton& sk, const AngleLayout& layout, Positio
 // Default per-track step exponents (step = unit * 2^(e / 4)).
 std::vector<int> ikbp_default_exponents(const IkbpModel& model, double shell);
 
+// The node whose subtree shows each track's error first (StepPlan::owners).
+std::vector<int> track_owners(const IkbpModel& model);
+
 // The step of each track from the base step and exponents (radians for angles).
 std::vector<double> ikbp_steps(const IkbpModel& model, double base_step, const std::vector<int>& exponents);
+
+// The angle layout (per joint: kind, primary child + 1, pole) and per-track
+// step exponents (count, then one signed byte each), as the IKBP and FKBC
+// parameter blocks hold them.
+void write_angle_layout(stream::ByteWriter& w, const AngleLayout& layout);
+Status read_angle_layout(const Skeleton& sk, stream::ByteReader& r, AngleLayout* layout);
+void write_exponents(stream::ByteWriter& w, const std::vector<int>& exponents);
+Status read_exponents(stream::ByteReader& r, std::vector<int>* exponents);
 
 // Parameter block: angle layout (per joint: kind, primary child + 1, pole) and exponents.
 std::vector<std::uint8_t> write_ikbp_params(const IkbpModel& model, const std::vector<int>& exponents);
@@ -111,6 +125,17 @@ DecodedPlace decoded_place(const IkbpModel& m, const ConvertedClip& decoded, int
 
 // The local translation of `node` in frame f (OFFSET and decoded position channels).
 Eigen::Vector3d decoded_translation(const IkbpModel& m, const ConvertedClip& decoded, int f, int node);
+
+// Forward-kinematics compensation (paper Fig. 3): the (theta, phi) that point
+// swing-twist joint `spec`'s link from its decoded position `from` at its
+// primary child's true position (`world`: the frame's true world transforms),
+// phi unwrapped near `prev_phi`; `t` is the child's decoded local translation.
+// Only where the child sits along the link (t within 3 degrees of u0): W_j t
+// must point at the true child, and W_j u0 differs from W_j t by
+// W_j (u0 - t/|t|), taken at the true rotation (exact to first order in that
+// small angle). False where it does not apply (then code the true angles).
+bool aim_link(const JointAngleSpec& spec, const Eigen::Vector3d& from, const Eigen::Vector3d& t,
+              const std::vector<Transform>& world, double prev_phi, double* theta, double* phi);
 
 // Runs the closed loop over one segment of `frames` frames; fills
 // `decoded` (converted angles and position channels) and the decoded tips.

@@ -1,6 +1,7 @@
 // Decoding streams: header info, whole clips, frame ranges, trajectories.
 #include <algorithm>
 
+#include "codecs/fkbc.h"
 #include "codecs/ikbp.h"
 #include "motion/codec.h"
 #include "motion/kinematics.h"
@@ -26,6 +27,18 @@ Status check_range(int frames, int from, int to) {
   return Status();
 }
 
+// Chunk `index`'s bytes, checked against the index (present, CRC).
+StatusOr<std::pair<const std::uint8_t*, std::size_t>> checked_chunk(const stream::StreamHeader& h, const std::uint8_t* data,
+                                                                    std::size_t size, std::size_t index) {
+  const stream::ChunkEntry& c = h.chunks[index];
+  if (c.offset > size) {
+    return Status(ErrorCode::kTruncated, "stream offset " + std::to_string(size) + ": truncated: chunk " +
+                                             std::to_string(index) + " starts at " + std::to_string(c.offset));
+  }
+  MOTION_RETURN_IF_ERROR(stream::verify_chunk(h, index, data + c.offset, size - static_cast<std::size_t>(c.offset)));
+  return std::pair<const std::uint8_t*, std::size_t>(data + c.offset, c.size);
+}
+
 // The chunks of level 0 that cover [from, to], each checked against its CRC.
 StatusOr<std::vector<std::size_t>> covering_chunks(const stream::StreamHeader& h, const std::uint8_t* data,
                                                    std::size_t size, int from, int to) {
@@ -35,11 +48,7 @@ StatusOr<std::vector<std::size_t>> covering_chunks(const stream::StreamHeader& h
     const int first = static_cast<int>(c.first_frame);
     const int last = first + static_cast<int>(c.frames) - 1;
     if (c.level != 0 || last < from || first > to) continue;
-    if (c.offset > size) {
-      return Status(ErrorCode::kTruncated, "stream offset " + std::to_string(size) + ": truncated: chunk " +
-                                               std::to_string(i) + " starts at " + std::to_string(c.offset));
-    }
-    MOTION_RETURN_IF_ERROR(stream::verify_chunk(h, i, data + c.offset, size - static_cast<std::size_t>(c.offset)));
+    MOTION_RETURN_IF_ERROR(checked_chunk(h, data, size, i).status());
     out.push_back(i);
   }
   return out;
@@ -62,6 +71,44 @@ StatusOr<std::vector<Eigen::Vector3d>> tip_trajectory(const stream::StreamHeader
     return Status(ErrorCode::kCorrupt, "stream offset " + std::to_string(h.header_size) + ": the chunk index does not cover the range");
   }
   return out;
+}
+
+StatusOr<codecs::ProgressiveCodec> progressive_codec(const stream::StreamHeader& h) {
+  MOTION_RETURN_IF_ERROR(codecs::check_progressive_index(h));
+  return h.codec == CodecId::kFkbc ? codecs::fkbc_codec(h) : codecs::dwt_codec(h);
+}
+
+// Frames k x 2^level of [from, to] from the segments that cover them, reading
+// the chunks of levels >= `level` only.
+StatusOr<Clip> decode_progressive(const stream::StreamHeader& h, const std::uint8_t* data, std::size_t size, int level,
+                                  int from, int to) {
+  MOTION_ASSIGN_OR_RETURN(codecs::ProgressiveCodec codec, progressive_codec(h));
+  const int stride = 1 << level;
+  const int seg = static_cast<int>(h.segment_frames);
+  Clip clip;
+  clip.skeleton = h.skeleton;
+  clip.frame_time = h.frame_time * stride;
+  clip.position_rule = h.position_rule;
+  const std::size_t channels = static_cast<std::size_t>(clip.channel_count());
+  std::vector<double> rows;
+  for (int s = from / seg; s <= to / seg; ++s) {
+    MOTION_ASSIGN_OR_RETURN(
+        std::vector<std::vector<double>> signals,
+        codecs::decode_progressive_segment(h, codec.setup, s, level, [&](int l) {
+          return checked_chunk(h, data, size, codecs::progressive_chunk(h, s, l));
+        }));
+    const int n = signals.empty() ? 0 : static_cast<int>(signals[0].size());
+    rows.assign(static_cast<std::size_t>(n) * channels, 0.0);
+    MOTION_RETURN_IF_ERROR(codec.to_rows(signals, n, rows.data()));
+    for (int k = 0; k < n; ++k) {
+      const int f = s * seg + k * stride;
+      if (f < from || f > to) continue;
+      clip.values.insert(clip.values.end(), rows.begin() + static_cast<std::ptrdiff_t>(static_cast<std::size_t>(k) * channels),
+                         rows.begin() + static_cast<std::ptrdiff_t>(static_cast<std::size_t>(k + 1) * channels));
+      ++clip.frames;
+    }
+  }
+  return clip;
 }
 
 }  // namespace
@@ -104,7 +151,8 @@ StatusOr<StreamInfo> read_stream_info(const std::uint8_t* data, std::size_t size
   info.frames = static_cast<int>(h.frames);
   info.frame_time = h.frame_time;
   info.segment_frames = static_cast<int>(h.segment_frames);
-  info.segments = static_cast<int>(h.chunks.size());
+  info.segments = static_cast<int>(std::count_if(h.chunks.begin(), h.chunks.end(),
+                                                [](const stream::ChunkEntry& c) { return c.level == 0; }));
   info.header_bytes = h.header_size;
   info.bytes = h.header_size;
   for (const stream::ChunkEntry& c : h.chunks) info.bytes += c.size;
@@ -154,6 +202,7 @@ namespace {
 
 StatusOr<Clip> decode_range(const stream::StreamHeader& h, const std::uint8_t* data, std::size_t size, int from, int to) {
   MOTION_RETURN_IF_ERROR(check_range(static_cast<int>(h.frames), from, to));
+  if (codecs::is_progressive(h)) return decode_progressive(h, data, size, 0, from, to);
   Clip clip;
   clip.skeleton = h.skeleton;
   clip.frame_time = h.frame_time;
@@ -241,6 +290,7 @@ StatusOr<Clip> decode_stream_level(const std::uint8_t* data, std::size_t size, i
                                                    " hold no frame of level " + std::to_string(level) +
                                                    " (a multiple of " + std::to_string(stride) + ")");
   }
+  if (codecs::is_progressive(h)) return decode_progressive(h, data, size, level, from, to);
   MOTION_ASSIGN_OR_RETURN(Clip clip, decode_range(h, data, size, from, to));
   return subsample(clip, from, level);
 }
@@ -248,6 +298,10 @@ StatusOr<Clip> decode_stream_level(const std::uint8_t* data, std::size_t size, i
 StatusOr<std::vector<std::uint8_t>> preview_stream(const std::uint8_t* data, std::size_t size, int level) {
   MOTION_ASSIGN_OR_RETURN(stream::StreamHeader h, stream::parse_stream_header(data, size));
   MOTION_RETURN_IF_ERROR(check_level(h, level));
+  if (codecs::is_progressive(h)) {
+    MOTION_RETURN_IF_ERROR(codecs::check_progressive_index(h));
+    return codecs::progressive_preview(h, data, size, level);
+  }
   MOTION_ASSIGN_OR_RETURN(Clip clip, decode_stream_level(data, size, level, 0, static_cast<int>(h.frames) - 1));
   EncodeOptions o;
   o.codec = h.codec;

@@ -150,11 +150,11 @@ StatusOr<StreamHeader> parse_stream_header(const std::uint8_t* data, std::size_t
     offset += c.size;
   }
   if (r.remaining() != 0) return Status(ErrorCode::kCorrupt, at(r.offset()) + "unexpected bytes after the chunk index");
-  // Level-0 chunks cover the frames once, in order; and no chunk claims more
-  // values than its bytes can carry (a coded value takes at least one binary
-  // decision, >= 0.011 bits), so no claim sizes an allocation by itself.
+  // The chunks of each level cover the frames once, in order; and no chunk
+  // claims more values than its bytes can carry (a coded value takes at least
+  // one binary decision, >= 0.011 bits), so no claim sizes an allocation by itself.
   const std::uint64_t per_frame = std::max<std::uint64_t>(1, static_cast<std::uint64_t>(h.skeleton.channel_count()));
-  std::uint32_t next = 0;
+  std::vector<std::uint32_t> next(static_cast<std::size_t>(h.levels) + 1, 0);
   for (std::size_t i = 0; i < h.chunks.size(); ++i) {
     const ChunkEntry& c = h.chunks[i];
     if (std::uint64_t{c.frames} * per_frame > 728 * std::uint64_t{c.size} + 65536) {
@@ -162,16 +162,20 @@ StatusOr<StreamHeader> parse_stream_header(const std::uint8_t* data, std::size_t
                                              std::to_string(c.frames) + " frames, more than its " + std::to_string(c.size) +
                                              " bytes can hold");
     }
-    if (c.level != 0) continue;
-    if (c.first_frame != next) {
-      return Status(ErrorCode::kCorrupt, at(header_size) + "chunk " + std::to_string(i) + " starts at frame " +
-                                             std::to_string(c.first_frame) + ", expected " + std::to_string(next));
+    std::uint32_t& n = next[c.level];
+    if (c.first_frame != n) {
+      return Status(ErrorCode::kCorrupt, at(header_size) + "chunk " + std::to_string(i) + " (level " +
+                                             std::to_string(c.level) + ") starts at frame " +
+                                             std::to_string(c.first_frame) + ", expected " + std::to_string(n));
     }
-    next = c.first_frame + c.frames;
+    n = c.first_frame + c.frames;
   }
-  if (next != h.frames) {
-    return Status(ErrorCode::kCorrupt, at(header_size) + "the chunks cover frames 0.." + std::to_string(next) +
-                                           " of " + std::to_string(h.frames));
+  for (std::size_t l = 0; l < next.size(); ++l) {
+    if (next[l] != h.frames) {
+      return Status(ErrorCode::kCorrupt, at(header_size) + "the chunks of level " + std::to_string(l) +
+                                             " cover frames 0.." + std::to_string(next[l]) + " of " +
+                                             std::to_string(h.frames));
+    }
   }
   h.header_size = header_size;
   return h;

@@ -34,7 +34,9 @@ void forward_level(double* x, int n, std::vector<double>& tmp) {
   for (int i = 0; i < n / 2; ++i) x[lows + i] = tmp[static_cast<std::size_t>(2 * i + 1)] * kK;
 }
 
-void inverse_level(double* x, int n, std::vector<double>& tmp) {
+}  // namespace
+
+void cdf97_inverse_level(double* x, int n, std::vector<double>& tmp) {
   if (n < 2) return;
   const int lows = (n + 1) / 2;
   tmp.assign(x, x + n);
@@ -45,8 +47,6 @@ void inverse_level(double* x, int n, std::vector<double>& tmp) {
   lift(x, n, 0, -kBeta);
   lift(x, n, 1, -kAlpha);
 }
-
-}  // namespace
 
 int max_levels(int n) {
   int levels = 0;
@@ -83,7 +83,7 @@ void cdf97_inverse(std::vector<double>& x, int levels) {
     len = (len + 1) / 2;
   }
   std::vector<double> tmp;
-  for (auto it = lens.rbegin(); it != lens.rend(); ++it) inverse_level(x.data(), *it, tmp);
+  for (auto it = lens.rbegin(); it != lens.rend(); ++it) cdf97_inverse_level(x.data(), *it, tmp);
 }
 
 }  // namespace motion::wavelet

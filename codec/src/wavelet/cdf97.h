@@ -24,4 +24,8 @@ void cdf97_forward(std::vector<double>& x, int levels);
 // Inverse of cdf97_forward.
 void cdf97_inverse(std::vector<double>& x, int levels);
 
+// One inverse level over x[0..n): [approx | detail] back to n samples.
+// `tmp` is scratch space.
+void cdf97_inverse_level(double* x, int n, std::vector<double>& tmp);
+
 }  // namespace motion::wavelet

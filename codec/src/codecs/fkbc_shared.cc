@@ -1,0 +1,166 @@
+// FKBC: the track model, the parameter block and the decoder's side.
+#include <algorithm>
+
+#include "codecs/fkbc.h"
+
+namespace motion::codecs {
+namespace {
+
+std::size_t at(int i) { return static_cast<std::size_t>(i); }
+
+constexpr std::uint8_t kFlagFkCompensation = 1;
+
+int track_class(int kind) {
+  switch (kind) {
+    case kTrackPosition: return 0;
+    case kTrackEuler: return 1;
+    case kTrackPsi: return 3;
+    default: return 2;
+  }
+}
+
+}  // namespace
+
+IkbpModel make_fkbc_model(const Skeleton& sk, const AngleLayout& layout, PositionRule rule) {
+  IkbpModel m = make_ikbp_model(sk, layout, rule, 0.0);
+  m.tracks.clear();
+  m.tips.clear();
+  m.last_link.clear();
+  m.derived.assign(layout.joints.size(), false);
+  for (std::size_t p = 0; p < m.position_channels.size(); ++p) m.tracks.push_back({kTrackPosition, -1, 0, static_cast<int>(p), -1});
+  for (std::size_t j = 0; j < layout.joints.size(); ++j) {
+    const JointAngleSpec& s = layout.joints[j];
+    if (s.kind == AngleKind::kEuler) {
+      for (int c = 0; c < s.rotation_channels && c < 3; ++c) m.tracks.push_back({kTrackEuler, static_cast<int>(j), c, -1, -1});
+      continue;
+    }
+    for (int c = 0; c < 3; ++c) m.tracks.push_back({c < 2 ? kTrackFree : kTrackPsi, static_cast<int>(j), c, -1, -1});
+  }
+  return m;
+}
+
+StepPlan fkbc_step_plan(const Clip& clip, double shell) {
+  const IkbpModel m = make_fkbc_model(clip.skeleton, choose_angle_layout(clip), clip.position_rule);
+  return StepPlan{ikbp_default_exponents(m, shell), track_owners(m)};
+}
+
+namespace {
+
+// ROI tracks: every track on the path from a root to each ROI node (the
+// joints' rotations and the nodes' position channels), since with FK
+// compensation a node's error is its link's plus the radial part of its
+// parent's, and so on up the chain.
+std::vector<bool> roi_tracks(const IkbpModel& m, const std::vector<int>& nodes) {
+  std::vector<bool> joint_in(m.layout.joints.size(), false);
+  std::vector<bool> channel_in(at(m.skeleton.channel_count()), false);
+  for (int n : nodes) {
+    for (int k : m.skeleton.chain_to(n)) {
+      const Node& node = m.skeleton.nodes[at(k)];
+      if (m.joint_of_node[at(k)] >= 0 && k != n) joint_in[at(m.joint_of_node[at(k)])] = true;
+      for (std::size_t c = 0; c < node.channels.size(); ++c) channel_in[at(node.first_channel) + c] = true;
+    }
+  }
+  std::vector<bool> out;
+  for (const IkbpTrack& t : m.tracks) {
+    out.push_back(t.kind == kTrackPosition ? channel_in[at(m.position_channels[at(t.position)])] : joint_in[at(t.joint)]);
+  }
+  return out;
+}
+
+}  // namespace
+
+std::vector<std::uint8_t> write_fkbc_params(const Geometry& g, const IkbpModel& m, const std::vector<int>& exponents,
+                                            const RoiSpec& roi, bool fk_compensation) {
+  stream::ByteWriter w;
+  write_geometry(w, g);
+  write_angle_layout(w, m.layout);
+  write_exponents(w, exponents);
+  w.u8(fk_compensation ? kFlagFkCompensation : 0);
+  w.u8(static_cast<std::uint8_t>(roi.shift));
+  w.varint(roi.nodes.size());
+  for (int n : roi.nodes) w.varint(static_cast<std::uint64_t>(n));
+  w.varint(roi.frames.size());
+  for (const auto& [a, b] : roi.frames) {
+    w.varint(static_cast<std::uint64_t>(a));
+    w.varint(static_cast<std::uint64_t>(b));
+  }
+  return w.take();
+}
+
+ProgressiveSetup fkbc_setup(const IkbpModel& m, const std::vector<double>& steps, const RoiSpec& roi) {
+  ProgressiveSetup setup;
+  const std::vector<bool> in_roi = roi_tracks(m, roi.nodes);
+  for (std::size_t t = 0; t < m.tracks.size(); ++t) {
+    setup.tracks.push_back(WaveletTrack{track_class(m.tracks[t].kind), steps[t], in_roi[t]});
+  }
+  setup.roi_frames = roi.frames;
+  setup.shift = roi.shift;
+  return setup;
+}
+
+StatusOr<ProgressiveCodec> fkbc_codec(const stream::StreamHeader& h) {
+  const auto bad = [](const std::string& what) { return Status(ErrorCode::kCorrupt, "FKBC parameters: " + what); };
+  stream::ByteReader r(h.params.data(), h.params.size(), 0);
+  Geometry geometry;
+  MOTION_RETURN_IF_ERROR(read_geometry(h, r, &geometry));
+  AngleLayout layout;
+  std::vector<int> exponents;
+  Status st = read_angle_layout(h.skeleton, r, &layout);
+  if (st.ok()) st = read_exponents(r, &exponents);
+  if (!st.ok()) return bad(st.message());
+  auto model = std::make_shared<IkbpModel>(make_fkbc_model(h.skeleton, layout, h.position_rule));
+  if (exponents.size() != model->tracks.size()) {
+    return bad(std::to_string(exponents.size()) + " step exponents for " + std::to_string(model->tracks.size()) + " tracks");
+  }
+  if (!(h.step > 0)) return bad("the base step must be positive");
+  RoiSpec roi;
+  (void)r.u8();  // flags
+  roi.shift = r.u8();
+  const std::uint64_t nodes = r.count(r.remaining(), "ROI node count");
+  for (std::uint64_t i = 0; i < nodes && r.ok(); ++i) roi.nodes.push_back(static_cast<int>(r.count(static_cast<std::uint64_t>(h.skeleton.node_count() - 1), "ROI node")));
+  const std::uint64_t ranges = r.count(r.remaining(), "ROI frame range count");
+  for (std::uint64_t i = 0; i < ranges && r.ok(); ++i) {
+    const int a = static_cast<int>(r.count(geometry.frames - 1, "ROI first frame"));
+    const int b = static_cast<int>(r.count(geometry.frames - 1, "ROI last frame"));
+    if (r.ok() && b < a) return bad("ROI frame range " + std::to_string(a) + ".." + std::to_string(b) + " is empty");
+    roi.frames.emplace_back(a, b);
+  }
+  if (!r.ok()) return bad(r.status().message());
+  if (r.remaining() != 0) return bad("unexpected bytes at the end");
+  if (roi.shift > 16) return bad("ROI shift " + std::to_string(roi.shift) + " beyond 16");
+  ProgressiveCodec codec;
+  codec.setup = fkbc_setup(*model, ikbp_steps(*model, h.step, exponents), roi);
+  codec.setup.geometry = geometry;
+  const Skeleton skeleton = h.skeleton;
+  const PositionRule rule = h.position_rule;
+  codec.to_rows = [model, skeleton, rule](const std::vector<std::vector<double>>& signals, int frames,
+                                          double* rows) -> Status {
+    ConvertedClip conv;
+    conv.layout = model->layout;
+    conv.frames = frames;
+    conv.angles.assign(at(frames) * model->layout.joints.size() * 3, 0.0);
+    conv.positions.assign(at(frames) * model->position_channels.size(), 0.0);
+    for (std::size_t t = 0; t < model->tracks.size(); ++t) {
+      const IkbpTrack& k = model->tracks[t];
+      for (int f = 0; f < frames; ++f) {
+        const double v = signals[t][at(f)];
+        if (k.kind == kTrackPosition) {
+          conv.positions[at(f) * model->position_channels.size() + at(k.position)] = v;
+        } else {
+          conv.at(f, k.joint)[k.component] = v;
+        }
+      }
+    }
+    Clip clip;
+    clip.skeleton = skeleton;
+    clip.position_rule = rule;
+    clip.frames = frames;
+    clip.values.assign(at(frames) * at(skeleton.channel_count()), 0.0);
+    MOTION_RETURN_IF_ERROR(from_converted(conv, &clip));
+    std::copy(clip.values.begin(), clip.values.end(), rows);
+    return Status();
+  };
+  return codec;
+}
+
+}  // namespace motion::codecs

@@ -1,0 +1,163 @@
+#include "library_store.h"
+
+#include <cstring>
+#include <utility>
+
+#include "library_schema.h"
+
+namespace motion::sql::library {
+namespace {
+
+enum Statement { kRead = 0, kInsert, kDelete, kMove };
+
+// SQLite refuses BLOBs above 1e9 bytes by default; a header claiming more is corrupt.
+constexpr std::size_t kMaxStreamBytes = std::size_t{1} << 31;
+
+}  // namespace
+
+ClipStore::ClipStore(sqlite3* db, std::string schema, std::string table)
+    : db_(db), schema_(std::move(schema)), table_(std::move(table)) {}
+
+ClipStore::~ClipStore() { close(); }
+
+void ClipStore::close() {
+  for (sqlite3_stmt*& s : stmts_) {
+    sqlite3_finalize(s);
+    s = nullptr;
+  }
+}
+
+void ClipStore::rename(std::string table) {
+  close();
+  table_ = std::move(table);
+}
+
+Status ClipStore::sqlite_error(const std::string& what) const {
+  return Status(ErrorCode::kIo, what + ": " + sqlite3_errmsg(db_));
+}
+
+StatusOr<sqlite3_stmt*> ClipStore::statement(int which, const char* sql_format) {
+  sqlite3_stmt*& s = stmts_[which];
+  if (s == nullptr) {
+    std::string sql = sql_format;
+    sql.replace(sql.find("%T"), 2, shadow_table(schema_, table_, "chunk"));
+    if (sqlite3_prepare_v3(db_, sql.c_str(), -1, SQLITE_PREPARE_PERSISTENT, &s, nullptr) != SQLITE_OK) {
+      s = nullptr;
+      return sqlite_error("preparing '" + sql + "'");
+    }
+  }
+  sqlite3_reset(s);
+  sqlite3_clear_bindings(s);
+  return s;
+}
+
+StatusOr<PartialStream> ClipStore::read_header(std::int64_t clip, const std::string& what) {
+  MOTION_ASSIGN_OR_RETURN(sqlite3_stmt * s, statement(kRead, "SELECT data FROM %T WHERE id = ?1"));
+  sqlite3_bind_int64(s, 1, header_key(clip));
+  const int rc = sqlite3_step(s);
+  if (rc == SQLITE_DONE) return Status(ErrorCode::kCorrupt, what + ": the stream header row is missing");
+  if (rc != SQLITE_ROW) return sqlite_error(what + ": reading the stream header");
+  const auto* data = static_cast<const std::uint8_t*>(sqlite3_column_blob(s, 0));
+  const std::size_t size = static_cast<std::size_t>(sqlite3_column_bytes(s, 0));
+  StatusOr<StreamInfo> info = read_stream_info(data, size);
+  if (!info.ok()) return Status(info.status().code(), what + ": " + info.status().message());
+  if (info->header_bytes != size || info->bytes > kMaxStreamBytes) {
+    return Status(ErrorCode::kCorrupt, what + ": the stream header row is " + std::to_string(size) + " bytes, its header " +
+                                           std::to_string(info->header_bytes) + " (stream " + std::to_string(info->bytes) + ")");
+  }
+  PartialStream out;
+  out.bytes.assign(info->bytes, 0);
+  std::memcpy(out.bytes.data(), data, size);
+  out.bytes_read = size;
+  out.info = std::move(info).value();
+  sqlite3_reset(s);
+  return out;
+}
+
+Status ClipStore::read_chunks(std::int64_t clip, const std::vector<int>& chunks, PartialStream* out, const std::string& what) {
+  MOTION_ASSIGN_OR_RETURN(sqlite3_stmt * s, statement(kRead, "SELECT data FROM %T WHERE id = ?1"));
+  for (int i : chunks) {
+    const ChunkInfo& c = out->info.chunks[static_cast<std::size_t>(i)];
+    sqlite3_reset(s);
+    sqlite3_bind_int64(s, 1, chunk_key(clip, c.level, i));
+    const int rc = sqlite3_step(s);
+    const std::string chunk = what + ": chunk " + std::to_string(i) + " (level " + std::to_string(c.level) + ")";
+    if (rc == SQLITE_DONE) return Status(ErrorCode::kCorrupt, chunk + ": its row is missing");
+    if (rc != SQLITE_ROW) return sqlite_error(chunk);
+    const std::size_t size = static_cast<std::size_t>(sqlite3_column_bytes(s, 0));
+    if (size != c.size) {
+      return Status(ErrorCode::kCorrupt, chunk + ": its row holds " + std::to_string(size) + " bytes, the index says " +
+                                             std::to_string(c.size));
+    }
+    if (size > 0) std::memcpy(out->bytes.data() + c.offset, sqlite3_column_blob(s, 0), size);
+    out->bytes_read += size;
+  }
+  sqlite3_reset(s);
+  return Status();
+}
+
+StatusOr<PartialStream> ClipStore::read_all(std::int64_t clip, const std::string& what) {
+  MOTION_ASSIGN_OR_RETURN(PartialStream s, read_header(clip, what));
+  std::vector<int> all(s.info.chunks.size());
+  for (std::size_t i = 0; i < all.size(); ++i) all[i] = static_cast<int>(i);
+  MOTION_RETURN_IF_ERROR(read_chunks(clip, all, &s, what));
+  return s;
+}
+
+Status ClipStore::write_stream(std::int64_t clip, const std::vector<std::uint8_t>& stream, const StreamInfo& info) {
+  if (clip < 1 || clip > kMaxClipId) {
+    return Status(ErrorCode::kLimit, "clip rowid " + std::to_string(clip) + " is outside 1.." +
+                                         std::to_string(kMaxClipId));
+  }
+  if (info.chunks.size() >= static_cast<std::size_t>(kMaxChunks)) {
+    return Status(ErrorCode::kLimit, "a stream of " + std::to_string(info.chunks.size()) +
+                                         " chunks is more than this table stores (" + std::to_string(kMaxChunks - 1) + ")");
+  }
+  MOTION_ASSIGN_OR_RETURN(sqlite3_stmt * s, statement(kInsert, "INSERT INTO %T(id, data) VALUES(?1, ?2)"));
+  auto put = [&](std::int64_t key, std::size_t offset, std::size_t size) -> Status {
+    sqlite3_reset(s);
+    sqlite3_bind_int64(s, 1, key);
+    sqlite3_bind_blob64(s, 2, stream.data() + offset, size, SQLITE_STATIC);
+    if (sqlite3_step(s) != SQLITE_DONE) return sqlite_error("storing a chunk");
+    return Status();
+  };
+  MOTION_RETURN_IF_ERROR(put(header_key(clip), 0, info.header_bytes));
+  for (std::size_t i = 0; i < info.chunks.size(); ++i) {
+    const ChunkInfo& c = info.chunks[i];
+    if (c.level > kMaxChunkLevel) {
+      return Status(ErrorCode::kLimit, "chunk level " + std::to_string(c.level) + " is above " +
+                                           std::to_string(kMaxChunkLevel));
+    }
+    MOTION_RETURN_IF_ERROR(put(chunk_key(clip, c.level, static_cast<std::int64_t>(i)), c.offset, c.size));
+  }
+  sqlite3_reset(s);
+  return Status();
+}
+
+// Runs `which` (with ?1 .. ?2 the key range of a clip in a slot, ?3 bound by the caller) for every slot.
+Status ClipStore::for_each_slot(int which, const char* sql, std::int64_t clip, std::int64_t delta, const char* what) {
+  MOTION_ASSIGN_OR_RETURN(sqlite3_stmt * s, statement(which, sql));
+  for (int slot = 0; slot < kSlots; ++slot) {
+    sqlite3_reset(s);
+    sqlite3_bind_int64(s, 1, row_key(slot, clip, 0));
+    sqlite3_bind_int64(s, 2, slot_last_key(slot, clip));
+    if (which == kMove) sqlite3_bind_int64(s, 3, delta);
+    if (sqlite3_step(s) != SQLITE_DONE) return sqlite_error(what);
+  }
+  sqlite3_reset(s);
+  return Status();
+}
+
+Status ClipStore::delete_stream(std::int64_t clip) {
+  return for_each_slot(kDelete, "DELETE FROM %T WHERE id BETWEEN ?1 AND ?2", clip, 0, "deleting a clip's chunks");
+}
+
+Status ClipStore::move_stream(std::int64_t from, std::int64_t to) {
+  if (to < 1 || to > kMaxClipId) {
+    return Status(ErrorCode::kLimit, "clip rowid " + std::to_string(to) + " is outside 1.." + std::to_string(kMaxClipId));
+  }
+  return for_each_slot(kMove, "UPDATE %T SET id = id + ?3 WHERE id BETWEEN ?1 AND ?2", from, clip_key_delta(from, to),
+                       "moving a clip's chunks");
+}
+
+}  // namespace motion::sql::library

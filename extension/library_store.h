@@ -1,0 +1,61 @@
+// Reading and writing the motion_library shadow tables (docs/library.md):
+// a clip's stream lives in <table>_chunk as one row for the header and one
+// row per chunk, so that a decode fetches only the rows it needs.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "motion/codec.h"
+#include "sql_support.h"
+
+namespace motion::sql::library {
+
+// A stream as far as it was read: `bytes` has the full stream's size, holding
+// the header and the chunks listed in `present` at their offsets (zeros
+// elsewhere); enough for the codec's decoders given the same chunks (needed_chunks).
+struct PartialStream {
+  std::vector<std::uint8_t> bytes;
+  StreamInfo info;
+  std::size_t bytes_read = 0;  // header + chunk bytes fetched from the table
+};
+
+// The statements of one table, prepared on first use and kept until close().
+class ClipStore {
+ public:
+  ClipStore(sqlite3* db, std::string schema, std::string table);
+  ~ClipStore();
+  ClipStore(const ClipStore&) = delete;
+  ClipStore& operator=(const ClipStore&) = delete;
+
+  // Finalizes the statements (before a rename, and at disconnect).
+  void close();
+  void rename(std::string table);
+
+  // The header row of `clip`, parsed. `what` names the clip in errors.
+  StatusOr<PartialStream> read_header(std::int64_t clip, const std::string& what);
+  // Fetches the chunks `chunks` (indices into info.chunks) into `s`.
+  Status read_chunks(std::int64_t clip, const std::vector<int>& chunks, PartialStream* s, const std::string& what);
+  // Header and every chunk: the whole stream.
+  StatusOr<PartialStream> read_all(std::int64_t clip, const std::string& what);
+
+  // Stores `stream` (already checked by read_stream_info) as the rows of `clip`.
+  Status write_stream(std::int64_t clip, const std::vector<std::uint8_t>& stream, const StreamInfo& info);
+  // Removes every row of `clip`.
+  Status delete_stream(std::int64_t clip);
+  // Moves the rows of clip `from` to clip `to` (a rowid change).
+  Status move_stream(std::int64_t from, std::int64_t to);
+
+ private:
+  StatusOr<sqlite3_stmt*> statement(int which, const char* sql_tail);
+  Status sqlite_error(const std::string& what) const;
+  Status for_each_slot(int which, const char* sql, std::int64_t clip, std::int64_t delta, const char* what);
+
+  sqlite3* db_;
+  std::string schema_;
+  std::string table_;
+  sqlite3_stmt* stmts_[5] = {nullptr, nullptr, nullptr, nullptr, nullptr};
+};
+
+}  // namespace motion::sql::library

@@ -1,0 +1,69 @@
+// motion_positions(m [, from, to [, level]]) -> (frame, joint, x, y, z)
+//
+//   SELECT frame, joint, x, y, z FROM motion_positions(m, 0, 9) WHERE joint = 'Head';
+//   SELECT count(*) FROM motion_positions(m, NULL, NULL, 3);   -- frames 0, 8, 16, ...
+//
+// World positions of every node (joints and End Sites, in skeleton order) by
+// forward kinematics, frames from..to (0-based, inclusive). With `level` L the
+// stream is decoded at 1/2^L of the frame rate: the rows are frames k x 2^L
+// within from..to, numbered as in the full clip.
+#include <vector>
+
+#include "motion/kinematics.h"
+#include "table_function.h"
+
+namespace motion::sql {
+namespace {
+
+constexpr const char* kName = "motion_positions";
+
+class PositionRows : public TableRows {
+ public:
+  PositionRows(Skeleton sk, std::vector<Eigen::Vector3d> p, int first, int stride)
+      : sk_(std::move(sk)), p_(std::move(p)), first_(first), stride_(stride) {}
+  std::int64_t count() const override { return static_cast<std::int64_t>(p_.size()); }
+  void column(sqlite3_context* ctx, std::int64_t row, int col) const override {
+    const std::int64_t nodes = sk_.node_count();
+    switch (col) {
+      case 0: sqlite3_result_int64(ctx, first_ + row / nodes * stride_); break;
+      case 1: {
+        const std::string& name = sk_.nodes[static_cast<std::size_t>(row % nodes)].name;
+        sqlite3_result_text(ctx, name.c_str(), static_cast<int>(name.size()), SQLITE_TRANSIENT);
+        break;
+      }
+      default: sqlite3_result_double(ctx, p_[static_cast<std::size_t>(row)][col - 2]); break;
+    }
+  }
+
+ private:
+  Skeleton sk_;
+  std::vector<Eigen::Vector3d> p_;  // frame-major
+  int first_;
+  int stride_;
+};
+
+StatusOr<std::unique_ptr<TableRows>> fill(const TableArgs& args) {
+  MOTION_ASSIGN_OR_RETURN(StreamArg s, table_stream_arg(args, kName));
+  int from = 0;
+  int to = 0;
+  MOTION_RETURN_IF_ERROR(table_frame_range(args, 1, s.info.frames, kName, &from, &to));
+  int level = 0;
+  if (args.has(3)) {
+    MOTION_ASSIGN_OR_RETURN(level, int_arg(args[3], "motion_positions: level"));
+  }
+  MOTION_ASSIGN_OR_RETURN(Clip clip, decode_stream_level(s.bytes.data, s.bytes.size, level, from, to));
+  MOTION_ASSIGN_OR_RETURN(std::vector<Eigen::Vector3d> p, world_positions(clip, 0, clip.frames - 1));
+  const int stride = 1 << level;
+  const int first = (from + stride - 1) / stride * stride;
+  return std::unique_ptr<TableRows>(new PositionRows(std::move(clip.skeleton), std::move(p), first, stride));
+}
+
+const char* const kArgs[] = {"motion", "from_frame", "to_frame", "level"};
+
+}  // namespace
+
+const TableFunction kPositionsFunction = {
+    kName, "frame INTEGER, joint TEXT, x REAL, y REAL, z REAL", 5, kArgs, 4, 1, "", 0,
+    "motion_positions(m [, from, to [, level]])", fill};
+
+}  // namespace motion::sql
