@@ -31,6 +31,8 @@ add_library(motion_codec STATIC
   src/codecs/fkbc_shared.cc
   src/codecs/fkbc_encoder.cc
   src/codecs/dwt.cc
+  src/codecs/pchip.cc
+  src/codecs/ibkf.cc
   src/codecs/codec_api.cc
   src/codecs/stream_decode.cc
   src/codecs/info_json.cc

@@ -23,9 +23,9 @@ struct JsonValue {
   bool boolean = false;
   double number = 0.0;
   std::string text;
-  std::vector<JsonValue> items;                             // kArray
+  std::vector<JsonValue> items;                            // kArray
   std::vector<std::pair<std::string, JsonValue>> members;  // kObject, in input order
-  std::size_t offset = 0;                                   // where the value starts
+  std::size_t offset = 0;                                  // where the value starts
 };
 
 class JsonReader {
@@ -185,7 +185,10 @@ class JsonReader {
     std::uint32_t v = 0;
     for (int i = 0; i < 4; ++i, ++pos_) {
       const char h = s_[pos_];
-      const int d = h >= '0' && h <= '9' ? h - '0' : h >= 'a' && h <= 'f' ? h - 'a' + 10 : h >= 'A' && h <= 'F' ? h - 'A' + 10 : -1;
+      const int d = h >= '0' && h <= '9'   ? h - '0'
+                    : h >= 'a' && h <= 'f' ? h - 'a' + 10
+                    : h >= 'A' && h <= 'F' ? h - 'A' + 10
+                                           : -1;
       if (d < 0) return error("expected a hex digit after \\u");
       v = v * 16 + static_cast<std::uint32_t>(d);
     }
@@ -212,14 +215,30 @@ class JsonReader {
       if (pos_ >= s_.size()) return error("unterminated string");
       const char e = s_[pos_++];
       switch (e) {
-        case '"': *out += '"'; break;
-        case '\\': *out += '\\'; break;
-        case '/': *out += '/'; break;
-        case 'b': *out += '\b'; break;
-        case 'f': *out += '\f'; break;
-        case 'n': *out += '\n'; break;
-        case 'r': *out += '\r'; break;
-        case 't': *out += '\t'; break;
+        case '"':
+          *out += '"';
+          break;
+        case '\\':
+          *out += '\\';
+          break;
+        case '/':
+          *out += '/';
+          break;
+        case 'b':
+          *out += '\b';
+          break;
+        case 'f':
+          *out += '\f';
+          break;
+        case 'n':
+          *out += '\n';
+          break;
+        case 'r':
+          *out += '\r';
+          break;
+        case 't':
+          *out += '\t';
+          break;
         case 'u': {
           std::uint32_t cp = 0;
           MOTION_RETURN_IF_ERROR(read_hex4(&cp));
@@ -235,7 +254,9 @@ class JsonReader {
           append_utf8(out, cp);
           break;
         }
-        default: --pos_; return error(std::string("unknown escape '\\") + e + "'");
+        default:
+          --pos_;
+          return error(std::string("unknown escape '\\") + e + "'");
       }
     }
   }
@@ -368,7 +389,8 @@ StatusOr<EncodeOptions> parse_encode_options(std::string_view json) {
   JsonValue root;
   MOTION_RETURN_IF_ERROR(JsonReader(json).read_document(&root));
   if (root.kind != JsonValue::Kind::kObject) {
-    return Status(ErrorCode::kInvalidArgument, "options: offset " + std::to_string(root.offset) + ": expected a JSON object");
+    return Status(ErrorCode::kInvalidArgument,
+                  "options: offset " + std::to_string(root.offset) + ": expected a JSON object");
   }
   EncodeOptions o;
   int modes = 0;
@@ -380,7 +402,8 @@ StatusOr<EncodeOptions> parse_encode_options(std::string_view json) {
     MOTION_RETURN_IF_ERROR(apply_key(key, root.members[i].second, &o, &modes));
   }
   if (modes > 1) {
-    return Status(ErrorCode::kInvalidArgument, "options: give at most one of \"lossless\":true, \"max_error\", \"step\"");
+    return Status(ErrorCode::kInvalidArgument,
+                  "options: give at most one of \"lossless\":true, \"max_error\", \"step\"");
   }
   return o;
 }

@@ -95,8 +95,8 @@ void motion_decode_func(sqlite3_context* ctx, int argc, sqlite3_value** argv) {
       return;
     }
     if (from >= 0 && to >= from && to < info.frames) {
-      Status fits = check_length(sqlite3_context_db_handle(ctx), least_bvh_bytes(to - from + 1, info.skeleton.channel_count()),
-                                 "the decoded BVH text");
+      Status fits = check_length(sqlite3_context_db_handle(ctx),
+                                 least_bvh_bytes(to - from + 1, info.skeleton.channel_count()), "the decoded BVH text");
       if (!fits.ok()) return result_status(ctx, fits);
     }
     StatusOr<Clip> clip = decode_stream_range(m.data, m.size, from, to);
@@ -157,8 +157,8 @@ const HeaderField kHeaderFields[] = {
      [](sqlite3_context* ctx, const StreamInfo& i) { sqlite3_result_double(ctx, i.frames * i.frame_time); }},
     {"motion_joint_count",
      [](sqlite3_context* ctx, const StreamInfo& i) { sqlite3_result_int(ctx, i.skeleton.joint_count()); }},
-    {"motion_codec",
-     [](sqlite3_context* ctx, const StreamInfo& i) { sqlite3_result_text(ctx, codec_name(i.codec), -1, SQLITE_STATIC); }},
+    {"motion_codec", [](sqlite3_context* ctx,
+                        const StreamInfo& i) { sqlite3_result_text(ctx, codec_name(i.codec), -1, SQLITE_STATIC); }},
 };
 
 void header_field_func(sqlite3_context* ctx, int /*argc*/, sqlite3_value** argv) {

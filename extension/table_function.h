@@ -46,15 +46,15 @@ class TableRows {
 };
 
 struct TableFunction {
-  const char* name;          // "motion_trajectory"
-  const char* columns;       // visible output columns: "frame INTEGER, time REAL, ..."
-  int column_count;          // how many
-  const char* const* args;   // argument column names, in call order
-  int arg_count;             // <= kMaxTableArgs
-  int required_args;         // the first this many are required
-  const char* extra_columns; // hidden output columns after the arguments ("" for none)
+  const char* name;           // "motion_trajectory"
+  const char* columns;        // visible output columns: "frame INTEGER, time REAL, ..."
+  int column_count;           // how many
+  const char* const* args;    // argument column names, in call order
+  int arg_count;              // <= kMaxTableArgs
+  int required_args;          // the first this many are required
+  const char* extra_columns;  // hidden output columns after the arguments ("" for none)
   int extra_column_count;
-  const char* usage;         // "motion_trajectory(m, joint [, from, to])", for messages
+  const char* usage;  // "motion_trajectory(m, joint [, from, to])", for messages
   // Builds the rows; args[0] is never NULL here.
   StatusOr<std::unique_ptr<TableRows>> (*fill)(const TableArgs& args);
 };

@@ -27,8 +27,7 @@ struct Cursor : sqlite3_vtab_cursor {
 
 const TableFunction* function_of(sqlite3_vtab* vtab) { return static_cast<Table*>(vtab)->tf; }
 
-int table_connect(sqlite3* db, void* aux, int /*argc*/, const char* const* /*argv*/, sqlite3_vtab** out,
-                  char** err) {
+int table_connect(sqlite3* db, void* aux, int /*argc*/, const char* const* /*argv*/, sqlite3_vtab** out, char** err) {
   try {
     const auto* tf = static_cast<const TableFunction*>(aux);
     std::string schema = std::string("CREATE TABLE x(") + tf->columns;

@@ -24,9 +24,15 @@ class TrajectoryRows : public TableRows {
   void column(sqlite3_context* ctx, std::int64_t row, int col) const override {
     const sqlite3_int64 frame = from_ + row;
     switch (col) {
-      case 0: sqlite3_result_int64(ctx, frame); break;
-      case 1: sqlite3_result_double(ctx, static_cast<double>(frame) * frame_time_); break;
-      default: sqlite3_result_double(ctx, p_[static_cast<std::size_t>(row)][col - 2]); break;
+      case 0:
+        sqlite3_result_int64(ctx, frame);
+        break;
+      case 1:
+        sqlite3_result_double(ctx, static_cast<double>(frame) * frame_time_);
+        break;
+      default:
+        sqlite3_result_double(ctx, p_[static_cast<std::size_t>(row)][col - 2]);
+        break;
     }
   }
 
@@ -43,7 +49,8 @@ StatusOr<std::unique_ptr<TableRows>> fill(const TableArgs& args) {
   int from = 0;
   int to = 0;
   MOTION_RETURN_IF_ERROR(table_frame_range(args, 2, s.info.frames, kName, &from, &to));
-  MOTION_ASSIGN_OR_RETURN(std::vector<Eigen::Vector3d> p, decode_trajectory(s.bytes.data, s.bytes.size, node, from, to));
+  MOTION_ASSIGN_OR_RETURN(std::vector<Eigen::Vector3d> p,
+                          decode_trajectory(s.bytes.data, s.bytes.size, node, from, to));
   return std::unique_ptr<TableRows>(new TrajectoryRows(std::move(p), from, s.info.frame_time));
 }
 
@@ -52,7 +59,7 @@ const char* const kArgs[] = {"motion", "joint", "from_frame", "to_frame"};
 }  // namespace
 
 const TableFunction kTrajectoryFunction = {
-    kName, "frame INTEGER, time REAL, x REAL, y REAL, z REAL", 5, kArgs, 4, 2, "", 0,
-    "motion_trajectory(m, joint [, from, to])", fill};
+    kName, "frame INTEGER, time REAL, x REAL, y REAL, z REAL", 5,   kArgs, 4, 2, "",
+    0,     "motion_trajectory(m, joint [, from, to])",         fill};
 
 }  // namespace motion::sql

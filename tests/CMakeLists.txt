@@ -33,3 +33,19 @@ set_tests_properties(cli PROPERTIES LABELS cli)
 # The README's main job on the bundled default clips.
 add_test(NAME main_job COMMAND motion demo ${CMAKE_BINARY_DIR}/demo-test)
 set_tests_properties(main_job PROPERTIES LABELS cli)
+
+# The motion_library tests (library_*_test.cc) load the extension and count
+# file reads with the CLI's counting VFS; tests/cli/library_cli_tests.py runs
+# motion import / ls / export.
+file(GLOB MOTION_LIBRARY_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/library_*_test.cc)
+foreach(src ${MOTION_LIBRARY_TESTS})
+  get_filename_component(name ${src} NAME_WE)
+  target_sources(${name} PRIVATE ${PROJECT_SOURCE_DIR}/tools/motion/library_counting_vfs.cc)
+  target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/tools/motion ${PROJECT_SOURCE_DIR}/extension)
+  target_compile_definitions(${name} PRIVATE MOTION_EXTENSION_PATH="$<TARGET_FILE:motion_extension>")
+  target_link_libraries(${name} PRIVATE PkgConfig::SQLITE3)
+  add_dependencies(${name} motion_extension)
+endforeach()
+add_test(NAME cli_library COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/cli/library_cli_tests.py
+         $<TARGET_FILE:motion> ${MOTION_CORPUS_DIR})
+set_tests_properties(cli_library PROPERTIES LABELS cli)

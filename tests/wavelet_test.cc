@@ -6,6 +6,7 @@
 #include <random>
 
 #include "wavelet/cdf97.h"
+#include "codecs/wavelet_tracks.h"
 
 namespace motion::wavelet {
 namespace {
@@ -59,3 +60,55 @@ TEST(Cdf97, BandSizesAndLevels) {
 
 }  // namespace
 }  // namespace motion::wavelet
+
+namespace motion::codecs {
+namespace {
+
+// The synthesis of each coefficient reaches no frame outside the support
+// wavelet_segment gives it (ROI coding relies on it); mid-band, the support is
+// the formula's.
+TEST(WaveletSegment, SupportsBoundEverySynthesisBasis) {
+  for (int n : {1, 2, 7, 64, 100, 256}) {
+    for (int levels : {1, 3, 4, 8}) {
+      const WaveletSegment ws = wavelet_segment(n, levels);
+      for (int i = 0; i < n; ++i) {
+        std::vector<double> x(static_cast<std::size_t>(n), 0.0);
+        x[static_cast<std::size_t>(i)] = 1.0;
+        wavelet::cdf97_inverse(x, ws.levels);
+        int lo = n;
+        int hi = -1;
+        for (int f = 0; f < n; ++f) {
+          if (std::fabs(x[static_cast<std::size_t>(f)]) > 1e-15) {
+            lo = std::min(lo, f);
+            hi = std::max(hi, f);
+          }
+        }
+        ASSERT_GE(lo, ws.support_lo[static_cast<std::size_t>(i)]) << "n " << n << " levels " << levels << " coefficient " << i;
+        ASSERT_LE(hi, ws.support_hi[static_cast<std::size_t>(i)]) << "n " << n << " levels " << levels << " coefficient " << i;
+      }
+    }
+  }
+  const WaveletSegment ws = wavelet_segment(256, 4);
+  const int mid = ws.band_start[0] + ws.band_size[0] / 2;  // approx(4) coefficient 8: frame 128, reach 45
+  EXPECT_EQ(ws.support_lo[static_cast<std::size_t>(mid)], 128 - 45);
+  EXPECT_EQ(ws.support_hi[static_cast<std::size_t>(mid)], 128 + 45);
+}
+
+// Band gains make every band's quantisation add what a sample-domain step
+// would: a unit step in each band gives unit energy.
+TEST(WaveletSegment, GainsAreSynthesisNorms) {
+  const WaveletSegment ws = wavelet_segment(256, 4);
+  ASSERT_EQ(ws.gain.size(), 5u);
+  for (std::size_t b = 0; b < ws.gain.size(); ++b) {
+    std::vector<double> x(256, 0.0);
+    x[static_cast<std::size_t>(ws.band_start[b] + ws.band_size[b] / 2)] = 1.0 / ws.gain[b];
+    wavelet::cdf97_inverse(x, 4);
+    double e = 0;
+    for (double v : x) e += v * v;
+    EXPECT_NEAR(e, 1.0, 1e-12);
+  }
+  EXPECT_GT(ws.gain[0], ws.gain[4]);  // the approximation's basis is the widest
+}
+
+}  // namespace
+}  // namespace motion::codecs

@@ -11,6 +11,7 @@ add_executable(motion
   motion/cmd_decode.cc
   motion/cmd_trajectory.cc
   motion/cmd_bench.cc
+  motion/bench_plot.cc
   # The library commands (docs/library.md): SQLite with the extension loaded.
   motion/cmd_import.cc
   motion/cmd_ls.cc
@@ -26,3 +27,6 @@ target_link_libraries(motion PRIVATE motion_codec motion_warnings Threads::Threa
 target_include_directories(motion PRIVATE ${PROJECT_SOURCE_DIR}/extension)
 # import and export load build/lib/motion.so.
 add_dependencies(motion motion_extension)
+# `motion bench plot` runs this script: build/share/motion/plot_rd.py.
+configure_file(plot/plot_rd.py ${CMAKE_BINARY_DIR}/share/motion/plot_rd.py COPYONLY)
+target_compile_definitions(motion PRIVATE MOTION_PLOT_SCRIPT="${CMAKE_CURRENT_SOURCE_DIR}/plot/plot_rd.py")

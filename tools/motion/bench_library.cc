@@ -29,10 +29,13 @@ struct Measure {
 };
 
 // Runs `sql` (text parameters `params`) on a fresh connection through the
-// counting VFS; when `decode` is set, decodes each row's BLOB (column 0) with decode_stream.
+// counting VFS; when `decode` is set, decodes each row's BLOB (column 0) with
+// decode_stream. `warm_up`, when given, runs first on the same connection
+// (uncounted), so that the b-trees' upper pages are in the page cache.
 StatusOr<Measure> measure(const std::string& db_path, const std::string& sql, const std::vector<std::string>& params,
-                          bool decode = false) {
+                          bool decode = false, const std::string& warm_up = "") {
   MOTION_ASSIGN_OR_RETURN(std::unique_ptr<LibraryDb> db, LibraryDb::open(db_path, false, true, kCountingVfs));
+  if (!warm_up.empty()) MOTION_RETURN_IF_ERROR(db->exec("BEGIN; " + warm_up));
   MOTION_ASSIGN_OR_RETURN(Statement s, db->prepare(sql));
   for (std::size_t i = 0; i < params.size(); ++i) {
     sqlite3_bind_text(s.get(), static_cast<int>(i + 1), params[i].c_str(), -1, SQLITE_TRANSIENT);
@@ -56,6 +59,12 @@ StatusOr<Measure> measure(const std::string& db_path, const std::string& sql, co
   m.bytes = read_bytes();
   if (rc != SQLITE_DONE) return db->error("running '" + sql + "'");
   return m;
+}
+
+std::string sql_quote(const std::string& s) {
+  std::string q = "'";
+  for (char c : s) q += c == '\'' ? std::string("''") : std::string(1, c);
+  return q + "'";
 }
 
 void row(const char* name, const Measure& m, const Measure& whole) {
@@ -124,8 +133,9 @@ int bench_library(const Args& args, const std::vector<std::string>& paths) {
               sum->seconds, sum->bvh_bytes, sum->stream_bytes,
               static_cast<unsigned long long>(std::filesystem::file_size(db_path)));
 
-  auto run = [&](const std::string& sql, const std::vector<std::string>& params, bool decode = false) {
-    StatusOr<Measure> m = measure(db_path, sql, params, decode);
+  auto run = [&](const std::string& sql, const std::vector<std::string>& params, bool decode = false,
+                 const std::string& warm_up = "") {
+    StatusOr<Measure> m = measure(db_path, sql, params, decode, warm_up);
     if (!m.ok()) std::fprintf(stderr, "motion: %s\n", m.status().message().c_str());
     return m.ok() ? *m : Measure();
   };
@@ -139,6 +149,18 @@ int bench_library(const Args& args, const std::vector<std::string>& paths) {
   const int from = std::min(100, frames - 1);
   const int to = std::min(199, frames - 1);
 
+  std::size_t level3_needed = 0;
+  {
+    StatusOr<Statement> all = (*db)->prepare("SELECT motion FROM " + table);
+    if (!all.ok()) return fail(all.status());
+    while (sqlite3_step(all->get()) == SQLITE_ROW) {
+      const auto* data = static_cast<const std::uint8_t*>(sqlite3_column_blob(all->get(), 0));
+      StatusOr<StreamInfo> info = read_stream_info(data, static_cast<std::size_t>(sqlite3_column_bytes(all->get(), 0)));
+      if (!info.ok()) return fail(info.status());
+      level3_needed += info->level_bytes[static_cast<std::size_t>(std::min(3, info->levels))];
+    }
+  }
+  std::printf("# level 3 of every clip needs %zu stream bytes (header + chunks of level >= 3)\n", level3_needed);
   std::printf("query,rows,bytes_read,seconds,whole_bytes_read,whole_seconds,bytes_ratio,speedup\n");
   const Measure all = run("SELECT length(motion) FROM " + table, {});
   const Measure all_decoded = run("SELECT motion FROM " + table, {}, true);
@@ -152,6 +174,12 @@ int bench_library(const Args& args, const std::vector<std::string>& paths) {
                                         std::to_string(from) + " AND to_frame = " + std::to_string(to), {clip}), one);
   row("b_range_100_199_bvh", run("SELECT length(bvh) FROM " + table + " WHERE name = ?1 AND from_frame = " +
                                      std::to_string(from) + " AND to_frame = " + std::to_string(to), {clip}), one);
+  // The same with the upper b-tree pages cached: another clip's frames read first in the same transaction.
+  const std::string warm = "SELECT length(clip) FROM " + table + " WHERE name = (SELECT name FROM " + table +
+                           " WHERE name <> " + sql_quote(clip) + " ORDER BY frames LIMIT 1) AND from_frame = 0 AND to_frame = 0";
+  row("b_range_100_199_stream_warm", run("SELECT length(clip) FROM " + table + " WHERE name = ?1 AND from_frame = " +
+                                             std::to_string(from) + " AND to_frame = " + std::to_string(to), {clip}, false, warm),
+      one);
   StatusOr<Covering> cover = covering(db_path, settings.table, clip, 0, from, to);
   if (!cover.ok()) return fail(cover.status());
   row("c_trajectory", run("SELECT length(trajectory) FROM " + table + " WHERE name = ?1 AND joint = ?2", {clip, cover->joint}),
@@ -163,7 +191,7 @@ int bench_library(const Args& args, const std::vector<std::string>& paths) {
               clip.c_str(), frames, from, to, cover->bytes, page_size, cover->joint.c_str());
   page->reset();
   db->reset();  // close before removing the file
-  std::filesystem::remove(db_path);
+  if (!std::getenv("MOTION_BENCH_KEEP")) std::filesystem::remove(db_path);
   return 0;
 }
 

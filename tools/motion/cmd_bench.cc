@@ -1,5 +1,6 @@
 // motion bench rd PATH... [--codec ikbp,spblf] [--steps S,...] [--max-errors E,...]
 // motion bench archive PATH...
+// motion bench plot CSV OUT.png
 //
 // rd: one CSV row per clip, codec and setting: rate, entropy, errors and speed.
 // archive: lossless against xz -9e and zstd -19 on the same files, side by
@@ -10,6 +11,7 @@
 #include <filesystem>
 #include <sstream>
 
+#include "bench_plot.h"
 #include "cli.h"
 #include "library_db.h"
 #include "motion/kinematics.h"
@@ -87,6 +89,44 @@ StatusOr<RoundTrip> timed_round_trip(const Clip& clip, const EncodeOptions& o, c
   return rt;
 }
 
+int rotation_channel_count(const Skeleton& sk) {
+  int n = 0;
+  for (const Node& node : sk.nodes) n += static_cast<int>(std::count_if(node.channels.begin(), node.channels.end(), is_rotation));
+  return std::max(n, 1);
+}
+
+// For progressive streams: the share of the bytes a level-L decode reads, and
+// how much faster it is than the whole decode (`full_s`); empty otherwise.
+struct LevelFigures {
+  std::string byte_fraction;
+  std::string speedup;
+};
+
+LevelFigures level_figures(const std::vector<std::uint8_t>& bytes, int level, double full_s) {
+  LevelFigures out;
+  StatusOr<StreamInfo> info = read_stream_info(bytes.data(), bytes.size());
+  if (!info.ok() || info->levels < level) return out;
+  const std::size_t need = info->level_bytes[static_cast<std::size_t>(level)];
+  // Best of 5 for both, the whole decode timed again beside it.
+  double level_s = 1e30;
+  double whole_s = full_s;
+  for (int i = 0; i < 5; ++i) {
+    Clock::time_point t0 = Clock::now();
+    StatusOr<Clip> c = decode_stream_level(bytes.data(), need, level, 0, info->frames - 1);
+    level_s = std::min(level_s, seconds_since(t0));
+    if (!c.ok()) return out;
+    t0 = Clock::now();
+    StatusOr<Clip> w = decode_stream(bytes.data(), bytes.size());
+    whole_s = std::min(whole_s, seconds_since(t0));
+  }
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.4f", static_cast<double>(need) / static_cast<double>(bytes.size()));
+  out.byte_fraction = buf;
+  std::snprintf(buf, sizeof buf, "%.3f", whole_s / std::max(level_s, 1e-9));
+  out.speedup = buf;
+  return out;
+}
+
 std::string quote(const std::string& s) {
   std::string q = "'";
   for (char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
@@ -108,8 +148,9 @@ int bench_rd(const Args& args, const std::vector<std::string>& files) {
   for (const std::string& s : split(args.get("--steps", args.has("--max-errors") ? "" : "0.05,0.1,0.2,0.5,1,2")))
     settings.push_back({CodingMode::kStep, std::stod(s)});
   for (const std::string& s : split(args.get("--max-errors", ""))) settings.push_back({CodingMode::kMaxError, std::stod(s)});
-  std::printf("clip,codec,mode,setting,frames,joints,bytes,bits_per_value,entropy_bits_per_value,bits_per_joint_frame,"
-              "mean_position_error,max_position_error,max_shell_error,mean_angle_error,encode_fps,decode_fps\n");
+  std::printf("clip,codec,mode,setting,frames,joints,bytes,bits_per_value,bits_per_angle,entropy_bits_per_value,"
+              "bits_per_joint_frame,mean_position_error,max_position_error,max_shell_error,mean_angle_error,encode_fps,"
+              "decode_fps,level3_byte_fraction,level3_speedup\n");
   for (const std::string& path : files) {
     StatusOr<Clip> clip = load_bvh(args, path);
     if (!clip.ok()) return fail(clip.status());
@@ -131,14 +172,16 @@ int bench_rd(const Args& args, const std::vector<std::string>& files) {
         StatusOr<std::vector<std::uint8_t>> again = encode_clip(*clip, o, &rep);  // for the entropy figure
         if (!again.ok()) return fail(again.status());
         const double values = static_cast<double>(clip->frames) * clip->channel_count();
+        const double angles = static_cast<double>(clip->frames) * rotation_channel_count(clip->skeleton);
         const double joint_frames = static_cast<double>(clip->frames) * clip->skeleton.joint_count();
         const double bits = 8.0 * static_cast<double>(bytes->size());
-        std::printf("%s,%s,%s,%g,%d,%d,%zu,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g\n",
+        const LevelFigures l3 = level_figures(*bytes, 3, dec);
+        std::printf("%s,%s,%s,%g,%d,%d,%zu,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%s,%s\n",
                     std::filesystem::path(path).filename().c_str(), codec_name(codec), mode_name(st.mode), st.value,
-                    clip->frames, clip->skeleton.joint_count(), bytes->size(), bits / values,
+                    clip->frames, clip->skeleton.joint_count(), bytes->size(), bits / values, bits / angles,
                     rep.entropy_bits_per_value, bits / joint_frames, err->mean_position_error,
                     err->max_position_error, err->max_shell_error, err->mean_angle_error, clip->frames / enc,
-                    clip->frames / dec);
+                    clip->frames / dec, l3.byte_fraction.c_str(), l3.speedup.c_str());
       }
     }
   }
@@ -194,6 +237,7 @@ int bench_archive(const Args& args, const std::vector<std::string>& files) {
 
 int run_bench(const Args& args) {
   const std::string& kind = args.positional[0];
+  if (kind == "plot") return bench_plot(args);
   std::vector<std::string> paths(args.positional.begin() + 1, args.positional.end());
   if (paths.empty()) return fail(Status(ErrorCode::kInvalidArgument, "bench " + kind + " needs at least one PATH"));
   StatusOr<std::vector<std::string>> files = collect(paths);
@@ -201,7 +245,7 @@ int run_bench(const Args& args) {
   if (kind == "rd") return bench_rd(args, *files);
   if (kind == "archive") return bench_archive(args, *files);
   if (kind == "library") return bench_library(args, *files);
-  return fail(Status(ErrorCode::kInvalidArgument, "unknown bench '" + kind + "' (rd, archive or library)"));
+  return fail(Status(ErrorCode::kInvalidArgument, "unknown bench '" + kind + "' (rd, archive, library or plot)"));
 }
 
 }  // namespace motion::cli

@@ -41,8 +41,8 @@ const Command kCommands[] = {
     {"export", "motion export DB NAME OUT.bvh [--from A] [--to B] [--level L] [--table T]",
      {"--from", "--to", "--level", "--table"}, {}, 3, 3, motion::cli::run_export},
     {"bench",
-     "motion bench rd|archive|library PATH... [--codec ikbp,spblf] [--steps S,...] [--max-errors E,...] "
-     "[--position-rule replace|add]",
+     "motion bench rd|archive|library PATH... [--codec ikbp,fkbc,spblf,ibkf,dwt] [--steps S,...] "
+     "[--max-errors E,...] [--position-rule replace|add] | motion bench plot CSV OUT.png",
      {"--codec", "--steps", "--max-errors", "--position-rule"}, {}, 2, 100000, motion::cli::run_bench},
     {"demo", "motion demo [DIR]", {}, {}, 0, 1, motion::cli::run_demo},
 };

@@ -6,6 +6,7 @@
 #include <optional>
 
 #include "codecs/fkbc.h"
+#include "codecs/ibkf.h"
 #include "codecs/ikbp.h"
 #include "entropy/symbol_entropy.h"
 #include "motion/codec.h"
@@ -37,6 +38,7 @@ StatusOr<Trial> encode_once(const Clip& clip, const stream::StreamHeader& header
     case CodecId::kIkbp: enc = codecs::encode_ikbp(clip, header, exponents); break;
     case CodecId::kFkbc: enc = codecs::encode_fkbc(clip, header, extras.roi, extras.fk_compensation, exponents); break;
     case CodecId::kDwt: enc = codecs::encode_dwt(clip, header, exponents); break;
+    case CodecId::kIbkf: enc = codecs::encode_ibkf(clip, header, exponents); break;
     default:
       return Status(ErrorCode::kUnsupported, std::string("codec '") + codec_name(header.codec) + "' is not implemented yet");
   }
@@ -101,6 +103,7 @@ codecs::StepPlan step_plan(const Clip& clip, const stream::StreamHeader& h) {
     case CodecId::kIkbp: return codecs::ikbp_step_plan(clip, h.shell, h.lambda);
     case CodecId::kFkbc: return codecs::fkbc_step_plan(clip, h.shell);
     case CodecId::kDwt: return codecs::dwt_step_plan(clip);
+    case CodecId::kIbkf:  // the channels themselves, as SPBLF
     default: return codecs::spblf_step_plan(clip.skeleton, h.shell);
   }
 }

@@ -9,30 +9,36 @@
 #include "stream/byte_writer.h"
 
 namespace motion::codecs {
-namespace {
 
-StatusOr<ChannelSetup> setup_from_header(const stream::StreamHeader& h) {
+StatusOr<ChannelSetup> channel_setup_from_params(const stream::StreamHeader& h, const std::string& codec) {
   ChannelSetup s;
   s.mode = h.mode;
   describe_channels(h.skeleton, &s);
   stream::ByteReader r(h.params.data(), h.params.size(), 0);
   const std::uint64_t channels = r.varint();
   if (!r.ok() || channels != s.classes.size()) {
-    return Status(ErrorCode::kCorrupt, "SPBLF parameters: channel count does not match the skeleton");
+    return Status(ErrorCode::kCorrupt, codec + " parameters: channel count does not match the skeleton");
   }
   if (h.mode != CodingMode::kLossless) {
-    if (!(h.step > 0)) return Status(ErrorCode::kCorrupt, "SPBLF parameters: the base step must be positive");
+    if (!(h.step > 0)) return Status(ErrorCode::kCorrupt, codec + " parameters: the base step must be positive");
     s.steps.resize(s.classes.size());
     for (double& step : s.steps) {
       const int e = static_cast<std::int8_t>(r.u8());
       step = h.step * std::exp2(e / 4.0);
     }
-    if (!r.ok()) return Status(ErrorCode::kCorrupt, "SPBLF parameters: " + r.status().message());
+    if (!r.ok()) return Status(ErrorCode::kCorrupt, codec + " parameters: " + r.status().message());
   }
   return s;
 }
 
-}  // namespace
+std::vector<std::uint8_t> channel_params(CodingMode mode, int channels, const std::vector<int>& exponents) {
+  stream::ByteWriter params;
+  params.varint(static_cast<std::uint64_t>(channels));
+  if (mode != CodingMode::kLossless) {
+    for (int e : exponents) params.u8(static_cast<std::uint8_t>(static_cast<std::int8_t>(std::clamp(e, -127, 127))));
+  }
+  return params.take();
+}
 
 StepPlan spblf_step_plan(const Skeleton& sk, double shell) {
   const std::vector<double> reach = node_reaches(sk);
@@ -54,14 +60,9 @@ StepPlan spblf_step_plan(const Skeleton& sk, double shell) {
 StatusOr<EncodedStream> encode_spblf(const Clip& clip, stream::StreamHeader header, const std::vector<int>* given) {
   const std::vector<int> exponents = given ? *given : spblf_step_plan(clip.skeleton, header.shell).exponents;
   EncodedStream out;
-  stream::ByteWriter params;
   const int channels = clip.channel_count();
-  params.varint(static_cast<std::uint64_t>(channels));
-  if (header.mode != CodingMode::kLossless) {
-    for (int e : exponents) params.u8(static_cast<std::uint8_t>(static_cast<std::int8_t>(std::clamp(e, -127, 127))));
-  }
-  header.params = params.take();
-  MOTION_ASSIGN_OR_RETURN(ChannelSetup setup, setup_from_header(header));
+  header.params = channel_params(header.mode, channels, exponents);
+  MOTION_ASSIGN_OR_RETURN(ChannelSetup setup, channel_setup_from_params(header, "SPBLF"));
   MOTION_RETURN_IF_ERROR(encode_segments(clip.frames, header, out, [&](int first, int frames) {
     return encode_channel_segment(setup, clip.frame(first), frames, channels, &out.log);
   }));
@@ -71,7 +72,7 @@ StatusOr<EncodedStream> encode_spblf(const Clip& clip, stream::StreamHeader head
 
 Status decode_spblf_chunk(const stream::StreamHeader& header, std::size_t index, const std::uint8_t* data,
                           std::size_t size, double* rows) {
-  MOTION_ASSIGN_OR_RETURN(ChannelSetup setup, setup_from_header(header));
+  MOTION_ASSIGN_OR_RETURN(ChannelSetup setup, channel_setup_from_params(header, "SPBLF"));
   const stream::ChunkEntry& c = header.chunks[index];
   return decode_channel_segment(setup, data, size, c.offset, static_cast<int>(c.frames), setup.channels(), rows);
 }

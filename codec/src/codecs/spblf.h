@@ -7,6 +7,7 @@
 #pragma once
 
 #include <cstdint>
+#include <string>
 #include <vector>
 
 #include "codecs/channel_encoder.h"
@@ -47,6 +48,12 @@ struct StepPlan {
   std::vector<int> exponents;
   std::vector<int> owners;
 };
+
+// The parameter block above: channel count, and the step exponents in step modes.
+std::vector<std::uint8_t> channel_params(CodingMode mode, int channels, const std::vector<int>& exponents);
+// The channel setup a parameter block describes (steps in step modes);
+// kCorrupt messages start with `codec` (e.g. "SPBLF").
+StatusOr<ChannelSetup> channel_setup_from_params(const stream::StreamHeader& h, const std::string& codec);
 
 // One exponent per channel.
 StepPlan spblf_step_plan(const Skeleton& sk, double shell);

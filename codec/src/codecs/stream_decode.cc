@@ -2,6 +2,7 @@
 #include <algorithm>
 
 #include "codecs/fkbc.h"
+#include "codecs/ibkf.h"
 #include "codecs/ikbp.h"
 #include "motion/codec.h"
 #include "motion/kinematics.h"
@@ -15,6 +16,7 @@ Status decode_chunk(const stream::StreamHeader& h, std::size_t index, const std:
   switch (h.codec) {
     case CodecId::kSpblf: return codecs::decode_spblf_chunk(h, index, data, size, rows);
     case CodecId::kIkbp: return codecs::decode_ikbp_chunk(h, index, data, size, rows);
+    case CodecId::kIbkf: return codecs::decode_ibkf_chunk(h, index, data, size, rows);
     default: return Status(ErrorCode::kUnsupported, std::string("decoding codec '") + codec_name(h.codec) + "' is not implemented yet");
   }
 }

@@ -17,9 +17,19 @@ std::size_t at(int i) { return static_cast<std::size_t>(i); }
 
 constexpr int kBandClasses = 8;
 
+constexpr int kParentClasses = 3;
+
 struct WaveletModels {
-  entropy::ResidualModel m[kWaveletTrackClasses][kBandClasses][entropy::kResidualBuckets];
+  entropy::ResidualModel m[kWaveletTrackClasses][kBandClasses][entropy::kResidualBuckets][kParentClasses];
 };
+
+// The magnitude class (0..2) of detail coefficient k's parent: the coefficient
+// at the same time in the next coarser detail band (none for the coarsest).
+int parent_class(const WaveletSegment& ws, int b, const std::vector<std::int64_t>& q, int k) {
+  if (b < 2) return 0;
+  const int pk = std::min(k / 2, ws.band_size[at(b - 1)] - 1);
+  return std::min(entropy::residual_bucket(q[at(ws.band_start[at(b - 1)] + pk)]), kParentClasses - 1);
+}
 
 // The band a chunk holds, or -1.
 int band_of_chunk(const WaveletSegment& ws, int level) {
@@ -119,7 +129,7 @@ StatusOr<std::vector<std::int64_t>> quantize_track(const WaveletSegment& ws, con
   std::vector<std::int64_t> q(at(ws.frames));
   for (int i = 0; i < ws.frames; ++i) {
     const double x = signal[at(i)] / steps[at(i)];
-    if (!(std::fabs(x) < 0x1p50)) {
+    if (!(std::fabs(x) < 0x1p48)) {
       return Status(ErrorCode::kInvalidArgument, "a wavelet coefficient is too large for the step " + std::to_string(track.step));
     }
     q[at(i)] = std::llround(x);
@@ -171,8 +181,10 @@ std::vector<std::uint8_t> encode_wavelet_chunk(const WaveletSegment& ws, int lev
     for (std::size_t t = 0; t < tracks.size(); ++t) {
       int prev = 0;
       for (int k = 0; k < ws.band_size[at(b)]; ++k) {
-        const std::int64_t r = q[t][at(ws.band_start[at(b)] + k)];
-        entropy::encode_residual(rc, models->m[tracks[t].klass][band_class][prev], r);
+        // The approximation band is a coarse copy of the signal: code its differences.
+        const std::size_t i = at(ws.band_start[at(b)] + k);
+        const std::int64_t r = b == 0 && k > 0 ? q[t][i] - q[t][i - 1] : q[t][i];
+        entropy::encode_residual(rc, models->m[tracks[t].klass][band_class][prev][parent_class(ws, b, q[t], k)], r);
         prev = entropy::residual_bucket(r);
       }
     }
@@ -190,17 +202,22 @@ StatusOr<std::uint32_t> decode_wavelet_chunk(const WaveletSegment& ws, int level
   entropy::RangeDecoder rc(data + 4, size - 4);
   auto models = std::make_unique<WaveletModels>();
   const int band_class = std::min(b, kBandClasses - 1);
-  constexpr std::int64_t kLimit = std::int64_t{1} << 50;
+  constexpr std::int64_t kLimit = std::int64_t{1} << 50;  // coefficients are below 2^48, their differences below 2^49
   for (std::size_t t = 0; t < tracks.size(); ++t) {
     int prev = 0;
     std::vector<std::int64_t>& qt = (*q)[t];
     for (int k = 0; k < ws.band_size[at(b)]; ++k) {
-      const std::int64_t r = entropy::decode_residual(rc, models->m[tracks[t].klass][band_class][prev]);
+      const std::int64_t r = entropy::decode_residual(rc, models->m[tracks[t].klass][band_class][prev][parent_class(ws, b, qt, k)]);
       if (r > kLimit || r < -kLimit || rc.overrun()) {
         return Status(ErrorCode::kCorrupt, "stream offset " + std::to_string(offset) + ": chunk of level " +
                                                std::to_string(level) + " holds a coefficient out of range");
       }
-      qt[at(ws.band_start[at(b)] + k)] = r;
+      const std::size_t i = at(ws.band_start[at(b)] + k);
+      qt[i] = b == 0 && k > 0 ? qt[i - 1] + r : r;
+      if (qt[i] > kLimit || qt[i] < -kLimit) {
+        return Status(ErrorCode::kCorrupt, "stream offset " + std::to_string(offset) + ": chunk of level " +
+                                               std::to_string(level) + " holds a coefficient out of range");
+      }
       prev = entropy::residual_bucket(r);
     }
   }

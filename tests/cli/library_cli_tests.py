@@ -1,0 +1,164 @@
+#!/usr/bin/env python3
+"""Command-line tests of the library commands: motion import, ls, export.
+
+usage: library_cli_tests.py MOTION CORPUS_DIR
+
+Uses the builtin clips (motion demo) and a bad file written here; the motion
+binary loads build/lib/motion.so beside it. CORPUS_DIR is not needed (the
+corpus import is a benchmark: motion bench library).
+"""
+import json
+import os
+import shutil
+import sqlite3
+import subprocess
+import sys
+import tempfile
+
+MOTION = sys.argv[1]
+failures = []
+passed = 0
+
+BAD = "HIERARCHY\nROOT a\n{\n OFFSET 0 0 0\n CHANNELS 1 Xrotation\n}\nMOTION\nFrames: 2\nFrame Time: 0.1\n1\n"
+
+
+def run(*args):
+    p = subprocess.run([MOTION, *args], capture_output=True, text=True, timeout=300)
+    if p.returncode < 0:
+        failures.append(f"motion {' '.join(args)}: killed by signal {-p.returncode}")
+    return p
+
+
+def check(cond, what):
+    global passed
+    if cond:
+        passed += 1
+    else:
+        failures.append(what)
+
+
+def ls_rows(db, *extra):
+    p = run("ls", db, *extra)
+    check(p.returncode == 0, f"ls: exit {p.returncode}: {p.stderr}")
+    lines = p.stdout.splitlines()
+    check(lines[:1] == ["name,frames,frame_time,codec,mode,levels,bytes"], f"ls header: {lines[:1]}")
+    return [line.split(",") for line in lines[1:]]
+
+
+def import_cases(tmp):
+    demo = os.path.join(tmp, "demo")
+    check(run("demo", demo).returncode == 0, "demo failed")
+    src = os.path.join(tmp, "src")
+    os.makedirs(os.path.join(src, "sub"))
+    for name in ("walk_cmu", "walk_bandai", "dance_bandai"):
+        shutil.copy(os.path.join(demo, name + ".bvh"), src)
+    shutil.copy(os.path.join(demo, "kick_bandai.bvh"), os.path.join(src, "sub", "Kick.BVH"))
+    with open(os.path.join(src, "sub", "bad.bvh"), "w") as f:
+        f.write(BAD)
+    with open(os.path.join(src, "notes.txt"), "w") as f:
+        f.write("not a clip")
+    db = os.path.join(tmp, "lib.db")
+
+    # One bad file: reported with its line and column, the others imported, exit 1.
+    p = run("import", db, src, "--lossless", "--jobs", "2")
+    check(p.returncode == 1, f"import with a bad file: exit {p.returncode}, want 1")
+    bad = os.path.join(src, "sub", "bad.bvh")
+    check(f"motion: {bad}:11:1: " in p.stderr, f"import: bad file not reported: {p.stderr!r}")
+    summary = json.loads(p.stdout) if p.stdout.startswith("{") else {}
+    check({k: summary.get(k) for k in ("files", "imported", "skipped", "failed")} ==
+          {"files": 5, "imported": 4, "skipped": 0, "failed": 1}, f"import summary: {summary}")
+    check(summary.get("database_bytes") == os.path.getsize(db), f"import database_bytes: {summary}")
+    # Not a terminal: no bar, no carriage returns.
+    check("\r" not in p.stderr, "import wrote a progress bar to a pipe")
+    rows = ls_rows(db)
+    check([r[0] for r in rows] == ["dance_bandai", "sub/Kick", "walk_bandai", "walk_cmu"], f"ls names: {rows}")
+    check(all(r[3] == "ikbp" and r[4] == "lossless" for r in rows), f"ls codec/mode: {rows}")
+    check([r[1] for r in rows] == ["300", "66", "120", "480"], f"ls frames: {rows}")
+
+    # Re-import: everything present is skipped (content hash), the bad file fails again.
+    p = run("import", db, src, "--jobs", "1")
+    summary = json.loads(p.stdout) if p.stdout.startswith("{") else {}
+    check(p.returncode == 1 and summary.get("skipped") == 4 and summary.get("imported") == 0,
+          f"re-import: exit {p.returncode}, {summary}, {p.stderr}")
+    os.remove(bad)
+    p = run("import", db, src, os.path.join(demo, "walk_cmu.bvh"))
+    summary = json.loads(p.stdout) if p.stdout.startswith("{") else {}
+    check(p.returncode == 0 and summary.get("skipped") == 5 and summary.get("failed") == 0,
+          f"re-import of good files: exit {p.returncode}, {summary}, {p.stderr}")
+    # Same name, other content: that file fails, nothing else changes.
+    other = os.path.join(tmp, "other")
+    os.makedirs(other)
+    with open(os.path.join(other, "walk_cmu.bvh"), "w") as f:
+        f.write(open(os.path.join(demo, "kick_bandai.bvh")).read() + "\n")  # new content (an equal hash is skipped)
+    p = run("import", db, other)
+    check(p.returncode == 1 and "a clip named 'walk_cmu' is already in library" in p.stderr,
+          f"name clash: exit {p.returncode}, {p.stderr}")
+    check(len(ls_rows(db)) == 4, "name clash changed the library")
+    # A missing path is reported and counted; the rest goes on.
+    p = run("import", db, os.path.join(tmp, "nope"), os.path.join(demo, "kick_bandai.bvh"))
+    check(p.returncode == 1 and "nope: no such file or folder" in p.stderr, f"missing path: {p.returncode} {p.stderr}")
+
+    # The shadow tables are ordinary SQLite tables: the file passes integrity_check.
+    con = sqlite3.connect(db)
+    check(con.execute("PRAGMA integrity_check").fetchone()[0] == "ok", "integrity_check")
+    tables = sorted(r[0] for r in con.execute("SELECT name FROM sqlite_schema WHERE type = 'table'"))
+    check(tables == ["library", "library_chunk", "library_clip"], f"tables: {tables}")
+    con.close()
+    return db, demo
+
+
+def export_cases(tmp, db, demo):
+    out = os.path.join(tmp, "out.bvh")
+    p = run("export", db, "walk_cmu", out)
+    check(p.returncode == 0, f"export: {p.stderr}")
+    check(open(out).read() == open(os.path.join(demo, "walk_cmu.bvh")).read(), "lossless export differs from the source")
+    p = run("export", db, "sub/Kick", out, "--from", "10", "--to", "19")
+    info = json.loads(run("info", out).stdout) if p.returncode == 0 else {}
+    check(info.get("frames") == 10, f"export --from/--to: {p.stderr} {info}")
+    p = run("export", db, "walk_cmu", out, "--level", "2")
+    info = json.loads(run("info", out).stdout) if p.returncode == 0 else {}
+    check(info.get("frames") == 120, f"export --level 2: {p.stderr} {info}")
+    p = run("export", db, "nope", out)
+    check(p.returncode == 1 and p.stderr == f"motion: {db}: no clip named 'nope' in library\n", f"export unknown: {p.stderr!r}")
+    p = run("export", db, "walk_cmu", out, "--from", "400", "--to", "480")
+    check(p.returncode == 1 and "outside the clip's frames 0..479" in p.stderr and not p.stderr.startswith("motion: motion:"),
+          f"export bad range: {p.stderr!r}")
+    p = run("ls", os.path.join(tmp, "none.db"))
+    check(p.returncode == 1 and "no such database" in p.stderr, f"ls missing db: {p.stderr!r}")
+    p = run("ls", db, "--table", "other")
+    check(p.returncode == 1 and "no table 'other'" in p.stderr, f"ls missing table: {p.stderr!r}")
+    for args in (["import", db], ["ls"], ["export", db, "x"], ["import", db, "x", "--jobs"]):
+        p = run(*args)
+        check(p.returncode == 2 and "usage: motion" in p.stderr, f"motion {' '.join(args)}: exit {p.returncode}")
+    p = run("import", db, demo, "--jobs", "0")
+    check(p.returncode == 1 and "--jobs" in p.stderr, f"--jobs 0: {p.returncode} {p.stderr}")
+    p = run("import", db, demo, "--lossless", "--step", "1")
+    check(p.returncode == 1 and "at most one" in p.stderr, f"two modes: {p.returncode} {p.stderr}")
+
+
+def table_name_cases(tmp, demo):
+    db = os.path.join(tmp, "named.db")
+    p = run("import", db, os.path.join(demo, "walk_bandai.bvh"), "--table", "my lib", "--codec", "spblf", "--step", "0.5")
+    check(p.returncode == 0, f"import --table: {p.stderr}")
+    rows = ls_rows(db, "--table", "my lib")
+    check([r[:2] + r[3:5] for r in rows] == [["walk_bandai", "120", "spblf", "step"]], f"ls --table: {rows}")
+    # The extension can be named explicitly.
+    env = dict(os.environ, MOTION_EXTENSION="/nonexistent/motion.so")
+    p = subprocess.run([MOTION, "ls", db, "--table", "my lib"], capture_output=True, text=True, env=env)
+    check(p.returncode == 1 and "cannot load the SQLite extension /nonexistent/motion.so" in p.stderr,
+          f"MOTION_EXTENSION: {p.stderr!r}")
+
+
+def main():
+    with tempfile.TemporaryDirectory() as tmp:
+        db, demo = import_cases(tmp)
+        export_cases(tmp, db, demo)
+        table_name_cases(tmp, demo)
+    for f in failures:
+        print("FAIL:", f)
+    print(f"{passed} passed, {len(failures)} failed")
+    return 1 if failures else 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
