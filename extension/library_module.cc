@@ -66,6 +66,13 @@ struct LibraryTable {
   std::string clip_table() const { return library::shadow_table(schema, name, "clip"); }
 };
 
+// The columns of the cursor's SELECT on <table>_clip (kId, kName, ...).
+std::string clip_columns(const LibraryTable* t) {
+  std::string cols = "id, name, hash, frames, frame_time, codec, mode, levels, bytes";
+  for (int i = 0; i < t->user_columns(); ++i) cols += ", c" + std::to_string(i);
+  return cols;
+}
+
 struct LibraryCursor {
   sqlite3_vtab_cursor base;  // first
   sqlite3_stmt* rows = nullptr;
@@ -74,6 +81,11 @@ struct LibraryCursor {
   std::optional<int> from;
   std::optional<int> to;
   sqlite3_value* joint = nullptr;
+  // A lookup by name selects only id and name (the name index covers them: no
+  // table page is read); the other columns come from `details` when asked for.
+  bool id_and_name_only = false;
+  sqlite3_stmt* details = nullptr;
+  std::int64_t details_id = -1;
 
   LibraryTable* table() const { return reinterpret_cast<LibraryTable*>(base.pVtab); }
   std::int64_t clip_id() const { return sqlite3_column_int64(rows, kId); }
@@ -81,9 +93,28 @@ struct LibraryCursor {
     const char* n = reinterpret_cast<const char*>(sqlite3_column_text(rows, kName));
     return std::string("clip '") + (n ? n : "") + "'";
   }
+  // The statement whose current row holds every ClipColumn of this clip.
+  StatusOr<sqlite3_stmt*> facts() {
+    if (!id_and_name_only) return rows;
+    if (details_id == clip_id()) return details;
+    LibraryTable* t = table();
+    if (!details && sqlite3_prepare_v2(t->db, ("SELECT " + clip_columns(t) + " FROM " + t->clip_table() + " WHERE id = ?1").c_str(),
+                                       -1, &details, nullptr) != SQLITE_OK) {
+      return Status(ErrorCode::kIo, sqlite3_errmsg(t->db));
+    }
+    sqlite3_reset(details);
+    sqlite3_bind_int64(details, 1, clip_id());
+    if (sqlite3_step(details) != SQLITE_ROW) return Status(ErrorCode::kIo, what() + ": " + sqlite3_errmsg(t->db));
+    details_id = clip_id();
+    return details;
+  }
   void reset() {
     sqlite3_finalize(rows);
     rows = nullptr;
+    sqlite3_finalize(details);
+    details = nullptr;
+    details_id = -1;
+    id_and_name_only = false;
     sqlite3_value_free(joint);
     joint = nullptr;
     eof = true;
@@ -301,13 +332,12 @@ int x_filter(sqlite3_vtab_cursor* cur, int idx_num, const char*, int argc, sqlit
     LibraryCursor* c = as_cursor(cur);
     LibraryTable* t = c->table();
     c->reset();
-    std::string sql = "SELECT id, name, hash, frames, frame_time, codec, mode, levels, bytes";
-    for (int i = 0; i < t->user_columns(); ++i) sql += ", c" + std::to_string(i);
-    sql += " FROM " + t->clip_table();
+    c->id_and_name_only = (idx_num & kByName) != 0;
+    std::string sql = "SELECT " + (c->id_and_name_only ? std::string("id, name") : clip_columns(t)) + " FROM " + t->clip_table();
     if (idx_num & kByRowid) sql += " WHERE id = ?1";
     if (idx_num & kByName) sql += " WHERE name = ?1";
     if (idx_num & kByHash) sql += " WHERE hash = ?1";
-    sql += " ORDER BY id";
+    if (!(idx_num & (kByRowid | kByName))) sql += " ORDER BY id";
     if (sqlite3_prepare_v2(t->db, sql.c_str(), -1, &c->rows, nullptr) != SQLITE_OK) {
       return fail(cur->pVtab, t->db, Status(ErrorCode::kIo, sqlite3_errmsg(t->db)));
     }
@@ -447,8 +477,20 @@ Status column_trajectory(LibraryCursor* c, sqlite3_context* ctx) {
   return Status();
 }
 
+// The <table>_clip column behind a read-only hidden column.
+ClipColumn fact_column(Hidden h) {
+  switch (h) {
+    case Hidden::kFrames: return kFrames;
+    case Hidden::kFrameTime: return kFrameTime;
+    case Hidden::kCodec: return kCodec;
+    case Hidden::kMode: return kMode;
+    case Hidden::kLevels: return kLevels;
+    case Hidden::kBytes: return kBytes;
+    default: return kHash;
+  }
+}
+
 Status column_hidden(LibraryCursor* c, sqlite3_context* ctx, Hidden h) {
-  sqlite3_stmt* r = c->rows;
   switch (h) {
     case Hidden::kMotion: {
       MOTION_ASSIGN_OR_RETURN(PartialStream s, c->table()->store.read_all(c->clip_id(), c->what()));
@@ -460,7 +502,15 @@ Status column_hidden(LibraryCursor* c, sqlite3_context* ctx, Hidden h) {
     case Hidden::kTrajectory: return column_trajectory(c, ctx);
     case Hidden::kLevel: sqlite3_result_int(ctx, c->level); return Status();
     case Hidden::kFromFrame: sqlite3_result_int(ctx, c->from.value_or(0)); return Status();
-    case Hidden::kToFrame: sqlite3_result_int64(ctx, c->to ? *c->to : sqlite3_column_int64(r, kFrames) - 1); return Status();
+    case Hidden::kToFrame: {
+      if (c->to) {
+        sqlite3_result_int(ctx, *c->to);
+        return Status();
+      }
+      MOTION_ASSIGN_OR_RETURN(sqlite3_stmt * r, c->facts());
+      sqlite3_result_int64(ctx, sqlite3_column_int64(r, kFrames) - 1);
+      return Status();
+    }
     case Hidden::kJoint:
       if (c->joint) {
         sqlite3_result_value(ctx, c->joint);
@@ -468,23 +518,28 @@ Status column_hidden(LibraryCursor* c, sqlite3_context* ctx, Hidden h) {
         sqlite3_result_null(ctx);
       }
       return Status();
-    case Hidden::kFrames: sqlite3_result_value(ctx, sqlite3_column_value(r, kFrames)); return Status();
-    case Hidden::kFrameTime: sqlite3_result_value(ctx, sqlite3_column_value(r, kFrameTime)); return Status();
-    case Hidden::kCodec: sqlite3_result_value(ctx, sqlite3_column_value(r, kCodec)); return Status();
-    case Hidden::kMode: sqlite3_result_value(ctx, sqlite3_column_value(r, kMode)); return Status();
-    case Hidden::kLevels: sqlite3_result_value(ctx, sqlite3_column_value(r, kLevels)); return Status();
-    case Hidden::kBytes: sqlite3_result_value(ctx, sqlite3_column_value(r, kBytes)); return Status();
-    case Hidden::kHash: sqlite3_result_value(ctx, sqlite3_column_value(r, kHash)); return Status();
-    case Hidden::kCount: break;
+    default: {
+      MOTION_ASSIGN_OR_RETURN(sqlite3_stmt * r, c->facts());
+      sqlite3_result_value(ctx, sqlite3_column_value(r, fact_column(h)));
+      return Status();
+    }
   }
-  return Status();
 }
 
 int x_column(sqlite3_vtab_cursor* cur, sqlite3_context* ctx, int col) {
   LibraryCursor* c = as_cursor(cur);
   const int users = c->table()->user_columns();
+  if (col == 0) {
+    sqlite3_result_value(ctx, sqlite3_column_value(c->rows, kName));
+    return SQLITE_OK;
+  }
   if (col <= users) {
-    sqlite3_result_value(ctx, sqlite3_column_value(c->rows, col == 0 ? kName : kFirstUser + col - 1));
+    StatusOr<sqlite3_stmt*> r = c->facts();
+    if (r.ok()) {
+      sqlite3_result_value(ctx, sqlite3_column_value(*r, kFirstUser + col - 1));
+    } else {
+      result_status(ctx, r.status());
+    }
     return SQLITE_OK;
   }
   // An UPDATE that leaves a stream column alone need not assemble it (xUpdate keeps it).

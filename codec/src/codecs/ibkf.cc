@@ -3,7 +3,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdlib>
 #include <memory>
 #include <string>
 
@@ -101,8 +100,7 @@ std::vector<int> select_keys(const ChannelSetup& setup, const std::vector<double
   refresh(0, 1);
   for (;;) {
     const int best = static_cast<int>(std::max_element(err.begin(), err.end()) - err.begin());
-    static const double tol = std::getenv("IBKF_TOL") ? std::atof(std::getenv("IBKF_TOL")) : kIbkfTolerance;  // EXPERIMENT
-    if (err[at(best)] <= tol) break;
+    if (err[at(best)] <= kIbkfTolerance) break;
     const int j = static_cast<int>(std::upper_bound(keys.begin(), keys.end(), best) - keys.begin());
     keys.insert(keys.begin() + j, best);
     err[at(best)] = 0.0;

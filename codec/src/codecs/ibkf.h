@@ -19,8 +19,9 @@ namespace motion::codecs {
 
 // The encoder adds key frames until every frame of every channel c is within
 // kIbkfTolerance x step_c of the input (rotation channels after unwrapping
-// over the segment, so up to a multiple of 360 degrees).
-inline constexpr double kIbkfTolerance = 1.0;
+// over the segment, so up to a multiple of 360 degrees). Key frames
+// themselves are within step_c / 2. 2 by measurement (docs/codecs.md "IBKF").
+inline constexpr double kIbkfTolerance = 2.0;
 
 // Encodes with IBKF. `header` carries mode, step, shell, segment length and
 // frame data already; step modes use `exponents` (default: spblf_step_plan's).

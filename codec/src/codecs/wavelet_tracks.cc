@@ -15,12 +15,12 @@ namespace {
 
 std::size_t at(int i) { return static_cast<std::size_t>(i); }
 
-constexpr int kBandClasses = 8;
 
 constexpr int kParentClasses = 3;
 
+// A chunk holds one band: its models are fresh per chunk, so the band needs no context.
 struct WaveletModels {
-  entropy::ResidualModel m[kWaveletTrackClasses][kBandClasses][entropy::kResidualBuckets][kParentClasses];
+  entropy::ResidualModel m[kWaveletTrackClasses][entropy::kResidualBuckets][kParentClasses];
 };
 
 // The magnitude class (0..2) of detail coefficient k's parent: the coefficient
@@ -177,14 +177,13 @@ std::vector<std::uint8_t> encode_wavelet_chunk(const WaveletSegment& ws, int lev
   const int b = band_of_chunk(ws, level);
   if (b >= 0) {
     auto models = std::make_unique<WaveletModels>();
-    const int band_class = std::min(b, kBandClasses - 1);
     for (std::size_t t = 0; t < tracks.size(); ++t) {
       int prev = 0;
       for (int k = 0; k < ws.band_size[at(b)]; ++k) {
         // The approximation band is a coarse copy of the signal: code its differences.
         const std::size_t i = at(ws.band_start[at(b)] + k);
         const std::int64_t r = b == 0 && k > 0 ? q[t][i] - q[t][i - 1] : q[t][i];
-        entropy::encode_residual(rc, models->m[tracks[t].klass][band_class][prev][parent_class(ws, b, q[t], k)], r);
+        entropy::encode_residual(rc, models->m[tracks[t].klass][prev][parent_class(ws, b, q[t], k)], r);
         prev = entropy::residual_bucket(r);
       }
     }
@@ -201,13 +200,12 @@ StatusOr<std::uint32_t> decode_wavelet_chunk(const WaveletSegment& ws, int level
   if (b < 0) return crc;
   entropy::RangeDecoder rc(data + 4, size - 4);
   auto models = std::make_unique<WaveletModels>();
-  const int band_class = std::min(b, kBandClasses - 1);
   constexpr std::int64_t kLimit = std::int64_t{1} << 50;  // coefficients are below 2^48, their differences below 2^49
   for (std::size_t t = 0; t < tracks.size(); ++t) {
     int prev = 0;
     std::vector<std::int64_t>& qt = (*q)[t];
     for (int k = 0; k < ws.band_size[at(b)]; ++k) {
-      const std::int64_t r = entropy::decode_residual(rc, models->m[tracks[t].klass][band_class][prev][parent_class(ws, b, qt, k)]);
+      const std::int64_t r = entropy::decode_residual(rc, models->m[tracks[t].klass][prev][parent_class(ws, b, qt, k)]);
       if (r > kLimit || r < -kLimit || rc.overrun()) {
         return Status(ErrorCode::kCorrupt, "stream offset " + std::to_string(offset) + ": chunk of level " +
                                                std::to_string(level) + " holds a coefficient out of range");
