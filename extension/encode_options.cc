@@ -284,38 +284,6 @@ StatusOr<int> integer_at_least(const std::string& key, const JsonValue& v, int l
   return static_cast<int>(v.number);
 }
 
-// Copies the options FKBC adds to EncodeOptions, where this build has them.
-template <typename Options>
-Status set_levels(Options* o, int levels) {
-  if constexpr (requires { o->levels = levels; }) {
-    o->levels = levels;
-    return Status();
-  } else {
-    return bad_value("levels", "is not supported by this build's codecs");
-  }
-}
-
-template <typename Options>
-Status set_roi_joints(Options* o, const std::vector<std::string>& names) {
-  if constexpr (requires { o->roi_joints.push_back(names[0]); }) {
-    o->roi_joints.assign(names.begin(), names.end());
-    return Status();
-  } else {
-    return bad_value("roi_joints", "is not supported by this build's codecs");
-  }
-}
-
-template <typename Options>
-Status set_roi_frames(Options* o, const std::vector<std::pair<int, int>>& ranges) {
-  if constexpr (requires { o->roi_frames.push_back({ranges[0].first, ranges[0].second}); }) {
-    o->roi_frames.clear();
-    for (const auto& r : ranges) o->roi_frames.push_back({r.first, r.second});
-    return Status();
-  } else {
-    return bad_value("roi_frames", "is not supported by this build's codecs");
-  }
-}
-
 StatusOr<std::vector<std::string>> joint_names(const JsonValue& v) {
   std::vector<std::string> names;
   if (v.kind != JsonValue::Kind::kArray) return bad_value("roi_joints", "must be an array of joint names");
@@ -366,14 +334,11 @@ Status apply_key(const std::string& key, const JsonValue& v, EncodeOptions* o, i
   } else if (key == "segment") {
     MOTION_ASSIGN_OR_RETURN(o->segment, integer_at_least(key, v, 1));
   } else if (key == "levels") {
-    MOTION_ASSIGN_OR_RETURN(int levels, integer_at_least(key, v, 0));
-    return set_levels(o, levels);
+    MOTION_ASSIGN_OR_RETURN(o->levels, integer_at_least(key, v, 0));
   } else if (key == "roi_joints") {
-    MOTION_ASSIGN_OR_RETURN(std::vector<std::string> names, joint_names(v));
-    return set_roi_joints(o, names);
+    MOTION_ASSIGN_OR_RETURN(o->roi_joints, joint_names(v));
   } else if (key == "roi_frames") {
-    MOTION_ASSIGN_OR_RETURN(auto ranges, frame_ranges(v));
-    return set_roi_frames(o, ranges);
+    MOTION_ASSIGN_OR_RETURN(o->roi_frames, frame_ranges(v));
   } else {
     return Status(ErrorCode::kInvalidArgument,
                   "options: unknown key \"" + key +

@@ -194,7 +194,7 @@ TEST(BadStreams, TruncationAndBitFlipsFailWithAnOffset) {
   StatusOr<Clip> r = decode_stream(junk, sizeof junk);
   ASSERT_FALSE(r.ok());
   EXPECT_EQ(r.status().code(), ErrorCode::kBadMagic);
-  EXPECT_EQ(r.status().message(), "not a motion value (bad magic)");
+  EXPECT_EQ(r.status().message(), "stream offset 0: not a motion value (bad magic)");
 }
 
 TEST(Determinism, EncodingTwiceGivesTheSameBytes) {

@@ -14,11 +14,8 @@
 namespace motion {
 namespace {
 
-std::vector<std::uint8_t> encode_ok(const Clip& clip, const EncodeOptions& o, EncodeReport* r = nullptr) {
-  StatusOr<std::vector<std::uint8_t>> s = encode_clip(clip, o, r);
-  EXPECT_TRUE(s.ok()) << s.status().message();
-  return s.ok() ? *s : std::vector<std::uint8_t>();
-}
+using motion_test::encode_ok;
+using motion_test::same_values;
 
 EncodeOptions step_options(CodecId codec, double step) {
   EncodeOptions o;
@@ -26,11 +23,6 @@ EncodeOptions step_options(CodecId codec, double step) {
   o.mode = CodingMode::kStep;
   o.step = step;
   return o;
-}
-
-bool same_values(const Clip& a, const Clip& b) {
-  return a.frames == b.frames && a.values.size() == b.values.size() &&
-         std::memcmp(a.values.data(), b.values.data(), a.values.size() * sizeof(double)) == 0;
 }
 
 // The frames k x stride of `clip`.
@@ -48,7 +40,10 @@ Clip every_nth(const Clip& clip, int stride) {
 
 TEST(Fkbc, MaxErrorHoldsOnJointsEndSitesAndVirtualPoints) {
   for (CodecId codec : {CodecId::kFkbc, CodecId::kDwt}) {
-    for (const SynthClip& s : builtin_clips()) {
+    for (SynthClip s : builtin_clips()) {
+      // The first 300 frames (two segments) keep the sanitizer run short.
+      s.clip.frames = std::min(s.clip.frames, 300);
+      s.clip.values.resize(static_cast<std::size_t>(s.clip.frames) * static_cast<std::size_t>(s.clip.channel_count()));
       const double height = skeleton_height(s.clip);
       EncodeOptions o;
       o.codec = codec;

@@ -20,11 +20,8 @@
 namespace motion {
 namespace {
 
-std::vector<std::uint8_t> encode_ok(const Clip& clip, const EncodeOptions& o, EncodeReport* r = nullptr) {
-  StatusOr<std::vector<std::uint8_t>> s = encode_clip(clip, o, r);
-  EXPECT_TRUE(s.ok()) << s.status().message();
-  return s.ok() ? *s : std::vector<std::uint8_t>();
-}
+using motion_test::encode_ok;
+using motion_test::same_values;
 
 EncodeOptions step_options(double step, int segment = 0) {
   EncodeOptions o;
@@ -39,11 +36,6 @@ Clip decode_ok(const std::vector<std::uint8_t>& bytes) {
   StatusOr<Clip> back = decode_stream(bytes.data(), bytes.size());
   EXPECT_TRUE(back.ok()) << back.status().message();
   return back.ok() ? *back : Clip();
-}
-
-bool same_values(const Clip& a, const Clip& b) {
-  return a.frames == b.frames && a.values.size() == b.values.size() &&
-         std::memcmp(a.values.data(), b.values.data(), a.values.size() * sizeof(double)) == 0;
 }
 
 // Key frames kept over every chunk of a lossy IBKF stream.

@@ -4,11 +4,14 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cstdint>
 #include <cstdlib>
+#include <cstring>
 #include <filesystem>
 #include <string>
 #include <vector>
 
+#include "motion/codec.h"
 #include "motion/skeleton.h"
 
 namespace motion_test {
@@ -52,6 +55,20 @@ inline int add_end_site(motion::Skeleton* sk, int parent, double x, double y, do
   n.offset = Eigen::Vector3d(x, y, z);
   sk->nodes.push_back(n);
   return sk->node_count() - 1;
+}
+
+// encode_clip's bytes; a failure is reported (and gives no bytes).
+inline std::vector<std::uint8_t> encode_ok(const motion::Clip& clip, const motion::EncodeOptions& o,
+                                           motion::EncodeReport* r = nullptr) {
+  motion::StatusOr<std::vector<std::uint8_t>> s = motion::encode_clip(clip, o, r);
+  EXPECT_TRUE(s.ok()) << s.status().message();
+  return s.ok() ? *s : std::vector<std::uint8_t>();
+}
+
+// Same frame count and bit-identical values.
+inline bool same_values(const motion::Clip& a, const motion::Clip& b) {
+  return a.frames == b.frames && a.values.size() == b.values.size() &&
+         std::memcmp(a.values.data(), b.values.data(), a.values.size() * sizeof(double)) == 0;
 }
 
 // ../shared/corpus beside the checkout, or "" when it is missing.

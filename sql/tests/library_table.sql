@@ -60,3 +60,8 @@ SELECT count(*), (SELECT count(*) FROM lib_chunk) FROM lib;
 PRAGMA integrity_check;
 DROP TABLE lib;
 SELECT count(*) FROM sqlite_schema WHERE name LIKE 'lib%';
+-- The result columns are streams the motion_* functions take.
+CREATE VIRTUAL TABLE lib2 USING motion_library(name TEXT, options='{"codec":"spblf","lossless":true,"segment":4}');
+INSERT INTO lib2(name, motion) SELECT name, bvh FROM src;
+SELECT motion_frames(clip), motion_frames(motion) FROM lib2 WHERE name = 'arm' AND from_frame = 3 AND to_frame = 5;
+SELECT motion_frames(clip) FROM lib2 WHERE level = 2;

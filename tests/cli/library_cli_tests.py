@@ -125,6 +125,13 @@ def export_cases(tmp, db, demo):
           f"export bad range: {p.stderr!r}")
     p = run("ls", os.path.join(tmp, "none.db"))
     check(p.returncode == 1 and "no such database" in p.stderr, f"ls missing db: {p.stderr!r}")
+    con = sqlite3.connect(db)
+    con.execute("CREATE TABLE plain(x)")
+    con.commit()
+    con.close()
+    for args in (["ls", db, "--table", "plain"], ["import", db, demo, "--table", "plain"]):
+        p = run(*args)
+        check(p.returncode == 1 and "table 'plain' is not a motion_library table" in p.stderr, f"{args}: {p.stderr!r}")
     p = run("ls", db, "--table", "other")
     check(p.returncode == 1 and "no table 'other'" in p.stderr, f"ls missing table: {p.stderr!r}")
     for args in (["import", db], ["ls"], ["export", db, "x"], ["import", db, "x", "--jobs"]):

@@ -18,7 +18,7 @@ import subprocess
 import sys
 import tempfile
 
-EXTENSION, MOTION, CORPUS = sys.argv[1:4]
+EXTENSION, MOTION, CORPUS = (os.path.abspath(a) for a in sys.argv[1:4])
 passed = 0
 failures = []
 

@@ -112,6 +112,22 @@ bool parse_number_option(const Args& args, const std::string& name, double* out,
   return true;
 }
 
+Status parse_coding_options(const Args& args, EncodeOptions* o) {
+  std::string error;
+  if (args.has("--codec") && !parse_codec_name(args.get("--codec"), &o->codec)) {
+    return Status(ErrorCode::kInvalidArgument, "unknown codec '" + args.get("--codec") + "'");
+  }
+  const int modes = (args.has("--lossless") ? 1 : 0) + (args.has("--max-error") ? 1 : 0) + (args.has("--step") ? 1 : 0);
+  if (modes > 1) return Status(ErrorCode::kInvalidArgument, "give at most one of --lossless, --max-error, --step");
+  o->mode = args.has("--lossless") ? CodingMode::kLossless : args.has("--step") ? CodingMode::kStep : CodingMode::kMaxError;
+  if ((args.has("--step") && !parse_number_option(args, "--step", &o->step, &error)) ||
+      (args.has("--max-error") && !parse_number_option(args, "--max-error", &o->max_error, &error)) ||
+      !parse_frame_option(args, "--segment", o->segment, &o->segment, &error)) {
+    return Status(ErrorCode::kInvalidArgument, error);
+  }
+  return Status();
+}
+
 Status parse_range(const Args& args, int frames, int* from, int* to) {
   std::string error;
   if (!parse_frame_option(args, "--from", 0, from, &error) || !parse_frame_option(args, "--to", frames - 1, to, &error)) {

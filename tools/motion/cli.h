@@ -56,6 +56,11 @@ bool parse_frame_option(const Args& args, const std::string& name, int fallback,
 // Parses a finite number option (e.g. --step); false with a message when malformed.
 bool parse_number_option(const Args& args, const std::string& name, double* out, std::string* error);
 
+// --codec, at most one of --lossless / --max-error E / --step S (default:
+// max-error at the default bound) and --segment N into `o`; kInvalidArgument
+// naming the option when one is malformed.
+Status parse_coding_options(const Args& args, EncodeOptions* o);
+
 // --from/--to as an inclusive frame range, defaulting to the whole clip.
 Status parse_range(const Args& args, int frames, int* from, int* to);
 

@@ -1,4 +1,5 @@
 // motion import DB PATH... [--codec C] [--lossless | --max-error E | --step S] [--segment N] [--jobs N] [--table T]
+#include <algorithm>
 #include <cstdio>
 #include <filesystem>
 #include <thread>
@@ -7,32 +8,11 @@
 #include "motion/json_writer.h"
 
 namespace motion::cli {
-namespace {
-
-Status encode_options(const Args& args, EncodeOptions* o) {
-  std::string error;
-  if (args.has("--codec") && !parse_codec_name(args.get("--codec"), &o->codec)) {
-    return Status(ErrorCode::kInvalidArgument, "unknown codec '" + args.get("--codec") + "'");
-  }
-  const int modes = (args.has("--lossless") ? 1 : 0) + (args.has("--max-error") ? 1 : 0) + (args.has("--step") ? 1 : 0);
-  if (modes > 1) return Status(ErrorCode::kInvalidArgument, "give at most one of --lossless, --max-error, --step");
-  o->mode = args.has("--lossless") ? CodingMode::kLossless : args.has("--step") ? CodingMode::kStep : CodingMode::kMaxError;
-  if (args.has("--step") && !parse_number_option(args, "--step", &o->step, &error)) {
-    return Status(ErrorCode::kInvalidArgument, error);
-  }
-  if (args.has("--max-error") && !parse_number_option(args, "--max-error", &o->max_error, &error)) {
-    return Status(ErrorCode::kInvalidArgument, error);
-  }
-  if (!parse_frame_option(args, "--segment", 0, &o->segment, &error)) return Status(ErrorCode::kInvalidArgument, error);
-  return Status();
-}
-
-}  // namespace
 
 int run_import(const Args& args) {
   ImportSettings settings;
   settings.table = library_table(args);
-  MOTION_RETURN_IF_ERROR_CLI(encode_options(args, &settings.options));
+  MOTION_RETURN_IF_ERROR_CLI(parse_coding_options(args, &settings.options));
   std::string error;
   const int cores = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   if (!parse_frame_option(args, "--jobs", cores, &settings.jobs, &error) || settings.jobs < 1) {

@@ -3,8 +3,6 @@
 #include <sqlite3.h>
 
 #include <atomic>
-#include <cstdio>
-#include <cstdlib>
 #include <mutex>
 
 namespace motion::cli {
@@ -31,7 +29,6 @@ int f_read(sqlite3_file* f, void* buf, int n, sqlite3_int64 off) {
   if (as_file(f)->main_db) {
     g_bytes += static_cast<std::uint64_t>(n);
     g_calls += 1;
-    if (std::getenv("MOTION_VFS_TRACE")) std::fprintf(stderr, "read %d at page %lld\n", n, static_cast<long long>(off / 4096 + 1));
   }
   return real(f)->pMethods->xRead(real(f), buf, n, off);
 }

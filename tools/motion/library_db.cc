@@ -1,5 +1,6 @@
 #include "library_db.h"
 
+#include <cctype>
 #include <cstdlib>
 #include <filesystem>
 #include <utility>
@@ -62,11 +63,17 @@ StatusOr<Statement> LibraryDb::prepare(const std::string& sql) {
 }
 
 StatusOr<bool> LibraryDb::has_table(const std::string& table) {
-  MOTION_ASSIGN_OR_RETURN(Statement s, prepare("SELECT 1 FROM sqlite_schema WHERE type = 'table' AND name = ?1"));
+  MOTION_ASSIGN_OR_RETURN(Statement s, prepare("SELECT sql FROM sqlite_schema WHERE type = 'table' AND name = ?1"));
   sqlite3_bind_text(s.get(), 1, table.c_str(), -1, SQLITE_TRANSIENT);
   const int rc = sqlite3_step(s.get());
   if (rc != SQLITE_ROW && rc != SQLITE_DONE) return error("reading the schema");
-  return rc == SQLITE_ROW;
+  if (rc == SQLITE_DONE) return false;
+  std::string sql = column_text(s.get(), 0);
+  for (char& c : sql) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  if (sql.find("using motion_library") == std::string::npos) {
+    return Status(ErrorCode::kInvalidArgument, path_ + ": table '" + table + "' is not a motion_library table");
+  }
+  return true;
 }
 
 Status LibraryDb::require_table(const std::string& table) {

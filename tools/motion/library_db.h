@@ -41,7 +41,7 @@ class LibraryDb {
   StatusOr<std::unique_ptr<sqlite3_stmt, int (*)(sqlite3_stmt*)>> prepare(const std::string& sql);
   // "path: <what>: <sqlite's message>".
   Status error(const std::string& what) const;
-  // True when `table` is in the schema.
+  // True when `table` is in the schema; fails when it is there but is not a motion_library table.
   StatusOr<bool> has_table(const std::string& table);
   // Fails (naming the database and the table) unless `table` exists.
   Status require_table(const std::string& table);

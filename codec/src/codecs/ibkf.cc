@@ -73,8 +73,10 @@ void interpolate(const std::vector<int>& keys, int frames, int channels, double*
 // Curve simplification: starting from the segment's first and last frames,
 // adds the frame whose worst channel error (in steps, against the PCHIP of
 // the quantised keys `y`) is largest until every frame is within the
-// tolerance. Adding a key changes the slopes of the two keys on either side
-// of it only, so only the intervals touching them are measured again.
+// tolerance. A new key j changes the slopes of keys j - 1 .. j + 1, and of
+// an end key when it lies within two keys of it (end slopes read three
+// keys): keys j - 2 .. j + 2 get new slopes, and only the intervals touching
+// them are measured again.
 std::vector<int> select_keys(const ChannelSetup& setup, const std::vector<double>& target, const std::vector<double>& y,
                              int frames) {
   std::vector<int> keys{0};
@@ -112,7 +114,7 @@ std::vector<int> select_keys(const ChannelSetup& setup, const std::vector<double
 // Pads a chunk with zero bytes to the size the reader's limit wants for its
 // frames (docs/format.md 7: frames x channels <= 728 x size + 65536).
 void pad_for_reader(std::vector<std::uint8_t>* chunk, int frames, int channels) {
-  const std::uint64_t need = std::uint64_t(frames) * std::uint64_t(std::max(channels, 1));
+  const std::uint64_t need = static_cast<std::uint64_t>(frames) * static_cast<std::uint64_t>(std::max(channels, 1));
   if (need <= 65536) return;
   const std::size_t min_size = static_cast<std::size_t>((need - 65536 + 727) / 728);
   if (chunk->size() < min_size) chunk->resize(min_size, 0);
@@ -224,16 +226,7 @@ StatusOr<LossyChunk> lossy_chunk(const stream::StreamHeader& header, std::size_t
 
 StatusOr<EncodedStream> encode_ibkf(const Clip& clip, stream::StreamHeader header, const std::vector<int>* given) {
   if (header.mode == CodingMode::kLossless) return encode_spblf(clip, std::move(header));
-  const std::vector<int> exponents = given ? *given : spblf_step_plan(clip.skeleton, header.shell).exponents;
-  const int channels = clip.channel_count();
-  header.params = channel_params(header.mode, channels, exponents);
-  MOTION_ASSIGN_OR_RETURN(ChannelSetup setup, channel_setup_from_params(header, "IBKF"));
-  EncodedStream out;
-  MOTION_RETURN_IF_ERROR(encode_segments(clip.frames, header, out, [&](int first, int frames) {
-    return encode_segment(setup, clip.frame(first), frames, channels, &out.log);
-  }));
-  out.header = std::move(header);
-  return out;
+  return encode_channel_codec(clip, std::move(header), given, "IBKF", encode_segment);
 }
 
 Status decode_ibkf_chunk(const stream::StreamHeader& header, std::size_t index, const std::uint8_t* data,

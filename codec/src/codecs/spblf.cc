@@ -57,17 +57,22 @@ StepPlan spblf_step_plan(const Skeleton& sk, double shell) {
   return plan;
 }
 
-StatusOr<EncodedStream> encode_spblf(const Clip& clip, stream::StreamHeader header, const std::vector<int>* given) {
+StatusOr<EncodedStream> encode_channel_codec(const Clip& clip, stream::StreamHeader header, const std::vector<int>* given,
+                                             const std::string& codec, SegmentCoder code) {
   const std::vector<int> exponents = given ? *given : spblf_step_plan(clip.skeleton, header.shell).exponents;
   EncodedStream out;
   const int channels = clip.channel_count();
   header.params = channel_params(header.mode, channels, exponents);
-  MOTION_ASSIGN_OR_RETURN(ChannelSetup setup, channel_setup_from_params(header, "SPBLF"));
+  MOTION_ASSIGN_OR_RETURN(ChannelSetup setup, channel_setup_from_params(header, codec));
   MOTION_RETURN_IF_ERROR(encode_segments(clip.frames, header, out, [&](int first, int frames) {
-    return encode_channel_segment(setup, clip.frame(first), frames, channels, &out.log);
+    return code(setup, clip.frame(first), frames, channels, &out.log);
   }));
   out.header = std::move(header);
   return out;
+}
+
+StatusOr<EncodedStream> encode_spblf(const Clip& clip, stream::StreamHeader header, const std::vector<int>* given) {
+  return encode_channel_codec(clip, std::move(header), given, "SPBLF", encode_channel_segment);
 }
 
 Status decode_spblf_chunk(const stream::StreamHeader& header, std::size_t index, const std::uint8_t* data,

@@ -58,6 +58,14 @@ StatusOr<ChannelSetup> channel_setup_from_params(const stream::StreamHeader& h, 
 // One exponent per channel.
 StepPlan spblf_step_plan(const Skeleton& sk, double shell);
 
+// Codes one segment: (setup, rows, frames, row stride, log) -> chunk bytes.
+using SegmentCoder = StatusOr<std::vector<std::uint8_t>> (*)(const ChannelSetup&, const double*, int, int, SymbolLog*);
+
+// A codec with SPBLF's parameter block and one chunk per segment, each from
+// `code`; `codec` names it in messages. Exponents as encode_spblf's.
+StatusOr<EncodedStream> encode_channel_codec(const Clip& clip, stream::StreamHeader header, const std::vector<int>* exponents,
+                                             const std::string& codec, SegmentCoder code);
+
 // Encodes with SPBLF. `header` carries mode, step, shell, segment length and
 // frame data already; step modes use `exponents` (default: spblf_step_plan's).
 StatusOr<EncodedStream> encode_spblf(const Clip& clip, stream::StreamHeader header,

@@ -68,7 +68,7 @@ std::vector<std::uint8_t> write_stream(StreamHeader& h, const std::vector<std::v
 
 StatusOr<std::size_t> read_header_size(const std::uint8_t* data, std::size_t size) {
   if (size < 4 || std::memcmp(data, kStreamMagic, 4) != 0) {
-    return Status(ErrorCode::kBadMagic, "not a motion value (bad magic)");
+    return Status(ErrorCode::kBadMagic, "stream offset 0: not a motion value (bad magic)");
   }
   if (size < kPrefixSize) return Status(ErrorCode::kTruncated, at(size) + "truncated: the header prefix needs 12 bytes");
   if (data[4] == 0 || data[4] > kFormatVersion) {
