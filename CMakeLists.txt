@@ -6,6 +6,7 @@ option(MOTION_WERROR "Treat warnings as errors" OFF)
 option(MOTION_SANITIZE "Build with AddressSanitizer + UndefinedBehaviorSanitizer" OFF)
 option(MOTION_BUILD_TESTS "Build the unit tests" ON)
 option(MOTION_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
+option(MOTION_FUZZ "Build the libFuzzer targets (fuzz/; clang only; docs/reliability.md)" OFF)
 
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -36,7 +37,16 @@ target_compile_options(motion_warnings INTERFACE
   $<$<BOOL:${MOTION_WERROR}>:-Werror>)
 add_compile_options(-ffp-contract=off -fno-fast-math)
 
-if(MOTION_SANITIZE)
+if(MOTION_FUZZ)
+  # Every target instrumented for coverage and checked by ASan + UBSan; the
+  # fuzzers themselves link libFuzzer's main (fuzz/CMakeLists.txt).
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "MOTION_FUZZ needs clang (CC=clang CXX=clang++)")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined,float-cast-overflow -fno-sanitize-recover=all
+                      -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+elseif(MOTION_SANITIZE)
   add_compile_options(-fsanitize=address,undefined,float-cast-overflow -fno-sanitize-recover=all -fno-omit-frame-pointer)
   add_link_options(-fsanitize=address,undefined)
 endif()
@@ -51,6 +61,9 @@ find_package(Threads REQUIRED)
 add_subdirectory(codec)
 add_subdirectory(extension)
 add_subdirectory(tools)
+if(MOTION_FUZZ)
+  add_subdirectory(fuzz)
+endif()
 
 if(MOTION_BUILD_TESTS)
   enable_testing()

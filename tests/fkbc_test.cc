@@ -246,6 +246,22 @@ TEST(Fkbc, EveryChunkIsCheckedAndEncodingIsDeterministic) {
   EXPECT_TRUE(encode_clip(clip, odd).ok());
 }
 
+TEST(Fkbc, LosslessStreamsAreBitExact) {
+  const Clip clip = synth_clip(SynthStyle::kCmu, SynthAction::kKick, 200);
+  for (CodecId codec : {CodecId::kFkbc, CodecId::kDwt}) {
+    EncodeOptions o;
+    o.codec = codec;
+    o.mode = CodingMode::kLossless;
+    std::vector<std::uint8_t> bytes = encode_ok(clip, o);
+    StatusOr<Clip> back = decode_stream(bytes.data(), bytes.size());
+    ASSERT_TRUE(back.ok()) << codec_name(codec) << ": " << back.status().message();
+    EXPECT_TRUE(same_values(clip, *back)) << codec_name(codec);
+    StatusOr<Clip> lv = decode_stream_level(bytes.data(), bytes.size(), 2, 0, clip.frames - 1);
+    ASSERT_TRUE(lv.ok()) << lv.status().message();
+    EXPECT_EQ(0, std::memcmp(lv->frame(1), clip.frame(4), static_cast<std::size_t>(clip.channel_count()) * sizeof(double)));
+  }
+}
+
 TEST(Fkbc, ShortClipsAndSegmentsDecode) {
   for (int frames : {1, 2, 3, 17, 257}) {
     const Clip clip = synth_clip(SynthStyle::kBandai, SynthAction::kWalk, frames);

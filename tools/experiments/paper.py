@@ -34,9 +34,10 @@ ARMS = {  # the right arm, root side first, in each skeleton's names
     "bandai1": ["Shoulder_R", "UpperArm_R", "LowerArm_R", "Hand_R", "Hand_R_end"],
     "cmu": ["RightShoulder", "RightArm", "RightForeArm", "RightHand", "RightFingerBase"],
 }
-CONSTRAINTS = {  # constraint joints for the ROI ablation: hands and feet
-    "bandai1": ["Hand_L", "Hand_R", "Toes_L", "Toes_R"],
-    "cmu": ["LeftHand", "RightHand", "LeftToeBase", "RightToeBase"],
+CONSTRAINTS = {  # constraint joints for the ROI ablation: hands and feet, and feet alone
+    "hands and feet": {"bandai1": ["Hand_L", "Hand_R", "Toes_L", "Toes_R"],
+                       "cmu": ["LeftHand", "RightHand", "LeftToeBase", "RightToeBase"]},
+    "feet": {"bandai1": ["Toes_L", "Toes_R"], "cmu": ["LeftToeBase", "RightToeBase"]},
 }
 
 
@@ -138,7 +139,7 @@ def main():
                               ["%.4f" % cmp["mean_position_error"]])
             bench = list(csv.DictReader(io.StringIO(run([a.motion, "bench", "rd", clip, "--codec", codec,
                                                          "--steps", repr(step)]))))[0]
-            speed_rows.append([label, codec, "%.3f" % bpa, "%.1f" % (1000.0 / float(bench["encode_fps"])),
+            speed_rows.append([label, codec, "%.3f" % bpa, "%.3f" % (1000.0 / float(bench["encode_fps"])),
                                "%.3f" % (1000.0 / float(bench["decode_fps"]))])
     with open(os.path.join(a.out, "paper_chain.csv"), "w", newline="") as f:
         w = csv.writer(f)
@@ -177,10 +178,10 @@ def main():
 
     # Ablation: ROI on the hands and feet, same step.
     roi_rows = []
-    for label, clip, target, kind in clips:
+    for (label, clip, target, kind), (group, sets) in [(c, g) for c in clips for g in CONSTRAINTS.items()]:
         step, _ = m.matched(clip, "fkbc", target)
-        names = CONSTRAINTS[kind]
-        out = [label, "%.4g" % step]
+        names = sets[kind]
+        out = [label, group, "%.4g" % step]
         results = []
         for extra in ((), ("--roi-joints", ",".join(names))):
             rep, stream = m.encode(clip, "fkbc", step, extra)
@@ -192,12 +193,12 @@ def main():
         roi_rows.append(out)
     with open(os.path.join(a.out, "paper_ablation_roi.csv"), "w", newline="") as f:
         w = csv.writer(f)
-        w.writerow(["clip", "step", "bytes", "constraint_max_error", "bytes_roi", "constraint_max_error_roi",
-                    "error_ratio", "byte_cost"])
+        w.writerow(["clip", "constraint_joints", "step", "bytes", "constraint_max_error", "bytes_roi",
+                    "constraint_max_error_roi", "error_ratio", "byte_cost"])
         w.writerows(roi_rows)
-    print("### FKBC with and without ROI (constraint joints: hands and feet)\n")
-    print(markdown(roi_rows, ["clip", "step", "bytes", "max error", "bytes (ROI)", "max error (ROI)", "error ratio",
-                              "byte cost"]))
+    print("### FKBC with and without ROI\n")
+    print(markdown(roi_rows, ["clip", "constraint joints", "step", "bytes", "max error", "bytes (ROI)",
+                              "max error (ROI)", "error ratio", "byte cost"]))
 
 
 if __name__ == "__main__":

@@ -17,6 +17,9 @@ Status decode_chunk(const stream::StreamHeader& h, std::size_t index, const std:
     case CodecId::kSpblf: return codecs::decode_spblf_chunk(h, index, data, size, rows);
     case CodecId::kIkbp: return codecs::decode_ikbp_chunk(h, index, data, size, rows);
     case CodecId::kIbkf: return codecs::decode_ibkf_chunk(h, index, data, size, rows);
+    // Lossy FKBC and DWT streams are progressive (decode_progressive); lossless ones are SPBLF's.
+    case CodecId::kFkbc:
+    case CodecId::kDwt: return codecs::decode_spblf_chunk(h, index, data, size, rows);
     default: return Status(ErrorCode::kUnsupported, std::string("decoding codec '") + codec_name(h.codec) + "' is not implemented yet");
   }
 }
