@@ -62,6 +62,7 @@ add_subdirectory(codec)
 add_subdirectory(extension)
 add_subdirectory(tools)
 if(MOTION_FUZZ)
+  enable_testing()
   add_subdirectory(fuzz)
 endif()
 

@@ -17,6 +17,8 @@ namespace {
 
 constexpr int kMaxDepth = 16;
 
+struct JsonMember;  // a key and its value; defined below (clang's libstdc++ refuses std::pair of an incomplete type)
+
 struct JsonValue {
   enum class Kind { kNull, kBool, kNumber, kString, kArray, kObject };
   Kind kind = Kind::kNull;
@@ -24,8 +26,13 @@ struct JsonValue {
   double number = 0.0;
   std::string text;
   std::vector<JsonValue> items;                            // kArray
-  std::vector<std::pair<std::string, JsonValue>> members;  // kObject, in input order
+  std::vector<JsonMember> members;                         // kObject, in input order
   std::size_t offset = 0;                                  // where the value starts
+};
+
+struct JsonMember {
+  std::string key;
+  JsonValue value;
 };
 
 class JsonReader {
@@ -86,12 +93,12 @@ class JsonReader {
     for (;;) {
       skip_space();
       if (pos_ >= s_.size() || s_[pos_] != '"') return error("expected a key in double quotes");
-      std::pair<std::string, JsonValue> member;
-      MOTION_RETURN_IF_ERROR(read_string(&member.first));
+      JsonMember member;
+      MOTION_RETURN_IF_ERROR(read_string(&member.key));
       skip_space();
       if (pos_ >= s_.size() || s_[pos_] != ':') return error("expected ':' after the key");
       ++pos_;
-      MOTION_RETURN_IF_ERROR(read_value(&member.second, depth + 1));
+      MOTION_RETURN_IF_ERROR(read_value(&member.value, depth + 1));
       out->members.push_back(std::move(member));
       skip_space();
       if (pos_ < s_.size() && s_[pos_] == ',') {
@@ -360,11 +367,11 @@ StatusOr<EncodeOptions> parse_encode_options(std::string_view json) {
   EncodeOptions o;
   int modes = 0;
   for (std::size_t i = 0; i < root.members.size(); ++i) {
-    const std::string& key = root.members[i].first;
+    const std::string& key = root.members[i].key;
     for (std::size_t k = 0; k < i; ++k) {
-      if (root.members[k].first == key) return bad_value(key, "is given twice");
+      if (root.members[k].key == key) return bad_value(key, "is given twice");
     }
-    MOTION_RETURN_IF_ERROR(apply_key(key, root.members[i].second, &o, &modes));
+    MOTION_RETURN_IF_ERROR(apply_key(key, root.members[i].value, &o, &modes));
   }
   if (modes > 1) {
     return Status(ErrorCode::kInvalidArgument,

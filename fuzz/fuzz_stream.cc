@@ -15,7 +15,7 @@
 // partial reads agree with the whole decode bit for bit (a range = those rows
 // of the whole clip, level 0 = the range); a level decode reads only the
 // chunks needed_chunks names (the others zeroed give the same clip); a preview
-// is a stream the decoders read.
+// is a stream the decoders read (when its source decodes).
 #include <algorithm>
 #include <cstdint>
 #include <cstring>
@@ -121,8 +121,10 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
       MOTION_FUZZ_CHECK(pi.ok(), pi.status().message().c_str());
       const int expect = (frames - 1) / (1 << level) + 1;
       MOTION_FUZZ_CHECK(pi->frames == expect, "a preview's frame count");
+      // Progressive previews copy chunks undecoded, so they decode when the source does;
+      // the others are encoded afresh and always decode.
       motion::StatusOr<motion::Clip> pd = motion::decode_stream(p->data(), p->size());
-      MOTION_FUZZ_CHECK(pd.ok(), pd.status().message().c_str());
+      if (whole || info->levels == 0) MOTION_FUZZ_CHECK(pd.ok(), pd.status().message().c_str());
     }
   }
   if (ops & 16) {

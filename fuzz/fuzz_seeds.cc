@@ -1,0 +1,249 @@
+// Writes the fuzz targets' seed corpora (docs/reliability.md, "Fuzzing").
+//
+//   fuzz_seeds OUT_DIR [CORPUS_DIR]
+//
+// OUT_DIR/<target>/ gets, for bvh: the project's synthetic clips (a few frames
+// each) and the first frames of the corpus's BVH files with their hierarchy
+// text kept verbatim (so every exporter's dialect is seeded); for stream: the
+// streams the encoder makes of those clips in every codec and mode, behind
+// the target's 8-byte prefix; for sql and library: inputs of their formats
+// around the same streams and BVH; for roundtrip: deterministic random bytes.
+// Written at test time into the build directory, never into the source tree:
+// the corpus's clips must not be copied into the repository.
+#include <algorithm>
+#include <cstdint>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <string>
+#include <vector>
+
+#include "motion/bvh.h"
+#include "motion/codec.h"
+#include "motion/synth.h"
+
+namespace fs = std::filesystem;
+
+namespace {
+
+using Bytes = std::vector<std::uint8_t>;
+
+struct Source {
+  std::string name;
+  motion::Clip clip;   // parsed, at most kStreamFrames frames
+  std::string bvh;     // BVH text of at most kBvhFrames frames
+};
+
+constexpr int kBvhFrames = 4;
+constexpr int kStreamFrames = 24;
+
+std::uint64_t rng_state = 0x9E3779B97F4A7C15ull;
+std::uint64_t next_random() {
+  rng_state ^= rng_state << 13;
+  rng_state ^= rng_state >> 7;
+  rng_state ^= rng_state << 17;
+  return rng_state;
+}
+
+void write_file(const fs::path& path, const Bytes& b) {
+  std::ofstream out(path, std::ios::binary);
+  out.write(reinterpret_cast<const char*>(b.data()), static_cast<std::streamsize>(b.size()));
+}
+void write_file(const fs::path& path, const std::string& s) { write_file(path, Bytes(s.begin(), s.end())); }
+
+motion::Clip first_frames(const motion::Clip& clip, int frames) {
+  motion::Clip out = clip;
+  out.frames = std::min(frames, clip.frames);
+  out.values.resize(static_cast<std::size_t>(out.frames) * static_cast<std::size_t>(out.channel_count()));
+  return out;
+}
+
+// The text up to MOTION verbatim, then the first `frames` rows (the file's own dialect).
+std::string slice_bvh_text(const std::string& text, int frames) {
+  const std::size_t motion = text.find("MOTION");
+  if (motion == std::string::npos) return text.substr(0, 4096);
+  std::string out = text.substr(0, motion) + "MOTION\nFrames: " + std::to_string(frames) + "\n";
+  std::size_t at = text.find("Frame Time", motion);
+  if (at == std::string::npos) return out;
+  int lines = 0;
+  while (at < text.size() && lines <= frames) {
+    std::size_t end = text.find('\n', at);
+    if (end == std::string::npos) end = text.size();
+    const std::string line = text.substr(at, end - at + 1);
+    out += line;
+    if (line.find_first_not_of(" \t\r\n") != std::string::npos) ++lines;
+    at = end + 1;
+  }
+  return out;
+}
+
+std::vector<Source> sources(const std::string& corpus_dir) {
+  std::vector<Source> out;
+  for (const motion::SynthClip& s : motion::builtin_clips()) {
+    out.push_back({s.name, first_frames(s.clip, kStreamFrames), motion::format_bvh(first_frames(s.clip, kBvhFrames))});
+  }
+  out.push_back({"kick_cmu", motion::synth_clip(motion::SynthStyle::kCmu, motion::SynthAction::kKick, 9), ""});
+  out.back().bvh = motion::format_bvh(out.back().clip);
+  out.push_back({"dance_cmu", motion::synth_clip(motion::SynthStyle::kCmu, motion::SynthAction::kDance, 1), ""});
+  out.back().bvh = motion::format_bvh(out.back().clip);
+  if (corpus_dir.empty() || !fs::is_directory(corpus_dir)) return out;
+  std::vector<fs::path> files;
+  for (const auto& e : fs::recursive_directory_iterator(corpus_dir)) {
+    if (e.is_regular_file() && e.path().extension() == ".bvh") files.push_back(e.path());
+  }
+  std::sort(files.begin(), files.end());
+  // Every exporter's dialect: all files outside bandai1, and a few of bandai1's.
+  int bandai = 0;
+  for (const fs::path& p : files) {
+    if (p.parent_path().filename() == "bandai1" && bandai++ % 25 != 0) continue;
+    motion::StatusOr<std::string> text = motion::read_file(p.string());
+    if (!text.ok()) continue;
+    motion::StatusOr<motion::Clip> clip = motion::parse_bvh(*text, p.string());
+    if (!clip.ok()) continue;
+    out.push_back({"corpus_" + p.stem().string(), first_frames(*clip, kStreamFrames), slice_bvh_text(*text, kBvhFrames)});
+  }
+  return out;
+}
+
+struct Mode {
+  const char* name;
+  motion::CodecId codec;
+  motion::CodingMode mode;
+  int segment;
+  int levels;
+};
+
+const Mode kModes[] = {
+    {"spblf_lossless", motion::CodecId::kSpblf, motion::CodingMode::kLossless, 8, -1},
+    {"spblf_step", motion::CodecId::kSpblf, motion::CodingMode::kStep, 8, -1},
+    {"spblf_maxerr", motion::CodecId::kSpblf, motion::CodingMode::kMaxError, 12, -1},
+    {"ikbp_lossless", motion::CodecId::kIkbp, motion::CodingMode::kLossless, 8, -1},
+    {"ikbp_step", motion::CodecId::kIkbp, motion::CodingMode::kStep, 8, -1},
+    {"ikbp_maxerr", motion::CodecId::kIkbp, motion::CodingMode::kMaxError, 8, -1},
+    {"fkbc_lossless", motion::CodecId::kFkbc, motion::CodingMode::kLossless, 8, -1},
+    {"fkbc_step", motion::CodecId::kFkbc, motion::CodingMode::kStep, 8, 2},
+    {"fkbc_maxerr", motion::CodecId::kFkbc, motion::CodingMode::kMaxError, 16, 3},
+    {"dwt_lossless", motion::CodecId::kDwt, motion::CodingMode::kLossless, 8, -1},
+    {"dwt_step", motion::CodecId::kDwt, motion::CodingMode::kStep, 8, 1},
+    {"dwt_maxerr", motion::CodecId::kDwt, motion::CodingMode::kMaxError, 8, 2},
+    {"ibkf_lossless", motion::CodecId::kIbkf, motion::CodingMode::kLossless, 8, -1},
+    {"ibkf_step", motion::CodecId::kIbkf, motion::CodingMode::kStep, 12, -1},
+    {"ibkf_maxerr", motion::CodecId::kIbkf, motion::CodingMode::kMaxError, 12, -1},
+};
+
+Bytes encode(const motion::Clip& clip, const Mode& m) {
+  motion::EncodeOptions o;
+  o.codec = m.codec;
+  o.mode = m.mode;
+  o.step = 0.5;
+  o.segment = m.segment;
+  o.levels = m.levels;
+  motion::StatusOr<Bytes> s = motion::encode_clip(clip, o);
+  return s.ok() ? std::move(s).value() : Bytes();
+}
+
+const char* const kOptions[] = {
+    "",
+    "{}",
+    "{\"codec\":\"spblf\",\"lossless\":true,\"segment\":4}",
+    "{\"codec\":\"ikbp\",\"max_error\":0.1,\"segment\":8,\"shell\":1,\"lambda\":0.5}",
+    "{\"codec\":\"fkbc\",\"step\":0.5,\"levels\":2,\"segment\":8}",
+    "{\"codec\":\"fkbc\",\"step\":1,\"roi_joints\":[\"Hips\"],\"roi_frames\":[[0,3]],\"levels\":1,\"segment\":2}",
+    "{\"codec\":\"dwt\",\"max_error\":0.5,\"levels\":1,\"segment\":4}",
+    "{\"codec\":\"ibkf\",\"step\":1}",
+    "{\"codec\":\"spblf\",\"step\":0.25}",
+};
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  if (argc < 2) {
+    std::cerr << "usage: fuzz_seeds OUT_DIR [CORPUS_DIR]\n";
+    return 2;
+  }
+  const fs::path out = argv[1];
+  const std::string corpus = argc > 2 ? argv[2] : "";
+  for (const char* t : {"bvh", "stream", "roundtrip", "sql", "library"}) {
+    fs::remove_all(out / t);
+    fs::create_directories(out / t);
+  }
+  const std::vector<Source> src = sources(corpus);
+  int counts[5] = {0, 0, 0, 0, 0};
+
+  // bvh
+  for (const Source& s : src) {
+    write_file(out / "bvh" / (s.name + ".bvh"), s.bvh);
+    ++counts[0];
+  }
+
+  // stream: 8-byte prefix (fuzz_stream.cc) + every codec and mode of every source.
+  std::vector<Bytes> streams;
+  for (const Source& s : src) {
+    for (const Mode& m : kModes) {
+      Bytes b = encode(s.clip, m);
+      if (b.empty()) continue;
+      const int frames = s.clip.frames;
+      const std::uint8_t from = static_cast<std::uint8_t>(next_random() % (frames + 2));
+      const std::uint8_t to = static_cast<std::uint8_t>(from + next_random() % (frames + 2));
+      Bytes seed = {0xFF, 0x01, from, 0, to, 0, static_cast<std::uint8_t>(next_random() % 4),
+                    static_cast<std::uint8_t>(next_random())};
+      seed.insert(seed.end(), b.begin(), b.end());
+      write_file(out / "stream" / (s.name + "_" + m.name), seed);
+      ++counts[1];
+      streams.push_back(std::move(b));
+    }
+  }
+
+  // roundtrip: FuzzedDataProvider input, random bytes of several lengths.
+  for (int i = 0; i < 48; ++i) {
+    Bytes b(static_cast<std::size_t>(16 + next_random() % 600));
+    for (std::uint8_t& x : b) x = static_cast<std::uint8_t>(next_random());
+    write_file(out / "roundtrip" / ("random_" + std::to_string(i)), b);
+    ++counts[2];
+  }
+
+  // sql: [statement][types][from][to][level][joint][L][options][payload] (fuzz_sql.cc).
+  const std::size_t option_count = sizeof(kOptions) / sizeof(kOptions[0]);
+  for (int statement = 0; statement < 15; ++statement) {
+    const bool bvh = statement == 0 || statement == 11 || statement == 13;
+    for (int k = 0; k < 4; ++k) {
+      const std::string options = bvh ? kOptions[next_random() % option_count] : "";
+      Bytes seed = {static_cast<std::uint8_t>(statement), static_cast<std::uint8_t>(k == 3 ? 8 : 0),
+                    static_cast<std::uint8_t>(next_random() % 6), 0, static_cast<std::uint8_t>(3 + next_random() % 20), 0,
+                    static_cast<std::uint8_t>(next_random() % 3), static_cast<std::uint8_t>(next_random() % 8),
+                    static_cast<std::uint8_t>(options.size())};
+      seed.insert(seed.end(), options.begin(), options.end());
+      if (bvh) {
+        const std::string& text = src[next_random() % src.size()].bvh;
+        seed.insert(seed.end(), text.begin(), text.end());
+      } else if (!streams.empty()) {
+        const Bytes& s = streams[next_random() % streams.size()];
+        seed.insert(seed.end(), s.begin(), s.end());
+      }
+      write_file(out / "sql" / ("statement" + std::to_string(statement) + "_" + std::to_string(k)), seed);
+      ++counts[3];
+    }
+  }
+
+  // library: op lists (fuzz_library.cc), random and a few read-heavy ones.
+  for (int i = 0; i < 32; ++i) {
+    Bytes b(static_cast<std::size_t>(8 + next_random() % 120));
+    for (std::uint8_t& x : b) x = static_cast<std::uint8_t>(next_random());
+    write_file(out / "library" / ("random_" + std::to_string(i)), b);
+    ++counts[4];
+  }
+  for (std::uint8_t table = 0; table < 4; ++table) {
+    // corrupt one byte of row r, then read every clip at level 0 and the first rows by range.
+    for (std::uint8_t r = 0; r < 6; ++r) {
+      const Bytes b = {table, 0, 0, static_cast<std::uint8_t>(r * 3), 0, static_cast<std::uint8_t>(r * 17), 0,
+                       0x55, 0, 4, 2, 0, 0, 0, 1, 0, 1, 5, 0, 4, 7};
+      write_file(out / "library" / ("corrupt_" + std::to_string(table) + "_" + std::to_string(r)), b);
+      ++counts[4];
+    }
+  }
+  std::cout << "fuzz_seeds: " << src.size() << " clips; seeds: bvh " << counts[0] << ", stream " << counts[1]
+            << ", roundtrip " << counts[2] << ", sql " << counts[3] << ", library " << counts[4] << " in "
+            << out.string() << "\n";
+  return 0;
+}
