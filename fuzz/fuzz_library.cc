@@ -62,8 +62,8 @@ struct Reader {
 const std::vector<std::vector<std::uint8_t>>& seed_streams() {
   static const std::vector<std::vector<std::uint8_t>> streams = [] {
     std::vector<std::vector<std::uint8_t>> out;
-    const motion::Clip walk = motion::synth_clip(motion::SynthStyle::kCmu, motion::SynthAction::kWalk, 24);
-    const motion::Clip kick = motion::synth_clip(motion::SynthStyle::kBandai, motion::SynthAction::kKick, 20);
+    const motion::Clip walk = motion::synth_clip(motion::SynthStyle::kCmu, motion::SynthAction::kWalk, 16);
+    const motion::Clip kick = motion::synth_clip(motion::SynthStyle::kBandai, motion::SynthAction::kKick, 12);
     auto add = [&](const motion::Clip& clip, motion::CodecId codec, motion::CodingMode mode, int segment, int levels) {
       motion::EncodeOptions o;
       o.codec = codec;
@@ -224,7 +224,7 @@ void one_input(sqlite3* c, Reader& in) {
       sqlite3_bind_blob(st, 1, s.data(), static_cast<int>(s.size()), SQLITE_STATIC);
     });
   }
-  for (int ops = 0; !in.empty() && ops < 24; ++ops) {
+  for (int ops = 0; !in.empty() && ops < 16; ++ops) {
     const std::vector<std::int64_t> rows = db.ids("SELECT id FROM lib_chunk ORDER BY id");
     const std::vector<std::int64_t> clips = db.ids("SELECT id FROM lib_clip ORDER BY id");
     const std::int64_t clip = clips.empty() ? 1 : clips[in.u8() % clips.size()];

@@ -9,6 +9,7 @@ fuzzer=$1 seeds=$2 work=$3 crashes=$4 seconds=${MOTION_FUZZ_SECONDS:-$5}
 shift 5
 rm -rf "$work"
 mkdir -p "$work/corpus" "$crashes"
+fuzzer=$(realpath "$fuzzer") seeds=$(realpath "$seeds") work=$(realpath "$work") crashes=$(realpath "$crashes")
 cp -R "$seeds/." "$work/corpus/"
 export ASAN_OPTIONS=${ASAN_OPTIONS:-detect_leaks=1:abort_on_error=1:allocator_may_return_null=0}
 export UBSAN_OPTIONS=${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}

@@ -7,6 +7,7 @@ add_executable(motion
   motion/cmd_positions.cc
   motion/cmd_compare.cc
   motion/cmd_demo.cc
+  motion/demo_library.cc
   motion/cmd_encode.cc
   motion/cmd_decode.cc
   motion/cmd_trajectory.cc

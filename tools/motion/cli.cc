@@ -1,5 +1,7 @@
 #include "cli.h"
 
+#include <chrono>
+
 #include <charconv>
 #include <cmath>
 #include <cstdio>
@@ -160,6 +162,25 @@ Status write_stdout(const std::string& text) {
     return Status(ErrorCode::kIo, "<stdout>: write error");
   }
   return Status();
+}
+
+std::pair<std::size_t, double> run_command(const std::string& cmd) {
+  const auto t0 = std::chrono::steady_clock::now();
+  std::FILE* p = popen(cmd.c_str(), "r");
+  if (!p) return {0, -1.0};
+  char buf[1 << 16];
+  std::size_t total = 0;
+  std::size_t n;
+  while ((n = std::fread(buf, 1, sizeof buf, p)) > 0) total += n;
+  const int rc = pclose(p);
+  const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return {total, rc == 0 ? s : -1.0};
+}
+
+std::string shell_quote(const std::string& s) {
+  std::string q = "'";
+  for (char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return q + "'";
 }
 
 }  // namespace motion::cli

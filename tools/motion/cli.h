@@ -4,6 +4,7 @@
 #include <map>
 #include <set>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "motion/bvh.h"
@@ -99,5 +100,10 @@ int run_encode(const Args& args);
 int run_decode(const Args& args);
 int run_trajectory(const Args& args);
 int run_bench(const Args& args);
+
+// Bytes a shell command writes to stdout and the seconds it took (-1 on failure).
+std::pair<std::size_t, double> run_command(const std::string& cmd);
+// `s` in single quotes for /bin/sh.
+std::string shell_quote(const std::string& s);
 
 }  // namespace motion::cli

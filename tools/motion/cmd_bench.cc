@@ -53,19 +53,6 @@ StatusOr<std::vector<std::string>> collect(const std::vector<std::string>& paths
   return files;
 }
 
-// Bytes a shell command writes to stdout, and the seconds it took (-1 on failure).
-std::pair<std::size_t, double> run_command(const std::string& cmd) {
-  const Clock::time_point t0 = Clock::now();
-  std::FILE* p = popen(cmd.c_str(), "r");
-  if (!p) return {0, -1.0};
-  char buf[1 << 16];
-  std::size_t total = 0;
-  std::size_t n;
-  while ((n = std::fread(buf, 1, sizeof buf, p)) > 0) total += n;
-  const int rc = pclose(p);
-  return {total, rc == 0 ? seconds_since(t0) : -1.0};
-}
-
 // One encode and one decode, timed.
 struct RoundTrip {
   std::vector<std::uint8_t> bytes;
@@ -125,12 +112,6 @@ LevelFigures level_figures(const std::vector<std::uint8_t>& bytes, int level, do
   std::snprintf(buf, sizeof buf, "%.3f", whole_s / std::max(level_s, 1e-9));
   out.speedup = buf;
   return out;
-}
-
-std::string quote(const std::string& s) {
-  std::string q = "'";
-  for (char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
-  return q + "'";
 }
 
 int bench_rd(const Args& args, const std::vector<std::string>& files) {
@@ -209,10 +190,10 @@ int bench_archive(const Args& args, const std::vector<std::string>& files) {
     const std::vector<std::uint8_t>* bytes = &rt->bytes;
     const double enc = parse_s + rt->encode_s;  // like xz, from the BVH text
     const double dec = rt->decode_s;
-    const auto xz = run_command("xz -9e -c " + quote(path));
-    const auto zs = run_command("zstd -19 -q -c " + quote(path));
-    run_command("zstd -19 -q -f -o " + quote(tmp) + " " + quote(path));
-    const auto zd = run_command("zstd -d -q -c " + quote(tmp));
+    const auto xz = run_command("xz -9e -c " + shell_quote(path));
+    const auto zs = run_command("zstd -19 -q -c " + shell_quote(path));
+    run_command("zstd -19 -q -f -o " + shell_quote(tmp) + " " + shell_quote(path));
+    const auto zd = run_command("zstd -d -q -c " + shell_quote(tmp));
     if (xz.second < 0 || zs.second < 0 || zd.second < 0) return fail(Status(ErrorCode::kIo, "xz or zstd failed on " + path));
     std::printf("%s,%zu,%zu,%zu,%zu,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f\n", std::filesystem::path(path).filename().c_str(),
                 text->size(), bytes->size(), xz.first, zs.first, static_cast<double>(bytes->size()) / static_cast<double>(xz.first), enc,

@@ -3,13 +3,15 @@
 // Generates the built-in clips (motion/synth.h) as BVH files in DIR (default
 // build/demo), reads each back, writes it again, checks that the values
 // survive exactly, encodes each losslessly (checking the decode is bit exact)
-// and with IKBP at the default error bound, and prints a per-clip table.
+// and with IKBP at the default error bound, and prints a per-clip table; then
+// imports them into DIR/library.db and runs the example queries (demo_library.h).
 #include <algorithm>
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
 
 #include "cli.h"
+#include "demo_library.h"
 #include "motion/codec.h"
 #include "motion/kinematics.h"
 #include "motion/synth.h"
@@ -32,8 +34,10 @@ int run_demo(const Args& args) {
   std::printf("%-14s %7s %7s %9s %9s %10s %8s %10s %10s %10s %10s  %s\n", "clip", "frames", "joints", "channels",
               "height", "bytes", "rule", "lossless", "ikbp", "bound", "max_error", "round trip");
   int failures = 0;
+  std::vector<std::string> written;
   for (const SynthClip& s : builtin_clips()) {
     const std::string path = dir + "/" + s.name + ".bvh";
+    written.push_back(path);
     MOTION_RETURN_IF_ERROR_CLI(write_bvh_file(s.clip, path));
     StatusOr<Clip> back = read_bvh_file(path);
     if (!back.ok()) return fail(back.status());
@@ -65,7 +69,8 @@ int run_demo(const Args& args) {
                 std::max(report.max_position_error, report.max_shell_error), exact ? "exact" : "MISMATCH");
   }
   std::printf("wrote %s/*.bvh\n", dir.c_str());
-  return failures == 0 ? 0 : kExitFailure;
+  if (failures != 0) return kExitFailure;
+  return demo_library(dir, written);
 }
 
 }  // namespace motion::cli
