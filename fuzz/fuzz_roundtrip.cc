@@ -17,6 +17,8 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <string>
 #include <vector>
@@ -171,6 +173,20 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   const motion::Clip clip = make_clip(in);
   const motion::EncodeOptions options = make_options(in, clip);
 
+  if (std::getenv("MOTION_FUZZ_VERBOSE")) {  // what an input is, when reproducing one
+    std::fprintf(stderr, "clip: %d frames, %d nodes, %d channels, frame time %.17g, rule %d\n", clip.frames,
+                 clip.skeleton.node_count(), clip.channel_count(), clip.frame_time, static_cast<int>(clip.position_rule));
+    for (const motion::Node& n : clip.skeleton.nodes) {
+      std::fprintf(stderr, "  %s parent %d end %d offset %g %g %g channels", n.name.c_str(), n.parent, n.is_end_site ? 1 : 0,
+                   n.offset.x(), n.offset.y(), n.offset.z());
+      for (Channel ch : n.channels) std::fprintf(stderr, " %s", motion::channel_name(ch));
+      std::fprintf(stderr, "\n");
+    }
+    std::fprintf(stderr, "options: codec %s mode %s step %g max_error %g shell %g segment %d levels %d lambda %g roi %zu/%zu\n",
+                 motion::codec_name(options.codec), motion::mode_name(options.mode), options.step, options.max_error,
+                 options.shell, options.segment, options.levels, options.lambda, options.roi_joints.size(),
+                 options.roi_frames.size());
+  }
   motion::StatusOr<std::vector<std::uint8_t>> stream = motion::encode_clip(clip, options);
   if (!stream.ok()) {
     const motion::ErrorCode code = stream.status().code();
@@ -187,6 +203,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   motion::StatusOr<motion::Clip> back = motion::decode_stream(stream->data(), stream->size());
   MOTION_FUZZ_CHECK(back.ok(), back.status().message().c_str());
   MOTION_FUZZ_CHECK(back->skeleton.same_as(clip.skeleton), "the decoded skeleton differs");
+  if (back->frames != clip.frames) std::fprintf(stderr, "decoded %d frames of %d\n", back->frames, clip.frames);
   MOTION_FUZZ_CHECK(back->frames == clip.frames, "the decoded frame count differs");
   MOTION_FUZZ_CHECK(back->frame_time == clip.frame_time, "the decoded frame time differs");
   MOTION_FUZZ_CHECK(back->values.size() == clip.values.size(), "the decoded value count differs");

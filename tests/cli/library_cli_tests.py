@@ -16,25 +16,20 @@ import sys
 import tempfile
 
 MOTION = sys.argv[1]
-failures = []
-passed = 0
+
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "support"))
+from checks import Checks  # noqa: E402
+
+checks = Checks()
+check = checks.check
+
+
+def run(*args, timeout=300):
+    return checks.run(MOTION, *args, timeout=timeout)
 
 BAD = "HIERARCHY\nROOT a\n{\n OFFSET 0 0 0\n CHANNELS 1 Xrotation\n}\nMOTION\nFrames: 2\nFrame Time: 0.1\n1\n"
 
 
-def run(*args):
-    p = subprocess.run([MOTION, *args], capture_output=True, text=True, timeout=300)
-    if p.returncode < 0:
-        failures.append(f"motion {' '.join(args)}: killed by signal {-p.returncode}")
-    return p
-
-
-def check(cond, what):
-    global passed
-    if cond:
-        passed += 1
-    else:
-        failures.append(what)
 
 
 def ls_rows(db, *extra):
@@ -161,10 +156,7 @@ def main():
         db, demo = import_cases(tmp)
         export_cases(tmp, db, demo)
         table_name_cases(tmp, demo)
-    for f in failures:
-        print("FAIL:", f)
-    print(f"{passed} passed, {len(failures)} failed")
-    return 1 if failures else 0
+    return checks.summary()
 
 
 if __name__ == "__main__":

@@ -19,23 +19,18 @@ MOTION = sys.argv[1]
 CORPUS = sys.argv[2]
 HERE = os.path.dirname(os.path.abspath(__file__))
 CASES = os.path.join(HERE, "cases")
-failures = []
-passed = 0
+
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "support"))
+from checks import Checks  # noqa: E402
+
+checks = Checks()
+check = checks.check
 
 
 def run(*args, timeout=120):
-    p = subprocess.run([MOTION, *args], capture_output=True, text=True, timeout=timeout)
-    if p.returncode < 0:
-        failures.append(f"motion {' '.join(args)}: killed by signal {-p.returncode}")
-    return p
+    return checks.run(MOTION, *args, timeout=timeout)
 
 
-def check(cond, what):
-    global passed
-    if cond:
-        passed += 1
-    else:
-        failures.append(what)
 
 
 def golden_cases(tmp):
@@ -195,10 +190,7 @@ def main():
         builtin_cases(tmp)
         codec_cases(tmp)
         corpus_cases(tmp)
-    for f in failures:
-        print("FAIL:", f)
-    print(f"{passed} passed, {len(failures)} failed")
-    return 1 if failures else 0
+    return checks.summary()
 
 
 if __name__ == "__main__":

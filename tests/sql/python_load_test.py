@@ -19,17 +19,11 @@ import sys
 import tempfile
 
 EXTENSION, MOTION, CORPUS = (os.path.abspath(a) for a in sys.argv[1:4])
-passed = 0
-failures = []
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "support"))
+from checks import Checks  # noqa: E402
 
-
-def check(cond, what):
-    global passed
-    if cond:
-        passed += 1
-    else:
-        failures.append(what)
-        print("FAIL", what)
+checks = Checks(echo=True)
+check = checks.check
 
 
 def connect():
@@ -251,8 +245,7 @@ def main():
         check(False, f"corpus clip {corpus_clip} missing under CI")
     else:
         print(f"skip: {corpus_clip} missing")
-    print(f"{passed} passed, {len(failures)} failed")
-    return 1 if failures else 0
+    return checks.summary()
 
 
 if __name__ == "__main__":

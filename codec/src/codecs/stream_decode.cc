@@ -102,7 +102,9 @@ StatusOr<Clip> decode_progressive(const stream::StreamHeader& h, const std::uint
         codecs::decode_progressive_segment(h, codec.setup, s, level, [&](int l) {
           return checked_chunk(h, data, size, codecs::progressive_chunk(h, s, l));
         }));
-    const int n = signals.empty() ? 0 : static_cast<int>(signals[0].size());
+    // Frames of this segment at `level`; a clip without channels has no signals to count them.
+    const int n = signals.empty() ? (std::min(seg, static_cast<int>(h.frames) - s * seg) + stride - 1) / stride
+                                  : static_cast<int>(signals[0].size());
     rows.assign(static_cast<std::size_t>(n) * channels, 0.0);
     MOTION_RETURN_IF_ERROR(codec.to_rows(signals, n, rows.data()));
     for (int k = 0; k < n; ++k) {
