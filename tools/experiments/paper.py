@@ -4,7 +4,8 @@
     /usr/bin/python3 tools/experiments/paper.py [--motion build/bin/motion] [--corpus ../shared/corpus] [--out docs/results]
 
 Writes, into --out:
-  paper_rd.csv / paper_rd.png      RD curves of all five codecs on the five clips (Figures 7 and 8)
+  paper_rd.csv / paper_rd.png      RD curves of all five codecs on the five clips (Figures 7 and 8), step mode
+  paper_rd_maxerr.csv / .png       the same in max-error mode
   paper_chain.csv                  per-joint mean position error of the right arm at a matched rate (Tables 1-4)
   paper_speed.csv                  encode and decode time per frame at that rate (Table 6)
   paper_ablation_fk.csv            FKBC with and without FK compensation at a matched rate
@@ -30,6 +31,7 @@ CLIPS = [  # (label, path under the corpus, target bits per angle for the matche
 ]
 CODECS = ["ikbp", "fkbc", "spblf", "ibkf", "dwt"]
 STEPS = [0.02, 0.05, 0.1, 0.2, 0.5, 1, 2, 4]
+MAX_ERRORS = [0.03, 0.1, 0.3, 1]
 ARMS = {  # the right arm, root side first, in each skeleton's names
     "bandai1": ["Shoulder_R", "UpperArm_R", "LowerArm_R", "Hand_R", "Hand_R_end"],
     "cmu": ["RightShoulder", "RightArm", "RightForeArm", "RightHand", "RightFingerBase"],
@@ -125,6 +127,14 @@ def main():
         f.write(rd)
     run([a.motion, "bench", "plot", rd_csv, os.path.join(a.out, "paper_rd.png")])
     print("wrote", rd_csv, "and paper_rd.png")
+    # The same in max-error mode (each codec's steps re-balanced by the encoder's search).
+    rd = run([a.motion, "bench", "rd"] + [c[1] for c in clips] + ["--codec", ",".join(codecs),
+                                                                 "--max-errors", ",".join(str(e) for e in MAX_ERRORS)])
+    rd_csv = os.path.join(a.out, "paper_rd_maxerr.csv")
+    with open(rd_csv, "w") as f:
+        f.write(rd)
+    run([a.motion, "bench", "plot", rd_csv, os.path.join(a.out, "paper_rd_maxerr.png")])
+    print("wrote", rd_csv, "and paper_rd_maxerr.png")
 
     # Tables 1-4 and 6: per-joint errors of the right arm and speed, at a matched rate.
     chain_rows, speed_rows = [], []
