@@ -45,7 +45,8 @@ if(MOTION_FUZZ)
   endif()
   add_compile_options(-fsanitize=fuzzer-no-link,address,undefined,float-cast-overflow -fno-sanitize-recover=all
                       -fno-omit-frame-pointer
-                      -fsanitize-coverage-ignorelist=${PROJECT_SOURCE_DIR}/fuzz/coverage_ignorelist.txt)
+                      -fsanitize-coverage-ignorelist=${PROJECT_SOURCE_DIR}/fuzz/coverage_ignorelist.txt
+                      -O1 -gline-tables-only)  # after the build type's flags: quicker to build, symbolised stacks
   add_link_options(-fsanitize=address,undefined)
 elseif(MOTION_SANITIZE)
   add_compile_options(-fsanitize=address,undefined,float-cast-overflow -fno-sanitize-recover=all -fno-omit-frame-pointer)

@@ -90,7 +90,7 @@ double round_to(double v, int digits) {
 motion::Clip make_clip(FuzzedDataProvider& in) {
   motion::Clip clip;
   clip.skeleton = make_skeleton(in);
-  clip.frames = in.ConsumeIntegralInRange(1, 300);
+  clip.frames = in.ConsumeBool() ? in.ConsumeIntegralInRange(1, 40) : in.ConsumeIntegralInRange(1, 300);  // mostly short: speed
   const int rate = in.ConsumeIntegralInRange(0, 3);
   clip.frame_time = rate == 0 ? 1.0 / 30.0 : rate == 1 ? 1.0 / 120.0 : rate == 2 ? 0.0083333 : in.ConsumeFloatingPointInRange(0.001, 1.0);
   clip.position_rule = in.ConsumeBool() ? motion::PositionRule::kAdd : motion::PositionRule::kReplace;
