@@ -119,22 +119,19 @@ def main():
     m = Motion(a.motion, tmp)
     clips = [(label, os.path.join(a.corpus, rel), target, rel.split("/")[0]) for label, rel, target in CLIPS]
 
-    # Figures 7 and 8: RD curves.
-    rd = run([a.motion, "bench", "rd"] + [c[1] for c in clips] + ["--codec", ",".join(codecs),
-                                                                 "--steps", ",".join(str(s) for s in STEPS)])
-    rd_csv = os.path.join(a.out, "paper_rd.csv")
-    with open(rd_csv, "w") as f:
-        f.write(rd)
-    run([a.motion, "bench", "plot", rd_csv, os.path.join(a.out, "paper_rd.png")])
-    print("wrote", rd_csv, "and paper_rd.png")
-    # The same in max-error mode (each codec's steps re-balanced by the encoder's search).
-    rd = run([a.motion, "bench", "rd"] + [c[1] for c in clips] + ["--codec", ",".join(codecs),
-                                                                 "--max-errors", ",".join(str(e) for e in MAX_ERRORS)])
-    rd_csv = os.path.join(a.out, "paper_rd_maxerr.csv")
-    with open(rd_csv, "w") as f:
-        f.write(rd)
-    run([a.motion, "bench", "plot", rd_csv, os.path.join(a.out, "paper_rd_maxerr.png")])
-    print("wrote", rd_csv, "and paper_rd_maxerr.png")
+    # Figures 7 and 8: RD curves in step mode, and the same in max-error mode (each codec's
+    # steps re-balanced by the encoder's search).
+    def sweep(setting, values, name):
+        rd = run([a.motion, "bench", "rd"] + [c[1] for c in clips] +
+                 ["--codec", ",".join(codecs), setting, ",".join(str(v) for v in values)])
+        rd_csv = os.path.join(a.out, name + ".csv")
+        with open(rd_csv, "w") as f:
+            f.write(rd)
+        run([a.motion, "bench", "plot", rd_csv, os.path.join(a.out, name + ".png")])
+        print("wrote", rd_csv, "and", name + ".png")
+
+    sweep("--steps", STEPS, "paper_rd")
+    sweep("--max-errors", MAX_ERRORS, "paper_rd_maxerr")
 
     # Tables 1-4 and 6: per-joint errors of the right arm and speed, at a matched rate.
     chain_rows, speed_rows = [], []
