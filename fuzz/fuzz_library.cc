@@ -7,7 +7,8 @@
 //   byte 0: the table's options (modulo 4: lossless SPBLF, IKBP default, FKBC step, DWT step)
 //   then, repeatedly, an opcode byte and its argument bytes:
 //     0  corrupt a <t>_chunk row's data: row, kind, position, value
-//        (change a byte, truncate, append, overwrite, set NULL / an integer / text / fuzz bytes)
+//        (change a byte, truncate, append, overwrite, set NULL / an integer / text / fuzz
+//        bytes; a header row's CRC repaired after the change when asked)
 //     1  delete a <t>_chunk row
 //     2  move a <t>_chunk row (id + delta, or to another clip's key)
 //     3  set a <t>_clip column (frames, frame_time, codec, mode, levels, bytes, hash,
@@ -172,7 +173,9 @@ std::vector<std::uint8_t> row_data(sqlite3* c, std::int64_t id) {
 void corrupt_chunk(sqlite3* c, Session& db, Reader& in, const std::vector<std::int64_t>& rows) {
   if (rows.empty()) return;
   const std::int64_t id = rows[in.u8() % rows.size()];
-  const int kind = in.u8() % 8;
+  const std::uint8_t kind_byte = in.u8();
+  const int kind = kind_byte % 8;
+  const bool repair = (kind_byte & 8) != 0;  // a header row: repair its CRC after the change
   const std::size_t pos = static_cast<std::size_t>(in.i64(2) & 0x7FFF);
   const std::uint8_t value = in.u8();
   auto bind_id = [&](sqlite3_stmt* s) { sqlite3_bind_int64(s, 1, id); };
@@ -208,6 +211,7 @@ void corrupt_chunk(sqlite3* c, Session& db, Reader& in, const std::vector<std::i
     default:  // replace with fuzz bytes
       d = in.bytes(255);
   }
+  if (repair) motion_fuzz::repair_checksums(&d);
   db.run("UPDATE lib_chunk SET data = ?2 WHERE id = ?1", [&](sqlite3_stmt* s) {
     bind_id(s);
     sqlite3_bind_blob(s, 2, d.data(), static_cast<int>(d.size()), SQLITE_TRANSIENT);

@@ -7,6 +7,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "motion/bvh.h"
 #include "motion/codec.h"
 #include "test_support.h"
 
@@ -40,6 +41,29 @@ TEST(FuzzRegression, ProgressiveClipWithoutChannelsKeepsItsFrames) {
     motion::StatusOr<motion::Clip> level = motion::decode_stream_level(s->data(), s->size(), 2, 0, 203);
     ASSERT_TRUE(level.ok()) << level.status().message();
     EXPECT_EQ(level->frames, 51);  // frames 0, 4, ..., 200
+  }
+}
+
+// fuzz_bvh: "JOINT child3{ {" was read as the name "child3{" and the block's
+// brace, and format_bvh printed "JOINT child3{", which reads back as "child3"
+// and a brace: the printed file no longer parsed (bvh/bvh_reader.cc). A name
+// ending in '{' is now refused where that '{' stands.
+TEST(FuzzRegression, JointNameEndingInBraceIsRefused) {
+  const std::string body = "OFFSET 0 0 0\nCHANNELS 0\n}\nMOTION\nFrames: 1\nFrame Time: 0.1\n";
+  for (const char* line : {"ROOT a{ {", "ROOT a{{", "ROOT a{\t{"}) {
+    const std::string text = std::string("HIERARCHY\n") + line + "\n" + body;
+    motion::StatusOr<motion::Clip> clip = motion::parse_bvh(text);
+    ASSERT_FALSE(clip.ok()) << line;
+    EXPECT_EQ(clip.status().code(), motion::ErrorCode::kSyntax) << line;
+    EXPECT_EQ(clip.status().message(), "<bvh>:2:7: a joint name may not end with '{'") << line;
+  }
+  // The brace on the name line, or on a line of its own, still opens the block.
+  for (const std::string head : {"HIERARCHY\nROOT a {\n", "HIERARCHY\nROOT a\n{\n"}) {
+    motion::StatusOr<motion::Clip> clip = motion::parse_bvh(head + body);
+    ASSERT_TRUE(clip.ok()) << clip.status().message();
+    EXPECT_EQ(clip->skeleton.nodes[0].name, "a");
+    motion::StatusOr<motion::Clip> again = motion::parse_bvh(motion::format_bvh(*clip));
+    ASSERT_TRUE(again.ok()) << again.status().message();
   }
 }
 

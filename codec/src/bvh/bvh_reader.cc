@@ -67,6 +67,10 @@ class HierarchyParser {
       lx_.rewind_to(start + n.size());
     }
     if (n.empty()) return lx_.error_at(start, ErrorCode::kSyntax, "expected a joint name");
+    // Written back, a name ending in '{' would read as a shorter name and the block's brace.
+    if (n.back() == '{') {
+      return lx_.error_at(start + n.size() - 1, ErrorCode::kSyntax, "a joint name may not end with '{'");
+    }
     if (n.size() > kMaxNameLength) {
       return lx_.error_at(start, ErrorCode::kLimit, "a joint name longer than " + std::to_string(kMaxNameLength) + " characters");
     }
