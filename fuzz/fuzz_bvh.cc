@@ -16,23 +16,10 @@
 
 namespace {
 
+// parse_bvh's codes (motion/bvh.h) are the contiguous, never renumbered kSyntax .. kLimit.
 bool documented_bvh_error(motion::ErrorCode c) {
-  using motion::ErrorCode;
-  switch (c) {
-    case ErrorCode::kSyntax:
-    case ErrorCode::kUnexpectedEnd:
-    case ErrorCode::kBadNumber:
-    case ErrorCode::kBadChannel:
-    case ErrorCode::kDuplicateName:
-    case ErrorCode::kTooDeep:
-    case ErrorCode::kFrameCount:
-    case ErrorCode::kFrameTime:
-    case ErrorCode::kRowLength:
-    case ErrorCode::kLimit:
-      return true;
-    default:
-      return false;
-  }
+  return static_cast<int>(c) >= static_cast<int>(motion::ErrorCode::kSyntax) &&
+         static_cast<int>(c) <= static_cast<int>(motion::ErrorCode::kLimit);
 }
 
 }  // namespace
