@@ -158,13 +158,7 @@ class FkbcSource {
 StatusOr<EncodedStream> encode_fkbc(const Clip& clip, stream::StreamHeader header, const RoiSpec& roi,
                                     bool fk_compensation, const std::vector<int>* given) {
   if (header.mode == CodingMode::kLossless) return encode_spblf(clip, std::move(header));
-  for (const Node& n : clip.skeleton.nodes) {
-    const auto rotations = std::count_if(n.channels.begin(), n.channels.end(), [](Channel c) { return is_rotation(c); });
-    if (rotations > 3) {
-      return Status(ErrorCode::kUnsupported, "joint '" + n.name + "' has " + std::to_string(rotations) +
-                                                 " rotation channels; FKBC codes at most 3 (use --codec spblf)");
-    }
-  }
+  MOTION_RETURN_IF_ERROR(check_rotation_channels(clip.skeleton, "FKBC"));
   const AngleLayout layout = choose_angle_layout(clip);
   const IkbpModel model = make_fkbc_model(clip.skeleton, layout, clip.position_rule);
   const std::vector<int> exponents = given ? *given : ikbp_default_exponents(model, header.shell);

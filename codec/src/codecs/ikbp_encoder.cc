@@ -127,13 +127,7 @@ StepPlan ikbp_step_plan(const Clip& clip, double shell, double lambda) {
 
 StatusOr<EncodedStream> encode_ikbp(const Clip& clip, stream::StreamHeader header, const std::vector<int>* given) {
   if (header.mode == CodingMode::kLossless) return encode_spblf(clip, std::move(header));
-  for (const Node& n : clip.skeleton.nodes) {
-    const auto rotations = std::count_if(n.channels.begin(), n.channels.end(), [](Channel c) { return is_rotation(c); });
-    if (rotations > 3) {
-      return Status(ErrorCode::kUnsupported, "joint '" + n.name + "' has " + std::to_string(rotations) +
-                                                 " rotation channels; IKBP codes at most 3 (use --codec spblf)");
-    }
-  }
+  MOTION_RETURN_IF_ERROR(check_rotation_channels(clip.skeleton, "IKBP"));
   const AngleLayout layout = choose_angle_layout(clip);
   const IkbpModel model = make_ikbp_model(clip.skeleton, layout, clip.position_rule, header.lambda);
   const std::vector<int> exponents = given ? *given : ikbp_default_exponents(model, header.shell);

@@ -132,6 +132,17 @@ std::vector<int> ikbp_default_exponents(const IkbpModel& m, double shell) {
   return e;
 }
 
+Status check_rotation_channels(const Skeleton& sk, const char* codec) {
+  for (const Node& n : sk.nodes) {
+    const auto rotations = std::count_if(n.channels.begin(), n.channels.end(), [](Channel c) { return is_rotation(c); });
+    if (rotations > 3) {
+      return Status(ErrorCode::kUnsupported, "joint '" + n.name + "' has " + std::to_string(rotations) +
+                                                 " rotation channels; " + codec + " codes at most 3 (use --codec spblf)");
+    }
+  }
+  return Status();
+}
+
 std::vector<int> track_owners(const IkbpModel& m) {
   std::vector<int> owners;
   for (const IkbpTrack& t : m.tracks) {

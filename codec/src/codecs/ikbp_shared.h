@@ -79,6 +79,10 @@ IkbpModel make_ikbp_model(const Skeleton& sk, const AngleLayout& layout, Positio
 // Default per-track step exponents (step = unit * 2^(e / 4)).
 std::vector<int> ikbp_default_exponents(const IkbpModel& model, double shell);
 
+// kUnsupported naming the joint when a joint has more than 3 rotation channels
+// (the converted-angle codecs, `codec` "IKBP" or "FKBC", code at most 3).
+Status check_rotation_channels(const Skeleton& sk, const char* codec);
+
 // The node whose subtree shows each track's error first (StepPlan::owners).
 std::vector<int> track_owners(const IkbpModel& model);
 
