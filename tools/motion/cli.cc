@@ -1,6 +1,7 @@
 #include "cli.h"
 
 #include <chrono>
+#include <sstream>
 
 #include <charconv>
 #include <cmath>
@@ -175,6 +176,16 @@ std::pair<std::size_t, double> run_command(const std::string& cmd) {
   const int rc = pclose(p);
   const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return {total, rc == 0 ? s : -1.0};
+}
+
+std::vector<std::string> split_list(const std::string& text) {
+  std::vector<std::string> out;
+  std::stringstream in(text);
+  std::string item;
+  while (std::getline(in, item, ',')) {
+    if (!item.empty()) out.push_back(item);
+  }
+  return out;
 }
 
 std::string shell_quote(const std::string& s) {

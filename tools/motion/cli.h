@@ -103,6 +103,9 @@ int run_bench(const Args& args);
 
 // Bytes a shell command writes to stdout and the seconds it took (-1 on failure).
 std::pair<std::size_t, double> run_command(const std::string& cmd);
+// "a,b,,c" -> {"a", "b", "c"}: a comma-separated option's non-empty items.
+std::vector<std::string> split_list(const std::string& text);
+
 // `s` in single quotes for /bin/sh.
 std::string shell_quote(const std::string& s);
 

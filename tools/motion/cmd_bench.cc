@@ -24,16 +24,6 @@ using Clock = std::chrono::steady_clock;
 
 double seconds_since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
 
-std::vector<std::string> split(const std::string& s) {
-  std::vector<std::string> out;
-  std::stringstream ss(s);
-  std::string item;
-  while (std::getline(ss, item, ',')) {
-    if (!item.empty()) out.push_back(item);
-  }
-  return out;
-}
-
 // Every .bvh file under the paths (folders recursively), sorted.
 StatusOr<std::vector<std::string>> collect(const std::vector<std::string>& paths) {
   std::vector<std::string> files;
@@ -116,7 +106,7 @@ LevelFigures level_figures(const std::vector<std::uint8_t>& bytes, int level, do
 
 int bench_rd(const Args& args, const std::vector<std::string>& files) {
   std::vector<CodecId> codecs;
-  for (const std::string& name : split(args.get("--codec", "ikbp,spblf"))) {
+  for (const std::string& name : split_list(args.get("--codec", "ikbp,spblf"))) {
     CodecId c;
     if (!parse_codec_name(name, &c)) return fail(Status(ErrorCode::kInvalidArgument, "unknown codec '" + name + "'"));
     codecs.push_back(c);
@@ -126,9 +116,9 @@ int bench_rd(const Args& args, const std::vector<std::string>& files) {
     double value;
   };
   std::vector<Setting> settings;
-  for (const std::string& s : split(args.get("--steps", args.has("--max-errors") ? "" : "0.05,0.1,0.2,0.5,1,2")))
+  for (const std::string& s : split_list(args.get("--steps", args.has("--max-errors") ? "" : "0.05,0.1,0.2,0.5,1,2")))
     settings.push_back({CodingMode::kStep, std::stod(s)});
-  for (const std::string& s : split(args.get("--max-errors", ""))) settings.push_back({CodingMode::kMaxError, std::stod(s)});
+  for (const std::string& s : split_list(args.get("--max-errors", ""))) settings.push_back({CodingMode::kMaxError, std::stod(s)});
   std::printf("clip,codec,mode,setting,frames,joints,bytes,bits_per_value,bits_per_angle,entropy_bits_per_value,"
               "bits_per_joint_frame,mean_position_error,max_position_error,max_shell_error,mean_angle_error,encode_fps,"
               "decode_fps,level3_byte_fraction,level3_speedup\n");

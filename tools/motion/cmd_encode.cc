@@ -11,16 +11,6 @@
 namespace motion::cli {
 namespace {
 
-std::vector<std::string> split_list(const std::string& text) {
-  std::vector<std::string> out;
-  std::stringstream in(text);
-  std::string item;
-  while (std::getline(in, item, ',')) {
-    if (!item.empty()) out.push_back(item);
-  }
-  return out;
-}
-
 // "10-40,100-120" -> {(10, 40), (100, 120)}; a single frame "7" is 7-7.
 bool parse_frame_ranges(const std::string& text, std::vector<std::pair<int, int>>* out, std::string* error) {
   for (const std::string& item : split_list(text)) {
@@ -45,29 +35,13 @@ bool parse_frame_ranges(const std::string& text, std::vector<std::pair<int, int>
 int run_encode(const Args& args) {
   EncodeOptions opt;
   std::string error;
-  if (args.has("--codec") && !parse_codec_name(args.get("--codec"), &opt.codec)) {
-    return fail(Status(ErrorCode::kInvalidArgument, "unknown codec '" + args.get("--codec") + "'"));
-  }
-  const int modes = (args.has("--lossless") ? 1 : 0) + (args.has("--max-error") ? 1 : 0) + (args.has("--step") ? 1 : 0);
-  if (modes > 1) return fail(Status(ErrorCode::kInvalidArgument, "give at most one of --lossless, --max-error, --step"));
-  if (args.has("--lossless")) {
-    opt.mode = CodingMode::kLossless;
-  } else if (args.has("--step")) {
-    opt.mode = CodingMode::kStep;
-    if (!parse_number_option(args, "--step", &opt.step, &error)) return fail(Status(ErrorCode::kInvalidArgument, error));
-  } else {
-    opt.mode = CodingMode::kMaxError;
-    if (args.has("--max-error") && !parse_number_option(args, "--max-error", &opt.max_error, &error)) {
-      return fail(Status(ErrorCode::kInvalidArgument, error));
-    }
-  }
+  MOTION_RETURN_IF_ERROR_CLI(parse_coding_options(args, &opt));
   if (args.has("--shell") && !parse_number_option(args, "--shell", &opt.shell, &error)) {
     return fail(Status(ErrorCode::kInvalidArgument, error));
   }
   if (args.has("--lambda") && !parse_number_option(args, "--lambda", &opt.lambda, &error)) {
     return fail(Status(ErrorCode::kInvalidArgument, error));
   }
-  if (!parse_frame_option(args, "--segment", 0, &opt.segment, &error)) return fail(Status(ErrorCode::kInvalidArgument, error));
   if (!parse_frame_option(args, "--levels", -1, &opt.levels, &error)) return fail(Status(ErrorCode::kInvalidArgument, error));
   opt.roi_joints = split_list(args.get("--roi-joints"));
   if (!parse_frame_ranges(args.get("--roi-frames"), &opt.roi_frames, &error)) {
