@@ -453,7 +453,8 @@ Status column_trajectory(LibraryCursor* c, sqlite3_context* ctx) {
     sqlite3_result_null(ctx);
     return Status();
   }
-  MOTION_ASSIGN_OR_RETURN(PartialStream s, read_for(c, 0, false));
+  ClipStore& store = c->table()->store;
+  MOTION_ASSIGN_OR_RETURN(PartialStream s, store.read_header(c->clip_id(), c->what()));
   int node = -1;
   if (sqlite3_value_type(c->joint) == SQLITE_INTEGER) {
     const sqlite3_int64 n = sqlite3_value_int64(c->joint);
@@ -467,6 +468,10 @@ Status column_trajectory(LibraryCursor* c, sqlite3_context* ctx) {
     return at_clip(c, Status(ErrorCode::kInvalidArgument, std::string("no joint named '") + (shown ? shown : "") + "'"));
   }
   const auto [from, to] = frame_range(c, s.info);
+  StatusOr<TrajectoryReads> reads = trajectory_reads(s.bytes.data(), s.info.header_bytes, node, from, to);
+  if (!reads.ok()) return at_clip(c, reads.status());
+  MOTION_RETURN_IF_ERROR(reads->heads_only ? store.read_heads(c->clip_id(), reads->chunks, &s, c->what())
+                                           : store.read_chunks(c->clip_id(), reads->chunks, &s, c->what()));
   StatusOr<std::vector<Eigen::Vector3d>> points = decode_trajectory(s.bytes.data(), s.bytes.size(), node, from, to);
   if (!points.ok()) return at_clip(c, points.status());
   JsonWriter j;

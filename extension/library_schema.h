@@ -62,14 +62,17 @@ std::string quote_identifier(const std::string& name);
 // "schema"."table_suffix"
 std::string shadow_table(const std::string& schema, const std::string& table, const char* suffix);
 
-// Keys of <table>_chunk rows: slot in bits 58..62 (0: stream headers; 31 -
-// level: chunks of that level, so the coarsest level comes first), clip id
-// (1 .. 2^32-1) in bits 26..57, the chunk's index in its stream in bits 0..25.
-// Slot first: the headers of all clips lie together, then each level's chunks
-// of all clips, so a preview of every clip reads one run of pages per level
-// and never the pages of the finer levels.
+// Keys of <table>_chunk rows: slot in bits 58..62 (0: stream headers; 1: chunk
+// heads, the leading bytes of a chunk that a trajectory of a tip reads, see
+// chunk_head_sizes; 31 - level: chunks of that level, less their heads, so the
+// coarsest level comes first), clip id (1 .. 2^32-1) in bits 26..57, the
+// chunk's index in its stream in bits 0..25. Slot first: the headers of all
+// clips lie together, then the heads, then each level's chunks of all clips,
+// so a preview of every clip reads one run of pages per level and never the
+// pages of the finer levels, and a trajectory reads the heads' pages alone.
 inline constexpr std::int64_t kMaxClipId = (std::int64_t{1} << 32) - 1;
-inline constexpr int kMaxChunkLevel = 30;
+inline constexpr int kMaxChunkLevel = 29;
+inline constexpr int kHeadSlot = 1;
 inline constexpr int kSlots = 32;
 inline constexpr std::int64_t kMaxChunks = std::int64_t{1} << 26;
 inline constexpr std::int64_t row_key(int slot, std::int64_t clip, std::int64_t index) {
@@ -79,6 +82,7 @@ inline constexpr std::int64_t header_key(std::int64_t clip) { return row_key(0, 
 inline constexpr std::int64_t chunk_key(std::int64_t clip, int level, std::int64_t index) {
   return row_key(31 - level, clip, index);
 }
+inline constexpr std::int64_t head_key(std::int64_t clip, std::int64_t index) { return row_key(kHeadSlot, clip, index); }
 // The keys of one clip in one slot: [row_key(slot, clip, 0), slot_last_key(slot, clip)].
 inline constexpr std::int64_t slot_last_key(int slot, std::int64_t clip) { return row_key(slot, clip, kMaxChunks - 1); }
 // The key offset that moves a row from clip `from` to clip `to` within its slot.

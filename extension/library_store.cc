@@ -61,6 +61,12 @@ StatusOr<PartialStream> ClipStore::read_header(std::int64_t clip, const std::str
   const std::size_t size = static_cast<std::size_t>(sqlite3_column_bytes(s, 0));
   StatusOr<StreamInfo> info = read_stream_info(data, size);
   if (!info.ok()) return Status(info.status().code(), what + ": " + info.status().message());
+  // The claimed stream size sizes the buffer: refuse what this connection could not hold as one value.
+  const auto limit = static_cast<std::size_t>(sqlite3_limit(db_, SQLITE_LIMIT_LENGTH, -1));
+  if (info->header_bytes == size && info->bytes > limit) {
+    return Status(ErrorCode::kLimit, what + ": the stream is " + std::to_string(info->bytes) +
+                                         " bytes, more than SQLITE_LIMIT_LENGTH (" + std::to_string(limit) + ")");
+  }
   if (info->header_bytes != size || info->bytes > kMaxStreamBytes) {
     return Status(ErrorCode::kCorrupt, what + ": the stream header row is " + std::to_string(size) + " bytes, its header " +
                                            std::to_string(info->header_bytes) + " (stream " + std::to_string(info->bytes) + ")");
@@ -74,25 +80,47 @@ StatusOr<PartialStream> ClipStore::read_header(std::int64_t clip, const std::str
   return out;
 }
 
-Status ClipStore::read_chunks(std::int64_t clip, const std::vector<int>& chunks, PartialStream* out, const std::string& what) {
+// Copies row `key` into s->bytes at `offset`; the row must hold between 1 (or
+// `min_size`) and `max_size` bytes. Returns its size, 0 when the row is missing.
+StatusOr<std::size_t> ClipStore::fetch(std::int64_t key, std::size_t offset, std::size_t min_size, std::size_t max_size,
+                                       PartialStream* out, const std::string& what) {
   MOTION_ASSIGN_OR_RETURN(sqlite3_stmt * s, statement(kRead, "SELECT data FROM %T WHERE id = ?1"));
+  sqlite3_bind_int64(s, 1, key);
+  const int rc = sqlite3_step(s);
+  if (rc == SQLITE_DONE) return std::size_t{0};
+  if (rc != SQLITE_ROW) return sqlite_error(what);
+  const std::size_t size = static_cast<std::size_t>(sqlite3_column_bytes(s, 0));
+  if (size < min_size || size > max_size) {
+    return Status(ErrorCode::kCorrupt, what + ": its row holds " + std::to_string(size) + " bytes, the index says " +
+                                           (min_size == max_size ? std::to_string(max_size)
+                                                                 : std::to_string(min_size) + ".." + std::to_string(max_size)));
+  }
+  if (size > 0) std::memcpy(out->bytes.data() + offset, sqlite3_column_blob(s, 0), size);
+  out->bytes_read += size;
+  sqlite3_reset(s);
+  return size;
+}
+
+Status ClipStore::read_chunks(std::int64_t clip, const std::vector<int>& chunks, PartialStream* out, const std::string& what) {
   for (int i : chunks) {
     const ChunkInfo& c = out->info.chunks[static_cast<std::size_t>(i)];
-    sqlite3_reset(s);
-    sqlite3_bind_int64(s, 1, chunk_key(clip, c.level, i));
-    const int rc = sqlite3_step(s);
     const std::string chunk = what + ": chunk " + std::to_string(i) + " (level " + std::to_string(c.level) + ")";
-    if (rc == SQLITE_DONE) return Status(ErrorCode::kCorrupt, chunk + ": its row is missing");
-    if (rc != SQLITE_ROW) return sqlite_error(chunk);
-    const std::size_t size = static_cast<std::size_t>(sqlite3_column_bytes(s, 0));
-    if (size != c.size) {
-      return Status(ErrorCode::kCorrupt, chunk + ": its row holds " + std::to_string(size) + " bytes, the index says " +
-                                             std::to_string(c.size));
-    }
-    if (size > 0) std::memcpy(out->bytes.data() + c.offset, sqlite3_column_blob(s, 0), size);
-    out->bytes_read += size;
+    // The level row holds the chunk less its head; the head row, when there is one, the rest.
+    MOTION_ASSIGN_OR_RETURN(std::size_t head, fetch(head_key(clip, i), c.offset, 1, c.size, out, chunk + " head"));
+    MOTION_ASSIGN_OR_RETURN(std::size_t body, fetch(chunk_key(clip, c.level, i), c.offset + head, c.size - head, c.size - head,
+                                                    out, chunk));
+    if (head + body != c.size) return Status(ErrorCode::kCorrupt, chunk + ": its row is missing");
   }
-  sqlite3_reset(s);
+  return Status();
+}
+
+Status ClipStore::read_heads(std::int64_t clip, const std::vector<int>& chunks, PartialStream* out, const std::string& what) {
+  for (int i : chunks) {
+    const ChunkInfo& c = out->info.chunks[static_cast<std::size_t>(i)];
+    const std::string chunk = what + ": chunk " + std::to_string(i) + " head";
+    MOTION_ASSIGN_OR_RETURN(std::size_t head, fetch(head_key(clip, i), c.offset, 1, c.size, out, chunk));
+    if (head == 0) return Status(ErrorCode::kCorrupt, chunk + ": its row is missing");
+  }
   return Status();
 }
 
@@ -121,6 +149,8 @@ Status ClipStore::write_stream(std::int64_t clip, const std::vector<std::uint8_t
     if (sqlite3_step(s) != SQLITE_DONE) return sqlite_error("storing a chunk");
     return Status();
   };
+  StatusOr<std::vector<std::size_t>> heads = chunk_head_sizes(stream.data(), stream.size());
+  if (!heads.ok()) return heads.status();
   MOTION_RETURN_IF_ERROR(put(header_key(clip), 0, info.header_bytes));
   for (std::size_t i = 0; i < info.chunks.size(); ++i) {
     const ChunkInfo& c = info.chunks[i];
@@ -128,7 +158,10 @@ Status ClipStore::write_stream(std::int64_t clip, const std::vector<std::uint8_t
       return Status(ErrorCode::kLimit, "chunk level " + std::to_string(c.level) + " is above " +
                                            std::to_string(kMaxChunkLevel));
     }
-    MOTION_RETURN_IF_ERROR(put(chunk_key(clip, c.level, static_cast<std::int64_t>(i)), c.offset, c.size));
+    const std::size_t head = (*heads)[i];
+    const auto index = static_cast<std::int64_t>(i);
+    if (head > 0) MOTION_RETURN_IF_ERROR(put(head_key(clip, index), c.offset, head));
+    MOTION_RETURN_IF_ERROR(put(chunk_key(clip, c.level, index), c.offset + head, c.size - head));
   }
   sqlite3_reset(s);
   return Status();

@@ -37,6 +37,8 @@ class ClipStore {
   StatusOr<PartialStream> read_header(std::int64_t clip, const std::string& what);
   // Fetches the chunks `chunks` (indices into info.chunks) into `s`.
   Status read_chunks(std::int64_t clip, const std::vector<int>& chunks, PartialStream* s, const std::string& what);
+  // Fetches only the heads of the chunks `chunks` (chunk_head_sizes), as trajectory_reads asks.
+  Status read_heads(std::int64_t clip, const std::vector<int>& chunks, PartialStream* s, const std::string& what);
   // Header and every chunk: the whole stream.
   StatusOr<PartialStream> read_all(std::int64_t clip, const std::string& what);
 
@@ -50,6 +52,8 @@ class ClipStore {
  private:
   StatusOr<sqlite3_stmt*> statement(int which, const char* sql_tail);
   Status sqlite_error(const std::string& what) const;
+  StatusOr<std::size_t> fetch(std::int64_t key, std::size_t offset, std::size_t min_size, std::size_t max_size,
+                              PartialStream* out, const std::string& what);
   Status for_each_slot(int which, const char* sql, std::int64_t clip, std::int64_t delta, const char* what);
 
   sqlite3* db_;

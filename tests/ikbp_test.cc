@@ -107,5 +107,50 @@ TEST(Ikbp, CorruptedSegmentIsDetected) {
   }
 }
 
+// A tip's trajectory comes from the chunk heads alone, each checked by its own CRC.
+TEST(Ikbp, TipTrajectoryReadsOnlyTheCheckedChunkHeads) {
+  Clip clip = synth_clip(SynthStyle::kCmu, SynthAction::kWalk, 200);
+  EncodeOptions o = ikbp(CodingMode::kMaxError, 0.1);
+  o.segment = 64;
+  StatusOr<std::vector<std::uint8_t>> bytes = encode_clip(clip, o);
+  ASSERT_TRUE(bytes.ok());
+  StatusOr<StreamInfo> info = read_stream_info(bytes->data(), bytes->size());
+  StatusOr<std::vector<std::size_t>> heads = chunk_head_sizes(bytes->data(), bytes->size());
+  ASSERT_TRUE(info.ok() && heads.ok());
+  ASSERT_EQ(heads->size(), 4u);
+  const int tip = clip.skeleton.find("RightFingerBase_end");
+  StatusOr<TrajectoryReads> reads = trajectory_reads(bytes->data(), info->header_bytes, tip, 60, 140);
+  ASSERT_TRUE(reads.ok());
+  EXPECT_TRUE(reads->heads_only);
+  EXPECT_EQ(reads->chunks, (std::vector<int>{0, 1, 2}));
+  // Everything but the header and the heads zeroed: the same positions.
+  std::vector<std::uint8_t> sparse(bytes->size(), 0);
+  std::copy_n(bytes->begin(), info->header_bytes, sparse.begin());
+  for (std::size_t i = 0; i < heads->size(); ++i) {
+    const ChunkInfo& c = info->chunks[i];
+    ASSERT_GT((*heads)[i], 9u);
+    ASSERT_LT((*heads)[i], c.size);
+    std::copy_n(bytes->begin() + static_cast<std::ptrdiff_t>(c.offset), (*heads)[i], sparse.begin() + static_cast<std::ptrdiff_t>(c.offset));
+  }
+  StatusOr<std::vector<Eigen::Vector3d>> full = decode_trajectory(bytes->data(), bytes->size(), tip, 60, 140);
+  StatusOr<std::vector<Eigen::Vector3d>> part = decode_trajectory(sparse.data(), sparse.size(), tip, 60, 140);
+  ASSERT_TRUE(full.ok() && part.ok()) << part.status().message();
+  ASSERT_EQ(full->size(), 81u);
+  EXPECT_EQ(*full, *part);
+  // A changed byte anywhere in a head is caught by the head's CRC.
+  const ChunkInfo& c1 = info->chunks[1];
+  for (std::size_t k = 4; k < (*heads)[1]; ++k) {
+    std::vector<std::uint8_t> bad = sparse;
+    bad[c1.offset + k] ^= 0x10;
+    StatusOr<std::vector<Eigen::Vector3d>> p = decode_trajectory(bad.data(), bad.size(), tip, 60, 140);
+    ASSERT_FALSE(p.ok()) << "byte " << k;
+    EXPECT_NE(p.status().message().find("stream offset"), std::string::npos);
+  }
+  // A non-tip joint needs whole chunks.
+  StatusOr<TrajectoryReads> other = trajectory_reads(bytes->data(), info->header_bytes, clip.skeleton.find("RightFingerBase"), 60, 140);
+  ASSERT_TRUE(other.ok());
+  EXPECT_FALSE(other->heads_only);
+}
+
 }  // namespace
 }  // namespace motion

@@ -342,6 +342,66 @@ TEST(LibraryTable, ReadsOnlyTheNeededChunkRows) {
   EXPECT_LE(part, needed + 8 * 4096u) << part << ", needed " << needed;
 }
 
+// A lossy IKBP stream: a trajectory of a tip reads the header and the covering
+// chunks' heads (the tip streams, rows of slot 1) only, and every other read
+// needs heads and bodies both.
+TEST(LibraryTable, TipTrajectoriesReadOnlyTheChunkHeads) {
+  const std::string path = temp_db("heads");
+  {
+    Db db(path);
+    ASSERT_EQ(db.exec("CREATE VIRTUAL TABLE lib USING motion_library(name TEXT, "
+                      "options='{\"codec\":\"ikbp\",\"max_error\":0.1,\"segment\":32}')"),
+              "");
+    db.rows("INSERT INTO lib(name, motion) VALUES('walk', ?1)", {builtin_bvh("walk_cmu")});
+  }
+  Db db(path);
+  const motion::StreamInfo info = stream_info(db, "walk");
+  ASSERT_EQ(info.chunks.size(), 15u);
+  const std::vector<std::uint8_t> bytes = db.blob("SELECT motion FROM lib WHERE name = 'walk'");
+  const int tip = info.skeleton.find("LeftToeBase_end");
+  ASSERT_GE(tip, 0);
+  motion::StatusOr<motion::TrajectoryReads> reads = motion::trajectory_reads(bytes.data(), bytes.size(), tip, 40, 130);
+  ASSERT_TRUE(reads.ok()) << reads.status().message();
+  ASSERT_TRUE(reads->heads_only);
+  ASSERT_EQ(reads->chunks, (std::vector<int>{1, 2, 3, 4}));
+  const std::string sql = "SELECT trajectory FROM lib WHERE name = 'walk' AND joint = 'LeftToeBase_end' AND "
+                          "from_frame = 40 AND to_frame = 130";
+  const std::string expected = db.one(sql);
+  std::vector<std::int64_t> keep = {std::int64_t{1} << 26};
+  for (int i : reads->chunks) keep.push_back((std::int64_t{1} << 58) | (std::int64_t{1} << 26) | i);
+  {
+    Db only(copy_keeping(path, 1, keep, "heads-only"));
+    EXPECT_EQ(only.one(sql), expected);
+    // The end effector itself is not a tip: forward kinematics of whole chunks.
+    EXPECT_NE(only.exec("SELECT trajectory FROM lib WHERE joint = 'LeftToeBase' AND from_frame = 40 AND to_frame = 130")
+                  .find("missing"),
+              std::string::npos);
+  }
+  keep.pop_back();
+  {
+    Db fewer(copy_keeping(path, 1, keep, "heads-fewer"));
+    EXPECT_NE(fewer.exec(sql).find("its row is missing"), std::string::npos);
+  }
+  // Whole reads need the heads: without chunk 0's head the stream is incomplete.
+  std::vector<std::int64_t> no_head = expected_keys(info, 1, 0, 0, info.frames - 1);
+  for (std::size_t i = 1; i < info.chunks.size(); ++i) no_head.push_back((std::int64_t{1} << 58) | (std::int64_t{1} << 26) | i);
+  Db headless(copy_keeping(path, 1, no_head, "heads-headless"));
+  EXPECT_NE(headless.exec("SELECT length(motion) FROM lib").find("index says"), std::string::npos);
+  // The trajectory equals the codec's on the whole stream.
+  motion::StatusOr<std::vector<Eigen::Vector3d>> points = motion::decode_trajectory(bytes.data(), bytes.size(), tip, 40, 130);
+  ASSERT_TRUE(points.ok());
+  ASSERT_EQ(points->size(), 91u);
+  for (int k : {0, 90}) {
+    const std::string at = "$[" + std::to_string(k) + "]";
+    const std::string point = db.one("SELECT json_extract(trajectory, '" + at + "[0]') || ' ' || json_extract(trajectory, '" +
+                                     at + "[2]') FROM lib WHERE joint = 'LeftToeBase_end' AND from_frame = 40 AND to_frame = 130");
+    const std::size_t space = point.find(' ');
+    ASSERT_NE(space, std::string::npos) << point;
+    EXPECT_NEAR(std::stod(point.substr(0, space)), (*points)[static_cast<std::size_t>(k)].x(), 1e-9);
+    EXPECT_NEAR(std::stod(point.substr(space + 1)), (*points)[static_cast<std::size_t>(k)].z(), 1e-9);
+  }
+}
+
 // A progressive stream: a level-L read fetches the header and the chunks of levels >= L only.
 TEST(LibraryTable, LevelReadsSkipTheFinerLevels) {
   Db db(":memory:");

@@ -77,7 +77,9 @@ void row(const char* name, const Measure& m, const Measure& whole) {
 // The header and chunk bytes a decode of frames [from, to] at `level` needs, and their pages.
 struct Covering {
   std::size_t bytes = 0;
-  std::string joint;  // the first end effector
+  std::string joint;                // the first end effector's tip (trajectory_reads)
+  std::size_t trajectory_bytes = 0;  // header + what a whole-clip trajectory of `joint` reads
+  bool heads_only = false;           // ... the chunk heads alone
 };
 
 StatusOr<Covering> covering(const std::string& db_path, const std::string& table, const std::string& clip, int level,
@@ -92,7 +94,25 @@ StatusOr<Covering> covering(const std::string& db_path, const std::string& table
   c.bytes = info.header_bytes;
   for (int i : needed_chunks(info, level, from, to)) c.bytes += info.chunks[static_cast<std::size_t>(i)].size;
   const std::vector<int> ends = info.skeleton.end_effectors();
-  if (!ends.empty()) c.joint = info.skeleton.nodes[static_cast<std::size_t>(ends[0])].name;
+  if (ends.empty()) return c;
+  // The end effector's first End Site with a non-zero OFFSET (IKBP's tip), else the end effector.
+  int node = ends[0];
+  for (int k = 0; k < info.skeleton.node_count(); ++k) {
+    const Node& n = info.skeleton.nodes[static_cast<std::size_t>(k)];
+    if (n.parent == ends[0] && n.is_end_site && n.offset.norm() > 0) {
+      node = k;
+      break;
+    }
+  }
+  c.joint = info.skeleton.nodes[static_cast<std::size_t>(node)].name;
+  const std::size_t size = static_cast<std::size_t>(sqlite3_column_bytes(s.get(), 0));
+  MOTION_ASSIGN_OR_RETURN(TrajectoryReads reads, trajectory_reads(data, size, node, 0, info.frames - 1));
+  MOTION_ASSIGN_OR_RETURN(std::vector<std::size_t> heads, chunk_head_sizes(data, size));
+  c.trajectory_bytes = info.header_bytes;
+  c.heads_only = reads.heads_only;
+  for (int i : reads.chunks) {
+    c.trajectory_bytes += reads.heads_only ? heads[static_cast<std::size_t>(i)] : info.chunks[static_cast<std::size_t>(i)].size;
+  }
   return c;
 }
 
@@ -187,8 +207,9 @@ int bench_library(const Args& args, const std::vector<std::string>& paths) {
   StatusOr<Statement> page = (*db)->prepare("PRAGMA page_size");
   const int page_size = page.ok() && sqlite3_step(page->get()) == SQLITE_ROW ? sqlite3_column_int(page->get(), 0) : 0;
   std::printf("# longest clip %s (%d frames); frames %d-%d: header + covering chunks %zu bytes, page %d bytes; "
-              "trajectory of %s\n",
-              clip.c_str(), frames, from, to, cover->bytes, page_size, cover->joint.c_str());
+              "trajectory of %s: header + %s %zu bytes\n",
+              clip.c_str(), frames, from, to, cover->bytes, page_size, cover->joint.c_str(),
+              cover->heads_only ? "chunk heads" : "chunks", cover->trajectory_bytes);
   page->reset();
   db->reset();  // close before removing the file
   if (!std::getenv("MOTION_BENCH_KEEP")) std::filesystem::remove(db_path);

@@ -120,6 +120,22 @@ StatusOr<Clip> decode_stream_range(const std::uint8_t* data, std::size_t size, i
 StatusOr<std::vector<Eigen::Vector3d>> decode_trajectory(const std::uint8_t* data, std::size_t size, int node, int from,
                                                          int to);
 
+// What decode_trajectory reads of a stream for node `node` over frames
+// [from, to]: the chunks (indices into the chunk index), whole, or, when
+// `heads_only` (the tips of a lossy IKBP stream), only each chunk's head: its
+// first chunk_head_sizes() bytes, checked by a CRC of their own. The other
+// bytes may be absent (any content) in the buffer passed to decode_trajectory.
+// `data` need hold only the header.
+struct TrajectoryReads {
+  std::vector<int> chunks;
+  bool heads_only = false;
+};
+StatusOr<TrajectoryReads> trajectory_reads(const std::uint8_t* data, std::size_t size, int node, int from, int to);
+
+// Per chunk, the size of its head (0 when the chunk has none: every codec but
+// lossy IKBP). Reads and checks every chunk: `data` is the whole stream.
+StatusOr<std::vector<std::size_t>> chunk_head_sizes(const std::uint8_t* data, std::size_t size);
+
 // The chunks (indices into info.chunks) a decode at `level` of frames
 // [from, to] reads. Together with the header (info.header_bytes), these are
 // all the bytes that decode_stream_level needs: the other chunks' bytes may be

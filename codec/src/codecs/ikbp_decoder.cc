@@ -5,6 +5,7 @@
 #include "entropy/range_decoder.h"
 #include "entropy/residual_decoder.h"
 #include "stream/byte_reader.h"
+#include "stream/crc32c.h"
 
 namespace motion::codecs {
 namespace {
@@ -64,18 +65,28 @@ struct Streams {
   std::size_t tip_size;
   const std::uint8_t* main;
   std::size_t main_size;
+  std::size_t head_size;  // checksum, tip stream size, tip stream, tip CRC
 };
 
+// Reads the head of a chunk of `size` bytes (of which only the head need be
+// present) and checks the tip stream's CRC.
 StatusOr<Streams> split_chunk(const stream::ChunkEntry& c, const std::uint8_t* data, std::size_t size) {
   if (size < 4) return Status(ErrorCode::kTruncated, "stream offset " + std::to_string(c.offset + size) + ": truncated segment");
   stream::ByteReader r(data + 4, size - 4, c.offset + 4);
   const std::uint64_t tip_size = r.count(r.remaining(), "tip stream size");
+  const std::uint8_t* tips = r.skip(static_cast<std::size_t>(tip_size), "the tip stream");
+  const std::size_t crc_at = r.offset();
+  const std::uint32_t crc = r.u32();
   if (!r.ok()) return r.status();
+  if (stream::crc32c(data + 4, r.pos() - 4) != crc) {
+    return Status(ErrorCode::kChecksum, "stream offset " + std::to_string(crc_at) + ": the tip stream's checksum does not match");
+  }
   Streams s;
-  s.tips = data + 4 + r.pos();
+  s.tips = tips;
   s.tip_size = static_cast<std::size_t>(tip_size);
-  s.main = s.tips + s.tip_size;
-  s.main_size = size - 4 - r.pos() - s.tip_size;
+  s.head_size = 4 + r.pos();
+  s.main = data + s.head_size;
+  s.main_size = size - s.head_size;
   return s;
 }
 
@@ -88,6 +99,13 @@ StatusOr<int> ikbp_tip_index(const stream::StreamHeader& h, int node) {
     if (d.model.tips[t] == node) return static_cast<int>(t);
   }
   return -1;
+}
+
+StatusOr<std::size_t> ikbp_chunk_head_size(const stream::StreamHeader& h, std::size_t index, const std::uint8_t* data,
+                                           std::size_t size) {
+  if (h.mode == CodingMode::kLossless) return std::size_t{0};
+  MOTION_ASSIGN_OR_RETURN(Streams s, split_chunk(h.chunks[index], data, size));
+  return s.head_size;
 }
 
 StatusOr<std::vector<Eigen::Vector3d>> decode_ikbp_tip(const stream::StreamHeader& h, std::size_t index, int tip,

@@ -10,6 +10,7 @@
 #include "entropy/residual_encoder.h"
 #include "motion/kinematics.h"
 #include "stream/byte_writer.h"
+#include "stream/crc32c.h"
 
 namespace motion::codecs {
 namespace {
@@ -91,13 +92,15 @@ class EncoderIO : public ResidualIO {
   }
 
   bool overflow() const { return overflow_; }
-  // varint size of the tip stream, the tip stream, the main stream.
+  // varint size of the tip stream, the tip stream, the CRC-32C of those two
+  // (so that a trajectory read checks the tips without the rest), the main stream.
   std::vector<std::uint8_t> finish() {
     const std::vector<std::uint8_t> tips = tip_rc_.finish();
     const std::vector<std::uint8_t> main = rc_.finish();
     stream::ByteWriter w;
     w.varint(tips.size());
     w.bytes(tips);
+    w.u32(stream::crc32c(w.data().data(), w.size()));
     w.bytes(main);
     return w.take();
   }

@@ -44,29 +44,45 @@ StatusOr<std::pair<const std::uint8_t*, std::size_t>> checked_chunk(const stream
   return std::pair<const std::uint8_t*, std::size_t>(data + c.offset, c.size);
 }
 
-// The chunks of level 0 that cover [from, to], each checked against its CRC.
-StatusOr<std::vector<std::size_t>> covering_chunks(const stream::StreamHeader& h, const std::uint8_t* data,
-                                                   std::size_t size, int from, int to) {
+// The chunks of level 0 that cover [from, to], in stream order.
+std::vector<std::size_t> level0_chunks(const stream::StreamHeader& h, int from, int to) {
   std::vector<std::size_t> out;
   for (std::size_t i = 0; i < h.chunks.size(); ++i) {
     const stream::ChunkEntry& c = h.chunks[i];
     const int first = static_cast<int>(c.first_frame);
     const int last = first + static_cast<int>(c.frames) - 1;
-    if (c.level != 0 || last < from || first > to) continue;
-    MOTION_RETURN_IF_ERROR(checked_chunk(h, data, size, i).status());
-    out.push_back(i);
+    if (c.level == 0 && last >= from && first <= to) out.push_back(i);
   }
   return out;
 }
 
-// IKBP codes its end effectors' tips directly: read them from the tip streams alone.
+// The chunks of level 0 that cover [from, to], each checked against its CRC.
+StatusOr<std::vector<std::size_t>> covering_chunks(const stream::StreamHeader& h, const std::uint8_t* data,
+                                                   std::size_t size, int from, int to) {
+  std::vector<std::size_t> out = level0_chunks(h, from, to);
+  for (std::size_t i : out) MOTION_RETURN_IF_ERROR(checked_chunk(h, data, size, i).status());
+  return out;
+}
+
+// The tip index of `node` when decode_trajectory reads it from the chunk heads, else -1.
+StatusOr<int> head_tip(const stream::StreamHeader& h, int node) {
+  if (h.codec != CodecId::kIkbp) return -1;
+  return codecs::ikbp_tip_index(h, node);
+}
+
+// IKBP codes its end effectors' tips directly: read them from the chunk heads
+// alone (each checked by its own CRC; the rest of a chunk may be absent).
 StatusOr<std::vector<Eigen::Vector3d>> tip_trajectory(const stream::StreamHeader& h, const std::uint8_t* data,
                                                       std::size_t size, int tip, int from, int to) {
-  MOTION_ASSIGN_OR_RETURN(std::vector<std::size_t> chunks, covering_chunks(h, data, size, from, to));
   std::vector<Eigen::Vector3d> out;
-  for (std::size_t i : chunks) {
+  for (std::size_t i : level0_chunks(h, from, to)) {
     const stream::ChunkEntry& c = h.chunks[i];
-    MOTION_ASSIGN_OR_RETURN(std::vector<Eigen::Vector3d> p, codecs::decode_ikbp_tip(h, i, tip, data + c.offset, c.size));
+    if (c.offset > size) {
+      return Status(ErrorCode::kTruncated, "stream offset " + std::to_string(size) + ": truncated: chunk " +
+                                               std::to_string(i) + " starts at " + std::to_string(c.offset));
+    }
+    const std::size_t available = std::min<std::size_t>(c.size, size - static_cast<std::size_t>(c.offset));
+    MOTION_ASSIGN_OR_RETURN(std::vector<Eigen::Vector3d> p, codecs::decode_ikbp_tip(h, i, tip, data + c.offset, available));
     const int first = static_cast<int>(c.first_frame);
     for (int f = std::max(first, from); f <= std::min(first + static_cast<int>(c.frames) - 1, to); ++f) {
       out.push_back(p[static_cast<std::size_t>(f - first)]);
@@ -326,10 +342,8 @@ StatusOr<std::vector<Eigen::Vector3d>> decode_trajectory(const std::uint8_t* dat
   if (node < 0 || node >= h.skeleton.node_count()) {
     return Status(ErrorCode::kInvalidArgument, "no joint with index " + std::to_string(node));
   }
-  if (h.codec == CodecId::kIkbp) {
-    MOTION_ASSIGN_OR_RETURN(int tip, codecs::ikbp_tip_index(h, node));
-    if (tip >= 0) return tip_trajectory(h, data, size, tip, from, to);
-  }
+  MOTION_ASSIGN_OR_RETURN(int tip, head_tip(h, node));
+  if (tip >= 0) return tip_trajectory(h, data, size, tip, from, to);
   MOTION_ASSIGN_OR_RETURN(Clip clip, decode_range(h, data, size, from, to));
   if (node < 0 || node >= clip.skeleton.node_count()) {
     return Status(ErrorCode::kInvalidArgument, "no joint with index " + std::to_string(node));
@@ -339,6 +353,34 @@ StatusOr<std::vector<Eigen::Vector3d>> decode_trajectory(const std::uint8_t* dat
   for (int f = 0; f < clip.frames; ++f) {
     world_transforms(clip.skeleton, clip.frame(f), clip.position_rule, &w);
     out[static_cast<std::size_t>(f)] = w[static_cast<std::size_t>(node)].translation;
+  }
+  return out;
+}
+
+}  // namespace motion
+
+namespace motion {
+
+StatusOr<TrajectoryReads> trajectory_reads(const std::uint8_t* data, std::size_t size, int node, int from, int to) {
+  MOTION_ASSIGN_OR_RETURN(stream::StreamHeader h, stream::parse_stream_header(data, size));
+  MOTION_RETURN_IF_ERROR(check_range(static_cast<int>(h.frames), from, to));
+  if (node < 0 || node >= h.skeleton.node_count()) {
+    return Status(ErrorCode::kInvalidArgument, "no joint with index " + std::to_string(node));
+  }
+  MOTION_ASSIGN_OR_RETURN(int tip, head_tip(h, node));
+  TrajectoryReads out;
+  out.heads_only = tip >= 0;
+  for (std::size_t i : level0_chunks(h, from, to)) out.chunks.push_back(static_cast<int>(i));
+  return out;
+}
+
+StatusOr<std::vector<std::size_t>> chunk_head_sizes(const std::uint8_t* data, std::size_t size) {
+  MOTION_ASSIGN_OR_RETURN(stream::StreamHeader h, stream::parse_stream_header(data, size));
+  std::vector<std::size_t> out(h.chunks.size(), 0);
+  if (h.codec != CodecId::kIkbp || h.mode == CodingMode::kLossless) return out;
+  for (std::size_t i = 0; i < h.chunks.size(); ++i) {
+    MOTION_ASSIGN_OR_RETURN(auto chunk, checked_chunk(h, data, size, i));
+    MOTION_ASSIGN_OR_RETURN(out[i], codecs::ikbp_chunk_head_size(h, i, chunk.first, chunk.second));
   }
   return out;
 }
