@@ -7,7 +7,7 @@ foreach(src ${MOTION_TEST_SOURCES})
   get_filename_component(name ${src} NAME_WE)
   add_executable(${name} ${src})
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/codec/src)
-  target_compile_definitions(${name} PRIVATE MOTION_CORPUS_DIR="${MOTION_CORPUS_DIR}")
+  target_compile_definitions(${name} PRIVATE MOTION_CORPUS_DIR="${MOTION_CORPUS_DIR}" MOTION_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   target_link_libraries(${name} PRIVATE motion_codec motion_warnings GTest::gtest_main Threads::Threads)
   set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit)
@@ -49,3 +49,10 @@ endforeach()
 add_test(NAME cli_library COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/cli/library_cli_tests.py
          $<TARGET_FILE:motion> ${MOTION_CORPUS_DIR})
 set_tests_properties(cli_library PROPERTIES LABELS cli)
+
+# Concurrency and crash safety of the library (docs/reliability.md, "Concurrency"): one
+# `motion import` writer and four reader processes for 60 s, then SIGKILLs mid-import and
+# resumes. Skipped (77) without the corpus, failed without it under CI=true.
+add_test(NAME cli_concurrency COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/cli/concurrency_tests.py
+         $<TARGET_FILE:motion> $<TARGET_FILE:motion_extension> ${MOTION_CORPUS_DIR})
+set_tests_properties(cli_concurrency PROPERTIES LABELS cli TIMEOUT 300 SKIP_RETURN_CODE 77)

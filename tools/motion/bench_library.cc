@@ -15,6 +15,7 @@
 
 #include "library_counting_vfs.h"
 #include "library_import.h"
+#include "library_schema.h"
 
 namespace motion::cli {
 namespace {
@@ -80,6 +81,7 @@ struct Covering {
   std::string joint;                // the first end effector's tip (trajectory_reads)
   std::size_t trajectory_bytes = 0;  // header + what a whole-clip trajectory of `joint` reads
   bool heads_only = false;           // ... the chunk heads alone
+  std::string keys;                  // the <table>_chunk keys of the range's rows, comma-separated
 };
 
 StatusOr<Covering> covering(const std::string& db_path, const std::string& table, const std::string& clip, int level,
@@ -90,9 +92,18 @@ StatusOr<Covering> covering(const std::string& db_path, const std::string& table
   if (sqlite3_step(s.get()) != SQLITE_ROW) return db->error("reading " + clip);
   const auto* data = static_cast<const std::uint8_t*>(sqlite3_column_blob(s.get(), 0));
   MOTION_ASSIGN_OR_RETURN(StreamInfo info, read_stream_info(data, static_cast<std::size_t>(sqlite3_column_bytes(s.get(), 0))));
+  MOTION_ASSIGN_OR_RETURN(Statement id, db->prepare("SELECT rowid FROM " + sql_identifier(table) + " WHERE name = ?1"));
+  sqlite3_bind_text(id.get(), 1, clip.c_str(), -1, SQLITE_TRANSIENT);
+  if (sqlite3_step(id.get()) != SQLITE_ROW) return db->error("reading the rowid of " + clip);
+  const std::int64_t rowid = sqlite3_column_int64(id.get(), 0);
   Covering c;
   c.bytes = info.header_bytes;
-  for (int i : needed_chunks(info, level, from, to)) c.bytes += info.chunks[static_cast<std::size_t>(i)].size;
+  c.keys = std::to_string(sql::library::header_key(rowid));
+  for (int i : needed_chunks(info, level, from, to)) {
+    c.bytes += info.chunks[static_cast<std::size_t>(i)].size;
+    c.keys += "," + std::to_string(sql::library::chunk_key(rowid, info.chunks[static_cast<std::size_t>(i)].level, i)) + "," +
+              std::to_string(sql::library::head_key(rowid, i));
+  }
   const std::vector<int> ends = info.skeleton.end_effectors();
   if (ends.empty()) return c;
   // The end effector's first End Site with a non-zero OFFSET (IKBP's tip), else the end effector.
@@ -202,6 +213,13 @@ int bench_library(const Args& args, const std::vector<std::string>& paths) {
       one);
   StatusOr<Covering> cover = covering(db_path, settings.table, clip, 0, from, to);
   if (!cover.ok()) return fail(cover.status());
+  // The floor for (b): exactly the rows that range needs (the header's and the
+  // covering chunks', with their heads), read straight from the shadow table
+  // after the same warm-up; the library's read minus this is its overhead.
+  row("b_range_100_199_rows_alone_warm",
+      run("SELECT length(data || x'') FROM " + sql_identifier(settings.table + "_chunk") + " WHERE id IN (" + cover->keys + ")", {},
+          false, warm),
+      one);
   row("c_trajectory", run("SELECT length(trajectory) FROM " + table + " WHERE name = ?1 AND joint = ?2", {clip, cover->joint}),
       one);
   StatusOr<Statement> page = (*db)->prepare("PRAGMA page_size");

@@ -1,0 +1,164 @@
+// Golden streams (docs/reliability.md, "Golden streams"): tests/data/golden/
+// holds streams written by this format version from the project's own
+// synthetic motion, and MANIFEST the FNV-1a hashes of what they decode to
+// (whole, at wavelet level 1, and a tip's trajectory). Every later version
+// must decode them to the same values, bit for bit: a failure here means a
+// decoder changed what an old stream means.
+//
+// New recipes are added to kRecipes; `MOTION_GOLDEN_WRITE=1 golden_test`
+// writes the streams and manifest lines that are missing (never replaces one).
+#include <gtest/gtest.h>
+
+#include <bit>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "motion/codec.h"
+#include "motion/kinematics.h"
+#include "motion/synth.h"
+#include "motion/version.h"
+#include "../extension/shared/library_hash.h"
+
+namespace motion {
+namespace {
+
+namespace fs = std::filesystem;
+
+const fs::path kDir = fs::path(MOTION_SOURCE_DIR) / "tests" / "data" / "golden";
+
+struct Recipe {
+  const char* file;
+  SynthStyle style;
+  SynthAction action;
+  int frames;
+  CodecId codec;
+  CodingMode mode;
+  double value;  // step or bound
+  int segment;
+  int levels;  // progressive codecs, -1 default
+};
+
+const Recipe kRecipes[] = {
+    {"spblf_lossless_walk_cmu.mot", SynthStyle::kCmu, SynthAction::kWalk, 90, CodecId::kSpblf, CodingMode::kLossless, 0, 32, -1},
+    {"spblf_step_kick_bandai.mot", SynthStyle::kBandai, SynthAction::kKick, 66, CodecId::kSpblf, CodingMode::kStep, 0.5, 32, -1},
+    {"ikbp_lossless_kick_bandai.mot", SynthStyle::kBandai, SynthAction::kKick, 66, CodecId::kIkbp, CodingMode::kLossless, 0, 0, -1},
+    {"ikbp_max_error_walk_cmu.mot", SynthStyle::kCmu, SynthAction::kWalk, 120, CodecId::kIkbp, CodingMode::kMaxError, 0.2, 64, -1},
+    {"ikbp_step_dance_bandai.mot", SynthStyle::kBandai, SynthAction::kDance, 80, CodecId::kIkbp, CodingMode::kStep, 0.5, 32, -1},
+    {"fkbc_step_walk_bandai.mot", SynthStyle::kBandai, SynthAction::kWalk, 96, CodecId::kFkbc, CodingMode::kStep, 0.5, 64, 3},
+    {"fkbc_max_error_walk_cmu.mot", SynthStyle::kCmu, SynthAction::kWalk, 120, CodecId::kFkbc, CodingMode::kMaxError, 0.2, 0, -1},
+    {"ibkf_step_dance_bandai.mot", SynthStyle::kBandai, SynthAction::kDance, 80, CodecId::kIbkf, CodingMode::kStep, 0.5, 0, -1},
+    {"dwt_step_kick_bandai.mot", SynthStyle::kBandai, SynthAction::kKick, 66, CodecId::kDwt, CodingMode::kStep, 0.5, 32, 2},
+};
+
+std::uint64_t hash_values(const std::vector<double>& values) {
+  std::uint64_t h = library::kFnvOffsetBasis;
+  for (double v : values) {
+    const auto bits = std::bit_cast<std::uint64_t>(v);
+    unsigned char le[8];
+    for (int i = 0; i < 8; ++i) le[i] = static_cast<unsigned char>(bits >> (8 * i));
+    h = library::content_hash(le, 8, h);
+  }
+  return h;
+}
+
+std::string hex(std::uint64_t v) {
+  std::ostringstream s;
+  s << std::hex << v;
+  return s.str();
+}
+
+// The joint whose trajectory is hashed: the first end effector's first End Site, else the end effector.
+int trajectory_node(const Skeleton& sk) {
+  const std::vector<int> ends = sk.end_effectors();
+  if (ends.empty()) return 0;
+  for (int c : sk.nodes[static_cast<std::size_t>(ends[0])].children) {
+    if (sk.nodes[static_cast<std::size_t>(c)].is_end_site) return c;
+  }
+  return ends[0];
+}
+
+// "frames whole-hash level1-hash trajectory-hash" of a stream, as the manifest holds it.
+StatusOr<std::string> fingerprint(const std::vector<std::uint8_t>& bytes) {
+  MOTION_ASSIGN_OR_RETURN(StreamInfo info, read_stream_info(bytes.data(), bytes.size()));
+  MOTION_ASSIGN_OR_RETURN(Clip whole, decode_stream(bytes.data(), bytes.size()));
+  const int last = info.frames - 1;
+  MOTION_ASSIGN_OR_RETURN(Clip level1, decode_stream_level(bytes.data(), bytes.size(), 1, 0, last));
+  MOTION_ASSIGN_OR_RETURN(std::vector<Eigen::Vector3d> path,
+                          decode_trajectory(bytes.data(), bytes.size(), trajectory_node(info.skeleton), 0, last));
+  std::vector<double> xyz;
+  for (const Eigen::Vector3d& p : path) xyz.insert(xyz.end(), {p.x(), p.y(), p.z()});
+  return std::to_string(info.frames) + " " + hex(hash_values(whole.values)) + " " + hex(hash_values(level1.values)) + " " +
+         hex(hash_values(xyz));
+}
+
+// file -> fingerprint, from MANIFEST ("# ..." lines are comments).
+std::map<std::string, std::string> read_manifest() {
+  std::map<std::string, std::string> out;
+  std::ifstream in(kDir / "MANIFEST");
+  std::string line;
+  while (std::getline(in, line)) {
+    if (line.empty() || line[0] == '#') continue;
+    const std::size_t space = line.find(' ');
+    out[line.substr(0, space)] = line.substr(space + 1);
+  }
+  return out;
+}
+
+std::vector<std::uint8_t> read_file(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  return std::vector<std::uint8_t>((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+}
+
+StatusOr<std::vector<std::uint8_t>> encode_recipe(const Recipe& r) {
+  EncodeOptions o;
+  o.codec = r.codec;
+  o.mode = r.mode;
+  o.step = r.value;
+  o.max_error = r.value;
+  if (r.segment > 0) o.segment = r.segment;
+  o.levels = r.levels;
+  return encode_clip(synth_clip(r.style, r.action, r.frames), o);
+}
+
+TEST(Golden, EveryRecipeHasAStreamAndAManifestLine) {
+  std::map<std::string, std::string> manifest = read_manifest();
+  if (std::getenv("MOTION_GOLDEN_WRITE")) {
+    std::ofstream out(kDir / "MANIFEST", std::ios::app);
+    for (const Recipe& r : kRecipes) {
+      if (manifest.count(r.file) || fs::exists(kDir / r.file)) continue;
+      StatusOr<std::vector<std::uint8_t>> bytes = encode_recipe(r);
+      ASSERT_TRUE(bytes.ok()) << r.file << ": " << bytes.status().message();
+      std::ofstream(kDir / r.file, std::ios::binary).write(reinterpret_cast<const char*>(bytes->data()),
+                                                             static_cast<std::streamsize>(bytes->size()));
+      StatusOr<std::string> f = fingerprint(*bytes);
+      ASSERT_TRUE(f.ok()) << r.file << ": " << f.status().message();
+      out << r.file << " " << *f << "\n";
+      manifest[r.file] = *f;
+    }
+  }
+  for (const Recipe& r : kRecipes) {
+    EXPECT_EQ(manifest.count(r.file), 1u) << r.file << " is not in " << (kDir / "MANIFEST");
+    EXPECT_TRUE(fs::exists(kDir / r.file)) << r.file;
+  }
+}
+
+// The promise: every golden stream decodes, whole, at level 1 and as a trajectory, to the values it did.
+TEST(Golden, StreamsDecodeToTheirRecordedValues) {
+  const std::map<std::string, std::string> manifest = read_manifest();
+  ASSERT_GE(manifest.size(), std::size(kRecipes));
+  for (const auto& [file, expected] : manifest) {
+    const std::vector<std::uint8_t> bytes = read_file(kDir / file);
+    ASSERT_FALSE(bytes.empty()) << file;
+    StatusOr<std::string> f = fingerprint(bytes);
+    ASSERT_TRUE(f.ok()) << file << ": " << f.status().message();
+    EXPECT_EQ(*f, expected) << file << " decodes to other values than when it was written";
+  }
+}
+
+}  // namespace
+}  // namespace motion
