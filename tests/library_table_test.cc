@@ -342,6 +342,25 @@ TEST(LibraryTable, ReadsOnlyTheNeededChunkRows) {
   EXPECT_LE(part, needed + 8 * 4096u) << part << ", needed " << needed;
 }
 
+// A header row whose stream is longer than SQLITE_LIMIT_LENGTH is refused
+// (SQLITE_TOOBIG) before the read buffer is sized from it.
+TEST(LibraryTable, StreamsAboveTheLengthLimitAreRefusedBeforeReading) {
+  Db db(":memory:");
+  fill(db);
+  const int bytes = std::stoi(db.one("SELECT bytes FROM lib WHERE name = 'walk_cmu'"));
+  sqlite3_limit(db.get(), SQLITE_LIMIT_LENGTH, bytes - 1);
+  sqlite3_stmt* s = nullptr;
+  ASSERT_EQ(sqlite3_prepare_v2(db.get(), "SELECT length(bvh) FROM lib WHERE name = 'walk_cmu' AND from_frame = 0 AND to_frame = 1",
+                               -1, &s, nullptr),
+            SQLITE_OK);
+  EXPECT_EQ(sqlite3_step(s), SQLITE_TOOBIG);
+  EXPECT_NE(std::string(sqlite3_errmsg(db.get())).find("more than SQLITE_LIMIT_LENGTH"), std::string::npos)
+      << sqlite3_errmsg(db.get());
+  sqlite3_finalize(s);
+  sqlite3_limit(db.get(), SQLITE_LIMIT_LENGTH, bytes);
+  EXPECT_EQ(db.exec("SELECT length(bvh) FROM lib WHERE name = 'walk_cmu' AND from_frame = 0 AND to_frame = 1"), "");
+}
+
 // A lossy IKBP stream: a trajectory of a tip reads the header and the covering
 // chunks' heads (the tip streams, rows of slot 1) only, and every other read
 // needs heads and bodies both.
