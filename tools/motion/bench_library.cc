@@ -230,7 +230,9 @@ int bench_library(const Args& args, const std::vector<std::string>& paths) {
               cover->heads_only ? "chunk heads" : "chunks", cover->trajectory_bytes);
   page->reset();
   db->reset();  // close before removing the file
-  if (!std::getenv("MOTION_BENCH_KEEP")) std::filesystem::remove(db_path);
+  if (!std::getenv("MOTION_BENCH_KEEP")) {
+    for (const char* suffix : {"", "-wal", "-shm"}) std::filesystem::remove(db_path + suffix);
+  }
   return 0;
 }
 

@@ -193,7 +193,8 @@ std::vector<ImportFile> import_files(const std::vector<std::string>& paths, std:
       std::vector<ImportFile> found;
       for (auto it = fs::recursive_directory_iterator(p, ec); !ec && it != fs::recursive_directory_iterator(); it.increment(ec)) {
         if (!it->is_regular_file(ec) || !is_bvh(it->path())) continue;
-        fs::path rel = fs::relative(it->path(), p, ec).replace_extension();
+        // Lexically: fs::relative would resolve a symbolic link and name the clip after its target.
+        fs::path rel = it->path().lexically_relative(p).replace_extension();
         found.push_back({it->path().string(), rel.generic_string()});
       }
       std::sort(found.begin(), found.end(), [](const ImportFile& a, const ImportFile& b) { return a.path < b.path; });
@@ -224,6 +225,8 @@ std::string create_library_sql(const std::string& table, const EncodeOptions& o)
 
 StatusOr<ImportSummary> import_into(LibraryDb& db, const std::vector<ImportFile>& files, const ImportSettings& settings) {
   const auto t0 = std::chrono::steady_clock::now();
+  // WAL (persistent in the file): readers go on while the library is written and never wait for a commit.
+  MOTION_RETURN_IF_ERROR(db.exec("PRAGMA journal_mode=WAL"));
   MOTION_ASSIGN_OR_RETURN(const bool present, db.has_table(settings.table));
   if (!present) MOTION_RETURN_IF_ERROR(db.exec(create_library_sql(settings.table, settings.options)));
   MOTION_ASSIGN_OR_RETURN(std::vector<std::string> columns, db.columns(settings.table));
@@ -290,6 +293,9 @@ StatusOr<ImportSummary> import_into(LibraryDb& db, const std::vector<ImportFile>
     if (!sqlite3_get_autocommit(db.handle())) db.exec("ROLLBACK");
     return fatal_error;
   }
+  // Copy the committed pages from the WAL into the file, so that its size is the library's. PASSIVE never
+  // waits for readers; what it leaves (pages a reader still sees) the next checkpoint copies.
+  db.exec("PRAGMA wal_checkpoint(PASSIVE)");
   sum.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return sum;
 }
