@@ -12,7 +12,7 @@ files beside them are written by hand; the expected error of every file is in
 MANIFEST.tsv, which this script does not write: after a change here, run it,
 then `ctest -R MustFail` says what each file gives now.
 
-Not IKBP: its chunk layout is still changing.
+IKBP streams are lossy (step), so that their chunk heads (the tip stream and its CRC) are covered.
 """
 import os
 import struct
@@ -231,6 +231,41 @@ def chunk_cases(name, data):
     return out
 
 
+def params_cases(streams):
+    """Parameter blocks that do not fit their skeleton (header CRC recomputed):
+    the errors name the offset inside the stream (docs/format.md, 7)."""
+    out = {}
+    for name in ("spblf", "ikbp", "dwt"):
+        t = Stream(streams[name])
+        t.params = bytes(t.params[:-1])  # the last step exponent missing
+        out[name + "_params_short"] = t.bytes()
+    t = Stream(streams["spblf"])
+    t.params = varint(3) + bytes(t.params[1:])  # channel count 3
+    out["spblf_params_channels"] = t.bytes()
+    return out
+
+
+def ikbp_cases(data):
+    """The chunk head of a lossy IKBP stream (docs/format.md, 6)."""
+    out = {}
+    # The tip stream's CRC changed, the chunk CRC recomputed: decode_stream checks it too.
+    t = Stream(data)
+    c = t.chunks[1]
+    tip_size = Reader(bytes(c), 4).varint()
+    at = 4 + len(varint(tip_size)) + tip_size
+    c[at] ^= 0x01
+    t.repair_chunk_crcs()
+    out["ikbp_tip_crc"] = t.bytes()
+    # The tip stream size beyond the chunk.
+    t = Stream(data)
+    c = t.chunks[1]
+    tip_size = Reader(bytes(c), 4).varint()
+    t.chunks[1] = c[:4] + bytearray(varint(len(c) * 2)) + c[4 + len(varint(tip_size)):]
+    t.repair_chunk_crcs()
+    out["ikbp_tip_size"] = t.bytes()
+    return out
+
+
 def progressive_cases(name, data):
     """The chunk order and segment geometry of FKBC and DWT (docs/format.md, 6a)."""
     out = {}
@@ -269,10 +304,13 @@ def main():
             "ibkf": encode(motion, walk, tmp, "ibkf", "--step", "0.5"),
             "fkbc": encode(motion, walk, tmp, "fkbc", "--step", "0.5", "--levels", "2"),
             "dwt": encode(motion, walk, tmp, "dwt", "--step", "0.5", "--levels", "2"),
+            "ikbp": encode(motion, walk, tmp, "ikbp", "--step", "0.5"),
         }
     files = {"stream_" + k: v for k, v in header_cases(streams["spblf"]).items()}
     for name, data in streams.items():
         files.update({"stream_" + k: v for k, v in chunk_cases(name, data).items()})
+    files.update({"stream_" + k: v for k, v in params_cases(streams).items()})
+    files.update({"stream_" + k: v for k, v in ikbp_cases(streams["ikbp"]).items()})
     for name in ("fkbc", "dwt"):
         files.update({"stream_" + k: v for k, v in progressive_cases(name, streams[name]).items()})
     for name, data in sorted(files.items()):

@@ -66,17 +66,18 @@ StatusOr<EncodedStream> encode_dwt(const Clip& clip, stream::StreamHeader header
 }
 
 StatusOr<ProgressiveCodec> dwt_codec(const stream::StreamHeader& h) {
-  stream::ByteReader r(h.params.data(), h.params.size(), 0);
+  stream::ByteReader r = stream::params_reader(h);
   Geometry geometry;
   MOTION_RETURN_IF_ERROR(read_geometry(h, r, &geometry));
   std::vector<int> exponents;
-  MOTION_RETURN_IF_ERROR(read_exponents(r, &exponents));
+  Status st = read_exponents(r, &exponents);
+  if (!st.ok()) return stream::params_error(h, "DWT", st.message());
   const std::size_t channels = static_cast<std::size_t>(h.skeleton.channel_count());
   if (exponents.size() != channels || r.remaining() != 0) {
-    return Status(ErrorCode::kCorrupt, "DWT parameters: " + std::to_string(exponents.size()) + " step exponents for " +
-                                           std::to_string(channels) + " channels");
+    return stream::params_error(h, "DWT", std::to_string(exponents.size()) + " step exponents for " + std::to_string(channels) +
+                                              " channels");
   }
-  if (!(h.step > 0)) return Status(ErrorCode::kCorrupt, "DWT parameters: the base step must be positive");
+  if (!(h.step > 0)) return stream::params_error(h, "DWT", "the base step must be positive");
   ProgressiveCodec codec;
   codec.setup = dwt_setup(h.skeleton, h.step, exponents);
   codec.setup.geometry = geometry;

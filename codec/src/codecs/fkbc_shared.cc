@@ -99,8 +99,8 @@ ProgressiveSetup fkbc_setup(const IkbpModel& m, const std::vector<double>& steps
 }
 
 StatusOr<ProgressiveCodec> fkbc_codec(const stream::StreamHeader& h) {
-  const auto bad = [](const std::string& what) { return Status(ErrorCode::kCorrupt, "FKBC parameters: " + what); };
-  stream::ByteReader r(h.params.data(), h.params.size(), 0);
+  const auto bad = [&h](const std::string& what) { return stream::params_error(h, "FKBC", what); };
+  stream::ByteReader r = stream::params_reader(h);
   Geometry geometry;
   MOTION_RETURN_IF_ERROR(read_geometry(h, r, &geometry));
   AngleLayout layout;

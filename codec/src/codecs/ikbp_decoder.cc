@@ -48,13 +48,13 @@ struct Decoding {
 StatusOr<Decoding> decoding_for(const stream::StreamHeader& h) {
   AngleLayout layout;
   std::vector<int> exponents;
-  MOTION_RETURN_IF_ERROR(read_ikbp_params(h.skeleton, h.params, &layout, &exponents));
+  MOTION_RETURN_IF_ERROR(read_ikbp_params(h, &layout, &exponents));
   Decoding d{make_ikbp_model(h.skeleton, layout, h.position_rule, h.lambda), {}};
   if (exponents.size() != d.model.tracks.size()) {
-    return Status(ErrorCode::kCorrupt, "IKBP parameters: " + std::to_string(exponents.size()) + " step exponents for " +
-                                           std::to_string(d.model.tracks.size()) + " tracks");
+    return stream::params_error(h, "IKBP", std::to_string(exponents.size()) + " step exponents for " +
+                                               std::to_string(d.model.tracks.size()) + " tracks");
   }
-  if (!(h.step > 0)) return Status(ErrorCode::kCorrupt, "IKBP parameters: the base step must be positive");
+  if (!(h.step > 0)) return stream::params_error(h, "IKBP", "the base step must be positive");
   d.steps = ikbp_steps(d.model, h.step, exponents);
   return d;
 }

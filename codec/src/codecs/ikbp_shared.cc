@@ -246,12 +246,11 @@ std::vector<std::uint8_t> write_ikbp_params(const IkbpModel& m, const std::vecto
   return w.take();
 }
 
-Status read_ikbp_params(const Skeleton& sk, const std::vector<std::uint8_t>& params, AngleLayout* layout,
-                        std::vector<int>* exponents) {
-  stream::ByteReader r(params.data(), params.size(), 0);
-  Status st = read_angle_layout(sk, r, layout);
+Status read_ikbp_params(const stream::StreamHeader& h, AngleLayout* layout, std::vector<int>* exponents) {
+  stream::ByteReader r = stream::params_reader(h);
+  Status st = read_angle_layout(h.skeleton, r, layout);
   if (st.ok()) st = read_exponents(r, exponents);
-  if (!st.ok()) return Status(ErrorCode::kCorrupt, "IKBP parameters: " + st.message());
+  if (!st.ok()) return stream::params_error(h, "IKBP", st.message());
   return Status();
 }
 

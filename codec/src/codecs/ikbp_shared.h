@@ -34,6 +34,7 @@
 #include "motion/skeleton.h"
 #include "motion/status.h"
 #include "stream/byte_reader.h"
+#include "stream/stream_header.h"
 #include "stream/byte_writer.h"
 
 namespace motion::codecs {
@@ -99,7 +100,7 @@ Status read_exponents(stream::ByteReader& r, std::vector<int>* exponents);
 
 // Parameter block: angle layout (per joint: kind, primary child + 1, pole) and exponents.
 std::vector<std::uint8_t> write_ikbp_params(const IkbpModel& model, const std::vector<int>& exponents);
-Status read_ikbp_params(const Skeleton& sk, const std::vector<std::uint8_t>& params, AngleLayout* layout,
+Status read_ikbp_params(const stream::StreamHeader& header, AngleLayout* layout,
                         std::vector<int>* exponents);
 
 struct IkbpModels {

@@ -28,7 +28,7 @@ Status read_geometry(const stream::StreamHeader& h, stream::ByteReader& r, Geome
   const std::uint64_t stride = std::uint64_t{1} << g->base;
   const int levels = h.levels + g->base;
   const auto bad = [&](const std::string& what) {
-    return Status(ErrorCode::kCorrupt, "stream offset " + std::to_string(h.header_size) + ": " + what);
+    return Status(ErrorCode::kCorrupt, "stream offset " + std::to_string(h.params_offset) + ": " + what);
   };
   if (levels > 30 || g->segment_frames == 0 || g->segment_frames % (std::uint64_t{1} << levels) != 0) {
     return bad("segment length " + std::to_string(g->segment_frames) + " is not a multiple of 2^" + std::to_string(levels));
@@ -157,7 +157,7 @@ StatusOr<std::vector<std::vector<double>>> decode_progressive_segment(
 
 StatusOr<std::vector<std::uint8_t>> progressive_preview(const stream::StreamHeader& h, const std::uint8_t* data,
                                                         std::size_t size, int level) {
-  stream::ByteReader r(h.params.data(), h.params.size(), 0);
+  stream::ByteReader r = stream::params_reader(h);
   Geometry g;
   MOTION_RETURN_IF_ERROR(read_geometry(h, r, &g));
   const std::uint64_t stride = std::uint64_t{1} << level;

@@ -14,19 +14,17 @@ StatusOr<ChannelSetup> channel_setup_from_params(const stream::StreamHeader& h, 
   ChannelSetup s;
   s.mode = h.mode;
   describe_channels(h.skeleton, &s);
-  stream::ByteReader r(h.params.data(), h.params.size(), 0);
+  stream::ByteReader r = stream::params_reader(h);
   const std::uint64_t channels = r.varint();
-  if (!r.ok() || channels != s.classes.size()) {
-    return Status(ErrorCode::kCorrupt, codec + " parameters: channel count does not match the skeleton");
-  }
+  if (!r.ok() || channels != s.classes.size()) return stream::params_error(h, codec, "channel count does not match the skeleton");
   if (h.mode != CodingMode::kLossless) {
-    if (!(h.step > 0)) return Status(ErrorCode::kCorrupt, codec + " parameters: the base step must be positive");
+    if (!(h.step > 0)) return stream::params_error(h, codec, "the base step must be positive");
     s.steps.resize(s.classes.size());
     for (double& step : s.steps) {
       const int e = static_cast<std::int8_t>(r.u8());
       step = h.step * std::exp2(e / 4.0);
     }
-    if (!r.ok()) return Status(ErrorCode::kCorrupt, codec + " parameters: " + r.status().message());
+    if (!r.ok()) return stream::params_error(h, codec, r.status().message());
   }
   return s;
 }

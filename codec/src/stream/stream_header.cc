@@ -125,6 +125,7 @@ StatusOr<StreamHeader> parse_stream_header(const std::uint8_t* data, std::size_t
   if (!r.ok()) return r.status();
   MOTION_ASSIGN_OR_RETURN(h.skeleton, read_skeleton_blob(skeleton, static_cast<std::size_t>(skeleton_size), skeleton_at));
   const std::uint64_t params_size = r.count(std::min<std::uint64_t>(r.remaining(), kMaxParams), "parameter block size");
+  h.params_offset = r.offset();
   const std::uint8_t* params = r.skip(static_cast<std::size_t>(params_size), "the parameter block");
   if (!r.ok()) return r.status();
   h.params.assign(params, params + params_size);
@@ -193,6 +194,18 @@ Status verify_chunk(const StreamHeader& h, std::size_t index, const std::uint8_t
                                             std::to_string(c.first_frame + c.frames - 1) + ") checksum mismatch");
   }
   return Status();
+}
+
+ByteReader params_reader(const StreamHeader& h) { return ByteReader(h.params.data(), h.params.size(), h.params_offset); }
+
+Status params_error(const StreamHeader& h, const std::string& codec, const std::string& what) {
+  const std::string prefix = "stream offset ";
+  const std::string label = codec + " parameters: ";
+  if (what.rfind(prefix, 0) == 0) {
+    const std::size_t colon = what.find(": ");
+    if (colon != std::string::npos) return Status(ErrorCode::kCorrupt, what.substr(0, colon + 2) + label + what.substr(colon + 2));
+  }
+  return Status(ErrorCode::kCorrupt, prefix + std::to_string(h.params_offset) + ": " + label + what);
 }
 
 }  // namespace motion::stream

@@ -14,6 +14,7 @@
 #include "motion/skeleton.h"
 #include "motion/status.h"
 #include "motion/wire_ids.h"
+#include "stream/byte_reader.h"
 
 namespace motion::stream {
 
@@ -45,6 +46,7 @@ struct StreamHeader {
   std::vector<std::uint8_t> params;  // codec-specific parameters
   std::vector<ChunkEntry> chunks;
   std::size_t header_size = 0;       // derived: bytes before chunk 0
+  std::size_t params_offset = 0;     // derived: where the parameter block starts in the stream
 };
 
 // Serialises header and chunks; fills in sizes, CRCs and offsets.
@@ -57,6 +59,14 @@ StatusOr<std::size_t> read_header_size(const std::uint8_t* data, std::size_t siz
 // the header CRC, every count against the bytes that back it, and that the
 // chunks cover the frames.
 StatusOr<StreamHeader> parse_stream_header(const std::uint8_t* data, std::size_t size);
+
+// A reader of the parameter block whose errors name offsets in the stream.
+ByteReader params_reader(const StreamHeader& header);
+
+// A corrupt parameter block of `codec` ("IKBP"): "stream offset N: IKBP
+// parameters: what", N taken from `what` when it starts with "stream offset N: "
+// (a ByteReader's message), else the block's start.
+Status params_error(const StreamHeader& header, const std::string& codec, const std::string& what);
 
 // Checks a chunk's bytes against the index (size and CRC).
 Status verify_chunk(const StreamHeader& header, std::size_t index, const std::uint8_t* data, std::size_t size);
