@@ -16,6 +16,14 @@
 // rows are then read from memory; rowid is the row's index. Rows come in
 // non-decreasing order of the first column, so ORDER BY of that column alone
 // costs nothing. A NULL first argument (the motion) gives no rows.
+//
+// Frame constraints. For a function whose first column is `frame` and which
+// takes a frame range (frame_from_arg >= 0), xBestIndex also takes the first
+// usable `=`, `>`, `>=`, `<` and `<=` constraint on `frame` (idxNum bits 8..12
+// in that order, their values after the arguments' in argv) without omitting
+// them: xFilter narrows the decoded range to them (WHERE frame BETWEEN 100 AND
+// 199 decodes the covering segments only) and SQLite still checks every row.
+// Values that are not numbers narrow nothing.
 #pragma once
 
 #include <memory>
@@ -33,6 +41,10 @@ struct TableArgs {
   sqlite3_value* values[kMaxTableArgs] = {};
   sqlite3_value* operator[](int i) const { return values[i]; }
   bool has(int i) const { return !is_null(values[i]); }
+  // The frames the query's constraints on `frame` leave (inclusive).
+  std::int64_t frame_min = INT64_MIN;
+  std::int64_t frame_max = INT64_MAX;
+  bool narrowed() const { return frame_min != INT64_MIN || frame_max != INT64_MAX; }
 };
 
 // The rows one xFilter call produced, held in memory.
@@ -57,6 +69,7 @@ struct TableFunction {
   const char* usage;  // "motion_trajectory(m, joint [, from, to])", for messages
   // Builds the rows; args[0] is never NULL here.
   StatusOr<std::unique_ptr<TableRows>> (*fill)(const TableArgs& args);
+  int frame_from_arg = -1;  // the `from` argument (then `to`) when column 0 is the frame, else -1
 };
 
 // Registers `tf` (static storage) as an eponymous virtual table.
@@ -78,8 +91,9 @@ struct StreamArg {
 StatusOr<StreamArg> table_stream_arg(const TableArgs& args, const char* fn);
 
 // Frames args[first], args[first + 1] as an inclusive range, defaulting to
-// the whole clip of `frames` frames (the codec checks it against the clip).
-Status table_frame_range(const TableArgs& args, int first, int frames, const char* fn, int* from, int* to);
+// the whole clip of `frames` frames (the codec checks it against the clip),
+// then narrowed to args.frame_min..frame_max; `*empty` when nothing is left.
+Status table_frame_range(const TableArgs& args, int first, int frames, const char* fn, int* from, int* to, bool* empty);
 
 // A joint given by name (TEXT) or node index (INTEGER, as motion_joints' id).
 StatusOr<int> joint_arg(sqlite3_value* v, const Skeleton& sk, const char* fn);

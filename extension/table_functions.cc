@@ -1,5 +1,7 @@
 // The eponymous virtual table machinery of table_function.h, and the
 // registration of the four table-valued functions.
+#include <algorithm>
+#include <cmath>
 #include <string>
 
 #include "table_function.h"
@@ -26,6 +28,34 @@ struct Cursor : sqlite3_vtab_cursor {
 };
 
 const TableFunction* function_of(sqlite3_vtab* vtab) { return static_cast<Table*>(vtab)->tf; }
+
+// The constraints on `frame` that narrow the decoded range, in idxNum bit order.
+constexpr unsigned char kFrameOps[] = {SQLITE_INDEX_CONSTRAINT_EQ, SQLITE_INDEX_CONSTRAINT_GT, SQLITE_INDEX_CONSTRAINT_GE,
+                                       SQLITE_INDEX_CONSTRAINT_LT, SQLITE_INDEX_CONSTRAINT_LE};
+constexpr int kFrameOpCount = 5;
+constexpr int kFrameOpShift = 8;
+
+// Narrows [args->frame_min, frame_max] by `frame OP v` (op an index into kFrameOps).
+void narrow_frames(int op, sqlite3_value* v, TableArgs* args) {
+  // Frames fit in 31 bits: bounds beyond +-2^62 are as good as none.
+  constexpr double kFar = 4.6e18;
+  const int type = sqlite3_value_numeric_type(v);
+  if (type != SQLITE_INTEGER && type != SQLITE_FLOAT) return;
+  const double d = sqlite3_value_double(v);
+  if (!(d > -kFar && d < kFar)) return;
+  const std::int64_t lo = type == SQLITE_INTEGER ? sqlite3_value_int64(v) : static_cast<std::int64_t>(std::ceil(d));
+  const std::int64_t hi = type == SQLITE_INTEGER ? sqlite3_value_int64(v) : static_cast<std::int64_t>(std::floor(d));
+  std::int64_t& mn = args->frame_min;
+  std::int64_t& mx = args->frame_max;
+  switch (kFrameOps[op]) {
+    case SQLITE_INDEX_CONSTRAINT_EQ: mn = std::max(mn, lo); mx = std::min(mx, hi); break;  // a fraction: lo > hi
+    case SQLITE_INDEX_CONSTRAINT_GT: mn = std::max(mn, hi + 1); break;
+    case SQLITE_INDEX_CONSTRAINT_GE: mn = std::max(mn, lo); break;
+    case SQLITE_INDEX_CONSTRAINT_LT: mx = std::min(mx, lo - 1); break;
+    case SQLITE_INDEX_CONSTRAINT_LE: mx = std::min(mx, hi); break;
+    default: break;
+  }
+}
 
 int table_connect(sqlite3* db, void* aux, int /*argc*/, const char* const* /*argv*/, sqlite3_vtab** out, char** err) {
   try {
@@ -72,8 +102,13 @@ int table_best_index(sqlite3_vtab* vtab, sqlite3_index_info* info) {
     given |= 1u << arg;
   }
   const unsigned required = (1u << tf->required_args) - 1;
+  // SQLite plans each branch of `frame > a OR frame < b` with that branch's
+  // constraints alone: no arguments there, and another plan gives them.
+  bool frame_constrained = false;
+  for (int i = 0; i < info->nConstraint; ++i) frame_constrained |= tf->frame_from_arg >= 0 && info->aConstraint[i].iColumn == 0;
   for (int a = 0; a < tf->required_args; ++a) {
     if (((given | unusable) >> a & 1u) != 0) continue;
+    if (frame_constrained && given == 0 && unusable == 0) return SQLITE_CONSTRAINT;
     sqlite3_free(vtab->zErrMsg);
     vtab->zErrMsg =
         sqlite3_mprintf("motion: %s: missing argument %s (call it as %s)", tf->name, tf->args[a], tf->usage);
@@ -89,7 +124,19 @@ int table_best_index(sqlite3_vtab* vtab, sqlite3_index_info* info) {
     info->aConstraintUsage[constraint_of_arg[a]].omit = 1;
     ++bound;
   }
-  info->idxNum = static_cast<int>(given);
+  unsigned frame_ops = 0;
+  if (tf->frame_from_arg >= 0) {
+    for (int k = 0; k < kFrameOpCount; ++k) {
+      for (int i = 0; i < info->nConstraint; ++i) {
+        const auto& c = info->aConstraint[i];
+        if (c.iColumn != 0 || !c.usable || c.op != kFrameOps[k]) continue;
+        info->aConstraintUsage[i].argvIndex = next++;  // not omitted: SQLite checks the rows too
+        frame_ops |= 1u << k;
+        break;
+      }
+    }
+  }
+  info->idxNum = static_cast<int>(given | frame_ops << kFrameOpShift);
   info->estimatedCost = 1000.0 - bound;
   info->estimatedRows = 1000;
   if (info->nOrderBy == 1 && info->aOrderBy[0].iColumn == 0 && !info->aOrderBy[0].desc) info->orderByConsumed = 1;
@@ -127,6 +174,9 @@ int table_filter(sqlite3_vtab_cursor* base, int idx_num, const char* /*idx_str*/
       args.values[a] = argv[k++];
       cursor->args[a] = sqlite3_value_dup(args.values[a]);
       if (cursor->args[a] == nullptr) return SQLITE_NOMEM;
+    }
+    for (int op = 0; op < kFrameOpCount && k < argc; ++op) {
+      if ((static_cast<unsigned>(idx_num) >> (kFrameOpShift + op) & 1u) != 0) narrow_frames(op, argv[k++], &args);
     }
     if (!args.has(0)) return SQLITE_OK;
     StatusOr<std::unique_ptr<TableRows>> rows = tf->fill(args);
@@ -203,14 +253,24 @@ StatusOr<StreamArg> table_stream_arg(const TableArgs& args, const char* fn) {
   return StreamArg{bytes, std::move(info)};
 }
 
-Status table_frame_range(const TableArgs& args, int first, int frames, const char* fn, int* from, int* to) {
+Status table_frame_range(const TableArgs& args, int first, int frames, const char* fn, int* from, int* to, bool* empty) {
   *from = 0;
   *to = frames - 1;
+  *empty = false;
   if (args.has(first)) {
     MOTION_ASSIGN_OR_RETURN(*from, int_arg(args[first], (std::string(fn) + ": from").c_str()));
   }
   if (args.has(first + 1)) {
     MOTION_ASSIGN_OR_RETURN(*to, int_arg(args[first + 1], (std::string(fn) + ": to").c_str()));
+  }
+  // A bad range given as arguments is reported by the codec; only a valid one is narrowed.
+  if (!args.narrowed() || *from < 0 || *to < *from || *to >= frames) return Status();
+  const std::int64_t lo = std::max<std::int64_t>(*from, args.frame_min);
+  const std::int64_t hi = std::min<std::int64_t>(*to, args.frame_max);
+  *empty = lo > hi;
+  if (!*empty) {
+    *from = static_cast<int>(lo);
+    *to = static_cast<int>(hi);
   }
   return Status();
 }

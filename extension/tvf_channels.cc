@@ -52,7 +52,9 @@ StatusOr<std::unique_ptr<TableRows>> fill(const TableArgs& args) {
   MOTION_ASSIGN_OR_RETURN(StreamArg s, table_stream_arg(args, kName));
   int from = 0;
   int to = 0;
-  MOTION_RETURN_IF_ERROR(table_frame_range(args, 1, s.info.frames, kName, &from, &to));
+  bool empty = false;
+  MOTION_RETURN_IF_ERROR(table_frame_range(args, 1, s.info.frames, kName, &from, &to, &empty));
+  if (empty) return std::unique_ptr<TableRows>(new ChannelRows(Clip(), from));
   MOTION_ASSIGN_OR_RETURN(Clip clip, decode_stream_range(s.bytes.data, s.bytes.size, from, to));
   return std::unique_ptr<TableRows>(new ChannelRows(std::move(clip), from));
 }
@@ -70,6 +72,7 @@ const TableFunction kChannelsFunction = {kName,
                                          "",
                                          0,
                                          "motion_channels(m [, from, to])",
-                                         fill};
+                                         fill,
+                                         1};
 
 }  // namespace motion::sql

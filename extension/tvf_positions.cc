@@ -50,10 +50,18 @@ StatusOr<std::unique_ptr<TableRows>> fill(const TableArgs& args) {
   MOTION_ASSIGN_OR_RETURN(StreamArg s, table_stream_arg(args, kName));
   int from = 0;
   int to = 0;
-  MOTION_RETURN_IF_ERROR(table_frame_range(args, 1, s.info.frames, kName, &from, &to));
+  bool empty = false;
+  MOTION_RETURN_IF_ERROR(table_frame_range(args, 1, s.info.frames, kName, &from, &to, &empty));
   int level = 0;
   if (args.has(3)) {
     MOTION_ASSIGN_OR_RETURN(level, int_arg(args[3], "motion_positions: level"));
+  }
+  // Nothing left by the constraints on `frame`, or no frame k x 2^level among
+  // those left (a bad level is the codec's to report).
+  const bool valid_level = level >= 0 && level <= 30;
+  const std::int64_t step = std::int64_t{1} << (valid_level ? level : 0);
+  if (empty || (args.narrowed() && valid_level && (from + step - 1) / step * step > to)) {
+    return std::unique_ptr<TableRows>(new PositionRows(s.info.skeleton, {}, from, 1));
   }
   MOTION_ASSIGN_OR_RETURN(Clip clip, decode_stream_level(s.bytes.data, s.bytes.size, level, from, to));
   MOTION_ASSIGN_OR_RETURN(std::vector<Eigen::Vector3d> p, world_positions(clip, 0, clip.frames - 1));
@@ -68,6 +76,6 @@ const char* const kArgs[] = {"motion", "from_frame", "to_frame", "level"};
 
 const TableFunction kPositionsFunction = {
     kName, "frame INTEGER, joint TEXT, x REAL, y REAL, z REAL", 5,   kArgs, 4, 1, "",
-    0,     "motion_positions(m [, from, to [, level]])",        fill};
+    0,     "motion_positions(m [, from, to [, level]])",        fill, 1};
 
 }  // namespace motion::sql

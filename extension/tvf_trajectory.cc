@@ -48,7 +48,9 @@ StatusOr<std::unique_ptr<TableRows>> fill(const TableArgs& args) {
   MOTION_ASSIGN_OR_RETURN(int node, joint_arg(args[1], s.info.skeleton, kName));
   int from = 0;
   int to = 0;
-  MOTION_RETURN_IF_ERROR(table_frame_range(args, 2, s.info.frames, kName, &from, &to));
+  bool empty = false;
+  MOTION_RETURN_IF_ERROR(table_frame_range(args, 2, s.info.frames, kName, &from, &to, &empty));
+  if (empty) return std::unique_ptr<TableRows>(new TrajectoryRows({}, from, s.info.frame_time));
   MOTION_ASSIGN_OR_RETURN(std::vector<Eigen::Vector3d> p,
                           decode_trajectory(s.bytes.data, s.bytes.size, node, from, to));
   return std::unique_ptr<TableRows>(new TrajectoryRows(std::move(p), from, s.info.frame_time));
@@ -60,6 +62,6 @@ const char* const kArgs[] = {"motion", "joint", "from_frame", "to_frame"};
 
 const TableFunction kTrajectoryFunction = {
     kName, "frame INTEGER, time REAL, x REAL, y REAL, z REAL", 5,   kArgs, 4, 2, "",
-    0,     "motion_trajectory(m, joint [, from, to])",         fill};
+    0,     "motion_trajectory(m, joint [, from, to])",         fill, 2};
 
 }  // namespace motion::sql

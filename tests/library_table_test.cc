@@ -342,6 +342,33 @@ TEST(LibraryTable, ReadsOnlyTheNeededChunkRows) {
   EXPECT_LE(part, needed + 8 * 4096u) << part << ", needed " << needed;
 }
 
+// The table-valued functions decode only the frames their WHERE on `frame`
+// leaves: with the last chunk damaged, a query on the first frames still works.
+TEST(TableFunctions, WhereOnFrameDecodesOnlyTheCoveringSegments) {
+  motion::EncodeOptions o;
+  o.codec = motion::CodecId::kSpblf;
+  o.mode = motion::CodingMode::kLossless;
+  o.segment = 32;
+  motion::StatusOr<std::vector<std::uint8_t>> bytes =
+      motion::encode_clip(motion::synth_clip(motion::SynthStyle::kCmu, motion::SynthAction::kWalk, 128), o);
+  ASSERT_TRUE(bytes.ok());
+  std::vector<std::uint8_t> damaged = *bytes;
+  damaged[damaged.size() - 3] ^= 0x40;  // inside the last chunk (frames 96..127)
+  Db db(":memory:");
+  for (const char* fn : {"motion_channels(?1)", "motion_positions(?1)", "motion_trajectory(?1, 'Head')"}) {
+    const std::string from = std::string(" FROM ") + fn;
+    std::string error;
+    EXPECT_EQ(db.rows("SELECT count(DISTINCT frame)" + from + " WHERE frame BETWEEN 10 AND 40", {}, &damaged, &error),
+              std::vector<std::string>{"31"})
+        << fn << ": " << error;
+    db.rows("SELECT count(*)" + from, {}, &damaged, &error);
+    EXPECT_NE(error.find("checksum"), std::string::npos) << fn << ": " << error;
+    error.clear();
+    db.rows("SELECT count(*)" + from + " WHERE frame >= 90", {}, &damaged, &error);
+    EXPECT_NE(error.find("checksum"), std::string::npos) << fn << ": " << error;
+  }
+}
+
 // A header row whose stream is longer than SQLITE_LIMIT_LENGTH is refused
 // (SQLITE_TOOBIG) before the read buffer is sized from it.
 TEST(LibraryTable, StreamsAboveTheLengthLimitAreRefusedBeforeReading) {

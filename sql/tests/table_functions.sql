@@ -57,3 +57,16 @@ SELECT count(*) FROM motion_positions(NULL);
 SELECT count(*) FROM motion_trajectory(NULL, 'Head');
 SELECT count(*) FROM motion_joints(NULL);
 SELECT count(*) FROM motion_channels(NULL, 1, 2);
+.print == WHERE on frame narrows the decoded range (and SQLite still checks each row)
+SELECT count(*), min(frame), max(frame) FROM motion_trajectory((SELECT m FROM long), 'Head') WHERE frame BETWEEN 100 AND 199;
+SELECT count(*), min(frame), max(frame) FROM motion_trajectory((SELECT m FROM long), 'Head') WHERE frame > 99.5 AND frame < 200.2;
+SELECT count(*) FROM motion_trajectory((SELECT m FROM long), 'Head') WHERE frame = 7.5;
+SELECT count(*), min(frame), max(frame) FROM motion_trajectory((SELECT m FROM long), 'Head', 150, 300) WHERE frame BETWEEN 100 AND 199;
+SELECT count(*) FROM motion_trajectory((SELECT m FROM long), 'Head', 150, 300) WHERE frame < 10;
+SELECT count(*), min(frame) FROM motion_trajectory((SELECT m FROM long), 'Head') WHERE frame >= '590';
+SELECT count(*), min(frame), max(frame) FROM motion_positions((SELECT m FROM long), NULL, NULL, 3) WHERE frame BETWEEN 100 AND 199 AND joint = 'Head';
+SELECT count(*) FROM motion_positions((SELECT m FROM long), NULL, NULL, 3) WHERE frame BETWEEN 101 AND 103;
+SELECT count(*), min(frame), max(frame) FROM motion_channels((SELECT m FROM long)) WHERE frame >= 595 AND joint = 'Head';
+SELECT count(*) FROM motion_channels((SELECT m FROM long)) WHERE frame > 1e30 OR frame < -1e30;
+SELECT (SELECT count(*) FROM motion_channels((SELECT m FROM long)) WHERE frame BETWEEN 10 AND 12)
+     = (SELECT count(*) FROM motion_channels((SELECT m FROM long), 10, 12));
