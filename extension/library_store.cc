@@ -105,8 +105,11 @@ Status ClipStore::read_chunks(std::int64_t clip, const std::vector<int>& chunks,
   for (int i : chunks) {
     const ChunkInfo& c = out->info.chunks[static_cast<std::size_t>(i)];
     const std::string chunk = what + ": chunk " + std::to_string(i) + " (level " + std::to_string(c.level) + ")";
-    // The level row holds the chunk less its head; the head row, when there is one, the rest.
-    MOTION_ASSIGN_OR_RETURN(std::size_t head, fetch(head_key(clip, i), c.offset, 1, c.size, out, chunk + " head"));
+    // The level row holds the chunk less its head; the head row, in streams whose chunks have heads, the rest.
+    std::size_t head = 0;
+    if (has_chunk_heads(out->info.codec, out->info.mode)) {
+      MOTION_ASSIGN_OR_RETURN(head, fetch(head_key(clip, i), c.offset, 1, c.size, out, chunk + " head"));
+    }
     MOTION_ASSIGN_OR_RETURN(std::size_t body, fetch(chunk_key(clip, c.level, i), c.offset + head, c.size - head, c.size - head,
                                                     out, chunk));
     if (head + body != c.size) return Status(ErrorCode::kCorrupt, chunk + ": its row is missing");

@@ -132,8 +132,11 @@ struct TrajectoryReads {
 };
 StatusOr<TrajectoryReads> trajectory_reads(const std::uint8_t* data, std::size_t size, int node, int from, int to);
 
-// Per chunk, the size of its head (0 when the chunk has none: every codec but
-// lossy IKBP). Reads and checks every chunk: `data` is the whole stream.
+// Whether the chunks of a stream of this codec and mode have heads (lossy IKBP only).
+bool has_chunk_heads(CodecId codec, CodingMode mode);
+
+// Per chunk, the size of its head (0 when the stream's chunks have none,
+// has_chunk_heads). Reads and checks every chunk: `data` is the whole stream.
 StatusOr<std::vector<std::size_t>> chunk_head_sizes(const std::uint8_t* data, std::size_t size);
 
 // The chunks (indices into info.chunks) a decode at `level` of frames

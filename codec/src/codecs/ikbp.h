@@ -1,8 +1,9 @@
 // Internal: the IKBP codec (ikbp_shared.h): one chunk per segment, each a
 // u32 CRC-32C of the segment's decoded converted values, then the range coder
 // data of the closed loop: the chunk's head (the tip stream and its own
-// CRC-32C, all a trajectory of a tip reads), then the main stream. Lossless IKBP streams are coded as SPBLF lossless
-// (the channel coder), under the IKBP codec id.
+// CRC-32C, all a trajectory of a tip reads), then the main stream. Lossless
+// IKBP streams are coded as SPBLF lossless (the channel coder), under the IKBP
+// codec id.
 //
 // Parameter block (lossy): the angle layout and the per-track step exponents
 // (write_ikbp_params).
@@ -25,7 +26,8 @@ StatusOr<EncodedStream> encode_ikbp(const Clip& clip, stream::StreamHeader heade
 StatusOr<int> ikbp_tip_index(const stream::StreamHeader& header, int node);
 
 // The size of chunk `index`'s head (docs/format.md, 6): its leading bytes up to
-// and including the tip stream's CRC; 0 for lossless streams. Checks that CRC.
+// and including the tip stream's CRC, for a lossy stream (has_chunk_heads).
+// Checks that CRC.
 StatusOr<std::size_t> ikbp_chunk_head_size(const stream::StreamHeader& header, std::size_t index,
                                            const std::uint8_t* data, std::size_t size);
 

@@ -103,7 +103,6 @@ StatusOr<int> ikbp_tip_index(const stream::StreamHeader& h, int node) {
 
 StatusOr<std::size_t> ikbp_chunk_head_size(const stream::StreamHeader& h, std::size_t index, const std::uint8_t* data,
                                            std::size_t size) {
-  if (h.mode == CodingMode::kLossless) return std::size_t{0};
   MOTION_ASSIGN_OR_RETURN(Streams s, split_chunk(h.chunks[index], data, size));
   return s.head_size;
 }

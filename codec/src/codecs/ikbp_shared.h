@@ -34,8 +34,8 @@
 #include "motion/skeleton.h"
 #include "motion/status.h"
 #include "stream/byte_reader.h"
-#include "stream/stream_header.h"
 #include "stream/byte_writer.h"
+#include "stream/stream_header.h"
 
 namespace motion::codecs {
 

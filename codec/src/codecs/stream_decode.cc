@@ -32,14 +32,19 @@ Status check_range(int frames, int from, int to) {
   return Status();
 }
 
+// Fails when chunk `index` starts beyond the `size` bytes at hand.
+Status chunk_starts_inside(const stream::StreamHeader& h, std::size_t size, std::size_t index) {
+  const stream::ChunkEntry& c = h.chunks[index];
+  if (c.offset <= size) return Status();
+  return Status(ErrorCode::kTruncated, "stream offset " + std::to_string(size) + ": truncated: chunk " + std::to_string(index) +
+                                           " starts at " + std::to_string(c.offset));
+}
+
 // Chunk `index`'s bytes, checked against the index (present, CRC).
 StatusOr<std::pair<const std::uint8_t*, std::size_t>> checked_chunk(const stream::StreamHeader& h, const std::uint8_t* data,
                                                                     std::size_t size, std::size_t index) {
   const stream::ChunkEntry& c = h.chunks[index];
-  if (c.offset > size) {
-    return Status(ErrorCode::kTruncated, "stream offset " + std::to_string(size) + ": truncated: chunk " +
-                                             std::to_string(index) + " starts at " + std::to_string(c.offset));
-  }
+  MOTION_RETURN_IF_ERROR(chunk_starts_inside(h, size, index));
   MOTION_RETURN_IF_ERROR(stream::verify_chunk(h, index, data + c.offset, size - static_cast<std::size_t>(c.offset)));
   return std::pair<const std::uint8_t*, std::size_t>(data + c.offset, c.size);
 }
@@ -64,9 +69,14 @@ StatusOr<std::vector<std::size_t>> covering_chunks(const stream::StreamHeader& h
   return out;
 }
 
-// The tip index of `node` when decode_trajectory reads it from the chunk heads, else -1.
-StatusOr<int> head_tip(const stream::StreamHeader& h, int node) {
-  if (h.codec != CodecId::kIkbp) return -1;
+// After checking the arguments of a trajectory: the tip index of `node` when
+// decode_trajectory reads it from the chunk heads, else -1.
+StatusOr<int> trajectory_tip(const stream::StreamHeader& h, int node, int from, int to) {
+  MOTION_RETURN_IF_ERROR(check_range(static_cast<int>(h.frames), from, to));
+  if (node < 0 || node >= h.skeleton.node_count()) {
+    return Status(ErrorCode::kInvalidArgument, "no joint with index " + std::to_string(node));
+  }
+  if (!has_chunk_heads(h.codec, h.mode)) return -1;
   return codecs::ikbp_tip_index(h, node);
 }
 
@@ -77,10 +87,7 @@ StatusOr<std::vector<Eigen::Vector3d>> tip_trajectory(const stream::StreamHeader
   std::vector<Eigen::Vector3d> out;
   for (std::size_t i : level0_chunks(h, from, to)) {
     const stream::ChunkEntry& c = h.chunks[i];
-    if (c.offset > size) {
-      return Status(ErrorCode::kTruncated, "stream offset " + std::to_string(size) + ": truncated: chunk " +
-                                               std::to_string(i) + " starts at " + std::to_string(c.offset));
-    }
+    MOTION_RETURN_IF_ERROR(chunk_starts_inside(h, size, i));
     const std::size_t available = std::min<std::size_t>(c.size, size - static_cast<std::size_t>(c.offset));
     MOTION_ASSIGN_OR_RETURN(std::vector<Eigen::Vector3d> p, codecs::decode_ikbp_tip(h, i, tip, data + c.offset, available));
     const int first = static_cast<int>(c.first_frame);
@@ -338,16 +345,9 @@ StatusOr<std::vector<std::uint8_t>> preview_stream(const std::uint8_t* data, std
 StatusOr<std::vector<Eigen::Vector3d>> decode_trajectory(const std::uint8_t* data, std::size_t size, int node, int from,
                                                          int to) {
   MOTION_ASSIGN_OR_RETURN(stream::StreamHeader h, stream::parse_stream_header(data, size));
-  MOTION_RETURN_IF_ERROR(check_range(static_cast<int>(h.frames), from, to));
-  if (node < 0 || node >= h.skeleton.node_count()) {
-    return Status(ErrorCode::kInvalidArgument, "no joint with index " + std::to_string(node));
-  }
-  MOTION_ASSIGN_OR_RETURN(int tip, head_tip(h, node));
+  MOTION_ASSIGN_OR_RETURN(int tip, trajectory_tip(h, node, from, to));
   if (tip >= 0) return tip_trajectory(h, data, size, tip, from, to);
   MOTION_ASSIGN_OR_RETURN(Clip clip, decode_range(h, data, size, from, to));
-  if (node < 0 || node >= clip.skeleton.node_count()) {
-    return Status(ErrorCode::kInvalidArgument, "no joint with index " + std::to_string(node));
-  }
   std::vector<Eigen::Vector3d> out(static_cast<std::size_t>(clip.frames));
   std::vector<Transform> w;
   for (int f = 0; f < clip.frames; ++f) {
@@ -361,13 +361,11 @@ StatusOr<std::vector<Eigen::Vector3d>> decode_trajectory(const std::uint8_t* dat
 
 namespace motion {
 
+bool has_chunk_heads(CodecId codec, CodingMode mode) { return codec == CodecId::kIkbp && mode != CodingMode::kLossless; }
+
 StatusOr<TrajectoryReads> trajectory_reads(const std::uint8_t* data, std::size_t size, int node, int from, int to) {
   MOTION_ASSIGN_OR_RETURN(stream::StreamHeader h, stream::parse_stream_header(data, size));
-  MOTION_RETURN_IF_ERROR(check_range(static_cast<int>(h.frames), from, to));
-  if (node < 0 || node >= h.skeleton.node_count()) {
-    return Status(ErrorCode::kInvalidArgument, "no joint with index " + std::to_string(node));
-  }
-  MOTION_ASSIGN_OR_RETURN(int tip, head_tip(h, node));
+  MOTION_ASSIGN_OR_RETURN(int tip, trajectory_tip(h, node, from, to));
   TrajectoryReads out;
   out.heads_only = tip >= 0;
   for (std::size_t i : level0_chunks(h, from, to)) out.chunks.push_back(static_cast<int>(i));
@@ -377,7 +375,7 @@ StatusOr<TrajectoryReads> trajectory_reads(const std::uint8_t* data, std::size_t
 StatusOr<std::vector<std::size_t>> chunk_head_sizes(const std::uint8_t* data, std::size_t size) {
   MOTION_ASSIGN_OR_RETURN(stream::StreamHeader h, stream::parse_stream_header(data, size));
   std::vector<std::size_t> out(h.chunks.size(), 0);
-  if (h.codec != CodecId::kIkbp || h.mode == CodingMode::kLossless) return out;
+  if (!has_chunk_heads(h.codec, h.mode)) return out;
   for (std::size_t i = 0; i < h.chunks.size(); ++i) {
     MOTION_ASSIGN_OR_RETURN(auto chunk, checked_chunk(h, data, size, i));
     MOTION_ASSIGN_OR_RETURN(out[i], codecs::ikbp_chunk_head_size(h, i, chunk.first, chunk.second));
