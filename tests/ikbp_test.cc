@@ -39,14 +39,60 @@ ErrorReport round_trip(const Clip& clip, const EncodeOptions& o, std::vector<std
   return err.ok() ? *err : ErrorReport();
 }
 
+// The largest distance of a tip trajectory (read from the chunk heads) from
+// the original's positions, over every tip of the stream; -1 without tips.
+double worst_tip_error(const Clip& clip, const std::vector<std::uint8_t>& bytes) {
+  double worst = -1.0;
+  std::vector<Transform> w;
+  for (int node = 0; node < clip.skeleton.node_count(); ++node) {
+    StatusOr<TrajectoryReads> reads = trajectory_reads(bytes.data(), bytes.size(), node, 0, clip.frames - 1);
+    EXPECT_TRUE(reads.ok());
+    if (!reads.ok() || !reads->heads_only) continue;
+    StatusOr<std::vector<Eigen::Vector3d>> tip = decode_trajectory(bytes.data(), bytes.size(), node, 0, clip.frames - 1);
+    EXPECT_TRUE(tip.ok());
+    if (!tip.ok()) continue;
+    worst = std::max(worst, 0.0);
+    for (int f = 0; f < clip.frames; ++f) {
+      world_transforms(clip.skeleton, clip.frame(f), clip.position_rule, &w);
+      worst = std::max(worst, ((*tip)[static_cast<std::size_t>(f)] - w[static_cast<std::size_t>(node)].translation).norm());
+    }
+  }
+  return worst;
+}
+
+// Joints, End Sites, virtual points, and the tip trajectories read from the
+// chunk heads (which can differ from the whole decode's positions).
 TEST(Ikbp, BuiltinClipsHoldTheBound) {
   for (const SynthClip& s : builtin_clips()) {
     for (double e : {1.0, 0.1}) {
-      ErrorReport err = round_trip(s.clip, ikbp(CodingMode::kMaxError, e));
+      std::vector<std::uint8_t> bytes;
+      ErrorReport err = round_trip(s.clip, ikbp(CodingMode::kMaxError, e), &bytes);
       EXPECT_LE(err.max_position_error, e) << s.name;
       EXPECT_LE(err.max_shell_error, e) << s.name;
+      EXPECT_LE(worst_tip_error(s.clip, bytes), e) << s.name;
     }
   }
+}
+
+// A tip error along its last link moves no joint, so a search that measured
+// only the whole decode let tip trajectories leave the bound: the Python test
+// saw 0.33 at E = 0.3118 (this clip, as `motion demo` writes it). The search
+// now measures the tips as trajectories read them.
+TEST(Ikbp, TipTrajectoriesHoldTheBound) {
+  for (const SynthClip& s : builtin_clips()) {
+    if (s.name != "walk_cmu") continue;
+    StatusOr<Clip> clip = parse_bvh(format_bvh(s.clip));
+    ASSERT_TRUE(clip.ok());
+    for (double e : {0.311809192638472, 0.3}) {
+      std::vector<std::uint8_t> bytes;
+      round_trip(*clip, ikbp(CodingMode::kMaxError, e), &bytes);
+      const double worst = worst_tip_error(*clip, bytes);
+      EXPECT_GE(worst, 0.0) << "a lossy IKBP stream has tips";
+      EXPECT_LE(worst, e);
+    }
+    return;
+  }
+  FAIL() << "no built-in clip walk_cmu";
 }
 
 TEST(Ikbp, StepModeDecodesEveryCorpusClip) {
@@ -67,9 +113,11 @@ TEST(Ikbp, CorpusSampleHoldsTheBound) {
   for (std::size_t i = 0; i < files.size(); i += 12) {
     StatusOr<Clip> clip = read_bvh_file(files[i]);
     ASSERT_TRUE(clip.ok());
-    ErrorReport err = round_trip(*clip, ikbp(CodingMode::kMaxError, 0.1));
+    std::vector<std::uint8_t> bytes;
+    ErrorReport err = round_trip(*clip, ikbp(CodingMode::kMaxError, 0.1), &bytes);
     EXPECT_LE(err.max_position_error, 0.1) << files[i];
     EXPECT_LE(err.max_shell_error, 0.1) << files[i];
+    EXPECT_LE(worst_tip_error(*clip, bytes), 0.1) << files[i];
   }
 }
 

@@ -310,11 +310,13 @@ TEST(LibraryTable, ReadsOnlyTheNeededChunkRows) {
     Db fewer(copy_keeping(path, clip, keep, "needed-fewer"));
     EXPECT_NE(fewer.exec(c.sql).find("its row is missing"), std::string::npos) << c.sql;
   }
-  // A long clip in default (240-frame) segments: frames 100..199 read one
-  // chunk of 20, and the bytes read from the file (cold cache) show it.
+  // A long clip in 240-frame segments: frames 100..199 read one chunk of 20,
+  // and the bytes read from the file (cold cache) show it.
   {
     Db w(path);
-    ASSERT_EQ(w.exec("CREATE VIRTUAL TABLE big USING motion_library(name TEXT, options='{\"lossless\":true}')"), "");
+    ASSERT_EQ(w.exec("CREATE VIRTUAL TABLE big USING motion_library(name TEXT, "
+                     "options='{\"lossless\":true,\"segment\":240}')"),
+              "");
     w.rows("INSERT INTO big(name, motion) VALUES('long', ?1)",
            {motion::format_bvh(motion::synth_clip(motion::SynthStyle::kCmu, motion::SynthAction::kWalk, 4800))});
   }

@@ -42,7 +42,10 @@ FROM motions WHERE name = 'long' AND codec = 'spblf_lossless';
 WITH v(label, options) AS (VALUES ('default', NULL), ('empty', '{}'), ('spblf', '{"codec":"spblf"}'),
                                   ('step', ' { "step" : 0.5 , "segment" : 50 } '), ('lossless false', '{"lossless":false}'))
 -- Max-error mode keeps the lossless stream when it is the smaller: either mode may show.
-SELECT label, motion_codec(s), replace(json_extract(motion_info(s), '$.mode'), 'lossless', 'max_error or lossless'),
+-- The default segment is 8 s of frames: 200 at this clip's 25 fps.
+SELECT label, motion_codec(s),
+       CASE WHEN json_extract(motion_info(s), '$.mode') IN ('max_error', 'lossless') THEN 'max_error or lossless'
+            ELSE json_extract(motion_info(s), '$.mode') END,
        json_extract(motion_info(s), '$.segment_frames')
 FROM (SELECT label, motion_encode((SELECT bvh FROM clip WHERE name = 'long'), options) AS s FROM v);
 .print == NULL in, NULL out

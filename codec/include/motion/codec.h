@@ -42,10 +42,15 @@ struct EncodeOptions {
   bool fk_compensation = true;                     // FKBC: off only for the ablation
 };
 
-// Default wavelet levels of FKBC and DWT, and their default segment length
-// (a multiple of 2^levels, so that every level's frames are k x 2^level).
+// Default wavelet levels of FKBC and DWT.
 inline constexpr int kDefaultWaveletLevels = 4;
-inline constexpr int kDefaultWaveletSegment = 256;
+// Default segment length: about kDefaultSegmentSeconds of motion at any frame
+// rate (240 frames at 30 fps, 960 at 120 fps), so that a range read spans the
+// same time; for FKBC and DWT the smallest power of two at least that long and
+// at least 2^levels (256 at 30 fps, 1024 at 120 fps), so that every level's
+// frames are k x 2^level. Measured in docs/results.md ("Segment length").
+inline constexpr double kDefaultSegmentSeconds = 8.0;
+int default_segment_frames(double frame_time, bool wavelet, int levels);
 // ROI max-shift of FKBC: constraint coefficients get steps 2^-shift finer.
 inline constexpr int kRoiShift = 2;
 

@@ -16,7 +16,9 @@
 namespace motion {
 namespace {
 
-constexpr int kDefaultSegment = 240;  // by measurement: docs/results.md
+// Bounds of the default segment length (frames), whatever the frame time says.
+constexpr double kMinDefaultSegment = 16;
+constexpr double kMaxDefaultSegment = 8192;
 constexpr int kMaxErrorRounds = 16;
 
 struct Trial {
@@ -108,6 +110,33 @@ codecs::StepPlan step_plan(const Clip& clip, const stream::StreamHeader& h) {
   }
 }
 
+// Streams whose tips' trajectories are read from their own coded values (lossy
+// IKBP): those values must hold the bound too, not only the forward kinematics
+// of the whole decode (a tip error along its last link moves no joint). Folds
+// each tip trajectory's error into `err` at the tip's node.
+Status fold_tip_errors(const Clip& clip, const std::vector<std::uint8_t>& bytes, ErrorReport* err) {
+  const Skeleton& sk = clip.skeleton;
+  std::vector<std::vector<Transform>> world;
+  for (int node = 0; node < sk.node_count(); ++node) {
+    MOTION_ASSIGN_OR_RETURN(TrajectoryReads reads, trajectory_reads(bytes.data(), bytes.size(), node, 0, clip.frames - 1));
+    if (!reads.heads_only) continue;
+    MOTION_ASSIGN_OR_RETURN(std::vector<Eigen::Vector3d> tip,
+                            decode_trajectory(bytes.data(), bytes.size(), node, 0, clip.frames - 1));
+    if (world.empty()) {
+      world.resize(static_cast<std::size_t>(clip.frames));
+      for (int f = 0; f < clip.frames; ++f) world_transforms(sk, clip.frame(f), clip.position_rule, &world[static_cast<std::size_t>(f)]);
+    }
+    NodeError& ne = err->per_node[static_cast<std::size_t>(node)];
+    for (int f = 0; f < clip.frames; ++f) {
+      const double e = (tip[static_cast<std::size_t>(f)] -
+                        world[static_cast<std::size_t>(f)][static_cast<std::size_t>(node)].translation).norm();
+      ne.max_position_error = std::max(ne.max_position_error, e);
+      err->max_position_error = std::max(err->max_position_error, e);
+    }
+  }
+  return Status();
+}
+
 // The max-error search. Each round encodes, decodes what it wrote and measures
 // every joint, End Site and virtual point; a stream is kept only when its
 // measured maximum is within the bound (the smallest such stream wins). Between
@@ -127,6 +156,7 @@ StatusOr<std::optional<Trial>> search_max_error(const Clip& clip, stream::Stream
     MOTION_ASSIGN_OR_RETURN(Trial t, encode_once(clip, header, extras, &plan.exponents));
     MOTION_ASSIGN_OR_RETURN(Clip back, decode_stream(t.bytes.data(), t.bytes.size()));
     MOTION_ASSIGN_OR_RETURN(ErrorReport err, compare_clips(clip, back, header.shell));
+    if (has_chunk_heads(header.codec, header.mode)) MOTION_RETURN_IF_ERROR(fold_tip_errors(clip, t.bytes, &err));
     const double worst = std::max(err.max_position_error, err.max_shell_error);
     if (worst <= bound && (!best || t.bytes.size() < best->bytes.size())) {
       best = std::move(t);
@@ -160,6 +190,15 @@ StatusOr<std::optional<Trial>> search_max_error(const Clip& clip, stream::Stream
 
 }  // namespace
 
+int default_segment_frames(double frame_time, bool wavelet, int levels) {
+  const double seconds = kDefaultSegmentSeconds / (frame_time > 0 && std::isfinite(frame_time) ? frame_time : 1.0 / 30.0);
+  const double frames = std::clamp(std::round(seconds), kMinDefaultSegment, kMaxDefaultSegment);
+  if (!wavelet) return static_cast<int>(frames);
+  int n = 1 << std::clamp(levels, 0, 8);
+  while (n < frames) n *= 2;
+  return n;
+}
+
 StatusOr<std::vector<std::uint8_t>> encode_clip(const Clip& clip, const EncodeOptions& options, EncodeReport* report) {
   MOTION_RETURN_IF_ERROR(check_options(clip, options));
   const double height = skeleton_height(clip);
@@ -172,10 +211,10 @@ StatusOr<std::vector<std::uint8_t>> encode_clip(const Clip& clip, const EncodeOp
   header.frame_time = clip.frame_time;
   const bool wavelet = (options.codec == CodecId::kFkbc || options.codec == CodecId::kDwt) &&
                        options.mode != CodingMode::kLossless;
+  if (wavelet) header.levels = static_cast<std::uint8_t>(options.levels >= 0 ? options.levels : kDefaultWaveletLevels);
   header.segment_frames = static_cast<std::uint32_t>(
-      options.segment > 0 ? options.segment : wavelet ? kDefaultWaveletSegment : kDefaultSegment);
+      options.segment > 0 ? options.segment : default_segment_frames(clip.frame_time, wavelet, header.levels));
   if (wavelet) {
-    header.levels = static_cast<std::uint8_t>(options.levels >= 0 ? options.levels : kDefaultWaveletLevels);
     if (header.segment_frames % (1u << header.levels) != 0) {
       return Status(ErrorCode::kInvalidArgument, "--segment " + std::to_string(header.segment_frames) +
                                                      " must be a multiple of 2^levels = " +
@@ -205,7 +244,8 @@ StatusOr<std::vector<std::uint8_t>> encode_clip(const Clip& clip, const EncodeOp
     exact.mode = CodingMode::kLossless;
     exact.step = 0;
     exact.levels = 0;
-    exact.segment_frames = static_cast<std::uint32_t>(options.segment > 0 ? options.segment : kDefaultSegment);
+    exact.segment_frames = static_cast<std::uint32_t>(
+        options.segment > 0 ? options.segment : default_segment_frames(clip.frame_time, false, 0));
     trial = encode_once(clip, exact, extras);
     if (trial.ok() && best && best->bytes.size() < trial->bytes.size()) trial = std::move(*best);
   }
