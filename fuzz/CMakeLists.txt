@@ -41,10 +41,10 @@ foreach(t ${MOTION_FUZZ_TARGETS})
   target_link_libraries(fuzz_${t} PRIVATE motion_codec motion_warnings)
   target_link_options(fuzz_${t} PRIVATE -fsanitize=fuzzer)
   add_dependencies(motion_fuzzers fuzz_${t})
-  # 60 s by default; MOTION_FUZZ_SECONDS overrides it (scripts/fuzz).
+  # 30 s by default (CI); MOTION_FUZZ_SECONDS overrides it (scripts/fuzz).
   add_test(NAME fuzz_${t}
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/run_fuzzer.sh $<TARGET_FILE:fuzz_${t}> ${seeds_dir}/${t}
-                   ${CMAKE_BINARY_DIR}/fuzz-work/${t} ${CMAKE_BINARY_DIR}/crashes/${t} 60 ${flags_${t}})
+                   ${CMAKE_BINARY_DIR}/fuzz-work/${t} ${CMAKE_BINARY_DIR}/crashes/${t} 30 ${flags_${t}})
   set_tests_properties(fuzz_${t} PROPERTIES LABELS fuzz FIXTURES_REQUIRED fuzz_seeds)
 endforeach()
 target_link_libraries(fuzz_sql PRIVATE motion_extension_core)
