@@ -40,7 +40,7 @@ class EncoderIO : public ResidualIO {
     }
     double theta = 0.0;
     double phi = 0.0;
-    if (!aim_link(spec, decoded_place(m_, decoded, frame, spec.node).position,
+    if (!aim_link(spec, decoded_place(m_, decoded, frame, spec.node, places).position,
                   decoded_translation(m_, decoded, frame, spec.primary_child),
                   world_[static_cast<std::size_t>(first_ + frame)], target_.at(first_ + frame, joint)[1], &theta, &phi)) {
       return;
@@ -59,7 +59,7 @@ class EncoderIO : public ResidualIO {
       case kTrackPsi: {
         // Closed loop: the twist against the decoded parent and direction.
         const JointAngleSpec& spec = m_.layout.joints[static_cast<std::size_t>(t.joint)];
-        const DecodedPlace place = decoded_place(m_, *decoded_, frame, spec.node);
+        const DecodedPlace place = decoded_place(m_, *decoded_, frame, spec.node, places);
         const double* a = decoded_->at(frame, t.joint);
         actual = closed_loop_twist(spec, place.parent_rotation, a[0], a[1],
                                    world_[static_cast<std::size_t>(f)][static_cast<std::size_t>(spec.node)].rotation);

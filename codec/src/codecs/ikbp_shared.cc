@@ -102,6 +102,12 @@ IkbpModel make_ikbp_model(const Skeleton& sk, const AngleLayout& layout, Positio
     }
     m.tracks.push_back({kTrackPsi, static_cast<int>(j), 2, -1, -1});
   }
+  m.position_tracks = static_cast<int>(m.position_channels.size());
+  m.last_track.assign(joints, -1);
+  for (std::size_t i = 0; i < m.tracks.size(); ++i) {
+    if (m.tracks[i].joint >= 0) m.last_track[at(m.tracks[i].joint)] = static_cast<int>(i);
+  }
+  for (int n = 0; n < sk.node_count(); ++n) m.chains.push_back(sk.chain_to(n));
   return m;
 }
 
@@ -293,23 +299,54 @@ Eigen::Vector3d decoded_translation(const IkbpModel& m, const ConvertedClip& dec
   return local_translation(m.skeleton.nodes[at(node)], position_row(m, decoded, f).data(), m.rule);
 }
 
-DecodedPlace decoded_place(const IkbpModel& m, const ConvertedClip& decoded, int f, int node) {
+DecodedPlace decoded_place(const IkbpModel& m, const ConvertedClip& decoded, int f, int node, PlaceCache* cache) {
   const Skeleton& sk = m.skeleton;
-  const std::vector<double> row = position_row(m, decoded, f);
-  const std::vector<int> chain = sk.chain_to(node);
+  if (cache && cache->frame != f) cache = nullptr;
+  const std::vector<double> own_row = cache ? std::vector<double>() : position_row(m, decoded, f);
+  const double* row = cache ? cache->row.data() : own_row.data();
+  const std::vector<int>& chain = m.chains[at(node)];
   DecodedPlace place;
   Eigen::Matrix3d w = Eigen::Matrix3d::Identity();
-  for (std::size_t i = 0; i < chain.size(); ++i) {
+  std::size_t start = 0;
+  for (std::size_t i = chain.size() - 1; cache && i-- > 0;) {
+    if (!cache->known[at(chain[i])]) continue;
+    place.position = cache->position[at(chain[i])];
+    w = cache->rotation[at(chain[i])];
+    start = i + 1;
+    break;
+  }
+  for (std::size_t i = start; i < chain.size(); ++i) {
     const Node& n = sk.nodes[at(chain[i])];
-    const Eigen::Vector3d t = local_translation(n, row.data(), m.rule);
+    const Eigen::Vector3d t = local_translation(n, row, m.rule);
     place.position = i == 0 ? t : Eigen::Vector3d(place.position + w * t);
     if (i + 1 == chain.size()) break;
     const int j = m.joint_of_node[at(chain[i])];
     if (j >= 0) w = rebuild_joint_rotation(n, m.layout.joints[at(j)], w, decoded.at(f, j));
+    if (cache && j >= 0 && cache->final_joint[at(j)]) {
+      cache->known[at(chain[i])] = 1;
+      cache->position[at(chain[i])] = place.position;
+      cache->rotation[at(chain[i])] = w;
+    }
   }
   place.parent_rotation = w;
   return place;
 }
+
+namespace {
+
+// Frame f's position channels are all decoded: entries of frame f may be kept from now on.
+void begin_places(const IkbpModel& m, const ConvertedClip& decoded, int f, PlaceCache* cache) {
+  const std::size_t nodes = at(m.skeleton.node_count());
+  cache->frame = f;
+  cache->row = position_row(m, decoded, f);
+  cache->known.assign(nodes, 0);
+  cache->position.resize(nodes);
+  cache->rotation.resize(nodes);
+  cache->final_joint.assign(m.layout.joints.size(), 0);
+  for (std::size_t j = 0; j < m.last_track.size(); ++j) cache->final_joint[j] = m.last_track[j] < 0 ? 1 : 0;
+}
+
+}  // namespace
 
 bool aim_link(const JointAngleSpec& spec, const Eigen::Vector3d& from, const Eigen::Vector3d& t,
               const std::vector<Transform>& world, double prev_phi, double* theta, double* phi) {
@@ -336,6 +373,7 @@ struct Segment {
   ConvertedClip& conv;
   std::vector<std::vector<Eigen::Vector3d>> tips;  // per frame
   std::vector<int> prev_bucket;
+  PlaceCache places;
 
   double& slot(int frame, const IkbpTrack& t) {
     if (t.kind == kTrackPosition) return conv.positions[at(frame) * m.position_channels.size() + at(t.position)];
@@ -447,7 +485,7 @@ void derive_direction(Segment& s, int f, int j, int e) {
     a[1] = s.conv.at(f - 1, j)[1];
   }
   const JointAngleSpec& spec = s.m.layout.joints[at(j)];
-  const Eigen::Vector3d d = s.tips[at(f)][at(e)] - decoded_place(s.m, s.conv, f, spec.node).position;
+  const Eigen::Vector3d d = s.tips[at(f)][at(e)] - decoded_place(s.m, s.conv, f, spec.node, &s.places).position;
   if (d.norm() > 0) direction_angles(d.normalized(), spec.pole_axis, a[1], &a[0], &a[1]);
 }
 
@@ -460,15 +498,17 @@ Status run_ikbp_segment(const IkbpModel& m, const std::vector<double>& steps, in
   decoded->angles.assign(at(frames) * m.layout.joints.size() * 3, 0.0);
   decoded->positions.assign(at(frames) * m.position_channels.size(), 0.0);
   Segment s{m, *decoded, std::vector<std::vector<Eigen::Vector3d>>(at(frames), std::vector<Eigen::Vector3d>(m.tips.size(), Eigen::Vector3d::Zero())),
-            std::vector<int>(m.tracks.size(), 0)};
+            std::vector<int>(m.tracks.size(), 0), PlaceCache{}};
   auto models = std::make_unique<IkbpModels>();
   std::vector<int> tip_of_last(m.layout.joints.size(), -1);
   for (std::size_t e = 0; e < m.last_link.size(); ++e) tip_of_last[at(m.last_link[e])] = static_cast<int>(e);
+  io.places = &s.places;
   for (int f = 0; f < frames; ++f) {
     int frame_bucket[2] = {0, 0};  // previous residual in this frame: [0] main stream, [1] tip stream
     std::vector<double> ik;
     for (std::size_t i = 0; i < m.tracks.size(); ++i) {
       const IkbpTrack& t = m.tracks[i];
+      if (static_cast<int>(i) == m.position_tracks) begin_places(m, *decoded, f, &s.places);
       double pred = 0.0;
       if ((t.kind == kTrackChain || t.kind == kTrackFree) && t.component == 0) io.begin_joint(f, t.joint, *decoded);
       if (t.kind == kTrackPsi && m.derived[at(t.joint)]) derive_direction(s, f, t.joint, tip_of_last[at(t.joint)]);
@@ -487,10 +527,12 @@ Status run_ikbp_segment(const IkbpModel& m, const std::vector<double>& steps, in
       entropy::ResidualModel& model = models->value[t.kind][s.prev_bucket[i]][fb];
       const std::int64_t r = io.residual(f, static_cast<int>(i), pred, steps[i], model);
       s.slot(f, t) = pred + static_cast<double>(r) * steps[i];
+      if (t.joint >= 0 && m.last_track[at(t.joint)] == static_cast<int>(i)) s.places.final_joint[at(t.joint)] = 1;
       s.prev_bucket[i] = entropy::residual_bucket(r);
       fb = s.prev_bucket[i];
     }
   }
+  io.places = nullptr;
   return Status();
 }
 

@@ -71,7 +71,25 @@ struct IkbpModel {
   std::vector<int> var_of_joint;        // layout index -> index into chain_vars, or -1
   std::vector<std::vector<int>> tip_path_vars;  // per tip: chain_vars indices along its path
   std::vector<bool> derived;            // per layout joint: direction set from a tip
+  std::vector<std::vector<int>> chains;  // per node: Skeleton::chain_to
+  std::vector<int> last_track;          // per layout joint: its last track, -1 when it has none
+  int position_tracks = 0;              // the first tracks of a frame: the position channels
   double lambda = 0.0;
+};
+
+// The world places of frame `frame`'s nodes whose values are final: every
+// position channel and every track of the node's joint decoded (and so never
+// written again in that frame). decoded_place starts its walk down from the
+// deepest such ancestor instead of the root; what it stores are the doubles of
+// the walk itself (the same operations in the same order), so the results do
+// not depend on what is cached. Filled by run_ikbp_segment as it decodes.
+struct PlaceCache {
+  int frame = -1;                        // the frame the entries are of; -1: none yet
+  std::vector<double> row;               // frame's position channels in a frame row
+  std::vector<char> final_joint;         // per layout joint
+  std::vector<char> known;               // per node: position and rotation hold
+  std::vector<Eigen::Vector3d> position;  // p_n
+  std::vector<Eigen::Matrix3d> rotation;  // W_n (after the node's own rotation)
 };
 
 // Builds the model. Deterministic: encoder and decoder call it with the same inputs.
@@ -118,6 +136,8 @@ class ResidualIO {
   // aim the link at the child's true position from the joint's decoded one
   // (forward-kinematics compensation). The decoder ignores it.
   virtual void begin_joint(int /*frame*/, int /*joint*/, const ConvertedClip& /*decoded*/) {}
+  // The loop's place cache (valid while it runs), for the encoder's decoded_place calls.
+  PlaceCache* places = nullptr;
 };
 
 // Where `node` is in frame f by its ancestors' frame-f decoded values
@@ -126,7 +146,9 @@ struct DecodedPlace {
   Eigen::Vector3d position = Eigen::Vector3d::Zero();
   Eigen::Matrix3d parent_rotation = Eigen::Matrix3d::Identity();
 };
-DecodedPlace decoded_place(const IkbpModel& m, const ConvertedClip& decoded, int f, int node);
+// With `cache` (run_ikbp_segment's, for frame f) the walk starts at the deepest known ancestor.
+DecodedPlace decoded_place(const IkbpModel& m, const ConvertedClip& decoded, int f, int node,
+                           PlaceCache* cache = nullptr);
 
 // The local translation of `node` in frame f (OFFSET and decoded position channels).
 Eigen::Vector3d decoded_translation(const IkbpModel& m, const ConvertedClip& decoded, int f, int node);
