@@ -164,6 +164,30 @@ def codec_cases(tmp):
     check(p.returncode == 1 and "bad magic" in p.stderr, "BVH given to decode: " + p.stderr)
 
 
+def bench_cases(tmp):
+    """`motion bench archive` on a small clip: the columns side by side, numbers that add
+    up, and clear errors for bad numbers (no exception escapes)."""
+    clip = os.path.join(CASES, "tiny.bvh")
+    p = run("bench", "archive", clip)
+    check(p.returncode == 0, f"bench archive: {p.stderr}")
+    lines = p.stdout.strip().splitlines()
+    head = lines[0].split(",") if lines else []
+    want = ["file", "bvh_bytes", "motion_bytes", "xz_bytes", "zstd_bytes", "motion_vs_xz", "motion_encode_s",
+            "xz_encode_s", "zstd_encode_s", "motion_decode_s", "zstd_decode_s", "ikbp_step_encode_s",
+            "spblf_step_encode_s"]
+    check(head == want, f"bench archive columns: {head}")
+    rows = [dict(zip(head, line.split(","))) for line in lines[1:]]
+    check([r["file"] for r in rows] == ["tiny.bvh", "TOTAL"], f"bench archive rows: {lines[1:]}")
+    if len(rows) == 2:
+        check(rows[0]["bvh_bytes"] == str(os.path.getsize(clip)), f"bvh_bytes {rows[0]['bvh_bytes']}")
+        check(all(float(rows[1][k]) > 0 for k in want[6:]), f"bench archive times: {rows[1]}")
+    for args, what in ((("archive", clip, "--step", "x"), "--step takes a number"),
+                       (("rd", clip, "--steps", "0.5,abc"), "--steps takes a number"),
+                       (("rd", clip, "--max-errors", "-1"), "--max-errors takes a number")):
+        p = run("bench", *args)
+        check(p.returncode == 1 and what in p.stderr, f"bench {' '.join(args[2:])}: rc {p.returncode}: {p.stderr}")
+
+
 def corpus_cases(tmp):
     if not os.path.isdir(CORPUS):
         check(os.environ.get("CI") != "true", f"CI=true but the corpus is missing: {CORPUS}")
@@ -189,6 +213,7 @@ def main():
         usage_cases()
         builtin_cases(tmp)
         codec_cases(tmp)
+        bench_cases(tmp)
         corpus_cases(tmp)
     return checks.summary()
 

@@ -103,8 +103,9 @@ bool parse_frame_option(const Args& args, const std::string& name, int fallback,
   return true;
 }
 
-bool parse_number_option(const Args& args, const std::string& name, double* out, std::string* error) {
-  const std::string v = args.get(name);
+namespace {
+
+bool parse_number(const std::string& name, const std::string& v, double* out, std::string* error) {
   double x = 0;
   auto [ptr, ec] = std::from_chars(v.data(), v.data() + v.size(), x);
   if (v.empty() || ec != std::errc() || ptr != v.data() + v.size() || !std::isfinite(x) || x < 0) {
@@ -112,6 +113,23 @@ bool parse_number_option(const Args& args, const std::string& name, double* out,
     return false;
   }
   *out = x;
+  return true;
+}
+
+}  // namespace
+
+bool parse_number_option(const Args& args, const std::string& name, double* out, std::string* error) {
+  return parse_number(name, args.get(name), out, error);
+}
+
+bool parse_number_list(const Args& args, const std::string& name, const std::string& fallback, std::vector<double>* out,
+                       std::string* error) {
+  out->clear();
+  for (const std::string& item : split_list(args.has(name) ? args.get(name) : fallback)) {
+    double x = 0;
+    if (!parse_number(name, item, &x, error)) return false;
+    out->push_back(x);
+  }
   return true;
 }
 

@@ -56,6 +56,10 @@ bool parse_frame_option(const Args& args, const std::string& name, int fallback,
 
 // Parses a finite number option (e.g. --step); false with a message when malformed.
 bool parse_number_option(const Args& args, const std::string& name, double* out, std::string* error);
+// The comma-separated numbers of option `name` (or of `fallback` when it is
+// absent), each as parse_number_option takes them.
+bool parse_number_list(const Args& args, const std::string& name, const std::string& fallback, std::vector<double>* out,
+                       std::string* error);
 
 // --codec, at most one of --lossless / --max-error E / --step S (default:
 // max-error at the default bound) and --segment N into `o`; kInvalidArgument

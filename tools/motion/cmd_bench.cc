@@ -4,7 +4,8 @@
 //
 // rd: one CSV row per clip, codec and setting: rate, entropy, errors and speed.
 // archive: lossless against xz -9e and zstd -19 on the same files, side by
-// side in one run, and decode speed against zstd -d.
+// side in one run, decode speed against zstd -d, and the encode time of the
+// step modes (IKBP and SPBLF at --step S, default 0.2), from the BVH text as xz.
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
@@ -116,9 +117,15 @@ int bench_rd(const Args& args, const std::vector<std::string>& files) {
     double value;
   };
   std::vector<Setting> settings;
-  for (const std::string& s : split_list(args.get("--steps", args.has("--max-errors") ? "" : "0.05,0.1,0.2,0.5,1,2")))
-    settings.push_back({CodingMode::kStep, std::stod(s)});
-  for (const std::string& s : split_list(args.get("--max-errors", ""))) settings.push_back({CodingMode::kMaxError, std::stod(s)});
+  std::vector<double> steps;
+  std::vector<double> bounds;
+  std::string error;
+  if (!parse_number_list(args, "--steps", args.has("--max-errors") ? "" : "0.05,0.1,0.2,0.5,1,2", &steps, &error) ||
+      !parse_number_list(args, "--max-errors", "", &bounds, &error)) {
+    return fail(Status(ErrorCode::kInvalidArgument, error));
+  }
+  for (double s : steps) settings.push_back({CodingMode::kStep, s});
+  for (double e : bounds) settings.push_back({CodingMode::kMaxError, e});
   std::printf("clip,codec,mode,setting,frames,joints,bytes,bits_per_value,bits_per_angle,entropy_bits_per_value,"
               "bits_per_joint_frame,mean_position_error,max_position_error,max_shell_error,mean_angle_error,encode_fps,"
               "decode_fps,level3_byte_fraction,level3_speedup\n");
@@ -160,10 +167,16 @@ int bench_rd(const Args& args, const std::vector<std::string>& files) {
 }
 
 int bench_archive(const Args& args, const std::vector<std::string>& files) {
+  double step = 0.2;
+  std::string error;
+  if (args.has("--step") && !parse_number_option(args, "--step", &step, &error)) {
+    return fail(Status(ErrorCode::kInvalidArgument, error));
+  }
+  if (!(step > 0)) return fail(Status(ErrorCode::kInvalidArgument, "--step must be above 0"));
   std::printf("file,bvh_bytes,motion_bytes,xz_bytes,zstd_bytes,motion_vs_xz,motion_encode_s,xz_encode_s,"
-              "zstd_encode_s,motion_decode_s,zstd_decode_s\n");
+              "zstd_encode_s,motion_decode_s,zstd_decode_s,ikbp_step_encode_s,spblf_step_encode_s\n");
   std::size_t total[4] = {0, 0, 0, 0};
-  double times[5] = {0, 0, 0, 0, 0};
+  double times[7] = {0, 0, 0, 0, 0, 0, 0};
   const std::string tmp = (std::filesystem::temp_directory_path() / "motion-bench-archive.zst").string();
   for (const std::string& path : files) {
     StatusOr<std::string> text = read_file(path);
@@ -180,14 +193,24 @@ int bench_archive(const Args& args, const std::vector<std::string>& files) {
     const std::vector<std::uint8_t>* bytes = &rt->bytes;
     const double enc = parse_s + rt->encode_s;  // like xz, from the BVH text
     const double dec = rt->decode_s;
+    double step_s[2] = {0, 0};
+    for (int k = 0; k < 2; ++k) {
+      EncodeOptions so;
+      so.codec = k == 0 ? CodecId::kIkbp : CodecId::kSpblf;
+      so.mode = CodingMode::kStep;
+      so.step = step;
+      StatusOr<RoundTrip> srt = timed_round_trip(*clip, so, path);
+      if (!srt.ok()) return fail(srt.status());
+      step_s[k] = parse_s + srt->encode_s;
+    }
     const auto xz = run_command("xz -9e -c " + shell_quote(path));
     const auto zs = run_command("zstd -19 -q -c " + shell_quote(path));
     run_command("zstd -19 -q -f -o " + shell_quote(tmp) + " " + shell_quote(path));
     const auto zd = run_command("zstd -d -q -c " + shell_quote(tmp));
     if (xz.second < 0 || zs.second < 0 || zd.second < 0) return fail(Status(ErrorCode::kIo, "xz or zstd failed on " + path));
-    std::printf("%s,%zu,%zu,%zu,%zu,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f\n", std::filesystem::path(path).filename().c_str(),
+    std::printf("%s,%zu,%zu,%zu,%zu,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f\n", std::filesystem::path(path).filename().c_str(),
                 text->size(), bytes->size(), xz.first, zs.first, static_cast<double>(bytes->size()) / static_cast<double>(xz.first), enc,
-                xz.second, zs.second, dec, zd.second);
+                xz.second, zs.second, dec, zd.second, step_s[0], step_s[1]);
     total[0] += text->size();
     total[1] += bytes->size();
     total[2] += xz.first;
@@ -197,10 +220,13 @@ int bench_archive(const Args& args, const std::vector<std::string>& files) {
     times[2] += zs.second;
     times[3] += dec;
     times[4] += zd.second;
+    times[5] += step_s[0];
+    times[6] += step_s[1];
   }
   std::filesystem::remove(tmp);
-  std::printf("TOTAL,%zu,%zu,%zu,%zu,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f\n", total[0], total[1], total[2], total[3],
-              total[2] ? static_cast<double>(total[1]) / static_cast<double>(total[2]) : 0.0, times[0], times[1], times[2], times[3], times[4]);
+  std::printf("TOTAL,%zu,%zu,%zu,%zu,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f\n", total[0], total[1], total[2], total[3],
+              total[2] ? static_cast<double>(total[1]) / static_cast<double>(total[2]) : 0.0, times[0], times[1], times[2], times[3],
+              times[4], times[5], times[6]);
   return 0;
 }
 

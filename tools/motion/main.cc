@@ -42,8 +42,8 @@ const Command kCommands[] = {
      {"--from", "--to", "--level", "--table"}, {}, 3, 3, motion::cli::run_export},
     {"bench",
      "motion bench rd|archive|library PATH... [--codec ikbp,fkbc,spblf,ibkf,dwt] [--steps S,...] "
-     "[--max-errors E,...] [--position-rule replace|add] | motion bench plot CSV OUT.png",
-     {"--codec", "--steps", "--max-errors", "--position-rule"}, {}, 2, 100000, motion::cli::run_bench},
+     "[--max-errors E,...] [--step S (archive)] [--position-rule replace|add] | motion bench plot CSV OUT.png",
+     {"--codec", "--steps", "--max-errors", "--step", "--position-rule"}, {}, 2, 100000, motion::cli::run_bench},
     {"demo", "motion demo [DIR]", {}, {}, 0, 1, motion::cli::run_demo},
 };
 
