@@ -57,7 +57,9 @@ TEST(Lossless, SpecialValuesSurvive) {
 
 TEST(Lossless, EveryCorpusClipIsBitExactAndItsBvhReparsesIdentically) {
   MOTION_REQUIRE_CORPUS();
-  for (const std::string& path : motion_test::corpus_files()) {
+  const std::vector<std::string> files = motion_test::corpus_files();
+  for (std::size_t i = 0; i < files.size(); i += motion_test::corpus_stride()) {
+    const std::string& path = files[i];
     StatusOr<Clip> clip = read_bvh_file(path);
     ASSERT_TRUE(clip.ok()) << clip.status().message();
     std::vector<std::uint8_t> bytes = encode_or_die(*clip, lossless());

@@ -66,10 +66,12 @@ TEST(Fkbc, CorpusSampleHoldsTheBound) {
   for (const char* name : {"cmu/01_01.bvh", "bandai1/dataset-1_walk_normal_001.bvh"}) {
     StatusOr<Clip> clip = read_bvh_file(motion_test::corpus_dir() + "/" + name);
     ASSERT_TRUE(clip.ok()) << clip.status().message();
-    // The first 600 frames (three segments) keep the sanitizer run short.
-    clip->frames = std::min(clip->frames, 600);
+    // The first 600 frames in 256-frame segments (three; two, 300 frames, in the
+    // sanitizer run) keep it short.
+    clip->frames = std::min(clip->frames, motion_test::corpus_stride() > 1 ? 300 : 600);
     clip->values.resize(static_cast<std::size_t>(clip->frames) * static_cast<std::size_t>(clip->channel_count()));
     EncodeOptions o;
+    o.segment = 256;
     o.codec = CodecId::kFkbc;
     o.max_error = 0.1;
     EncodeReport r;

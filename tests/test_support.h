@@ -83,6 +83,15 @@ inline bool in_ci() {
   return ci != nullptr && std::string(ci) == "true";
 }
 
+// MOTION_CORPUS_STRIDE=N (N > 1): the whole-corpus sweeps take every Nth file
+// only. scripts/test sets it for the sanitizer run, where they are 10x slower;
+// the release run takes every file.
+inline std::size_t corpus_stride() {
+  const char* s = std::getenv("MOTION_CORPUS_STRIDE");
+  const long n = s ? std::strtol(s, nullptr, 10) : 1;
+  return n > 1 ? static_cast<std::size_t>(n) : 1u;
+}
+
 // Every .bvh file of the corpus, sorted.
 inline std::vector<std::string> corpus_files() {
   std::vector<std::string> files;

@@ -195,7 +195,8 @@ def corpus_cases(tmp):
     files = []
     for root, _, names in os.walk(CORPUS):
         files += [os.path.join(root, n) for n in names if n.endswith(".bvh")]
-    for path in sorted(files):
+    stride = max(1, int(os.environ.get("MOTION_CORPUS_STRIDE", "1") or 1))  # every Nth in the sanitizer run
+    for path in sorted(files)[::stride]:
         p = run("info", path)
         ok = p.returncode == 0
         check(ok, f"info {path}: {p.stderr}")
