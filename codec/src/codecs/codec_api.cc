@@ -9,6 +9,7 @@
 #include "codecs/ibkf.h"
 #include "codecs/ikbp.h"
 #include "entropy/symbol_entropy.h"
+#include "stream/stream_header.h"
 #include "motion/codec.h"
 #include "motion/kinematics.h"
 #include "motion/metrics.h"
@@ -113,25 +114,24 @@ codecs::StepPlan step_plan(const Clip& clip, const stream::StreamHeader& h) {
 // Streams whose tips' trajectories are read from their own coded values (lossy
 // IKBP): those values must hold the bound too, not only the forward kinematics
 // of the whole decode (a tip error along its last link moves no joint). Folds
-// each tip trajectory's error into `err` at the tip's node.
+// each tip's error into `err` at the tip's node, from the values
+// decode_trajectory returns (decode_ikbp_tips, each chunk's tips decoded once).
 Status fold_tip_errors(const Clip& clip, const std::vector<std::uint8_t>& bytes, ErrorReport* err) {
-  const Skeleton& sk = clip.skeleton;
-  std::vector<std::vector<Transform>> world;
-  for (int node = 0; node < sk.node_count(); ++node) {
-    MOTION_ASSIGN_OR_RETURN(TrajectoryReads reads, trajectory_reads(bytes.data(), bytes.size(), node, 0, clip.frames - 1));
-    if (!reads.heads_only) continue;
-    MOTION_ASSIGN_OR_RETURN(std::vector<Eigen::Vector3d> tip,
-                            decode_trajectory(bytes.data(), bytes.size(), node, 0, clip.frames - 1));
-    if (world.empty()) {
-      world.resize(static_cast<std::size_t>(clip.frames));
-      for (int f = 0; f < clip.frames; ++f) world_transforms(sk, clip.frame(f), clip.position_rule, &world[static_cast<std::size_t>(f)]);
-    }
-    NodeError& ne = err->per_node[static_cast<std::size_t>(node)];
-    for (int f = 0; f < clip.frames; ++f) {
-      const double e = (tip[static_cast<std::size_t>(f)] -
-                        world[static_cast<std::size_t>(f)][static_cast<std::size_t>(node)].translation).norm();
-      ne.max_position_error = std::max(ne.max_position_error, e);
-      err->max_position_error = std::max(err->max_position_error, e);
+  MOTION_ASSIGN_OR_RETURN(const stream::StreamHeader h, stream::parse_stream_header(bytes.data(), bytes.size()));
+  MOTION_ASSIGN_OR_RETURN(const std::vector<int> tips, codecs::ikbp_tip_nodes(h));
+  std::vector<Transform> world;
+  for (std::size_t i = 0; i < h.chunks.size(); ++i) {
+    const stream::ChunkEntry& c = h.chunks[i];
+    MOTION_ASSIGN_OR_RETURN(const std::vector<std::vector<Eigen::Vector3d>> coded,
+                            codecs::decode_ikbp_tips(h, i, bytes.data() + c.offset, c.size));
+    for (std::size_t k = 0; k < coded.size(); ++k) {
+      world_transforms(clip.skeleton, clip.frame(static_cast<int>(c.first_frame + k)), clip.position_rule, &world);
+      for (std::size_t t = 0; t < tips.size(); ++t) {
+        const double e = (coded[k][t] - world[static_cast<std::size_t>(tips[t])].translation).norm();
+        NodeError& ne = err->per_node[static_cast<std::size_t>(tips[t])];
+        ne.max_position_error = std::max(ne.max_position_error, e);
+        err->max_position_error = std::max(err->max_position_error, e);
+      }
     }
   }
   return Status();

@@ -22,6 +22,9 @@ StepPlan ikbp_step_plan(const Clip& clip, double shell, double lambda);
 StatusOr<EncodedStream> encode_ikbp(const Clip& clip, stream::StreamHeader header,
                                     const std::vector<int>* exponents = nullptr);
 
+// The tip nodes of a lossy IKBP stream, in tip order (empty for lossless ones).
+StatusOr<std::vector<int>> ikbp_tip_nodes(const stream::StreamHeader& header);
+
 // The tip index of `node` in a lossy IKBP stream, or -1 (not a tip, or lossless).
 StatusOr<int> ikbp_tip_index(const stream::StreamHeader& header, int node);
 
@@ -31,8 +34,12 @@ StatusOr<int> ikbp_tip_index(const stream::StreamHeader& header, int node);
 StatusOr<std::size_t> ikbp_chunk_head_size(const stream::StreamHeader& header, std::size_t index,
                                            const std::uint8_t* data, std::size_t size);
 
-// The decoded positions of tip `tip` over chunk `index`'s frames, from its head
-// alone (the bytes after it may be absent). Checks the head's CRC.
+// The decoded positions of every tip over chunk `index`'s frames ([frame][tip]),
+// from its head alone (the bytes after it may be absent). Checks the head's CRC.
+StatusOr<std::vector<std::vector<Eigen::Vector3d>>> decode_ikbp_tips(const stream::StreamHeader& header, std::size_t index,
+                                                                     const std::uint8_t* data, std::size_t size);
+
+// decode_ikbp_tips of one tip.
 StatusOr<std::vector<Eigen::Vector3d>> decode_ikbp_tip(const stream::StreamHeader& header, std::size_t index, int tip,
                                                        const std::uint8_t* data, std::size_t size);
 

@@ -92,11 +92,16 @@ StatusOr<Streams> split_chunk(const stream::ChunkEntry& c, const std::uint8_t* d
 
 }  // namespace
 
-StatusOr<int> ikbp_tip_index(const stream::StreamHeader& h, int node) {
-  if (h.mode == CodingMode::kLossless) return -1;
+StatusOr<std::vector<int>> ikbp_tip_nodes(const stream::StreamHeader& h) {
+  if (h.mode == CodingMode::kLossless) return std::vector<int>();
   MOTION_ASSIGN_OR_RETURN(Decoding d, decoding_for(h));
-  for (std::size_t t = 0; t < d.model.tips.size(); ++t) {
-    if (d.model.tips[t] == node) return static_cast<int>(t);
+  return d.model.tips;
+}
+
+StatusOr<int> ikbp_tip_index(const stream::StreamHeader& h, int node) {
+  MOTION_ASSIGN_OR_RETURN(std::vector<int> tips, ikbp_tip_nodes(h));
+  for (std::size_t t = 0; t < tips.size(); ++t) {
+    if (tips[t] == node) return static_cast<int>(t);
   }
   return -1;
 }
@@ -107,16 +112,22 @@ StatusOr<std::size_t> ikbp_chunk_head_size(const stream::StreamHeader& h, std::s
   return s.head_size;
 }
 
-StatusOr<std::vector<Eigen::Vector3d>> decode_ikbp_tip(const stream::StreamHeader& h, std::size_t index, int tip,
-                                                       const std::uint8_t* data, std::size_t size) {
+StatusOr<std::vector<std::vector<Eigen::Vector3d>>> decode_ikbp_tips(const stream::StreamHeader& h, std::size_t index,
+                                                                     const std::uint8_t* data, std::size_t size) {
   const stream::ChunkEntry& c = h.chunks[index];
   MOTION_ASSIGN_OR_RETURN(Decoding d, decoding_for(h));
   MOTION_ASSIGN_OR_RETURN(Streams s, split_chunk(c, data, size));
   entropy::RangeDecoder rc(s.tips, s.tip_size);
-  const std::vector<std::vector<Eigen::Vector3d>> tips = decode_ikbp_tip_stream(d.model, d.steps, static_cast<int>(c.frames), rc);
+  std::vector<std::vector<Eigen::Vector3d>> tips = decode_ikbp_tip_stream(d.model, d.steps, static_cast<int>(c.frames), rc);
   if (rc.overrun()) {
     return Status(ErrorCode::kTruncated, "stream offset " + std::to_string(c.offset) + ": truncated: the tip stream ends early");
   }
+  return tips;
+}
+
+StatusOr<std::vector<Eigen::Vector3d>> decode_ikbp_tip(const stream::StreamHeader& h, std::size_t index, int tip,
+                                                       const std::uint8_t* data, std::size_t size) {
+  MOTION_ASSIGN_OR_RETURN(const std::vector<std::vector<Eigen::Vector3d>> tips, decode_ikbp_tips(h, index, data, size));
   std::vector<Eigen::Vector3d> out;
   for (const auto& frame : tips) out.push_back(frame[static_cast<std::size_t>(tip)]);
   return out;
