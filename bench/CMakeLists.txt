@@ -9,4 +9,5 @@ target_link_libraries(motion_bench_bvh PRIVATE motion_codec motion_warnings benc
 
 add_executable(motion_bench_entropy entropy_bench.cc)
 target_include_directories(motion_bench_entropy PRIVATE ${PROJECT_SOURCE_DIR}/codec/src)
+target_compile_definitions(motion_bench_entropy PRIVATE MOTION_ENCODER_SIDE)
 target_link_libraries(motion_bench_entropy PRIVATE motion_codec motion_warnings benchmark::benchmark)

@@ -38,6 +38,7 @@ set_tests_properties(fuzz_seeds PROPERTIES LABELS fuzz FIXTURES_SETUP fuzz_seeds
 foreach(t ${MOTION_FUZZ_TARGETS})
   add_executable(fuzz_${t} fuzz_${t}.cc)
   target_include_directories(fuzz_${t} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/codec/src)
+  target_compile_definitions(fuzz_${t} PRIVATE MOTION_ENCODER_SIDE)
   target_link_libraries(fuzz_${t} PRIVATE motion_codec motion_warnings)
   target_link_options(fuzz_${t} PRIVATE -fsanitize=fuzzer)
   add_dependencies(motion_fuzzers fuzz_${t})

@@ -7,7 +7,8 @@ foreach(src ${MOTION_TEST_SOURCES})
   get_filename_component(name ${src} NAME_WE)
   add_executable(${name} ${src})
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/codec/src)
-  target_compile_definitions(${name} PRIVATE MOTION_CORPUS_DIR="${MOTION_CORPUS_DIR}" MOTION_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  # Tests reach into both sides of the codec (codec/src/core/encoder_side.h).
+  target_compile_definitions(${name} PRIVATE MOTION_ENCODER_SIDE MOTION_CORPUS_DIR="${MOTION_CORPUS_DIR}" MOTION_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   target_link_libraries(${name} PRIVATE motion_codec motion_warnings GTest::gtest_main Threads::Threads)
   set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit)
@@ -56,3 +57,11 @@ set_tests_properties(cli_library PROPERTIES LABELS cli)
 add_test(NAME cli_concurrency COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/cli/concurrency_tests.py
          $<TARGET_FILE:motion> $<TARGET_FILE:motion_extension> ${MOTION_CORPUS_DIR})
 set_tests_properties(cli_concurrency PROPERTIES LABELS cli TIMEOUT 300 SKIP_RETURN_CODE 77)
+
+add_subdirectory(architecture)
+
+# The second decoder, written from docs/format.md alone (tools/reference/):
+# every golden stream decodes to MANIFEST's hashes.
+add_test(NAME reference_decoder_golden COMMAND sh ${PROJECT_SOURCE_DIR}/tools/reference/run_golden.sh
+         ${CMAKE_CURRENT_SOURCE_DIR}/data/golden)
+set_tests_properties(reference_decoder_golden PROPERTIES LABELS unit)

@@ -5,8 +5,13 @@
 #include <cmath>
 #include <cstring>
 
-#include "codecs/ibkf.h"
-#include "codecs/pchip.h"
+#include "codecs/ibkf/ibkf_decoder.h"
+#include "codecs/ibkf/ibkf_model.h"
+#include "codecs/spblf/spblf_encoder.h"
+#include "interpolate/pchip.h"
+#include "codecs/ibkf/ibkf_model.h"
+#include "codecs/spblf/spblf_encoder.h"
+#include "interpolate/pchip.h"
 #include "entropy/range_encoder.h"
 #include "entropy/residual_encoder.h"
 #include "motion/bvh.h"

@@ -1,4 +1,4 @@
-// Forward kinematics and skeleton helpers (METHOD.md section 1).
+// Forward kinematics and skeleton helpers (docs/method.md#motion-model).
 //
 // Hand-computed positions on small skeletons for every rotation order, the
 // position-channel rules, several roots, an order-change invariance property,

@@ -1,4 +1,4 @@
-// Error metrics (paper eq. 25-28, METHOD.md section 6) on hand-made clips.
+// Error metrics (paper eq. 25-28, docs/method.md#measures) on hand-made clips.
 #include <gtest/gtest.h>
 
 #include <cmath>

@@ -6,7 +6,8 @@
 #include <random>
 
 #include "wavelet/cdf97.h"
-#include "codecs/wavelet_tracks.h"
+#include "wavelet/band_encoder.h"
+#include "wavelet/band_decoder.h"
 
 namespace motion::wavelet {
 namespace {

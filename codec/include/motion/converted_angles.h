@@ -1,4 +1,4 @@
-// The paper's converted angle format (section 3.2; METHOD.md section 2).
+// The paper's converted angle format (section 3.2; docs/method.md#converted-angles).
 //
 // Each joint's rotation becomes (theta, phi, psi):
 //   theta, phi  spherical angles of the joint's primary link direction in world

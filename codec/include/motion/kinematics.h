@@ -1,4 +1,4 @@
-// Forward kinematics under BVH conventions (METHOD.md section 1).
+// Forward kinematics under BVH conventions (docs/method.md#motion-model).
 //
 // A node's local transform is T(offset (+|replaced by) position channels) * R,
 // R the product of its rotation channels in the order listed (column vectors,

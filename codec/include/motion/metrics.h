@@ -1,4 +1,4 @@
-// Error metrics of the paper (equations 25-28; METHOD.md section 6) and maxima.
+// Error metrics of the paper (equations 25-28; docs/method.md#measures) and maxima.
 //
 // Position errors are Euclidean distances between world positions of the same
 // node (joints and End Sites) in the same frame, in file length units. The

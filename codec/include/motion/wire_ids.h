@@ -21,7 +21,7 @@ enum class Channel : std::uint8_t {
   kZrotation = 5,
 };
 
-// How position channels on a joint combine with its OFFSET (METHOD.md 1).
+// How position channels on a joint combine with its OFFSET (docs/method.md#position-channels).
 enum class PositionRule : std::uint8_t {
   kReplace = 0,  // the channel replaces that OFFSET component (MotionBuilder, Blender)
   kAdd = 1,      // the channel is added to OFFSET (three.js)

@@ -1,6 +1,8 @@
 // Internal: the binary range encoder (see range_coder_shared.h).
 #pragma once
 
+#include "core/encoder_side.h"
+
 #include <cstdint>
 #include <vector>
 

@@ -1,6 +1,8 @@
 // Internal: codes one residual with a ResidualModel (see residual_model.h).
 #pragma once
 
+#include "core/encoder_side.h"
+
 #include "entropy/range_encoder.h"
 #include "entropy/residual_model.h"
 

@@ -1,5 +1,5 @@
 // Internal: the minimum-acceleration damped least-squares step of IKBP
-// (METHOD.md section 4):
+// (docs/method.md#damped-least-squares):
 //
 //   da = v + J^T (J J^T + lambda^2 I)^-1 (dx - J v)
 //

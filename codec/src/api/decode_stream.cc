@@ -1,0 +1,376 @@
+// Decoding streams: header info, whole clips, frame ranges, trajectories.
+#include <algorithm>
+
+#include "api/codec_table.h"
+#include "motion/codec.h"
+#include "motion/kinematics.h"
+#include "stream/stream_header.h"
+
+namespace motion {
+namespace {
+
+Status decode_chunk(const stream::StreamHeader& h, std::size_t index, const std::uint8_t* data, std::size_t size,
+                    double* rows) {
+  // parse_stream_header accepts only the ids of the table.
+  return codecs::decode_chunk_with(*codecs::find_codec(h.codec), h, index, data, size, rows);
+}
+
+Status check_range(int frames, int from, int to) {
+  if (from < 0 || to < from || to >= frames) {
+    return Status(ErrorCode::kInvalidArgument, "frame range " + std::to_string(from) + ".." + std::to_string(to) +
+                                                   " is outside the clip's frames 0.." + std::to_string(frames - 1));
+  }
+  return Status();
+}
+
+// Fails when chunk `index` starts beyond the `size` bytes at hand.
+Status chunk_starts_inside(const stream::StreamHeader& h, std::size_t size, std::size_t index) {
+  const stream::ChunkEntry& c = h.chunks[index];
+  if (c.offset <= size) return Status();
+  return Status(ErrorCode::kTruncated, "stream offset " + std::to_string(size) + ": truncated: chunk " + std::to_string(index) +
+                                           " starts at " + std::to_string(c.offset));
+}
+
+// Chunk `index`'s bytes, checked against the index (present, CRC).
+StatusOr<std::pair<const std::uint8_t*, std::size_t>> checked_chunk(const stream::StreamHeader& h, const std::uint8_t* data,
+                                                                    std::size_t size, std::size_t index) {
+  const stream::ChunkEntry& c = h.chunks[index];
+  MOTION_RETURN_IF_ERROR(chunk_starts_inside(h, size, index));
+  MOTION_RETURN_IF_ERROR(stream::verify_chunk(h, index, data + c.offset, size - static_cast<std::size_t>(c.offset)));
+  return std::pair<const std::uint8_t*, std::size_t>(data + c.offset, c.size);
+}
+
+// The chunks of level 0 that cover [from, to], in stream order.
+std::vector<std::size_t> level0_chunks(const stream::StreamHeader& h, int from, int to) {
+  std::vector<std::size_t> out;
+  for (std::size_t i = 0; i < h.chunks.size(); ++i) {
+    const stream::ChunkEntry& c = h.chunks[i];
+    const int first = static_cast<int>(c.first_frame);
+    const int last = first + static_cast<int>(c.frames) - 1;
+    if (c.level == 0 && last >= from && first <= to) out.push_back(i);
+  }
+  return out;
+}
+
+// The chunks of level 0 that cover [from, to], each checked against its CRC.
+StatusOr<std::vector<std::size_t>> covering_chunks(const stream::StreamHeader& h, const std::uint8_t* data,
+                                                   std::size_t size, int from, int to) {
+  std::vector<std::size_t> out = level0_chunks(h, from, to);
+  for (std::size_t i : out) MOTION_RETURN_IF_ERROR(checked_chunk(h, data, size, i).status());
+  return out;
+}
+
+// After checking the arguments of a trajectory: the tip index of `node` when
+// decode_trajectory reads it from the chunk heads, else -1.
+StatusOr<int> trajectory_tip(const stream::StreamHeader& h, int node, int from, int to) {
+  MOTION_RETURN_IF_ERROR(check_range(static_cast<int>(h.frames), from, to));
+  if (node < 0 || node >= h.skeleton.node_count()) {
+    return Status(ErrorCode::kInvalidArgument, "no joint with index " + std::to_string(node));
+  }
+  const codecs::TipOps* ops = codecs::stream_tips(h);
+  if (!ops) return -1;
+  MOTION_ASSIGN_OR_RETURN(const std::vector<int> tips, ops->nodes(h));
+  for (std::size_t t = 0; t < tips.size(); ++t) {
+    if (tips[t] == node) return static_cast<int>(t);
+  }
+  return -1;
+}
+
+// IKBP codes its end effectors' tips directly: read them from the chunk heads
+// alone (each checked by its own CRC; the rest of a chunk may be absent).
+StatusOr<std::vector<Eigen::Vector3d>> tip_trajectory(const stream::StreamHeader& h, const std::uint8_t* data,
+                                                      std::size_t size, int tip, int from, int to) {
+  std::vector<Eigen::Vector3d> out;
+  for (std::size_t i : level0_chunks(h, from, to)) {
+    const stream::ChunkEntry& c = h.chunks[i];
+    MOTION_RETURN_IF_ERROR(chunk_starts_inside(h, size, i));
+    const std::size_t available = std::min<std::size_t>(c.size, size - static_cast<std::size_t>(c.offset));
+    MOTION_ASSIGN_OR_RETURN(const std::vector<std::vector<Eigen::Vector3d>> tips,
+                            codecs::stream_tips(h)->decode(h, i, data + c.offset, available));
+    const int first = static_cast<int>(c.first_frame);
+    for (int f = std::max(first, from); f <= std::min(first + static_cast<int>(c.frames) - 1, to); ++f) {
+      out.push_back(tips[static_cast<std::size_t>(f - first)][static_cast<std::size_t>(tip)]);
+    }
+  }
+  if (out.size() != static_cast<std::size_t>(to - from + 1)) {
+    return Status(ErrorCode::kCorrupt, "stream offset " + std::to_string(h.header_size) + ": the chunk index does not cover the range");
+  }
+  return out;
+}
+
+StatusOr<codecs::ProgressiveCodec> progressive_codec(const stream::StreamHeader& h) {
+  MOTION_RETURN_IF_ERROR(codecs::check_progressive_index(h));
+  return codecs::find_codec(h.codec)->progressive(h);
+}
+
+// Frames k x 2^level of [from, to] from the segments that cover them, reading
+// the chunks of levels >= `level` only.
+StatusOr<Clip> decode_progressive(const stream::StreamHeader& h, const std::uint8_t* data, std::size_t size, int level,
+                                  int from, int to) {
+  MOTION_ASSIGN_OR_RETURN(codecs::ProgressiveCodec codec, progressive_codec(h));
+  const int stride = 1 << level;
+  const int seg = static_cast<int>(h.segment_frames);
+  Clip clip;
+  clip.skeleton = h.skeleton;
+  clip.frame_time = h.frame_time * stride;
+  clip.position_rule = h.position_rule;
+  const std::size_t channels = static_cast<std::size_t>(clip.channel_count());
+  std::vector<double> rows;
+  for (int s = from / seg; s <= to / seg; ++s) {
+    MOTION_ASSIGN_OR_RETURN(
+        std::vector<std::vector<double>> signals,
+        codecs::decode_progressive_segment(h, codec.setup, s, level, [&](int l) {
+          return checked_chunk(h, data, size, codecs::progressive_chunk(h, s, l));
+        }));
+    // Frames of this segment at `level`; a clip without channels has no signals to count them.
+    const int n = signals.empty() ? (std::min(seg, static_cast<int>(h.frames) - s * seg) + stride - 1) / stride
+                                  : static_cast<int>(signals[0].size());
+    rows.assign(static_cast<std::size_t>(n) * channels, 0.0);
+    MOTION_RETURN_IF_ERROR(codec.to_rows(signals, n, rows.data()));
+    for (int k = 0; k < n; ++k) {
+      const int f = s * seg + k * stride;
+      if (f < from || f > to) continue;
+      clip.values.insert(clip.values.end(), rows.begin() + static_cast<std::ptrdiff_t>(static_cast<std::size_t>(k) * channels),
+                         rows.begin() + static_cast<std::ptrdiff_t>(static_cast<std::size_t>(k + 1) * channels));
+      ++clip.frames;
+    }
+  }
+  return clip;
+}
+
+}  // namespace
+
+const char* codec_name(CodecId codec) {
+  const codecs::CodecEntry* c = codecs::find_codec(codec);
+  return c ? c->name : "unknown";
+}
+
+bool parse_codec_name(const std::string& name, CodecId* out) {
+  const codecs::CodecEntry* c = codecs::find_codec_named(name.c_str());
+  if (c) *out = c->id;
+  return c != nullptr;
+}
+
+const char* mode_name(CodingMode mode) {
+  switch (mode) {
+    case CodingMode::kLossless: return "lossless";
+    case CodingMode::kStep: return "step";
+    case CodingMode::kMaxError: return "max_error";
+  }
+  return "unknown";
+}
+
+StatusOr<StreamInfo> read_stream_info(const std::uint8_t* data, std::size_t size) {
+  MOTION_ASSIGN_OR_RETURN(stream::StreamHeader h, stream::parse_stream_header(data, size));
+  StreamInfo info;
+  info.codec = h.codec;
+  info.mode = h.mode;
+  info.frames = static_cast<int>(h.frames);
+  info.frame_time = h.frame_time;
+  info.segment_frames = static_cast<int>(h.segment_frames);
+  info.segments = static_cast<int>(std::count_if(h.chunks.begin(), h.chunks.end(),
+                                                [](const stream::ChunkEntry& c) { return c.level == 0; }));
+  info.header_bytes = h.header_size;
+  info.bytes = h.header_size;
+  for (const stream::ChunkEntry& c : h.chunks) info.bytes += c.size;
+  info.step = h.step;
+  info.max_error = h.max_error;
+  info.shell = h.shell;
+  info.lambda = h.lambda;
+  info.levels = h.levels;
+  info.position_rule = h.position_rule;
+  info.skeleton = std::move(h.skeleton);
+  for (const stream::ChunkEntry& c : h.chunks) {
+    ChunkInfo ci;
+    ci.first_frame = static_cast<int>(c.first_frame);
+    ci.frames = static_cast<int>(c.frames);
+    ci.level = c.level;
+    ci.offset = static_cast<std::size_t>(c.offset);
+    ci.size = c.size;
+    info.chunks.push_back(ci);
+  }
+  for (int level = 0; level <= info.levels; ++level) {
+    std::size_t bytes = info.header_bytes;
+    for (int i : needed_chunks(info, level, 0, info.frames - 1)) bytes += info.chunks[static_cast<std::size_t>(i)].size;
+    info.level_bytes.push_back(bytes);
+  }
+  return info;
+}
+
+std::vector<int> needed_chunks(const StreamInfo& info, int level, int from, int to) {
+  const int lowest = std::min(std::max(level, 0), info.levels);
+  std::vector<int> out;
+  for (std::size_t i = 0; i < info.chunks.size(); ++i) {
+    const ChunkInfo& c = info.chunks[i];
+    if (c.level < lowest || c.first_frame > to || c.first_frame + c.frames - 1 < from) continue;
+    out.push_back(static_cast<int>(i));
+  }
+  return out;
+}
+
+int max_preview_level(const StreamInfo& info) {
+  if (info.levels > 0) return info.levels;
+  int level = 0;
+  while (level < 30 && (std::int64_t{2} << level) <= info.frames) ++level;
+  return level;
+}
+
+namespace {
+
+StatusOr<Clip> decode_range(const stream::StreamHeader& h, const std::uint8_t* data, std::size_t size, int from, int to) {
+  MOTION_RETURN_IF_ERROR(check_range(static_cast<int>(h.frames), from, to));
+  if (codecs::is_progressive(h)) return decode_progressive(h, data, size, 0, from, to);
+  Clip clip;
+  clip.skeleton = h.skeleton;
+  clip.frame_time = h.frame_time;
+  clip.position_rule = h.position_rule;
+  clip.frames = to - from + 1;
+  const std::size_t channels = static_cast<std::size_t>(clip.channel_count());
+  clip.values.assign(static_cast<std::size_t>(clip.frames) * channels, 0.0);
+  std::vector<double> rows;
+  int covered = 0;
+  MOTION_ASSIGN_OR_RETURN(std::vector<std::size_t> chunks, covering_chunks(h, data, size, from, to));
+  for (std::size_t i : chunks) {
+    const stream::ChunkEntry& c = h.chunks[i];
+    const int first = static_cast<int>(c.first_frame);
+    const int last = first + static_cast<int>(c.frames) - 1;
+    rows.assign(static_cast<std::size_t>(c.frames) * channels, 0.0);
+    MOTION_RETURN_IF_ERROR(decode_chunk(h, i, data + c.offset, c.size, rows.data()));
+    const int a = std::max(first, from);
+    const int b = std::min(last, to);
+    std::copy(rows.begin() + static_cast<std::ptrdiff_t>(static_cast<std::size_t>(a - first) * channels),
+              rows.begin() + static_cast<std::ptrdiff_t>(static_cast<std::size_t>(b - first + 1) * channels),
+              clip.values.begin() + static_cast<std::ptrdiff_t>(static_cast<std::size_t>(a - from) * channels));
+    covered += b - a + 1;
+  }
+  if (covered != clip.frames) {
+    return Status(ErrorCode::kCorrupt, "stream offset " + std::to_string(h.header_size) +
+                                           ": the chunk index does not cover frames " + std::to_string(from) + ".." +
+                                           std::to_string(to));
+  }
+  return clip;
+}
+
+}  // namespace
+
+StatusOr<Clip> decode_stream_range(const std::uint8_t* data, std::size_t size, int from, int to) {
+  MOTION_ASSIGN_OR_RETURN(stream::StreamHeader h, stream::parse_stream_header(data, size));
+  return decode_range(h, data, size, from, to);
+}
+
+StatusOr<Clip> decode_stream(const std::uint8_t* data, std::size_t size) {
+  MOTION_ASSIGN_OR_RETURN(stream::StreamHeader h, stream::parse_stream_header(data, size));
+  return decode_range(h, data, size, 0, static_cast<int>(h.frames) - 1);
+}
+
+namespace {
+
+// Frames k x 2^level of a decoded [from, to] clip, as a clip of their own.
+Clip subsample(const Clip& clip, int from, int level) {
+  const int stride = 1 << level;
+  Clip out;
+  out.skeleton = clip.skeleton;
+  out.position_rule = clip.position_rule;
+  out.frame_time = clip.frame_time * stride;
+  const std::size_t channels = static_cast<std::size_t>(clip.channel_count());
+  const int first = (from + stride - 1) / stride * stride;
+  for (int f = first; f < from + clip.frames; f += stride) {
+    const auto row = clip.values.begin() + static_cast<std::ptrdiff_t>(static_cast<std::size_t>(f - from) * channels);
+    out.values.insert(out.values.end(), row, row + static_cast<std::ptrdiff_t>(channels));
+    ++out.frames;
+  }
+  return out;
+}
+
+Status check_level(const stream::StreamHeader& h, int level) {
+  StreamInfo limits;
+  limits.levels = h.levels;
+  limits.frames = static_cast<int>(h.frames);
+  const int top = max_preview_level(limits);
+  if (level < 0 || level > top) {
+    return Status(ErrorCode::kInvalidArgument,
+                  "level " + std::to_string(level) + " is outside this stream's levels 0.." + std::to_string(top));
+  }
+  return Status();
+}
+
+}  // namespace
+
+StatusOr<Clip> decode_stream_level(const std::uint8_t* data, std::size_t size, int level, int from, int to) {
+  MOTION_ASSIGN_OR_RETURN(stream::StreamHeader h, stream::parse_stream_header(data, size));
+  MOTION_RETURN_IF_ERROR(check_range(static_cast<int>(h.frames), from, to));
+  MOTION_RETURN_IF_ERROR(check_level(h, level));
+  if (level == 0) return decode_range(h, data, size, from, to);
+  const int stride = 1 << level;
+  if ((from + stride - 1) / stride * stride > to) {
+    return Status(ErrorCode::kInvalidArgument, "frames " + std::to_string(from) + ".." + std::to_string(to) +
+                                                   " hold no frame of level " + std::to_string(level) +
+                                                   " (a multiple of " + std::to_string(stride) + ")");
+  }
+  if (codecs::is_progressive(h)) return decode_progressive(h, data, size, level, from, to);
+  MOTION_ASSIGN_OR_RETURN(Clip clip, decode_range(h, data, size, from, to));
+  return subsample(clip, from, level);
+}
+
+StatusOr<std::vector<std::uint8_t>> preview_stream(const std::uint8_t* data, std::size_t size, int level) {
+  MOTION_ASSIGN_OR_RETURN(stream::StreamHeader h, stream::parse_stream_header(data, size));
+  MOTION_RETURN_IF_ERROR(check_level(h, level));
+  if (codecs::is_progressive(h)) {
+    MOTION_RETURN_IF_ERROR(codecs::check_progressive_index(h));
+    return codecs::progressive_preview(h, data, size, level);
+  }
+  MOTION_ASSIGN_OR_RETURN(Clip clip, decode_stream_level(data, size, level, 0, static_cast<int>(h.frames) - 1));
+  EncodeOptions o;
+  o.codec = h.codec;
+  o.mode = h.mode == CodingMode::kLossless ? CodingMode::kLossless : CodingMode::kStep;
+  o.step = h.step;
+  o.segment = static_cast<int>(h.segment_frames);
+  if (codecs::find_codec(h.codec)->lambda) o.lambda = h.lambda;
+  return encode_clip(clip, o);
+}
+
+StatusOr<std::vector<Eigen::Vector3d>> decode_trajectory(const std::uint8_t* data, std::size_t size, int node, int from,
+                                                         int to) {
+  MOTION_ASSIGN_OR_RETURN(stream::StreamHeader h, stream::parse_stream_header(data, size));
+  MOTION_ASSIGN_OR_RETURN(int tip, trajectory_tip(h, node, from, to));
+  if (tip >= 0) return tip_trajectory(h, data, size, tip, from, to);
+  MOTION_ASSIGN_OR_RETURN(Clip clip, decode_range(h, data, size, from, to));
+  std::vector<Eigen::Vector3d> out(static_cast<std::size_t>(clip.frames));
+  std::vector<Transform> w;
+  for (int f = 0; f < clip.frames; ++f) {
+    world_transforms(clip.skeleton, clip.frame(f), clip.position_rule, &w);
+    out[static_cast<std::size_t>(f)] = w[static_cast<std::size_t>(node)].translation;
+  }
+  return out;
+}
+
+}  // namespace motion
+
+namespace motion {
+
+bool has_chunk_heads(CodecId codec, CodingMode mode) {
+  const codecs::CodecEntry* c = codecs::find_codec(codec);
+  return c && c->tips && mode != CodingMode::kLossless;
+}
+
+StatusOr<TrajectoryReads> trajectory_reads(const std::uint8_t* data, std::size_t size, int node, int from, int to) {
+  MOTION_ASSIGN_OR_RETURN(stream::StreamHeader h, stream::parse_stream_header(data, size));
+  MOTION_ASSIGN_OR_RETURN(int tip, trajectory_tip(h, node, from, to));
+  TrajectoryReads out;
+  out.heads_only = tip >= 0;
+  for (std::size_t i : level0_chunks(h, from, to)) out.chunks.push_back(static_cast<int>(i));
+  return out;
+}
+
+StatusOr<std::vector<std::size_t>> chunk_head_sizes(const std::uint8_t* data, std::size_t size) {
+  MOTION_ASSIGN_OR_RETURN(stream::StreamHeader h, stream::parse_stream_header(data, size));
+  std::vector<std::size_t> out(h.chunks.size(), 0);
+  if (!has_chunk_heads(h.codec, h.mode)) return out;
+  for (std::size_t i = 0; i < h.chunks.size(); ++i) {
+    MOTION_ASSIGN_OR_RETURN(auto chunk, checked_chunk(h, data, size, i));
+    MOTION_ASSIGN_OR_RETURN(out[i], codecs::stream_tips(h)->head_size(h, i, chunk.first, chunk.second));
+  }
+  return out;
+}
+
+}  // namespace motion

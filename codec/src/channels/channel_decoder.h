@@ -1,0 +1,17 @@
+// Internal: decodes one segment of channel values (see channel_coding_shared.h).
+#pragma once
+
+#include <cstdint>
+
+#include "channels/channel_model.h"
+#include "motion/status.h"
+
+namespace motion::codecs {
+
+// Decodes `frames` rows into `rows` (row stride `stride`; the setup's channels
+// are the first ones). `base` is the chunk's offset in the stream, for
+// messages. Fails with kCorrupt or kTruncated naming the offset.
+Status decode_channel_segment(const ChannelSetup& setup, const std::uint8_t* data, std::size_t size, std::size_t base,
+                              int frames, int stride, double* rows);
+
+}  // namespace motion::codecs

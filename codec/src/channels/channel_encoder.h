@@ -1,0 +1,26 @@
+// Internal: codes one segment of channel values (see channel_coding_shared.h).
+#pragma once
+
+#include "core/encoder_side.h"
+
+#include <cstdint>
+#include <vector>
+
+#include "channels/channel_model.h"
+#include "motion/status.h"
+
+namespace motion::codecs {
+
+// The residual symbols coded, by class (for the zeroth-order entropy measure).
+struct SymbolLog {
+  static constexpr int kStreams = 8;
+  std::vector<std::int64_t> by_class[kStreams];
+};
+
+// Codes `frames` rows starting at `rows` (each row `stride` doubles; the
+// setup's channels are the first ones). Fails with kInvalidArgument when a
+// value cannot be quantised at its step.
+StatusOr<std::vector<std::uint8_t>> encode_channel_segment(const ChannelSetup& setup, const double* rows, int frames,
+                                                           int stride, SymbolLog* log);
+
+}  // namespace motion::codecs

@@ -1,0 +1,19 @@
+// Internal: FKBC's encoder (codecs/fkbc/fkbc_model.h).
+#pragma once
+
+#include "core/encoder_side.h"
+
+#include <vector>
+
+#include "codecs/encoded_stream.h"
+#include "codecs/fkbc/fkbc_model.h"
+
+namespace motion::codecs {
+
+StepPlan fkbc_step_plan(const Clip& clip, double shell);
+
+// `roi` nodes must be valid node indices and frames within the clip.
+StatusOr<EncodedStream> encode_fkbc(const Clip& clip, stream::StreamHeader header, const RoiSpec& roi,
+                                    bool fk_compensation, const std::vector<int>* exponents = nullptr);
+
+}  // namespace motion::codecs
