@@ -1,0 +1,384 @@
+"""The channel coder (format.md 7): SPBLF in every mode, and every lossless (mode 0) stream.
+
+API
+  parse_params(stream) -> dict   {'C', 'steps' (modes 1,2), 'classes', 'triples'} (cached in stream.cache)
+  channel_classes(skel) -> list  0 root position, 1 other position, 2 rotation
+  rotation_triples(skel) -> list of (channels[3], axes[3])
+  decode_segment(stream, chunk_index) -> rows   F lists of C floats; checks the value checksum
+  euler(R, axes, near=None) -> [a, b, c]        9.6 (degrees)
+"""
+import math
+
+from .container import ByteReader, FormatError, crc32c_doubles
+from .range_coder import RangeDecoder, new_models
+from .residual import ResidualModel, decode_residual, bucket, model_array
+from .numeric import c_round, c_llround, exp2q, POW10
+from . import fk
+from .libm import hypot, atan2, sin, cos
+
+DEG = fk.DEG
+RAD = fk.RAD
+
+L58 = 1 << 58
+L58_10 = L58 // 10
+L60 = 1 << 60
+
+STATS = None   # debugging: set to a list to collect the plans of each lossless chunk
+
+
+def channel_classes(skel):
+    out = []
+    for c in range(skel.C):
+        node = skel.nodes[skel.channel_node[c]]
+        if skel.channel_ids[c] >= 3:
+            out.append(2)
+        elif node.parent < 0:
+            out.append(0)
+        else:
+            out.append(1)
+    return out
+
+
+def rotation_triples(skel):
+    out = []
+    for n in skel.nodes:
+        rc = [n.first_channel + k for k, ch in enumerate(n.channels) if ch >= 3]
+        if len(rc) == 3:
+            axes = [skel.channel_ids[c] - 3 for c in rc]
+            if len(set(axes)) == 3:
+                out.append((rc, axes))
+    return out
+
+
+def parse_params(stream):
+    if "channels" in stream.cache:
+        return stream.cache["channels"]
+    skel = stream.skeleton
+    r = ByteReader(stream.params)
+    C = r.varint()
+    if C != skel.C:
+        raise FormatError("params: channel count %d != skeleton's %d" % (C, skel.C))
+    p = {"C": C, "classes": channel_classes(skel), "triples": rotation_triples(skel)}
+    if stream.mode != 0:
+        if not stream.step > 0:
+            raise FormatError("params: step must be > 0")
+        exps = [r.i8() for _ in range(C)]
+        p["steps"] = [stream.step * exp2q(e) for e in exps]
+    stream.cache["channels"] = p
+    return p
+
+
+def decode_segment(stream, chunk_index):
+    e = stream.chunks[chunk_index]
+    data = stream.chunk_bytes(chunk_index)
+    if len(data) < 4:
+        raise FormatError("stream offset %d: chunk too short" % e.offset)
+    crc = int.from_bytes(data[0:4], "little")
+    p = parse_params(stream)
+    F = e.frames
+    if stream.mode == 0:
+        rows = _decode_lossless(stream, p, data, F, e)
+    else:
+        rows = _decode_quantised(p, data, F, e)
+    flat = [v for row in rows for v in row]
+    if crc32c_doubles(flat) != crc:
+        raise FormatError("stream offset %d: value checksum mismatch" % e.offset)
+    return rows
+
+
+# ------------------------------------------------------------------ 7.1
+def _decode_quantised(p, data, F, e):
+    C = p["C"]
+    classes = p["classes"]
+    steps = p["steps"]
+    rc = RangeDecoder(data, 4)
+    value = model_array(3, 6, 6)
+    qprev = [0] * C
+    bprev = [0] * C
+    lim = 1 << 52
+    rows = []
+    for f in range(F):
+        bl = 0
+        row = [0.0] * C
+        for c in range(C):
+            r = decode_residual(rc, value[classes[c]][bprev[c]][bl])
+            rc.check()
+            Q = qprev[c] + r
+            if abs(r) > lim or abs(Q) > lim:
+                raise FormatError("stream offset %d: residual out of range" % e.offset)
+            row[c] = float(Q) * steps[c]
+            qprev[c] = Q
+            bprev[c] = bl = bucket(r)
+        rows.append(row)
+    return rows
+
+
+# ------------------------------------------------------------------ 7.2
+def _hist_value(v, k):
+    if not math.isfinite(v):
+        return 0
+    x = v * POW10[k]
+    if not math.fabs(x) < 2.8e17:
+        return 0
+    return c_llround(x)
+
+
+def _rescale(n, frm, to):
+    if to >= frm:
+        for _ in range(to - frm):
+            if n > L58_10:
+                return L58
+            if n < -L58_10:
+                return -L58
+            n *= 10
+        return n
+    div = 1
+    for _ in range(frm - to):
+        if div > L58_10:
+            break
+        div *= 10
+    q = abs(n) // div
+    if n < 0:
+        q = -q
+    rem = n - q * div
+    if 2 * abs(rem) >= div:
+        return q + (-1 if n < 0 else 1)
+    return q
+
+
+def _unit(a):
+    u = [0.0, 0.0, 0.0]
+    u[a] = 1.0
+    return u
+
+
+def _dot(a, b):
+    return (a[0] * b[0] + a[1] * b[1]) + a[2] * b[2]
+
+
+def _cross(a, b):
+    return [a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]]
+
+
+def _about(a, frm, to):
+    u = _unit(a)
+    df = _dot(u, frm)
+    dt = _dot(u, to)
+    fr = [frm[i] - u[i] * df for i in range(3)]
+    t = [to[i] - u[i] * dt for i in range(3)]
+    return atan2(_dot(u, _cross(fr, t)), _dot(fr, t)) * DEG
+
+
+def _wrap(x, n):
+    return x + 360.0 * c_round((n - x) / 360.0)
+
+
+def euler(R, axes, near=None):
+    i, j, k = axes
+    s = 1.0 if j == (i + 1) % 3 else -1.0
+    cb = hypot(R[i][i], R[i][j])
+    b = atan2(s * R[i][k], cb)
+    if cb >= 1e-14:
+        a = atan2(-s * R[j][k], R[k][k])
+    elif near is not None:
+        a = near[0] * RAD
+    else:
+        a = 0.0
+    ca = cos(a)
+    sa = sin(a)
+    c = atan2((s * ca) * R[j][i] + sa * R[k][i], ca * R[j][j] + (s * sa) * R[k][j])
+    first = [a * DEG, b * DEG, c * DEG]
+    if near is None:
+        return first
+    second = [_wrap(first[0] + 180.0, near[0]), _wrap(180.0 - first[1], near[1]),
+              _wrap(first[2] + 180.0, near[2])]
+    first = [_wrap(first[0], near[0]), _wrap(first[1], near[1]), _wrap(first[2], near[2])]
+
+    def dist(v):
+        d0 = v[0] - near[0]
+        d1 = v[1] - near[1]
+        d2 = v[2] - near[2]
+        return (d0 * d0 + d1 * d1) + d2 * d2
+    return second if dist(second) < dist(first) else first
+
+
+class _RotPredictor:
+    """7.3 for one triple at one frame."""
+
+    def __init__(self, chans, axes, row1, row2):
+        self.chans = chans
+        self.axes = axes
+        e1 = [row1[c] for c in chans]
+        e2 = [row2[c] for c in chans]
+        R1 = fk.mul(fk.mul(fk.mul(fk.IDENTITY(), fk.rot(axes[0], e1[0])), fk.rot(axes[1], e1[1])),
+                    fk.rot(axes[2], e1[2]))
+        R2 = fk.mul(fk.mul(fk.mul(fk.IDENTITY(), fk.rot(axes[0], e2[0])), fk.rot(axes[1], e2[1])),
+                    fk.rot(axes[2], e2[2]))
+        self.T = fk.mul(fk.mul_t(R1, R2), R1)
+        self.near = [2.0 * e1[k] - e2[k] for k in range(3)]
+
+    def predict(self, k, row):
+        i0, i1, i2 = self.axes
+        T = self.T
+        if k == 0:
+            return euler(T, self.axes, self.near)[0]
+        Mk = fk.tmul(fk.rot(i0, row[self.chans[0]]), T)
+        if k == 1:
+            p = _about(i1, _unit(i2), fk.mulv(Mk, _unit(i2)))
+            return p + 360.0 * c_round((self.near[1] - p) / 360.0)
+        Nk = fk.tmul(fk.rot(i1, row[self.chans[1]]), Mk)
+        o = (i2 + 1) % 3
+        p = _about(i2, _unit(o), fk.mulv(Nk, _unit(o)))
+        return p + 360.0 * c_round((self.near[2] - p) / 360.0)
+
+
+def _decode_lossless(stream, p, data, F, e):
+    C = p["C"]
+    classes = p["classes"]
+    rc = RangeDecoder(data, 4)
+    value = model_array(3, 6, 6)
+    scale_m = model_array(3)
+    plan_scale = ResidualModel()
+    exc_m = ResidualModel()
+    plan_mode = new_models(1)
+    plan_order = new_models(3)
+    negz = new_models(3)
+    off = e.offset
+
+    def bad(msg):
+        raise FormatError("stream offset %d: %s" % (off, msg))
+
+    triple_of = {}
+    for t, (chans, axes) in enumerate(p["triples"]):
+        for k, c in enumerate(chans):
+            triple_of[c] = (t, k)
+
+    # 1. plans
+    modes = [0] * C
+    scales = [0] * C
+    orders = [0] * C
+    prev_scale = 0
+    for c in range(C):
+        m = rc.bit(plan_mode, 0)
+        ds = decode_residual(rc, plan_scale)
+        rc.check()
+        if not -64 <= ds <= 64:
+            bad("plan scale step out of range")
+        sc = prev_scale + ds
+        if m == 0 and not 0 <= sc <= 22:
+            bad("fixed scale out of range")
+        if m == 1 and not 1 <= sc <= 17:
+            bad("relative digits out of range")
+        prev_scale = sc
+        order = rc.bit(plan_order, 0)
+        if order == 1:
+            order = 1 + rc.bit(plan_order, 1)
+        if order == 2 and c in triple_of:
+            order = 2 + rc.bit(plan_order, 2)
+        modes[c], scales[c], orders[c] = m, sc, order
+    rc.check()
+    if STATS is not None:
+        STATS.append(("plans", list(zip(modes, scales, orders))))
+
+    # 2. exceptions
+    X = decode_residual(rc, exc_m)
+    rc.check()
+    if not (0 <= X <= F * C and X <= (len(data) - 4) // 8 + 1):
+        bad("exception count out of range")
+    exceptions = {}
+    idx = -1
+    for _ in range(X):
+        g = decode_residual(rc, exc_m)
+        if g < 0:
+            bad("negative exception gap")
+        idx = idx + g + 1
+        if idx >= F * C:
+            bad("exception index out of range")
+        hi = rc.direct(32)
+        lo = rc.direct(32)
+        rc.check()
+        exceptions[idx] = _bits_to_double((hi << 32) | lo)
+
+    # 3. values
+    hist = [[] for _ in range(C)]        # newest first, (n, k)
+    last_scale = [scales[c] if modes[c] == 0 else scales[c] - 1 for c in range(C)]
+    bprev = [0] * C
+    need_rot = set()
+    for t, (chans, axes) in enumerate(p["triples"]):
+        if any(orders[c] == 3 for c in chans):
+            need_rot.add(t)
+    rows = []
+    lim53 = 1 << 53
+    lim61 = 1 << 61
+    for f in range(F):
+        preds = {}
+        if f >= 2:
+            for t in need_rot:
+                chans, axes = p["triples"][t]
+                preds[t] = _RotPredictor(chans, axes, rows[f - 1], rows[f - 2])
+        row = [0.0] * C
+        bl = 0
+        for c in range(C):
+            ix = f * C + c
+            h = hist[c]
+            if ix in exceptions:
+                v = exceptions[ix]
+                row[c] = v
+                h.insert(0, (_hist_value(v, last_scale[c]), last_scale[c]))
+                del h[3:]
+                continue
+            cls = classes[c]
+            if modes[c] == 0:
+                k = scales[c]
+            else:
+                dk = decode_residual(rc, scale_m[cls])
+                rc.check()
+                if not -64 <= dk <= 64:
+                    bad("scale step out of range")
+                k = last_scale[c] + dk
+                if not 0 <= k <= 22:
+                    bad("scale out of range")
+            r = decode_residual(rc, value[cls][bprev[c]][bl])
+            rc.check()
+            if abs(r) > lim61:
+                bad("residual out of range")
+            order = orders[c]
+            if order == 3 and f >= 2:
+                t, kk = triple_of[c]
+                pred = _hist_value(preds[t].predict(kk, row), k)
+            else:
+                have = len(h)
+                hs = [nn if kk == k else _rescale(nn, kk, k) for nn, kk in h]
+                o = min(1 if order == 3 else order, have - 1)
+                if o < 0:
+                    pred = 0
+                elif o == 0:
+                    pred = hs[0]
+                elif o == 1:
+                    pred = 2 * hs[0] - hs[1]
+                else:
+                    pred = 3 * hs[0] - 3 * hs[1] + hs[2]
+                if pred > L60:
+                    pred = L60
+                elif pred < -L60:
+                    pred = -L60
+            n = pred + r
+            if not abs(n) < lim53:
+                bad("value out of range")
+            v = float(n) / POW10[k]
+            if n == 0:
+                if rc.bit(negz, cls):
+                    v = -0.0
+                rc.check()
+            row[c] = v
+            bprev[c] = bl = bucket(r)
+            h.insert(0, (n, k))
+            del h[3:]
+            last_scale[c] = k
+        rows.append(row)
+    return rows
+
+
+def _bits_to_double(b):
+    import struct
+    return struct.unpack("<d", struct.pack("<Q", b))[0]
