@@ -6,9 +6,14 @@ Modules:
   container   -- prefix, header, skeleton section, chunk index, CRC-32C, FNV-1a
   range_coder -- the LZMA-style binary range decoder and bit models (format 5)
   residual    -- residual models, decode_residual, bucket (format 6)
+  numeric     -- C round/llround, exp2(e/4), powers of ten, wrapping (format 0)
+  libm        -- the C library's sin, cos, atan2, hypot, log2, sqrt, fabs (format 0)
+  kinematics  -- vectors, matrices in the summation orders of format 0, forward kinematics (8)
   channels    -- the channel coder: SPBLF lossless and quantised (format 7)
   ibkf        -- IBKF lossy with PCHIP (format 12)
-  fk          -- minimal forward kinematics (format 8), world positions
+  converted   -- converted angles, Euler extraction (format 9)
+  ikbp        -- IKBP lossy (format 10)
+  wavelet, progressive -- CDF 9/7 and bands, FKBC and DWT lossy (format 11)
   codecs      -- registry: codec id -> decoders (part B adds entries)
-  decode      -- high-level decode: values, level L, trajectories (format 13)
+  decoder     -- high-level decode: values, level L, trajectories (format 13)
 """

@@ -5,19 +5,22 @@ API
   channel_classes(skel) -> list  0 root position, 1 other position, 2 rotation
   rotation_triples(skel) -> list of (channels[3], axes[3])
   decode_segment(stream, chunk_index) -> rows   F lists of C floats; checks the value checksum
-  euler(R, axes, near=None) -> [a, b, c]        9.6 (degrees)
+Shared with IBKF (12):
+  read_channel_count(stream) -> (reader, C) ; read_steps(r, stream, C) -> steps   params fields
+  chunk_head(stream, chunk_index) -> (entry, data, value checksum)
+  check_values(rows, checksum, entry)            FormatError on a value checksum mismatch
+  decode_quantised_row(rc, value, classes, steps, qprev, bprev, entry) -> row   one row of 7.1
 """
 import math
 
 from .container import ByteReader, FormatError, crc32c_doubles
 from .range_coder import RangeDecoder, new_models
 from .residual import ResidualModel, decode_residual, bucket, model_array
-from .numeric import c_round, c_llround, exp2q, POW10
-from . import fk
-from .libm import hypot, atan2, sin, cos
-
-DEG = fk.DEG
-RAD = fk.RAD
+from .numeric import c_llround, exp2q, POW10, wrap_near
+from .libm import atan2
+from .kinematics import (DEG, dot, cross, unit, mat_mul, mat_vec, matT_mat, mat_mul_T, rot,
+                         euler_matrix)
+from .converted import euler
 
 L58 = 1 << 58
 L58_10 = L58 // 10
@@ -50,67 +53,89 @@ def rotation_triples(skel):
     return out
 
 
-def parse_params(stream):
-    if "channels" in stream.cache:
-        return stream.cache["channels"]
-    skel = stream.skeleton
+def read_channel_count(stream):
+    """A reader over the params after their channel count C, and C (= the skeleton's)."""
     r = ByteReader(stream.params)
     C = r.varint()
-    if C != skel.C:
-        raise FormatError("params: channel count %d != skeleton's %d" % (C, skel.C))
+    if C != stream.skeleton.C:
+        raise FormatError("params: channel count %d != skeleton's %d" % (C, stream.skeleton.C))
+    return r, C
+
+
+def read_steps(r, stream, C):
+    if not stream.step > 0:
+        raise FormatError("params: step must be > 0")
+    exps = [r.i8() for _ in range(C)]
+    return [stream.step * exp2q(e) for e in exps]
+
+
+def parse_params(stream):
+    return stream.cached("channels", _build_params)
+
+
+def _build_params(stream):
+    skel = stream.skeleton
+    r, C = read_channel_count(stream)
     p = {"C": C, "classes": channel_classes(skel), "triples": rotation_triples(skel)}
     if stream.mode != 0:
-        if not stream.step > 0:
-            raise FormatError("params: step must be > 0")
-        exps = [r.i8() for _ in range(C)]
-        p["steps"] = [stream.step * exp2q(e) for e in exps]
-    stream.cache["channels"] = p
+        p["steps"] = read_steps(r, stream, C)
     return p
 
 
-def decode_segment(stream, chunk_index):
+def chunk_head(stream, chunk_index):
     e = stream.chunks[chunk_index]
     data = stream.chunk_bytes(chunk_index)
     if len(data) < 4:
         raise FormatError("stream offset %d: chunk too short" % e.offset)
-    crc = int.from_bytes(data[0:4], "little")
+    return e, data, int.from_bytes(data[0:4], "little")
+
+
+def check_values(rows, crc, e):
+    if crc32c_doubles([v for row in rows for v in row]) != crc:
+        raise FormatError("stream offset %d: value checksum mismatch" % e.offset)
+
+
+def decode_segment(stream, chunk_index):
+    e, data, crc = chunk_head(stream, chunk_index)
     p = parse_params(stream)
     F = e.frames
     if stream.mode == 0:
         rows = _decode_lossless(stream, p, data, F, e)
     else:
         rows = _decode_quantised(p, data, F, e)
-    flat = [v for row in rows for v in row]
-    if crc32c_doubles(flat) != crc:
-        raise FormatError("stream offset %d: value checksum mismatch" % e.offset)
+    check_values(rows, crc, e)
     return rows
 
 
 # ------------------------------------------------------------------ 7.1
+_LIM52 = 1 << 52
+
+
+def decode_quantised_row(rc, value, classes, steps, qprev, bprev, e):
+    """One row of 7.1 (IBKF: one key row); updates qprev and bprev in place."""
+    C = len(steps)
+    bl = 0
+    row = [0.0] * C
+    for c in range(C):
+        r = decode_residual(rc, value[classes[c]][bprev[c]][bl])
+        rc.check()
+        Q = qprev[c] + r
+        if abs(r) > _LIM52 or abs(Q) > _LIM52:
+            raise FormatError("stream offset %d: residual out of range" % e.offset)
+        row[c] = float(Q) * steps[c]
+        qprev[c] = Q
+        bprev[c] = bl = bucket(r)
+    return row
+
+
 def _decode_quantised(p, data, F, e):
     C = p["C"]
-    classes = p["classes"]
-    steps = p["steps"]
     rc = RangeDecoder(data, 4)
     value = model_array(3, 6, 6)
     qprev = [0] * C
     bprev = [0] * C
-    lim = 1 << 52
-    rows = []
-    for f in range(F):
-        bl = 0
-        row = [0.0] * C
-        for c in range(C):
-            r = decode_residual(rc, value[classes[c]][bprev[c]][bl])
-            rc.check()
-            Q = qprev[c] + r
-            if abs(r) > lim or abs(Q) > lim:
-                raise FormatError("stream offset %d: residual out of range" % e.offset)
-            row[c] = float(Q) * steps[c]
-            qprev[c] = Q
-            bprev[c] = bl = bucket(r)
-        rows.append(row)
-    return rows
+    return [decode_quantised_row(rc, value, p["classes"], p["steps"], qprev, bprev, e)
+            for _ in range(F)]
 
 
 # ------------------------------------------------------------------ 7.2
@@ -146,60 +171,13 @@ def _rescale(n, frm, to):
     return q
 
 
-def _unit(a):
-    u = [0.0, 0.0, 0.0]
-    u[a] = 1.0
-    return u
-
-
-def _dot(a, b):
-    return (a[0] * b[0] + a[1] * b[1]) + a[2] * b[2]
-
-
-def _cross(a, b):
-    return [a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]]
-
-
 def _about(a, frm, to):
-    u = _unit(a)
-    df = _dot(u, frm)
-    dt = _dot(u, to)
+    u = unit(a)
+    df = dot(u, frm)
+    dt = dot(u, to)
     fr = [frm[i] - u[i] * df for i in range(3)]
     t = [to[i] - u[i] * dt for i in range(3)]
-    return atan2(_dot(u, _cross(fr, t)), _dot(fr, t)) * DEG
-
-
-def _wrap(x, n):
-    return x + 360.0 * c_round((n - x) / 360.0)
-
-
-def euler(R, axes, near=None):
-    i, j, k = axes
-    s = 1.0 if j == (i + 1) % 3 else -1.0
-    cb = hypot(R[i][i], R[i][j])
-    b = atan2(s * R[i][k], cb)
-    if cb >= 1e-14:
-        a = atan2(-s * R[j][k], R[k][k])
-    elif near is not None:
-        a = near[0] * RAD
-    else:
-        a = 0.0
-    ca = cos(a)
-    sa = sin(a)
-    c = atan2((s * ca) * R[j][i] + sa * R[k][i], ca * R[j][j] + (s * sa) * R[k][j])
-    first = [a * DEG, b * DEG, c * DEG]
-    if near is None:
-        return first
-    second = [_wrap(first[0] + 180.0, near[0]), _wrap(180.0 - first[1], near[1]),
-              _wrap(first[2] + 180.0, near[2])]
-    first = [_wrap(first[0], near[0]), _wrap(first[1], near[1]), _wrap(first[2], near[2])]
-
-    def dist(v):
-        d0 = v[0] - near[0]
-        d1 = v[1] - near[1]
-        d2 = v[2] - near[2]
-        return (d0 * d0 + d1 * d1) + d2 * d2
-    return second if dist(second) < dist(first) else first
+    return atan2(dot(u, cross(fr, t)), dot(fr, t)) * DEG
 
 
 class _RotPredictor:
@@ -210,11 +188,9 @@ class _RotPredictor:
         self.axes = axes
         e1 = [row1[c] for c in chans]
         e2 = [row2[c] for c in chans]
-        R1 = fk.mul(fk.mul(fk.mul(fk.IDENTITY(), fk.rot(axes[0], e1[0])), fk.rot(axes[1], e1[1])),
-                    fk.rot(axes[2], e1[2]))
-        R2 = fk.mul(fk.mul(fk.mul(fk.IDENTITY(), fk.rot(axes[0], e2[0])), fk.rot(axes[1], e2[1])),
-                    fk.rot(axes[2], e2[2]))
-        self.T = fk.mul(fk.mul_t(R1, R2), R1)
+        R1 = euler_matrix(axes, e1)
+        R2 = euler_matrix(axes, e2)
+        self.T = mat_mul(mat_mul_T(R1, R2), R1)
         self.near = [2.0 * e1[k] - e2[k] for k in range(3)]
 
     def predict(self, k, row):
@@ -222,14 +198,14 @@ class _RotPredictor:
         T = self.T
         if k == 0:
             return euler(T, self.axes, self.near)[0]
-        Mk = fk.tmul(fk.rot(i0, row[self.chans[0]]), T)
+        Mk = matT_mat(rot(i0, row[self.chans[0]]), T)
         if k == 1:
-            p = _about(i1, _unit(i2), fk.mulv(Mk, _unit(i2)))
-            return p + 360.0 * c_round((self.near[1] - p) / 360.0)
-        Nk = fk.tmul(fk.rot(i1, row[self.chans[1]]), Mk)
+            p = _about(i1, unit(i2), mat_vec(Mk, unit(i2)))
+            return wrap_near(p, self.near[1], 360.0)
+        Nk = matT_mat(rot(i1, row[self.chans[1]]), Mk)
         o = (i2 + 1) % 3
-        p = _about(i2, _unit(o), fk.mulv(Nk, _unit(o)))
-        return p + 360.0 * c_round((self.near[2] - p) / 360.0)
+        p = _about(i2, unit(o), mat_vec(Nk, unit(o)))
+        return wrap_near(p, self.near[2], 360.0)
 
 
 def _decode_lossless(stream, p, data, F, e):

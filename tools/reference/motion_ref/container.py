@@ -9,13 +9,16 @@ API
   class FormatError(Exception)                     every decode failure (carries a message)
   class ByteReader(data, pos=0, end=None)          .u8() .i8() .u16() .u32() .f64() .varint() .take(n)
                                                    .left() .pos .end ; raises FormatError on overrun
+                                                   .count(what): varint <= left(), else FormatError(what)
   class Node      fields: name(bytes) parent(int, -1 root) is_end(bool) offset(tuple of 3 floats)
                           channels(list of ids 0..5) first_channel(int) children(list of int)
                           joint_index(int layout index, -1 for End Sites)
   class Skeleton  fields: nodes(list[Node]) C(int channel count) joints(list of node idx, layout order)
                           end_effectors(list of node idx) channel_node(list: channel -> node idx)
                           channel_ids(list: channel -> id 0..5)
+                          position_channels(list of (channel, node idx, axis), channel order)
                   methods: chain_to(n) -> list of node idx root first
+                           rotation_channels(i) -> [(channel, axis)] of node i, channel order
                            is_position_channel(c) -> bool ; axis(c) -> int (id mod 3)
   parse_skeleton(raw: bytes) -> Skeleton           parse the decompressed R bytes (section 3)
   class ChunkEntry fields: first_frame frames level size crc offset (absolute byte offset in the stream)
@@ -24,6 +27,7 @@ API
                           params(bytes) chunks(list[ChunkEntry]) cache(dict, free for codecs to memoise
                           parsed params etc.)
                   methods: chunk_bytes(i) -> bytes (checked against the entry's CRC, FormatError if not)
+                           cached(key, build) -> cache[key], computed by build(stream) on first use
   parse_stream(data: bytes) -> Stream              parse & validate prefix, header, skeleton, index
 Codec ids: SPBLF=1 IKBP=2 FKBC=3 IBKF=4 DWT=5. Modes: LOSSLESS=0 STEP=1 MAX_ERROR=2.
 """
@@ -89,6 +93,13 @@ class ByteReader:
 
     def left(self):
         return self.end - self.pos
+
+    def count(self, what):
+        """A varint count of items of one byte or more: FormatError(what) if above left()."""
+        n = self.varint()
+        if n > self.left():
+            raise FormatError(what)
+        return n
 
     def take(self, n):
         if n < 0 or self.pos + n > self.end:
@@ -160,6 +171,8 @@ class Skeleton:
                 nodes[n.parent].children.append(i)
         self.end_effectors = [i for i, n in enumerate(nodes)
                               if not n.is_end and all(nodes[k].is_end for k in n.children)]
+        self.position_channels = [(c, self.channel_node[c], ch)
+                                  for c, ch in enumerate(self.channel_ids) if ch < 3]
 
     def chain_to(self, n):
         out = []
@@ -168,6 +181,11 @@ class Skeleton:
             n = self.nodes[n].parent
         out.reverse()
         return out
+
+    def rotation_channels(self, i):
+        """[(channel index, axis)] of node i's rotation channels, channel order."""
+        n = self.nodes[i]
+        return [(n.first_channel + k, ch % 3) for k, ch in enumerate(n.channels) if ch >= 3]
 
     def is_position_channel(self, c):
         return self.channel_ids[c] < 3
@@ -223,6 +241,14 @@ class ChunkEntry:
 
 
 class Stream:
+    def cached(self, key, build):
+        """self.cache[key], computed by build(self) on first use."""
+        v = self.cache.get(key)
+        if v is None:
+            v = build(self)
+            self.cache[key] = v
+        return v
+
     def chunk_bytes(self, i):
         e = self.chunks[i]
         if e.offset + e.size > len(self.data):
@@ -280,9 +306,7 @@ def parse_stream(data):
     if s.segment_frames > 2**31 - 1:
         raise FormatError("header: bad segment frames")
     s.levels = r.u8()
-    S = r.varint()
-    if S > r.left():
-        raise FormatError("header: skeleton size")
+    S = r.count("header: skeleton size")
     sk = ByteReader(data, r.pos, r.pos + S)
     r.pos += S
     R = sk.varint()

@@ -1,7 +1,8 @@
-"""Converted angles (theta, phi, psi), format.md section 9."""
-from .kinematics import (sin, cos, atan2, hypot, sqrt, fabs, RAD, DEG, TWO_PI, c_round,
-                         dot, sq, norm, normalized, cross, unit, identity, mat_mul,
-                         mat_vec, matT_mat, rot)
+"""Converted angles (theta, phi, psi), format.md section 9; euler() (9.6) also serves 7.3."""
+from .libm import sin, cos, atan2, hypot, sqrt, fabs
+from .numeric import wrap_near
+from .kinematics import (RAD, DEG, TWO_PI, dot, sq, norm, normalized, cross, unit,
+                         identity, mat_mul, mat_vec, matT_mat, euler_matrix)
 
 
 class JointSpec:
@@ -56,7 +57,7 @@ def read_layout(reader, skel):
 
 # ---------------------------------------------------------------- 9.2
 def unwrap(x, prev):
-    return x + TWO_PI * c_round((prev - x) / TWO_PI)
+    return wrap_near(x, prev, TWO_PI)
 
 
 def link_direction(theta, phi, pole):
@@ -132,10 +133,7 @@ def twist(d, psi):
 
 def rebuild(spec, Wp, angles):
     if spec.kind == 1:
-        E = identity()
-        for n, axis in enumerate(spec.rot_axes):
-            E = mat_mul(E, rot(axis, angles[n]))
-        return mat_mul(Wp, E)
+        return mat_mul(Wp, euler_matrix(spec.rot_axes, angles))
     d = link_direction(angles[0], angles[1], spec.pole)
     S = min_rotation(mat_vec(Wp, spec.u0), d)
     return mat_mul(mat_mul(twist(d, angles[2]), S), Wp)
@@ -143,7 +141,7 @@ def rebuild(spec, Wp, angles):
 
 # ---------------------------------------------------------------- 9.6
 def _wrap(x, n):
-    return x + 360.0 * c_round((n - x) / 360.0)
+    return wrap_near(x, n, 360.0)
 
 
 def euler(R, axes, near=None):
@@ -179,7 +177,7 @@ def euler(R, axes, near=None):
 def converted_to_rows(skel, specs, angles, positions, F):
     """angles[f][jl] = [3 doubles] (jl = layout index), positions[f] = list of the
     position-channel values. Returns F rows of C doubles."""
-    C = skel.channel_count
+    C = skel.C
     pos_ch = [c for c, _, _ in skel.position_channels]
     rows = []
     prev = None

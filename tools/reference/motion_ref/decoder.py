@@ -7,7 +7,8 @@ API
   trajectory(stream, node, first=0, last=None) -> list of [x, y, z]
   golden_node(skel) -> node index   first end effector's first End-Site child (or itself)
 """
-from . import codecs, fk
+from . import codecs
+from .kinematics import node_position
 from .container import FormatError
 
 
@@ -84,7 +85,7 @@ def trajectory(stream, node, first=0, last=None):
             return [list(p) for p in t]
     rows = decode(stream, first, last, 0)
     skel = stream.skeleton
-    return [fk.world_position(skel, row, stream.position_rule, node) for row in rows]
+    return [node_position(skel, row, stream.position_rule, node) for row in rows]
 
 
 def golden_node(skel):

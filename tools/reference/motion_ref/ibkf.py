@@ -5,27 +5,20 @@ API
   decode_segment(stream, chunk_index) -> rows   F lists of C floats; checks the value checksum
   pchip_slopes(xs, ys) -> list ; pchip_eval(t, a, b, ya, yb, da, db) -> float
 """
-from .container import ByteReader, FormatError, crc32c_doubles
+from .container import FormatError
 from .range_coder import RangeDecoder
 from .residual import decode_residual, bucket, model_array
-from .numeric import exp2q
-from .channels import channel_classes
+from .channels import (channel_classes, read_channel_count, read_steps, chunk_head,
+                       check_values, decode_quantised_row)
 
 
 def parse_params(stream):
-    if "ibkf" in stream.cache:
-        return stream.cache["ibkf"]
-    skel = stream.skeleton
-    r = ByteReader(stream.params)
-    C = r.varint()
-    if C != skel.C:
-        raise FormatError("params: channel count %d != skeleton's %d" % (C, skel.C))
-    if not stream.step > 0:
-        raise FormatError("params: step must be > 0")
-    exps = [r.i8() for _ in range(C)]
-    p = {"C": C, "classes": channel_classes(skel), "steps": [stream.step * exp2q(e) for e in exps]}
-    stream.cache["ibkf"] = p
-    return p
+    return stream.cached("ibkf", _build_params)
+
+
+def _build_params(stream):
+    r, C = read_channel_count(stream)
+    return {"C": C, "classes": channel_classes(stream.skeleton), "steps": read_steps(r, stream, C)}
 
 
 def _sign(v):
@@ -75,11 +68,7 @@ def pchip_eval(t, a, b, ya, yb, da, db):
 
 
 def decode_segment(stream, chunk_index):
-    e = stream.chunks[chunk_index]
-    data = stream.chunk_bytes(chunk_index)
-    if len(data) < 4:
-        raise FormatError("stream offset %d: chunk too short" % e.offset)
-    crc = int.from_bytes(data[0:4], "little")
+    e, data, crc = chunk_head(stream, chunk_index)
     p = parse_params(stream)
     C, classes, steps = p["C"], p["classes"], p["steps"]
     F = e.frames
@@ -96,23 +85,10 @@ def decode_segment(stream, chunk_index):
             raise FormatError("stream offset %d: bad key gap" % e.offset)
         keys.append(k + g + 1)
         b = bucket(g)
-    lim = 1 << 52
     qprev = [0] * C
     bprev = [0] * C
-    kv = []   # per key, C values
-    for _ in keys:
-        bl = 0
-        vals = [0.0] * C
-        for c in range(C):
-            r = decode_residual(rc, value[classes[c]][bprev[c]][bl])
-            rc.check()
-            Q = qprev[c] + r
-            if abs(r) > lim or abs(Q) > lim:
-                raise FormatError("stream offset %d: residual out of range" % e.offset)
-            vals[c] = float(Q) * steps[c]
-            qprev[c] = Q
-            bprev[c] = bl = bucket(r)
-        kv.append(vals)
+    kv = [decode_quantised_row(rc, value, classes, steps, qprev, bprev, e)
+          for _ in keys]   # per key, C values
     rows = [[0.0] * C for _ in range(F)]
     for ki, k in enumerate(keys):
         rows[k] = list(kv[ki])
@@ -124,7 +100,5 @@ def decode_segment(stream, chunk_index):
             a, bb = keys[ki], keys[ki + 1]
             for t in range(a + 1, bb):
                 rows[t][c] = pchip_eval(t, a, bb, ys[ki], ys[ki + 1], d[ki], d[ki + 1])
-    flat = [v for row in rows for v in row]
-    if crc32c_doubles(flat) != crc:
-        raise FormatError("stream offset %d: value checksum mismatch" % e.offset)
+    check_values(rows, crc, e)
     return rows

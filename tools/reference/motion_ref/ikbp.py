@@ -1,9 +1,12 @@
 """IKBP (codec 2), lossy modes: format.md section 10."""
+from types import SimpleNamespace
+
 from .container import ByteReader, FormatError, crc32c, crc32c_doubles
 from .range_coder import RangeDecoder
 from .residual import model_array, decode_residual, bucket
-from .kinematics import (make_skel, identity, p_plus_Av, norm, normalized,
-                         local_translation, sin, cos, sqrt, RAD, exp2_quarter)
+from .libm import sin, cos, sqrt
+from .numeric import exp2q
+from .kinematics import identity, p_plus_Av, norm, normalized, local_translation, RAD
 from .converted import (read_layout, rebuild, direction_angles, converted_to_rows)
 
 K_POS, K_EULER, K_PSI, K_TIP, K_CHAIN, K_FREE = 0, 1, 2, 3, 4, 5
@@ -23,22 +26,15 @@ class Track:
         self.var = -1           # chain track: its chain variable
 
 
-class Model:
-    pass
-
-
 def get_model(stream):
-    m = stream.cache.get("ikbp_model")
-    if m is not None:
-        return m
-    m = Model()
-    skel = make_skel(stream.skeleton)
-    m.skel = skel
+    return stream.cached("ikbp_model", _build_model)
+
+
+def _build_model(stream):
+    skel = stream.skeleton
     r = ByteReader(stream.params)
-    m.specs = read_layout(r, skel)
-    T = r.varint()
-    if T > r.left():
-        raise FormatError("ikbp params: exponent count")
+    m = SimpleNamespace(skel=skel, specs=read_layout(r, skel))
+    T = r.count("ikbp params: exponent count")
     exps = [r.i8() for _ in range(T)]
     if not stream.step > 0:
         raise FormatError("ikbp: step must be > 0")
@@ -137,10 +133,9 @@ def get_model(stream):
             unit = (step * RAD) * ref
         else:
             unit = step * RAD
-        t.step = unit * exp2_quarter(e)
+        t.step = unit * exp2q(e)
     m.tracks = tracks
     m.tip_tracks = [t for t in tracks if t.kind == K_TIP]
-    stream.cache["ikbp_model"] = m
     return m
 
 
@@ -207,9 +202,7 @@ def split_chunk(data):
         raise FormatError("ikbp chunk: too short")
     r = ByteReader(data, 4)
     checksum = int.from_bytes(data[0:4], "little")
-    T = r.varint()
-    if T > r.left():
-        raise FormatError("ikbp chunk: tip stream size")
+    T = r.count("ikbp chunk: tip stream size")
     tip_start = r.pos
     tip_end = tip_start + T
     r.pos = tip_end
@@ -220,7 +213,7 @@ def split_chunk(data):
 
 
 def _position_row(skel, positions_f):
-    row = [0.0] * skel.channel_count
+    row = [0.0] * skel.C
     for n, (ch, _, _) in enumerate(skel.position_channels):
         row[ch] = positions_f[n]
     return row

@@ -1,22 +1,26 @@
-"""Forward kinematics, format.md sections 0 (vector/matrix orders) and 8.
+"""Vectors, matrices and forward kinematics: format.md section 0 ("Vectors and matrices",
+the summation orders) and section 8. The one home of these operations in motion_ref.
 
-Matrices are lists of 3 rows (lists of 3 floats), acting on column vectors.
-Every summation follows the order format.md section 0 prescribes (Eigen's).
+Matrices are lists of 3 rows (lists of 3 floats), acting on column vectors; vectors are
+lists (or tuples) of 3 floats. Every summation follows the order format.md section 0
+prescribes (Eigen's). `skel` is a container.Skeleton, `row` a frame's full channel row,
+`rule` the header's position rule (0 replace, 1 add to the offset).
+
+API
+  PI, RAD, DEG, TWO_PI                          constants of format 0
+  dot(a, b), sq(a), norm(a), normalized(a), cross(a, b), unit(axis)
+  identity(), transpose(A)
+  mat_mul(A, B), mat_vec(A, v)                  A * B, A * v
+  matT_mat(A, B), matT_vec(A, v)                A^T * B, A^T * v
+  mat_mul_T(A, B)                               A * B^T
+  p_plus_Av(p, A, v)                            p + A * v
+  rot(axis, deg)                                Rot(axis, deg) of 8.1
+  euler_matrix(axes, degs)                      ((I * Rot(a0)) * Rot(a1)) * ... in the given order
+  local_rotation(skel, i, row), local_translation(skel, i, row, rule)     8.2
+  world_transforms(skel, row, rule) -> [(W, p)] per node                  8.3
+  node_position(skel, row, rule, node) -> [x, y, z]   world position, only its chain evaluated
 """
-import ctypes
-import ctypes.util
-import math
-
-_libm = ctypes.CDLL(ctypes.util.find_library("m") or "libm.so.6")
-_libm.hypot.restype = ctypes.c_double
-_libm.hypot.argtypes = [ctypes.c_double, ctypes.c_double]
-
-sin = math.sin          # CPython calls the C library's sin/cos/atan2 directly
-cos = math.cos
-atan2 = math.atan2
-sqrt = math.sqrt
-fabs = math.fabs
-hypot = _libm.hypot     # math.hypot is CPython's own algorithm: use glibc's
+from .libm import sin, cos, sqrt
 
 PI = float.fromhex("0x1.921fb54442d18p+1")
 RAD = PI / 180.0
@@ -24,26 +28,6 @@ DEG = 180.0 / PI
 TWO_PI = 2.0 * PI
 assert RAD == float.fromhex("0x1.1df46a2529d39p-6")
 assert DEG == float.fromhex("0x1.ca5dc1a63c1f8p+5")
-
-
-def c_round(x):
-    """C round(): nearest integer, halves away from zero, as a double."""
-    if not math.isfinite(x):
-        return x
-    t = float(math.trunc(x))
-    if fabs(x - t) >= 0.5:          # x - t is exact
-        t += 1.0 if x > 0 else -1.0
-    return math.copysign(t, x)
-
-
-_EXP2_QUARTER = (1.0, float.fromhex("0x1.306fe0a31b715p+0"),
-                 float.fromhex("0x1.6a09e667f3bcdp+0"),
-                 float.fromhex("0x1.ae89f995ad3adp+0"))
-
-
-def exp2_quarter(e):
-    """exp2(e / 4.0) for an integer e (format 0)."""
-    return math.ldexp(_EXP2_QUARTER[e % 4], e // 4)
 
 
 # ---------------------------------------------------------------- vectors
@@ -71,10 +55,6 @@ def cross(a, b):
     return [a[1] * b[2] - a[2] * b[1],
             a[2] * b[0] - a[0] * b[2],
             a[0] * b[1] - a[1] * b[0]]
-
-
-def vsub(a, b):
-    return [a[0] - b[0], a[1] - b[1], a[2] - b[2]]
 
 
 def unit(axis):
@@ -142,95 +122,20 @@ def rot(axis, deg):
     return [[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]]
 
 
-# ---------------------------------------------------------------- skeleton view
-class Node:
-    """Minimal node: parent (-1 for a root), is_end, offset [x,y,z], channels (ids)."""
-    __slots__ = ("name", "parent", "is_end", "offset", "channels", "first_channel",
-                 "children")
-
-    def __init__(self, name, parent, is_end, offset, channels):
-        self.name = name
-        self.parent = parent
-        self.is_end = bool(is_end)
-        self.offset = [float(offset[0]), float(offset[1]), float(offset[2])]
-        self.channels = list(channels)
-        self.first_channel = 0
-        self.children = []
-
-
-class Skel:
-    """Derived skeleton data of format 3."""
-
-    def __init__(self, nodes):
-        self.nodes = nodes
-        c = 0
-        for i, n in enumerate(nodes):
-            n.first_channel = c
-            c += len(n.channels)
-            n.children = []
-        for i, n in enumerate(nodes):
-            if n.parent >= 0:
-                nodes[n.parent].children.append(i)
-        self.channel_count = c
-        self.joints = [i for i, n in enumerate(nodes) if not n.is_end]
-        self.layout_index = {j: k for k, j in enumerate(self.joints)}
-        self.end_effectors = [i for i in self.joints
-                              if all(nodes[ch].is_end for ch in nodes[i].children)]
-        # position channels in channel order: (channel index, node, axis)
-        self.position_channels = []
-        for i, n in enumerate(nodes):
-            for k, ch in enumerate(n.channels):
-                if ch < 3:
-                    self.position_channels.append((n.first_channel + k, i, ch))
-
-    def chain_to(self, n):
-        out = []
-        while n >= 0:
-            out.append(n)
-            n = self.nodes[n].parent
-        out.reverse()
-        return out
-
-    def rotation_channels(self, i):
-        """[(channel index, axis)] of node i's rotation channels, channel order."""
-        n = self.nodes[i]
-        return [(n.first_channel + k, ch % 3) for k, ch in enumerate(n.channels) if ch >= 3]
-
-
-def make_skel(obj):
-    """Builds a Skel from part A's skeleton object (or a list of nodes)."""
-    if isinstance(obj, Skel):
-        return obj
-    nodes_in = getattr(obj, "nodes", obj)
-    nodes = []
-    for n in nodes_in:
-        def g(*names, default=None):
-            for nm in names:
-                if isinstance(n, dict) and nm in n:
-                    return n[nm]
-                if hasattr(n, nm):
-                    return getattr(n, nm)
-            return default
-        parent = g("parent", default=-1)
-        if parent is None:
-            parent = -1
-        nodes.append(Node(g("name", default=""), parent,
-                          g("is_end_site", "is_end", "end_site", default=False),
-                          g("offset"), g("channels", default=[])))
-    return Skel(nodes)
+def euler_matrix(axes, degs):
+    """Identity times Rot(axes[k], degs[k]) for k = 0, 1, ..., left to right."""
+    R = identity()
+    for axis, deg in zip(axes, degs):
+        R = mat_mul(R, rot(axis, deg))
+    return R
 
 
 # ---------------------------------------------------------------- 8.2 / 8.3
 def local_rotation(skel, i, row):
     n = skel.nodes[i]
-    R = identity()
-    if n.is_end:
-        return R
     fc = n.first_channel
-    for k, ch in enumerate(n.channels):
-        if ch >= 3:
-            R = mat_mul(R, rot(ch - 3, row[fc + k]))
-    return R
+    rc = [(ch - 3, row[fc + k]) for k, ch in enumerate(n.channels) if ch >= 3]
+    return euler_matrix([a for a, _ in rc], [v for _, v in rc])
 
 
 def local_translation(skel, i, row, rule):

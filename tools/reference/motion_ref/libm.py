@@ -1,8 +1,8 @@
 """The C library's math functions (format.md 0, "Functions").
 
-API: sin, cos, atan2, hypot, log2 (doubles -> double), the glibc implementations.
-math.sin/cos/atan2/log2 call libm directly for finite arguments; math.hypot does NOT,
-so hypot goes through ctypes.
+API: sin, cos, atan2, hypot, log2, sqrt, fabs (doubles -> double), the glibc results.
+math.sin/cos/atan2/log2 call libm directly for finite arguments (sqrt and fabs are exact
+in both); math.hypot does NOT, so hypot goes through ctypes.
 """
 import ctypes
 import ctypes.util
@@ -17,3 +17,5 @@ sin = math.sin
 cos = math.cos
 atan2 = math.atan2
 log2 = math.log2
+sqrt = math.sqrt
+fabs = math.fabs

@@ -5,6 +5,8 @@ API
   c_llround(x) -> int        C llround()
   exp2q(e) -> float          exp2(e / 4.0) for integer e in -127..127, correctly rounded (table of format 0)
   POW10[k]                   10.0 ** k as exact doubles, k = 0..22
+  wrap_near(x, near, period) -> float   x + period * round((near - x) / period): x moved by
+                                        whole periods next to near (degrees: 360, radians: 2 pi)
 """
 import math
 
@@ -34,3 +36,7 @@ def c_round(x):
 
 def exp2q(e):
     return math.ldexp(_Q[e % 4], e // 4)
+
+
+def wrap_near(x, near, period):
+    return x + period * c_round((near - x) / period)

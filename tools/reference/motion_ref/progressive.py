@@ -1,27 +1,25 @@
 """FKBC (codec 3) and DWT (codec 5), lossy: format.md section 11."""
 import math
+from types import SimpleNamespace
 
 from .container import ByteReader, FormatError, crc32c_doubles
 from .range_coder import RangeDecoder
 from .residual import model_array, decode_residual, bucket
-from .kinematics import make_skel, RAD, exp2_quarter
+from .numeric import exp2q
+from .kinematics import RAD
 from .converted import read_layout, converted_to_rows
 from .wavelet import Bands, inverse_level
 
 LIMIT = 1 << 50
 
 
-class Params:
-    pass
-
-
 def get_params(stream):
-    p = stream.cache.get("progressive_params")
-    if p is not None:
-        return p
-    p = Params()
-    skel = make_skel(stream.skeleton)
-    p.skel = skel
+    return stream.cached("progressive_params", _build_params)
+
+
+def _build_params(stream):
+    skel = stream.skeleton
+    p = SimpleNamespace(skel=skel)
     r = ByteReader(stream.params)
     p.B = r.varint()
     p.N0 = r.varint()
@@ -47,26 +45,20 @@ def get_params(stream):
     pos_ch = skel.position_channels
     if stream.codec == 3:
         p.specs = read_layout(r, skel)
-        T = r.varint()
-        if T > r.left():
-            raise FormatError("fkbc params: exponent count")
+        T = r.count("fkbc params: exponent count")
         exps = [r.i8() for _ in range(T)]
         p.flags = r.u8()
         p.shift = r.u8()
         if p.shift > 16:
             raise FormatError("fkbc params: ROI shift")
-        nroi = r.varint()
-        if nroi > r.left():
-            raise FormatError("fkbc params: ROI node count")
+        nroi = r.count("fkbc params: ROI node count")
         p.roi_nodes = []
         for _ in range(nroi):
             v = r.varint()
             if v >= len(skel.nodes):
                 raise FormatError("fkbc params: ROI node")
             p.roi_nodes.append(v)
-        nr = r.varint()
-        if nr > r.left():
-            raise FormatError("fkbc params: ROI range count")
+        nr = r.count("fkbc params: ROI range count")
         p.ranges = []
         for _ in range(nr):
             a = r.varint()
@@ -102,9 +94,9 @@ def get_params(stream):
         p.steps = []
         for cls, e in zip(p.tracks, exps):
             if cls <= 1:
-                p.steps.append(step * exp2_quarter(e))
+                p.steps.append(step * exp2q(e))
             else:
-                p.steps.append((step * RAD) * exp2_quarter(e))
+                p.steps.append((step * RAD) * exp2q(e))
         roi = set()
         for rn in p.roi_nodes:
             for k in skel.chain_to(rn):
@@ -114,7 +106,7 @@ def get_params(stream):
         p.roi_tracks = roi
     else:
         C = r.varint()
-        if C != skel.channel_count:
+        if C != skel.C:
             raise FormatError("dwt params: channel count")
         exps = [r.i8() for _ in range(C)]
         if r.left():
@@ -123,11 +115,10 @@ def get_params(stream):
         for n in skel.nodes:
             ids.extend(n.channels)
         p.tracks = [0 if ch < 3 else 1 for ch in ids]
-        p.steps = [step * exp2_quarter(e) for e in exps]
+        p.steps = [step * exp2q(e) for e in exps]
         p.shift = 0
         p.ranges = []
         p.roi_tracks = set()
-    stream.cache["progressive_params"] = p
     return p
 
 
