@@ -36,6 +36,7 @@ add_library(motion_codec STATIC
   src/codecs/codec_api.cc
   src/codecs/stream_decode.cc
   src/codecs/info_json.cc
+  src/transcode/transcode.cc
 )
 target_include_directories(motion_codec PUBLIC include PRIVATE src)
 target_link_libraries(motion_codec PUBLIC Eigen3::Eigen PRIVATE PkgConfig::ZSTD motion_warnings)

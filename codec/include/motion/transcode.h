@@ -1,0 +1,26 @@
+// Turning a stream into another stream of part of it, for readers that hand
+// out streams (the motion_library table's `clip` column).
+//
+//   motion::StatusOr<std::vector<std::uint8_t>> part = motion::encode_part(stream.data(), stream.size(), 1, 100, 199);
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <vector>
+
+#include "motion/status.h"
+
+namespace motion {
+
+// A stream of the frames f = k x 2^level of [from, to] (0-based, inclusive),
+// as decode_stream_level gives them, with the source's codec and segment
+// length; lossless sources stay lossless, the others are coded at the
+// source's step (IKBP at its lambda). When [from, to] is the whole clip: the
+// source's own bytes at level 0, preview_stream at other levels. `stream`
+// needs the header and the chunks needed_chunks(info, level, from, to) only.
+// Fails as read_stream_info, decode_stream_level (range, level), preview_stream
+// and encode_clip do.
+StatusOr<std::vector<std::uint8_t>> encode_part(const std::uint8_t* stream, std::size_t size, int level, int from,
+                                                int to);
+
+}  // namespace motion
