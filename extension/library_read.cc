@@ -12,6 +12,7 @@
 #include "library_vtab.h"
 #include "motion/bvh.h"
 #include "motion/json_writer.h"
+#include "motion/transcode.h"
 
 namespace motion::sql::library {
 namespace {
@@ -169,64 +170,36 @@ int x_rowid(sqlite3_vtab_cursor* cur, sqlite3_int64* rowid) {
   return SQLITE_OK;
 }
 
-// The options that re-encode a decoded part of a stream as its own stream:
-// lossless streams losslessly, others at the stream's step.
-EncodeOptions reencode_options(const StreamInfo& info) {
-  EncodeOptions o;
-  o.codec = info.codec;
-  o.mode = info.mode == CodingMode::kLossless ? CodingMode::kLossless : CodingMode::kStep;
-  o.step = info.step;
-  o.segment = info.segment_frames;
-  if (info.codec == CodecId::kIkbp) o.lambda = info.lambda;
-  return o;
-}
-
 // The frames [from, to] the cursor asks for, defaulting to the whole clip.
 std::pair<int, int> frame_range(const LibraryCursor* c, const StreamInfo& info) {
   return {c->from.value_or(0), c->to.value_or(info.frames - 1)};
 }
 
-// The header and the chunks a decode at `level` of [from, to] needs.
-StatusOr<PartialStream> read_for(LibraryCursor* c, int level, bool whole_range) {
+// The header and the chunks a decode at the cursor's level of its frames needs.
+StatusOr<PartialStream> read_for(LibraryCursor* c) {
   ClipStore& store = c->table()->store;
   const std::string what = c->what();
   MOTION_ASSIGN_OR_RETURN(PartialStream s, store.read_header(c->clip_id(), what));
-  auto [from, to] = frame_range(c, s.info);
-  if (whole_range) {
-    from = 0;
-    to = s.info.frames - 1;
-  }
-  MOTION_RETURN_IF_ERROR(store.read_chunks(c->clip_id(), needed_chunks(s.info, level, from, to), &s, what));
+  const auto [from, to] = frame_range(c, s.info);
+  MOTION_RETURN_IF_ERROR(store.read_chunks(c->clip_id(), needed_chunks(s.info, c->level, from, to), &s, what));
   return s;
 }
 
 Status at_clip(const LibraryCursor* c, const Status& s) { return Status(s.code(), c->what() + ": " + s.message()); }
 
-// `clip`: the stream of the asked frames and level; the stored stream itself when that is all of it.
+// `clip`: the stream of the asked frames and level (encode_part: the stored
+// stream itself when that is all of it).
 Status column_clip(LibraryCursor* c, sqlite3_context* ctx) {
-  MOTION_ASSIGN_OR_RETURN(PartialStream s, read_for(c, c->level, false));
+  MOTION_ASSIGN_OR_RETURN(PartialStream s, read_for(c));
   const auto [from, to] = frame_range(c, s.info);
-  const bool whole = from == 0 && to == s.info.frames - 1;
-  if (whole && c->level == 0) {
-    result_blob(ctx, s.bytes);
-    return Status();
-  }
-  if (whole) {
-    StatusOr<std::vector<std::uint8_t>> p = preview_stream(s.bytes.data(), s.bytes.size(), c->level);
-    if (!p.ok()) return at_clip(c, p.status());
-    result_blob(ctx, *p);
-    return Status();
-  }
-  StatusOr<Clip> part = decode_stream_level(s.bytes.data(), s.bytes.size(), c->level, from, to);
-  if (!part.ok()) return at_clip(c, part.status());
-  StatusOr<std::vector<std::uint8_t>> p = encode_clip(*part, reencode_options(s.info));
+  StatusOr<std::vector<std::uint8_t>> p = encode_part(s.bytes.data(), s.bytes.size(), c->level, from, to);
   if (!p.ok()) return at_clip(c, p.status());
   result_blob(ctx, *p);
   return Status();
 }
 
 Status column_bvh(LibraryCursor* c, sqlite3_context* ctx) {
-  MOTION_ASSIGN_OR_RETURN(PartialStream s, read_for(c, c->level, false));
+  MOTION_ASSIGN_OR_RETURN(PartialStream s, read_for(c));
   const auto [from, to] = frame_range(c, s.info);
   StatusOr<Clip> part = decode_stream_level(s.bytes.data(), s.bytes.size(), c->level, from, to);
   if (!part.ok()) return at_clip(c, part.status());
