@@ -39,9 +39,10 @@ StatusOr<NewStream> stream_from_value(const LibraryTable* t, sqlite3_value* v, c
   const auto* data =
       static_cast<const std::uint8_t*>(type == SQLITE_BLOB ? sqlite3_value_blob(v) : sqlite3_value_text(v));
   const std::size_t size = static_cast<std::size_t>(sqlite3_value_bytes(v));
+  const bool is_stream = type == SQLITE_BLOB && size >= 4 && std::memcmp(data, kStreamMagic, 4) == 0;
   NewStream out;
   out.hash = ::motion::library::content_hash_sql(data, size);
-  if (type == SQLITE_BLOB && size >= 4 && std::memcmp(data, kStreamMagic, 4) == 0) {
+  if (is_stream) {
     out.bytes.assign(data, data + size);
   } else {
     StatusOr<Clip> clip = parse_bvh(std::string_view(reinterpret_cast<const char*>(data), size), what);
@@ -56,7 +57,7 @@ StatusOr<NewStream> stream_from_value(const LibraryTable* t, sqlite3_value* v, c
     return Status(ErrorCode::kTruncated, what + ": the stream is " + std::to_string(out.bytes.size()) +
                                              " bytes, its header declares " + std::to_string(info->bytes));
   }
-  if (type == SQLITE_BLOB && std::memcmp(data, kStreamMagic, 4) == 0) {
+  if (is_stream) {
     StatusOr<Clip> check = decode_stream(out.bytes.data(), out.bytes.size());
     if (!check.ok()) return Status(check.status().code(), what + ": " + check.status().message());
   }
@@ -112,6 +113,14 @@ Status check_computed_columns(LibraryTable* t, sqlite3_value** cols) {
   return Status();
 }
 
+// A rowid a clip may take: its chunk rows' keys hold it in 32 bits (library_schema.h).
+Status check_rowid(sqlite3_int64 id) {
+  if (id < 1 || id > kMaxClipId) {
+    return Status(ErrorCode::kLimit, "rowid " + std::to_string(id) + " is outside 1.." + std::to_string(kMaxClipId));
+  }
+  return Status();
+}
+
 Status insert_clip(LibraryTable* t, sqlite3_value* rowid, sqlite3_value** cols, sqlite3_int64* out_rowid) {
   if (sqlite3_value_type(cols[0]) == SQLITE_NULL) return Status(ErrorCode::kInvalidArgument, "a clip needs a name");
   const std::string name = value_text(cols[0]);
@@ -121,13 +130,7 @@ Status insert_clip(LibraryTable* t, sqlite3_value* rowid, sqlite3_value** cols, 
     return Status(ErrorCode::kInvalidArgument, "clip '" + name +
                                                    "': motion is NULL; give BVH text or a motion stream BLOB");
   }
-  if (sqlite3_value_type(rowid) != SQLITE_NULL) {
-    const sqlite3_int64 id = sqlite3_value_int64(rowid);
-    if (id < 1 || id > kMaxClipId) {
-      return Status(ErrorCode::kLimit, "rowid " + std::to_string(id) + " is outside 1.." +
-                                           std::to_string(kMaxClipId));
-    }
-  }
+  if (sqlite3_value_type(rowid) != SQLITE_NULL) MOTION_RETURN_IF_ERROR(check_rowid(sqlite3_value_int64(rowid)));
   MOTION_ASSIGN_OR_RETURN(NewStream n, stream_from_value(t, motion, "clip '" + name + "'"));
   sqlite3_value* given_hash = cols[t->hidden_index(Hidden::kHash)];
   const std::int64_t hash = sqlite3_value_type(given_hash) == SQLITE_NULL ? n.hash : sqlite3_value_int64(given_hash);
@@ -181,10 +184,7 @@ Status update_clip(LibraryTable* t, sqlite3_int64 old_id, sqlite3_value* new_row
   if (sqlite3_value_type(cols[0]) == SQLITE_NULL) return Status(ErrorCode::kInvalidArgument, "a clip needs a name");
   const std::string name = value_text(cols[0]);
   const sqlite3_int64 new_id = sqlite3_value_int64(new_rowid);
-  if (new_id < 1 || new_id > kMaxClipId) {
-    return Status(ErrorCode::kLimit, "rowid " + std::to_string(new_id) + " is outside 1.." +
-                                         std::to_string(kMaxClipId));
-  }
+  MOTION_RETURN_IF_ERROR(check_rowid(new_id));
   MOTION_ASSIGN_OR_RETURN(const std::int64_t old_hash, check_read_only(t, old_id, cols));
   sqlite3_value* motion = cols[t->hidden_index(Hidden::kMotion)];
   std::optional<NewStream> n;
