@@ -44,6 +44,7 @@ add_library(motion_codec_base STATIC
   src/codecs/dwt/dwt_model.cc
   src/codecs/ibkf/ibkf_model.cc
   src/codecs/info_json.cc
+  src/transcode/transcode.cc
 )
 target_include_directories(motion_codec_base PUBLIC include PRIVATE src)
 target_link_libraries(motion_codec_base PUBLIC Eigen3::Eigen PRIVATE PkgConfig::ZSTD motion_warnings)
