@@ -44,7 +44,6 @@ add_library(motion_codec_base STATIC
   src/codecs/dwt/dwt_model.cc
   src/codecs/ibkf/ibkf_model.cc
   src/codecs/info_json.cc
-  src/transcode/transcode.cc
 )
 target_include_directories(motion_codec_base PUBLIC include PRIVATE src)
 target_link_libraries(motion_codec_base PUBLIC Eigen3::Eigen PRIVATE PkgConfig::ZSTD motion_warnings)
@@ -80,6 +79,7 @@ add_library(motion_codec STATIC
   src/api/codec_table.cc
   src/api/encode_clip.cc
   src/api/decode_stream.cc
+  src/transcode/transcode.cc
 )
 target_include_directories(motion_codec PUBLIC include PRIVATE src)
 target_compile_definitions(motion_codec PRIVATE MOTION_ENCODER_SIDE)

@@ -2,6 +2,7 @@
 #include <algorithm>
 
 #include "api/codec_table.h"
+#include "transcode/reencode.h"
 #include "motion/codec.h"
 #include "motion/kinematics.h"
 #include "stream/stream_header.h"
@@ -320,13 +321,7 @@ StatusOr<std::vector<std::uint8_t>> preview_stream(const std::uint8_t* data, std
     return codecs::progressive_preview(h, data, size, level);
   }
   MOTION_ASSIGN_OR_RETURN(Clip clip, decode_stream_level(data, size, level, 0, static_cast<int>(h.frames) - 1));
-  EncodeOptions o;
-  o.codec = h.codec;
-  o.mode = h.mode == CodingMode::kLossless ? CodingMode::kLossless : CodingMode::kStep;
-  o.step = h.step;
-  o.segment = static_cast<int>(h.segment_frames);
-  if (codecs::find_codec(h.codec)->lambda) o.lambda = h.lambda;
-  return encode_clip(clip, o);
+  return encode_clip(clip, codecs::reencode_options(h.codec, h.mode, h.step, static_cast<int>(h.segment_frames), h.lambda));
 }
 
 StatusOr<std::vector<Eigen::Vector3d>> decode_trajectory(const std::uint8_t* data, std::size_t size, int node, int from,

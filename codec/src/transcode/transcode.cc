@@ -1,23 +1,10 @@
 #include "motion/transcode.h"
 
 #include "motion/codec.h"
+#include "transcode/reencode.h"
+#include "api/codec_table.h"
 
 namespace motion {
-namespace {
-
-// The options that encode a decoded part of a stream as a stream of its own:
-// lossless streams losslessly, others at the stream's step.
-EncodeOptions reencode_options(const StreamInfo& info) {
-  EncodeOptions o;
-  o.codec = info.codec;
-  o.mode = info.mode == CodingMode::kLossless ? CodingMode::kLossless : CodingMode::kStep;
-  o.step = info.step;
-  o.segment = info.segment_frames;
-  if (info.codec == CodecId::kIkbp) o.lambda = info.lambda;
-  return o;
-}
-
-}  // namespace
 
 StatusOr<std::vector<std::uint8_t>> encode_part(const std::uint8_t* stream, std::size_t size, int level, int from,
                                                 int to) {
@@ -27,7 +14,21 @@ StatusOr<std::vector<std::uint8_t>> encode_part(const std::uint8_t* stream, std:
     return preview_stream(stream, size, level);
   }
   MOTION_ASSIGN_OR_RETURN(const Clip part, decode_stream_level(stream, size, level, from, to));
-  return encode_clip(part, reencode_options(info));
+  return encode_clip(part, codecs::reencode_options(info.codec, info.mode, info.step, info.segment_frames, info.lambda));
 }
 
 }  // namespace motion
+
+namespace motion::codecs {
+
+EncodeOptions reencode_options(CodecId codec, CodingMode mode, double step, int segment, double lambda) {
+  EncodeOptions o;
+  o.codec = codec;
+  o.mode = mode == CodingMode::kLossless ? CodingMode::kLossless : CodingMode::kStep;
+  o.step = step;
+  o.segment = segment;
+  if (find_codec(codec)->lambda) o.lambda = lambda;
+  return o;
+}
+
+}  // namespace motion::codecs
