@@ -2,7 +2,6 @@
 add_library(motion_codec STATIC
   src/core/status.cc
   src/core/version.cc
-  src/core/json_writer.cc
   src/bvh/bvh_reader.cc
   src/bvh/bvh_writer.cc
   src/bvh/position_rule.cc
@@ -35,7 +34,6 @@ add_library(motion_codec STATIC
   src/codecs/ibkf.cc
   src/codecs/codec_api.cc
   src/codecs/stream_decode.cc
-  src/codecs/info_json.cc
 )
 target_include_directories(motion_codec PUBLIC include PRIVATE src)
 target_link_libraries(motion_codec PUBLIC Eigen3::Eigen PRIVATE PkgConfig::ZSTD motion_warnings)

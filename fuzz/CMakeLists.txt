@@ -15,7 +15,8 @@ file(GLOB MOTION_FUZZ_EXTENSION_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/
 add_library(motion_extension_core STATIC ${MOTION_FUZZ_EXTENSION_SOURCES})
 target_compile_definitions(motion_extension_core PUBLIC SQLITE_CORE)
 target_include_directories(motion_extension_core PUBLIC ${SQLITE3_INCLUDE_DIRS} ${PROJECT_SOURCE_DIR}/extension)
-target_link_libraries(motion_extension_core PUBLIC motion_codec PkgConfig::SQLITE3 PRIVATE motion_warnings)
+target_link_libraries(motion_extension_core PUBLIC motion_codec motion_report PkgConfig::SQLITE3
+                      PRIVATE motion_warnings)
 
 # One program per target: fuzz_<name>.cc. Per target: libFuzzer flags for
 # every run (ctest and scripts/fuzz): input size, per-input timeout, dictionary.
@@ -38,7 +39,7 @@ set_tests_properties(fuzz_seeds PROPERTIES LABELS fuzz FIXTURES_SETUP fuzz_seeds
 foreach(t ${MOTION_FUZZ_TARGETS})
   add_executable(fuzz_${t} fuzz_${t}.cc)
   target_include_directories(fuzz_${t} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/codec/src)
-  target_link_libraries(fuzz_${t} PRIVATE motion_codec motion_warnings)
+  target_link_libraries(fuzz_${t} PRIVATE motion_codec motion_report motion_warnings)
   target_link_options(fuzz_${t} PRIVATE -fsanitize=fuzzer)
   add_dependencies(motion_fuzzers fuzz_${t})
   # 30 s by default (CI); MOTION_FUZZ_SECONDS overrides it (scripts/fuzz).

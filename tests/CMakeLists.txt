@@ -8,13 +8,14 @@ foreach(src ${MOTION_TEST_SOURCES})
   add_executable(${name} ${src})
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/codec/src)
   target_compile_definitions(${name} PRIVATE MOTION_CORPUS_DIR="${MOTION_CORPUS_DIR}" MOTION_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-  target_link_libraries(${name} PRIVATE motion_codec motion_warnings GTest::gtest_main Threads::Threads)
+  target_link_libraries(${name} PRIVATE motion_codec motion_report motion_warnings GTest::gtest_main Threads::Threads)
   set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit)
 endforeach()
 
 # Every public header compiles alone.
-file(GLOB MOTION_PUBLIC_HEADERS CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/codec/include/motion/*.h)
+file(GLOB MOTION_PUBLIC_HEADERS CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/codec/include/motion/*.h
+     ${PROJECT_SOURCE_DIR}/report/include/motion/*.h)
 set(header_sources)
 foreach(h ${MOTION_PUBLIC_HEADERS})
   get_filename_component(hn ${h} NAME_WE)
@@ -23,7 +24,7 @@ foreach(h ${MOTION_PUBLIC_HEADERS})
   list(APPEND header_sources ${out})
 endforeach()
 add_library(motion_headers_alone OBJECT ${header_sources})
-target_link_libraries(motion_headers_alone PRIVATE motion_codec motion_warnings)
+target_link_libraries(motion_headers_alone PRIVATE motion_codec motion_report motion_warnings)
 
 # Command-line tests: stdout, stderr and exit codes (tests/cli/).
 add_test(NAME cli COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/cli/run_cli_tests.py

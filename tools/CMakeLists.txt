@@ -23,7 +23,7 @@ add_executable(motion
   motion/library_counting_vfs.cc
   motion/bench_library.cc
 )
-target_link_libraries(motion PRIVATE motion_codec motion_warnings Threads::Threads PkgConfig::SQLITE3)
+target_link_libraries(motion PRIVATE motion_codec motion_report motion_warnings Threads::Threads PkgConfig::SQLITE3)
 # extension/shared/: what the CLI shares with the extension (the content hash).
 target_include_directories(motion PRIVATE ${PROJECT_SOURCE_DIR}/extension)
 # import and export load build/lib/motion.so.
