@@ -2,6 +2,7 @@
 add_library(motion_codec STATIC
   src/core/status.cc
   src/core/version.cc
+  src/options/encode_option_table.cc
   src/bvh/bvh_reader.cc
   src/bvh/bvh_writer.cc
   src/bvh/position_rule.cc

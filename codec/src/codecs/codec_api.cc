@@ -11,6 +11,7 @@
 #include "entropy/symbol_entropy.h"
 #include "stream/stream_header.h"
 #include "motion/codec.h"
+#include "motion/encode_option_table.h"
 #include "motion/kinematics.h"
 #include "motion/metrics.h"
 
@@ -52,32 +53,12 @@ StatusOr<Trial> encode_once(const Clip& clip, const stream::StreamHeader& header
   return t;
 }
 
+// Option errors name options as EncodeOptions fields and JSON keys do ("levels"),
+// motion/encode_option_table.h; callers with other names check first.
 Status check_options(const Clip& clip, const EncodeOptions& o) {
   if (clip.frames < 1) return Status(ErrorCode::kInvalidArgument, "the clip has no frames");
-  if (o.mode == CodingMode::kStep && !(o.step > 0 && std::isfinite(o.step))) {
-    return Status(ErrorCode::kInvalidArgument, "--step must be a positive number");
-  }
-  if (o.mode == CodingMode::kMaxError && !(o.max_error >= 0 && std::isfinite(o.max_error))) {
-    return Status(ErrorCode::kInvalidArgument, "--max-error must be a positive number");
-  }
-  if (!std::isfinite(o.shell)) return Status(ErrorCode::kInvalidArgument, "--shell must be a number");
-  if (!std::isfinite(o.lambda)) return Status(ErrorCode::kInvalidArgument, "--lambda must be a number");
-  if (o.segment < 0 || o.segment > static_cast<int>(stream::kMaxFrames)) {
-    return Status(ErrorCode::kInvalidArgument, "--segment must be a positive frame count");
-  }
-  const bool wavelet = o.codec == CodecId::kFkbc || o.codec == CodecId::kDwt;
-  if (o.levels > 8 || (o.levels >= 0 && !wavelet)) {
-    return Status(ErrorCode::kInvalidArgument, wavelet ? "--levels must be 0..8" : "--levels applies to the fkbc and dwt codecs");
-  }
-  if ((!o.roi_joints.empty() || !o.roi_frames.empty()) && o.codec != CodecId::kFkbc) {
-    return Status(ErrorCode::kInvalidArgument, "--roi-joints and --roi-frames apply to the fkbc codec");
-  }
-  for (const auto& [a, b] : o.roi_frames) {
-    if (a < 0 || b < a || b >= clip.frames) {
-      return Status(ErrorCode::kInvalidArgument, "ROI frames " + std::to_string(a) + "-" + std::to_string(b) +
-                                                     " are not a range within the clip's frames 0.." +
-                                                     std::to_string(clip.frames - 1));
-    }
+  if (std::optional<OptionError> e = check_encode_options(o, &clip)) {
+    return Status(ErrorCode::kInvalidArgument, e->render(OptionSyntax::kJson));
   }
   return Status();
 }
