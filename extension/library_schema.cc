@@ -5,7 +5,7 @@
 #include <set>
 #include <utility>
 
-#include "encode_options.h"
+#include "motion/encode_options_json.h"
 
 namespace motion::sql::library {
 namespace {
@@ -96,7 +96,7 @@ Status apply_option(const std::string& arg, const std::string& key, std::string 
     }
     value = unquoted;
   }
-  StatusOr<EncodeOptions> o = parse_encode_options(value);
+  StatusOr<EncodeOptions> o = parse_encode_options_json(value);
   if (!o.ok()) return bad_argument(arg, o.status().message());
   spec->options = std::move(o).value();
   return Status();

@@ -26,7 +26,7 @@ struct TableSpec {
 
 // Parses the module arguments (argv[3..] of xCreate/xConnect): column
 // definitions "name TYPE", and options='<JSON>' (the encode options of
-// motion_encode, encode_options.h). Fails with kInvalidArgument naming the argument.
+// motion_encode, motion/encode_options_json.h). Fails with kInvalidArgument naming the argument.
 StatusOr<TableSpec> parse_table_arguments(const std::vector<std::string>& args);
 
 // The columns after `name` and the user columns, in this order (all HIDDEN).

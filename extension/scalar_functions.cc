@@ -10,11 +10,12 @@
 // after checking it against SQLITE_LIMIT_LENGTH. A NULL motion or BVH argument
 // gives NULL; a NULL optional argument means "omitted". Every function is
 // deterministic and innocuous.
+#include <optional>
 #include <string>
 
-#include "encode_options.h"
 #include "motion/bvh.h"
 #include "motion/codec.h"
+#include "motion/encode_options_json.h"
 #include "motion/info_json.h"
 #include "sql_support.h"
 
@@ -31,12 +32,15 @@ void motion_encode_func(sqlite3_context* ctx, int argc, sqlite3_value** argv) {
     if (argc > 1 && !is_null(argv[1])) {
       StatusOr<Bytes> json = text_arg(argv[1], "motion_encode: options");
       if (!json.ok()) return result_status(ctx, json.status());
-      StatusOr<EncodeOptions> parsed = parse_encode_options(as_text(*json));
+      StatusOr<EncodeOptions> parsed = parse_encode_options_json(as_text(*json));
       if (!parsed.ok()) return result_status(ctx, parsed.status());
       options = *parsed;
     }
     StatusOr<Clip> clip = parse_bvh(as_text(*bvh), "bvh");
     if (!clip.ok()) return result_status(ctx, clip.status());
+    if (std::optional<OptionError> e = check_encode_options(options, &*clip)) {
+      return result_status(ctx, options_json_error(*e));
+    }
     StatusOr<std::vector<std::uint8_t>> stream = encode_clip(*clip, options);
     if (!stream.ok()) return result_status(ctx, stream.status());
     result_blob(ctx, *stream);

@@ -50,6 +50,10 @@ SELECT motion_encode(bvh, '{"roi_frames":[[5,1]]}') FROM clip WHERE name = 'tiny
 SELECT motion_encode(bvh, '{"roi_joints":"Head"}') FROM clip WHERE name = 'tiny';
 SELECT motion_encode(bvh, '{"codec":"spblf"') FROM clip WHERE name = 'tiny';
 SELECT motion_encode(bvh, '{"codec":"sp\u0062lf","lossless":true} x') FROM clip WHERE name = 'tiny';
+-- option errors name the key as the JSON does ("levels", never the command line's --levels)
+SELECT motion_encode(bvh, '{"codec":"fkbc","levels":9}') FROM clip WHERE name = 'tiny';
+SELECT motion_encode(bvh, '{"levels":3}') FROM clip WHERE name = 'tiny';
+SELECT motion_encode(bvh, '{"codec":"fkbc","roi_joints":["Nope"]}') FROM clip WHERE name = 'tiny';
 .print SQLITE_LIMIT_LENGTH: SQLITE_TOOBIG rather than a larger value
 .limit length 900
 SELECT length(motion_decode(m)) FROM tiny;
