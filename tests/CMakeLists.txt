@@ -43,9 +43,10 @@ foreach(src ${MOTION_LIBRARY_TESTS})
   get_filename_component(name ${src} NAME_WE)
   target_sources(${name} PRIVATE ${PROJECT_SOURCE_DIR}/tools/motion/library_counting_vfs.cc)
   target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/tools/motion ${PROJECT_SOURCE_DIR}/extension)
-  target_compile_definitions(${name} PRIVATE MOTION_EXTENSION_PATH="$<TARGET_FILE:motion_extension>")
+  target_compile_definitions(${name} PRIVATE MOTION_EXTENSION_PATH="$<TARGET_FILE:motion_extension>"
+                                             MOTION_CLI_PATH="$<TARGET_FILE:motion>")
   target_link_libraries(${name} PRIVATE PkgConfig::SQLITE3)
-  add_dependencies(${name} motion_extension)
+  add_dependencies(${name} motion_extension motion)
 endforeach()
 add_test(NAME cli_library COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/cli/library_cli_tests.py
          $<TARGET_FILE:motion> ${MOTION_CORPUS_DIR})

@@ -148,7 +148,7 @@ def codec_cases(tmp):
     rep = json.loads(p.stdout) if p.returncode == 0 else {}
     check(rep.get("max_position_error", 1) <= 0.05 and rep.get("max_shell_error", 1) <= 0.05, f"max-error: {rep} {p.stderr}")
     p = run("encode", walk, os.path.join(tmp, "e.mot"), "--codec", "nosuch")
-    check(p.returncode == 1 and "unknown codec" in p.stderr, "unknown codec: " + p.stderr)
+    check(p.returncode == 1 and "--codec must be one of" in p.stderr, "unknown codec: " + p.stderr)
     p = run("encode", walk, os.path.join(tmp, "e.mot"), "--lossless", "--step", "1")
     check(p.returncode == 1, "two modes accepted")
     data = bytearray(open(mot, "rb").read())

@@ -133,20 +133,74 @@ bool parse_number_list(const Args& args, const std::string& name, const std::str
   return true;
 }
 
-Status parse_coding_options(const Args& args, EncodeOptions* o) {
-  std::string error;
-  if (args.has("--codec") && !parse_codec_name(args.get("--codec"), &o->codec)) {
-    return Status(ErrorCode::kInvalidArgument, "unknown codec '" + args.get("--codec") + "'");
+Status flag_error(const OptionError& error) {
+  return Status(ErrorCode::kInvalidArgument, error.render(OptionSyntax::kCommandLine));
+}
+
+Status parse_encode_options(const Args& args, EncodeOptions* o) {
+  EncodeOptionSetter setter(*o);
+  for (const EncodeOption& option : encode_option_table()) {
+    if (!args.has(option.flag)) continue;
+    const std::optional<OptionError> e = option.kind == OptionKind::kSwitch
+                                             ? setter.set(option, option.flag_sets)
+                                             : setter.set_text(option, args.get(option.flag));
+    if (e) return flag_error(*e);
   }
-  const int modes = (args.has("--lossless") ? 1 : 0) + (args.has("--max-error") ? 1 : 0) + (args.has("--step") ? 1 : 0);
-  if (modes > 1) return Status(ErrorCode::kInvalidArgument, "give at most one of --lossless, --max-error, --step");
-  o->mode = args.has("--lossless") ? CodingMode::kLossless : args.has("--step") ? CodingMode::kStep : CodingMode::kMaxError;
-  if ((args.has("--step") && !parse_number_option(args, "--step", &o->step, &error)) ||
-      (args.has("--max-error") && !parse_number_option(args, "--max-error", &o->max_error, &error)) ||
-      !parse_frame_option(args, "--segment", o->segment, &o->segment, &error)) {
-    return Status(ErrorCode::kInvalidArgument, error);
-  }
+  if (std::optional<OptionError> e = setter.finish()) return flag_error(*e);
+  *o = setter.options();
   return Status();
+}
+
+namespace {
+
+std::set<std::string> with_encode_flags(std::set<std::string> more, bool switches) {
+  for (const EncodeOption& o : encode_option_table()) {
+    if ((o.kind == OptionKind::kSwitch) == switches) more.insert(o.flag);
+  }
+  return more;
+}
+
+// "--max-error E", "--lossless", "--codec ikbp|fkbc|..."
+std::string flag_with_value(const EncodeOption& o) {
+  if (o.kind == OptionKind::kSwitch) return o.flag;
+  if (o.kind != OptionKind::kCodec) return std::string(o.flag) + " " + o.metavar;
+  std::string names = option_values_text(o, OptionSyntax::kCommandLine);  // "one of a, b, c"
+  names = names.substr(names.find(" of ") + 4);
+  for (std::size_t at; (at = names.find(", ")) != std::string::npos;) names.replace(at, 2, "|");
+  return std::string(o.flag) + " " + names;
+}
+
+}  // namespace
+
+std::set<std::string> with_encode_value_flags(std::set<std::string> more) { return with_encode_flags(more, false); }
+std::set<std::string> with_encode_switch_flags(std::set<std::string> more) { return with_encode_flags(more, true); }
+
+std::string encode_options_usage() {
+  std::string out;
+  bool in_modes = false;
+  for (const EncodeOption& o : encode_option_table()) {
+    if (o.coding_mode && in_modes) {
+      out += " | " + flag_with_value(o);
+      continue;
+    }
+    if (in_modes) out += "]";
+    out += (out.empty() ? "[" : " [") + flag_with_value(o);
+    in_modes = o.coding_mode;
+    if (!in_modes) out += "]";
+  }
+  return in_modes ? out + "]" : out;
+}
+
+std::string encode_options_help() {
+  std::string out;
+  for (const EncodeOption& o : encode_option_table()) {
+    out += "  " + flag_with_value(o) + "\n      " + o.help;
+    if (o.kind != OptionKind::kSwitch && o.kind != OptionKind::kCodec) {
+      out += "; " + option_values_text(o, OptionSyntax::kCommandLine);
+    }
+    out += ". Default: " + std::string(o.default_value) + ".\n";
+  }
+  return out;
 }
 
 Status parse_range(const Args& args, int frames, int* from, int* to) {

@@ -9,6 +9,7 @@
 
 #include "motion/bvh.h"
 #include "motion/codec.h"
+#include "motion/encode_option_table.h"
 #include "motion/status.h"
 
 namespace motion::cli {
@@ -30,12 +31,13 @@ struct Args {
 // A command's usage line, e.g. "motion info FILE [--position-rule replace|add]".
 struct Command {
   const char* name;
-  const char* usage;
+  std::string usage;
   std::set<std::string> value_options;  // options that take a value
   std::set<std::string> flag_options;   // options that take none
   std::size_t min_positional;
   std::size_t max_positional;
   int (*run)(const Args&);
+  bool encode_options = false;  // takes the encode options (--help lists them)
 };
 
 // Parses argv[first..] for `cmd`; on a usage error prints it and returns false.
@@ -61,10 +63,19 @@ bool parse_number_option(const Args& args, const std::string& name, double* out,
 bool parse_number_list(const Args& args, const std::string& name, const std::string& fallback, std::vector<double>* out,
                        std::string* error);
 
-// --codec, at most one of --lossless / --max-error E / --step S (default:
-// max-error at the default bound) and --segment N into `o`; kInvalidArgument
-// naming the option when one is malformed.
-Status parse_coding_options(const Args& args, EncodeOptions* o);
+// The encode options (motion/encode_option_table.h) as flags: each one `args`
+// gives is set into `o`, then they are checked together; kInvalidArgument
+// naming the flag ("--levels must be an integer 0..8, not 9").
+Status parse_encode_options(const Args& args, EncodeOptions* o);
+// `error` with its options named as flags, as a kInvalidArgument Status.
+Status flag_error(const OptionError& error);
+// `more` and the encode options' flags that take a value / that take none.
+std::set<std::string> with_encode_value_flags(std::set<std::string> more);
+std::set<std::string> with_encode_switch_flags(std::set<std::string> more);
+// The encode options in a usage line: "[--codec ikbp|...] [--lossless | --max-error E | --step S] ...".
+std::string encode_options_usage();
+// One line per encode option: flag, what it does, its values and default.
+std::string encode_options_help();
 
 // --from/--to as an inclusive frame range, defaulting to the whole clip.
 Status parse_range(const Args& args, int frames, int* from, int* to);

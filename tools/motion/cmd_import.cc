@@ -1,4 +1,4 @@
-// motion import DB PATH... [--codec C] [--lossless | --max-error E | --step S] [--segment N] [--jobs N] [--table T]
+// motion import DB PATH... [the encode options, motion/encode_option_table.h] [--jobs N] [--table T]
 #include <algorithm>
 #include <cstdio>
 #include <filesystem>
@@ -12,7 +12,7 @@ namespace motion::cli {
 int run_import(const Args& args) {
   ImportSettings settings;
   settings.table = library_table(args);
-  MOTION_RETURN_IF_ERROR_CLI(parse_coding_options(args, &settings.options));
+  MOTION_RETURN_IF_ERROR_CLI(parse_encode_options(args, &settings.options));
   std::string error;
   const int cores = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   if (!parse_frame_option(args, "--jobs", cores, &settings.jobs, &error) || settings.jobs < 1) {

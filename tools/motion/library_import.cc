@@ -14,7 +14,7 @@
 #include <unordered_set>
 
 #include "library_progress.h"
-#include "motion/json_writer.h"
+#include "motion/encode_options_json.h"
 #include "shared/library_hash.h"
 
 namespace motion::cli {
@@ -124,6 +124,10 @@ Outcome encode_file(const ImportFile& f, const EncodeOptions& options, HashSet* 
     o.error = clip.status();
     return o;
   }
+  if (std::optional<OptionError> e = check_encode_options(options, &*clip)) {
+    o.error = at_path(f.path, flag_error(*e));
+    return o;
+  }
   StatusOr<std::vector<std::uint8_t>> stream = encode_clip(*clip, options);
   if (!stream.ok()) {
     o.error = at_path(f.path, stream.status());
@@ -209,16 +213,9 @@ std::vector<ImportFile> import_files(const std::vector<std::string>& paths, std:
 }
 
 std::string create_library_sql(const std::string& table, const EncodeOptions& o) {
-  JsonWriter j;
-  j.begin_object();
-  j.key("codec").value(codec_name(o.codec));
-  if (o.mode == CodingMode::kLossless) j.key("lossless").value(true);
-  if (o.mode == CodingMode::kStep) j.key("step").value(o.step);
-  if (o.mode == CodingMode::kMaxError && o.max_error > 0) j.key("max_error").value(o.max_error);
-  if (o.segment > 0) j.key("segment").value(o.segment);
-  j.end_object();
+  const std::string json = encode_options_json(o);
   std::string quoted;
-  for (char c : j.str()) quoted += c == '\'' ? std::string("''") : std::string(1, c);
+  for (char c : json) quoted += c == '\'' ? std::string("''") : std::string(1, c);
   return "CREATE VIRTUAL TABLE " + sql_identifier(table) + " USING motion_library(name TEXT, source TEXT, options='" +
          quoted + "')";
 }

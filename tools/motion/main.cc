@@ -21,22 +21,16 @@ const Command kCommands[] = {
     {"compare", "motion compare A.bvh B.bvh [--shell D] [--position-rule replace|add]", {"--position-rule", "--shell"}, {}, 2, 2,
      motion::cli::run_compare},
     {"encode",
-     "motion encode IN.bvh OUT.mot [--codec ikbp|fkbc|spblf|ibkf|dwt] [--lossless | --max-error E | --step S] "
-     "[--segment N] [--lambda L] [--shell D] [--levels K] [--roi-joints a,b,...] [--roi-frames 10-40,100-120] "
-     "[--no-fk-compensation] [--position-rule replace|add]",
-     {"--codec", "--max-error", "--step", "--segment", "--lambda", "--shell", "--levels", "--roi-joints", "--roi-frames",
-      "--position-rule"},
-     {"--lossless", "--no-fk-compensation"}, 2, 2,
-     motion::cli::run_encode},
+     "motion encode IN.bvh OUT.mot " + motion::cli::encode_options_usage() + " [--position-rule replace|add]",
+     motion::cli::with_encode_value_flags({"--position-rule"}), motion::cli::with_encode_switch_flags({}), 2, 2,
+     motion::cli::run_encode, true},
     {"decode", "motion decode IN.mot OUT.bvh [--from A] [--to B] [--level L]", {"--from", "--to", "--level"}, {}, 2, 2,
      motion::cli::run_decode},
     {"trajectory", "motion trajectory IN.mot JOINT [--from A] [--to B]", {"--from", "--to"}, {}, 2, 2,
      motion::cli::run_trajectory},
-    {"import",
-     "motion import DB PATH... [--codec C] [--lossless | --max-error E | --step S] [--segment N] [--jobs N] "
-     "[--table T]",
-     {"--codec", "--max-error", "--step", "--segment", "--jobs", "--table"}, {"--lossless"}, 2, 100000,
-     motion::cli::run_import},
+    {"import", "motion import DB PATH... " + motion::cli::encode_options_usage() + " [--jobs N] [--table T]",
+     motion::cli::with_encode_value_flags({"--jobs", "--table"}), motion::cli::with_encode_switch_flags({}), 2, 100000,
+     motion::cli::run_import, true},
     {"ls", "motion ls DB [--table T]", {"--table"}, {}, 1, 1, motion::cli::run_ls},
     {"export", "motion export DB NAME OUT.bvh [--from A] [--to B] [--level L] [--table T]",
      {"--from", "--to", "--level", "--table"}, {}, 3, 3, motion::cli::run_export},
@@ -50,7 +44,7 @@ const Command kCommands[] = {
 int print_usage(std::ostream& os) {
   os << "usage: motion COMMAND [ARGS]\n\ncommands:\n";
   for (const Command& c : kCommands) os << "  " << c.usage << "\n";
-  os << "  motion --version\n";
+  os << "  motion --version\n  motion COMMAND --help\n";
   return 0;
 }
 
@@ -70,6 +64,12 @@ int main(int argc, char** argv) {
   }
   for (const Command& c : kCommands) {
     if (name != c.name) continue;
+    if (argc == 3 && (std::strcmp(argv[2], "--help") == 0 || std::strcmp(argv[2], "-h") == 0)) {
+      std::cout << "usage: " << c.usage << "\n";
+      if (c.encode_options) std::cout << "\nencode options (docs/cli.md; in SQL the JSON keys of docs/sql.md):\n"
+                                      << motion::cli::encode_options_help();
+      return 0;
+    }
     motion::cli::Args args;
     if (!motion::cli::parse_args(c, argc, argv, 2, &args)) return motion::cli::kExitUsage;
     try {
