@@ -8,10 +8,21 @@
 #                      and its max-error search, decoding, previews
 # An encoder header included from a decoder-side source fails to build
 # (src/core/encoder_side.h); tests/architecture checks the objects' symbols.
-add_library(motion_codec_base STATIC
+# One layer: a static library of `SOURCES` over the layers it `USES`;
+# ENCODER_SIDE layers may include encoder headers.
+function(motion_codec_layer name)
+  cmake_parse_arguments(L "ENCODER_SIDE" "" "SOURCES;USES" ${ARGN})
+  add_library(${name} STATIC ${L_SOURCES})
+  target_include_directories(${name} PUBLIC include PRIVATE src)
+  target_link_libraries(${name} PUBLIC ${L_USES} PRIVATE motion_warnings)
+  if(L_ENCODER_SIDE)
+    target_compile_definitions(${name} PRIVATE MOTION_ENCODER_SIDE)
+  endif()
+endfunction()
+
+motion_codec_layer(motion_codec_base USES Eigen3::Eigen SOURCES
   src/core/status.cc
   src/core/version.cc
-  src/core/json_writer.cc
   src/bvh/bvh_reader.cc
   src/bvh/bvh_writer.cc
   src/bvh/position_rule.cc
@@ -43,44 +54,22 @@ add_library(motion_codec_base STATIC
   src/codecs/fkbc/fkbc_model.cc
   src/codecs/dwt/dwt_model.cc
   src/codecs/ibkf/ibkf_model.cc
-  src/codecs/info_json.cc
 )
-target_include_directories(motion_codec_base PUBLIC include PRIVATE src)
-target_link_libraries(motion_codec_base PUBLIC Eigen3::Eigen PRIVATE PkgConfig::ZSTD motion_warnings)
+target_link_libraries(motion_codec_base PRIVATE PkgConfig::ZSTD)
 
-add_library(motion_decoders STATIC
-  src/channels/channel_decoder.cc
-  src/wavelet/band_decoder.cc
-  src/progressive/progressive_decoder.cc
-  src/codecs/spblf/spblf_decoder.cc
-  src/codecs/ikbp/ikbp_decoder.cc
-  src/codecs/fkbc/fkbc_decoder.cc
-  src/codecs/dwt/dwt_decoder.cc
-  src/codecs/ibkf/ibkf_decoder.cc
-)
-target_include_directories(motion_decoders PRIVATE src)
-target_link_libraries(motion_decoders PUBLIC motion_codec_base PRIVATE motion_warnings)
+# Every stage and codec with two sides has `<prefix>_decoder.cc` and
+# `<prefix>_encoder.cc`; a new codec adds its prefix here.
+set(MOTION_TWO_SIDED channels/channel wavelet/band progressive/progressive
+    codecs/spblf/spblf codecs/ikbp/ikbp codecs/fkbc/fkbc codecs/dwt/dwt codecs/ibkf/ibkf)
+list(TRANSFORM MOTION_TWO_SIDED REPLACE "(.+)" "src/\\1_decoder.cc" OUTPUT_VARIABLE MOTION_DECODER_SOURCES)
+list(TRANSFORM MOTION_TWO_SIDED REPLACE "(.+)" "src/\\1_encoder.cc" OUTPUT_VARIABLE MOTION_ENCODER_SOURCES)
+motion_codec_layer(motion_decoders USES motion_codec_base SOURCES ${MOTION_DECODER_SOURCES})
+motion_codec_layer(motion_encoders ENCODER_SIDE USES motion_codec_base SOURCES ${MOTION_ENCODER_SOURCES})
 
-add_library(motion_encoders STATIC
-  src/channels/channel_encoder.cc
-  src/wavelet/band_encoder.cc
-  src/progressive/progressive_encoder.cc
-  src/codecs/spblf/spblf_encoder.cc
-  src/codecs/ikbp/ikbp_encoder.cc
-  src/codecs/fkbc/fkbc_encoder.cc
-  src/codecs/dwt/dwt_encoder.cc
-  src/codecs/ibkf/ibkf_encoder.cc
-)
-target_include_directories(motion_encoders PRIVATE src)
-target_compile_definitions(motion_encoders PRIVATE MOTION_ENCODER_SIDE)
-target_link_libraries(motion_encoders PUBLIC motion_codec_base PRIVATE motion_warnings)
-
-add_library(motion_codec STATIC
+motion_codec_layer(motion_codec ENCODER_SIDE USES motion_encoders motion_decoders motion_codec_base SOURCES
   src/api/codec_table.cc
   src/api/encode_clip.cc
   src/api/decode_stream.cc
   src/transcode/transcode.cc
+  src/options/encode_option_table.cc
 )
-target_include_directories(motion_codec PUBLIC include PRIVATE src)
-target_compile_definitions(motion_codec PRIVATE MOTION_ENCODER_SIDE)
-target_link_libraries(motion_codec PUBLIC motion_encoders motion_decoders motion_codec_base PRIVATE motion_warnings)

@@ -2,20 +2,22 @@
 # tests read ../shared/corpus beside the checkout (see test_support.h).
 set(MOTION_CORPUS_DIR "${PROJECT_SOURCE_DIR}/../shared/corpus" CACHE PATH "The shared motion corpus")
 include(GoogleTest)
-file(GLOB MOTION_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cc)
+# Tests mirror the code: tests/codec/<stage>/, tests/extension/ (docs/architecture.md, "Tests").
+file(GLOB_RECURSE MOTION_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cc)
 foreach(src ${MOTION_TEST_SOURCES})
   get_filename_component(name ${src} NAME_WE)
   add_executable(${name} ${src})
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/codec/src)
   # Tests reach into both sides of the codec (codec/src/core/encoder_side.h).
   target_compile_definitions(${name} PRIVATE MOTION_ENCODER_SIDE MOTION_CORPUS_DIR="${MOTION_CORPUS_DIR}" MOTION_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-  target_link_libraries(${name} PRIVATE motion_codec motion_warnings GTest::gtest_main Threads::Threads)
+  target_link_libraries(${name} PRIVATE motion_codec motion_report motion_warnings GTest::gtest_main Threads::Threads)
   set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit)
 endforeach()
 
 # Every public header compiles alone.
-file(GLOB MOTION_PUBLIC_HEADERS CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/codec/include/motion/*.h)
+file(GLOB MOTION_PUBLIC_HEADERS CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/codec/include/motion/*.h
+     ${PROJECT_SOURCE_DIR}/report/include/motion/*.h)
 set(header_sources)
 foreach(h ${MOTION_PUBLIC_HEADERS})
   get_filename_component(hn ${h} NAME_WE)
@@ -24,7 +26,7 @@ foreach(h ${MOTION_PUBLIC_HEADERS})
   list(APPEND header_sources ${out})
 endforeach()
 add_library(motion_headers_alone OBJECT ${header_sources})
-target_link_libraries(motion_headers_alone PRIVATE motion_codec motion_warnings)
+target_link_libraries(motion_headers_alone PRIVATE motion_codec motion_report motion_warnings)
 
 # Command-line tests: stdout, stderr and exit codes (tests/cli/).
 add_test(NAME cli COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/cli/run_cli_tests.py
@@ -43,9 +45,10 @@ foreach(src ${MOTION_LIBRARY_TESTS})
   get_filename_component(name ${src} NAME_WE)
   target_sources(${name} PRIVATE ${PROJECT_SOURCE_DIR}/tools/motion/library_counting_vfs.cc)
   target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/tools/motion ${PROJECT_SOURCE_DIR}/extension)
-  target_compile_definitions(${name} PRIVATE MOTION_EXTENSION_PATH="$<TARGET_FILE:motion_extension>")
+  target_compile_definitions(${name} PRIVATE MOTION_EXTENSION_PATH="$<TARGET_FILE:motion_extension>"
+                                             MOTION_CLI_PATH="$<TARGET_FILE:motion>")
   target_link_libraries(${name} PRIVATE PkgConfig::SQLITE3)
-  add_dependencies(${name} motion_extension)
+  add_dependencies(${name} motion_extension motion)
 endforeach()
 add_test(NAME cli_library COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/cli/library_cli_tests.py
          $<TARGET_FILE:motion> ${MOTION_CORPUS_DIR})
