@@ -25,3 +25,20 @@ else()
   add_test(NAME sql_node_example COMMAND /usr/bin/python3 -c "print('skip: node not found'); raise SystemExit(77)")
 endif()
 set_tests_properties(sql_node_example PROPERTIES LABELS sql SKIP_RETURN_CODE 77)
+
+# Under MOTION_SANITIZE the extension is built with ASan + UBSan, but the sqlite3 shell,
+# python3 and node that load it are not: their tests preload g++'s sanitizer runtimes
+# (ctest --preset sql-asan adds the ASAN_OPTIONS they need: no leak checking).
+if(MOTION_SANITIZE AND NOT CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  message(WARNING "MOTION_SANITIZE with ${CMAKE_CXX_COMPILER_ID}: the SQL tests preload g++'s runtimes only")
+elseif(MOTION_SANITIZE)
+  set(motion_sanitizer_runtimes "")
+  foreach(runtime libasan.so libubsan.so)
+    execute_process(COMMAND ${CMAKE_CXX_COMPILER} -print-file-name=${runtime}
+                    OUTPUT_VARIABLE motion_runtime OUTPUT_STRIP_TRAILING_WHITESPACE COMMAND_ERROR_IS_FATAL ANY)
+    list(APPEND motion_sanitizer_runtimes "${motion_runtime}")
+  endforeach()
+  list(JOIN motion_sanitizer_runtimes ":" motion_sanitizer_runtimes)
+  get_property(motion_sql_tests DIRECTORY PROPERTY TESTS)
+  set_tests_properties(${motion_sql_tests} PROPERTIES ENVIRONMENT "LD_PRELOAD=${motion_sanitizer_runtimes}")
+endif()
