@@ -13,8 +13,12 @@ static_assert(kByRowid == 1 << 0 && kByName == 1 << 1 && kByHash == 1 << 2 && kH
 int x_best_index(sqlite3_vtab* vt, sqlite3_index_info* info) {
   LibraryTable* t = as_table(vt);
   // Slots in idxNum bit order: rowid, name, hash, level, from_frame, to_frame, joint.
-  const int columns[7] = {-1, 0, t->hidden_index(Hidden::kHash), t->hidden_index(Hidden::kLevel),
-                          t->hidden_index(Hidden::kFromFrame), t->hidden_index(Hidden::kToFrame),
+  const int columns[7] = {-1,
+                          0,
+                          t->hidden_index(Hidden::kHash),
+                          t->hidden_index(Hidden::kLevel),
+                          t->hidden_index(Hidden::kFromFrame),
+                          t->hidden_index(Hidden::kToFrame),
                           t->hidden_index(Hidden::kJoint)};
   int chosen[7] = {-1, -1, -1, -1, -1, -1, -1};
   bool unusable[7] = {};

@@ -224,8 +224,8 @@ Status column_trajectory(LibraryCursor* c, sqlite3_context* ctx) {
   }
   if (node < 0) {
     const char* shown = reinterpret_cast<const char*>(sqlite3_value_text(c->joint));
-    return at_clip(c, Status(ErrorCode::kInvalidArgument,
-                             std::string("no joint named '") + (shown ? shown : "") + "'"));
+    return at_clip(c,
+                   Status(ErrorCode::kInvalidArgument, std::string("no joint named '") + (shown ? shown : "") + "'"));
   }
   const auto [from, to] = frame_range(c, s.info);
   StatusOr<TrajectoryReads> reads = trajectory_reads(s.bytes.data(), s.info.header_bytes, node, from, to);

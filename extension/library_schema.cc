@@ -10,11 +10,12 @@
 namespace motion::sql::library {
 namespace {
 
-constexpr const char* kHiddenNames[] = {"motion", "clip",  "bvh",   "trajectory", "level",  "from_frame", "to_frame", "joint",
-                                        "frames", "frame_time", "codec", "mode", "levels", "bytes",      "hash"};
+constexpr const char* kHiddenNames[] = {"motion",     "clip",     "bvh",    "trajectory", "level",
+                                        "from_frame", "to_frame", "joint",  "frames",     "frame_time",
+                                        "codec",      "mode",     "levels", "bytes",      "hash"};
 static_assert(sizeof(kHiddenNames) / sizeof(kHiddenNames[0]) == static_cast<std::size_t>(Hidden::kCount));
 
-constexpr const char* kHiddenTypes[] = {"BLOB", "BLOB", "TEXT", "TEXT", "INTEGER", "INTEGER", "INTEGER", "ANY",
+constexpr const char* kHiddenTypes[] = {"BLOB",    "BLOB", "TEXT", "TEXT", "INTEGER", "INTEGER", "INTEGER", "ANY",
                                         "INTEGER", "REAL", "TEXT", "TEXT", "INTEGER", "INTEGER", "INTEGER"};
 
 std::string trim(const std::string& s) {
@@ -65,9 +66,9 @@ Status split_column(const std::string& arg, std::string* name, std::string* rest
 
 // A type is words and an optional (n) or (n, m): no constraints.
 Status check_type(const std::string& arg, const std::string& type) {
-  static const std::set<std::string> kConstraintWords = {"not",     "null",   "default",    "primary",   "unique",
-                                                         "check",   "references", "collate", "generated", "hidden",
-                                                         "constraint", "as",  "key",        "on"};
+  static const std::set<std::string> kConstraintWords = {"not",        "null",       "default", "primary",   "unique",
+                                                         "check",      "references", "collate", "generated", "hidden",
+                                                         "constraint", "as",         "key",     "on"};
   std::string word;
   for (std::size_t i = 0; i <= type.size(); ++i) {
     const char c = i < type.size() ? type[i] : ' ';
@@ -79,7 +80,8 @@ Status check_type(const std::string& arg, const std::string& type) {
       return bad_argument(arg, "a column takes a name and a type only, not '" + word + "'");
     }
     word.clear();
-    if (!std::isspace(static_cast<unsigned char>(c)) && c != '(' && c != ')' && c != ',' && c != '+' && c != '-' && c != '.') {
+    if (!std::isspace(static_cast<unsigned char>(c)) && c != '(' && c != ')' && c != ',' && c != '+' && c != '-' &&
+        c != '.') {
       return bad_argument(arg, std::string("unexpected character '") + c + "' in the column type");
     }
   }
@@ -147,7 +149,8 @@ std::string shadow_table(const std::string& schema, const std::string& table, co
 
 std::string declare_vtab_sql(const TableSpec& spec) {
   std::string sql = "CREATE TABLE x(name TEXT";
-  for (const UserColumn& c : spec.columns) sql += ", " + quote_identifier(c.name) + (c.type.empty() ? "" : " " + c.type);
+  for (const UserColumn& c : spec.columns)
+    sql += ", " + quote_identifier(c.name) + (c.type.empty() ? "" : " " + c.type);
   for (int i = 0; i < static_cast<int>(Hidden::kCount); ++i) {
     sql += std::string(", ") + kHiddenNames[i] + " " + kHiddenTypes[i] + " HIDDEN";
   }
@@ -155,10 +158,11 @@ std::string declare_vtab_sql(const TableSpec& spec) {
 }
 
 std::string create_shadow_tables_sql(const std::string& schema, const std::string& table, const TableSpec& spec) {
-  std::string sql = "CREATE TABLE " + shadow_table(schema, table, "clip") +
-                    "(id INTEGER PRIMARY KEY, name TEXT NOT NULL UNIQUE, hash INTEGER NOT NULL, frames INTEGER NOT NULL, "
-                    "frame_time REAL NOT NULL, codec TEXT NOT NULL, mode TEXT NOT NULL, levels INTEGER NOT NULL, "
-                    "bytes INTEGER NOT NULL";
+  std::string sql =
+      "CREATE TABLE " + shadow_table(schema, table, "clip") +
+      "(id INTEGER PRIMARY KEY, name TEXT NOT NULL UNIQUE, hash INTEGER NOT NULL, frames INTEGER NOT NULL, "
+      "frame_time REAL NOT NULL, codec TEXT NOT NULL, mode TEXT NOT NULL, levels INTEGER NOT NULL, "
+      "bytes INTEGER NOT NULL";
   for (std::size_t i = 0; i < spec.columns.size(); ++i) {
     sql += ", c" + std::to_string(i) + (spec.columns[i].type.empty() ? "" : " " + spec.columns[i].type);
   }

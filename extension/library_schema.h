@@ -82,7 +82,9 @@ inline constexpr std::int64_t header_key(std::int64_t clip) { return row_key(0, 
 inline constexpr std::int64_t chunk_key(std::int64_t clip, int level, std::int64_t index) {
   return row_key(31 - level, clip, index);
 }
-inline constexpr std::int64_t head_key(std::int64_t clip, std::int64_t index) { return row_key(kHeadSlot, clip, index); }
+inline constexpr std::int64_t head_key(std::int64_t clip, std::int64_t index) {
+  return row_key(kHeadSlot, clip, index);
+}
 // The keys of one clip in one slot: [row_key(slot, clip, 0), slot_last_key(slot, clip)].
 inline constexpr std::int64_t slot_last_key(int slot, std::int64_t clip) { return row_key(slot, clip, kMaxChunks - 1); }
 // The key offset that moves a row from clip `from` to clip `to` within its slot.

@@ -68,8 +68,9 @@ StatusOr<PartialStream> ClipStore::read_header(std::int64_t clip, const std::str
                                          " bytes, more than SQLITE_LIMIT_LENGTH (" + std::to_string(limit) + ")");
   }
   if (info->header_bytes != size || info->bytes > kMaxStreamBytes) {
-    return Status(ErrorCode::kCorrupt, what + ": the stream header row is " + std::to_string(size) + " bytes, its header " +
-                                           std::to_string(info->header_bytes) + " (stream " + std::to_string(info->bytes) + ")");
+    return Status(ErrorCode::kCorrupt, what + ": the stream header row is " + std::to_string(size) +
+                                           " bytes, its header " + std::to_string(info->header_bytes) + " (stream " +
+                                           std::to_string(info->bytes) + ")");
   }
   PartialStream out;
   out.bytes.assign(info->bytes, 0);
@@ -91,9 +92,10 @@ StatusOr<std::size_t> ClipStore::fetch(std::int64_t key, std::size_t offset, std
   if (rc != SQLITE_ROW) return sqlite_error(what);
   const std::size_t size = static_cast<std::size_t>(sqlite3_column_bytes(s, 0));
   if (size < min_size || size > max_size) {
-    return Status(ErrorCode::kCorrupt, what + ": its row holds " + std::to_string(size) + " bytes, the index says " +
-                                           (min_size == max_size ? std::to_string(max_size)
-                                                                 : std::to_string(min_size) + ".." + std::to_string(max_size)));
+    return Status(ErrorCode::kCorrupt,
+                  what + ": its row holds " + std::to_string(size) + " bytes, the index says " +
+                      (min_size == max_size ? std::to_string(max_size)
+                                            : std::to_string(min_size) + ".." + std::to_string(max_size)));
   }
   if (size > 0) std::memcpy(out->bytes.data() + offset, sqlite3_column_blob(s, 0), size);
   out->bytes_read += size;
@@ -101,7 +103,8 @@ StatusOr<std::size_t> ClipStore::fetch(std::int64_t key, std::size_t offset, std
   return size;
 }
 
-Status ClipStore::read_chunks(std::int64_t clip, const std::vector<int>& chunks, PartialStream* out, const std::string& what) {
+Status ClipStore::read_chunks(std::int64_t clip, const std::vector<int>& chunks, PartialStream* out,
+                              const std::string& what) {
   for (int i : chunks) {
     const ChunkInfo& c = out->info.chunks[static_cast<std::size_t>(i)];
     const std::string chunk = what + ": chunk " + std::to_string(i) + " (level " + std::to_string(c.level) + ")";
@@ -110,14 +113,15 @@ Status ClipStore::read_chunks(std::int64_t clip, const std::vector<int>& chunks,
     if (has_chunk_heads(out->info.codec, out->info.mode)) {
       MOTION_ASSIGN_OR_RETURN(head, fetch(head_key(clip, i), c.offset, 1, c.size, out, chunk + " head"));
     }
-    MOTION_ASSIGN_OR_RETURN(std::size_t body, fetch(chunk_key(clip, c.level, i), c.offset + head, c.size - head, c.size - head,
-                                                    out, chunk));
+    MOTION_ASSIGN_OR_RETURN(std::size_t body, fetch(chunk_key(clip, c.level, i), c.offset + head, c.size - head,
+                                                    c.size - head, out, chunk));
     if (head + body != c.size) return Status(ErrorCode::kCorrupt, chunk + ": its row is missing");
   }
   return Status();
 }
 
-Status ClipStore::read_heads(std::int64_t clip, const std::vector<int>& chunks, PartialStream* out, const std::string& what) {
+Status ClipStore::read_heads(std::int64_t clip, const std::vector<int>& chunks, PartialStream* out,
+                             const std::string& what) {
   for (int i : chunks) {
     const ChunkInfo& c = out->info.chunks[static_cast<std::size_t>(i)];
     const std::string chunk = what + ": chunk " + std::to_string(i) + " head";
@@ -137,12 +141,13 @@ StatusOr<PartialStream> ClipStore::read_all(std::int64_t clip, const std::string
 
 Status ClipStore::write_stream(std::int64_t clip, const std::vector<std::uint8_t>& stream, const StreamInfo& info) {
   if (clip < 1 || clip > kMaxClipId) {
-    return Status(ErrorCode::kLimit, "clip rowid " + std::to_string(clip) + " is outside 1.." +
-                                         std::to_string(kMaxClipId));
+    return Status(ErrorCode::kLimit,
+                  "clip rowid " + std::to_string(clip) + " is outside 1.." + std::to_string(kMaxClipId));
   }
   if (info.chunks.size() >= static_cast<std::size_t>(kMaxChunks)) {
     return Status(ErrorCode::kLimit, "a stream of " + std::to_string(info.chunks.size()) +
-                                         " chunks is more than this table stores (" + std::to_string(kMaxChunks - 1) + ")");
+                                         " chunks is more than this table stores (" + std::to_string(kMaxChunks - 1) +
+                                         ")");
   }
   MOTION_ASSIGN_OR_RETURN(sqlite3_stmt * s, statement(kInsert, "INSERT INTO %T(id, data) VALUES(?1, ?2)"));
   auto put = [&](std::int64_t key, std::size_t offset, std::size_t size) -> Status {
@@ -158,8 +163,8 @@ Status ClipStore::write_stream(std::int64_t clip, const std::vector<std::uint8_t
   for (std::size_t i = 0; i < info.chunks.size(); ++i) {
     const ChunkInfo& c = info.chunks[i];
     if (c.level > kMaxChunkLevel) {
-      return Status(ErrorCode::kLimit, "chunk level " + std::to_string(c.level) + " is above " +
-                                           std::to_string(kMaxChunkLevel));
+      return Status(ErrorCode::kLimit,
+                    "chunk level " + std::to_string(c.level) + " is above " + std::to_string(kMaxChunkLevel));
     }
     const std::size_t head = (*heads)[i];
     const auto index = static_cast<std::int64_t>(i);
@@ -190,7 +195,8 @@ Status ClipStore::delete_stream(std::int64_t clip) {
 
 Status ClipStore::move_stream(std::int64_t from, std::int64_t to) {
   if (to < 1 || to > kMaxClipId) {
-    return Status(ErrorCode::kLimit, "clip rowid " + std::to_string(to) + " is outside 1.." + std::to_string(kMaxClipId));
+    return Status(ErrorCode::kLimit,
+                  "clip rowid " + std::to_string(to) + " is outside 1.." + std::to_string(kMaxClipId));
   }
   return for_each_slot(kMove, "UPDATE %T SET id = id + ?3 WHERE id BETWEEN ?1 AND ?2", from, clip_key_delta(from, to),
                        "moving a clip's chunks");

@@ -105,8 +105,7 @@ Status check_computed_columns(LibraryTable* t, sqlite3_value** cols) {
   for (int h = 0; h < static_cast<int>(Hidden::kCount); ++h) {
     if (h == static_cast<int>(Hidden::kMotion) || h == static_cast<int>(Hidden::kHash)) continue;
     if (sqlite3_value_type(cols[t->hidden_index(static_cast<Hidden>(h))]) != SQLITE_NULL) {
-      return Status(ErrorCode::kInvalidArgument, std::string("column '") +
-                                                     hidden_column_name(static_cast<Hidden>(h)) +
+      return Status(ErrorCode::kInvalidArgument, std::string("column '") + hidden_column_name(static_cast<Hidden>(h)) +
                                                      "' is computed from the stream; leave it out of the INSERT");
     }
   }
@@ -127,8 +126,8 @@ Status insert_clip(LibraryTable* t, sqlite3_value* rowid, sqlite3_value** cols, 
   MOTION_RETURN_IF_ERROR(check_computed_columns(t, cols));
   sqlite3_value* motion = cols[t->hidden_index(Hidden::kMotion)];
   if (sqlite3_value_type(motion) == SQLITE_NULL) {
-    return Status(ErrorCode::kInvalidArgument, "clip '" + name +
-                                                   "': motion is NULL; give BVH text or a motion stream BLOB");
+    return Status(ErrorCode::kInvalidArgument,
+                  "clip '" + name + "': motion is NULL; give BVH text or a motion stream BLOB");
   }
   if (sqlite3_value_type(rowid) != SQLITE_NULL) MOTION_RETURN_IF_ERROR(check_rowid(sqlite3_value_int64(rowid)));
   MOTION_ASSIGN_OR_RETURN(NewStream n, stream_from_value(t, motion, "clip '" + name + "'"));
@@ -172,8 +171,7 @@ StatusOr<std::int64_t> check_read_only(LibraryTable* t, sqlite3_int64 id, sqlite
     sqlite3_value* stored = sqlite3_column_value(s.s, i);
     const bool same = sqlite3_value_type(v) == sqlite3_value_type(stored) && value_text(v) == value_text(stored);
     if (!same) {
-      return Status(ErrorCode::kInvalidArgument, std::string("column '") +
-                                                     hidden_column_name(facts[i]) +
+      return Status(ErrorCode::kInvalidArgument, std::string("column '") + hidden_column_name(facts[i]) +
                                                      "' is read-only (it comes from the stream; set motion instead)");
     }
   }

@@ -27,7 +27,7 @@ void motion_version_func(sqlite3_context* ctx, int /*argc*/, sqlite3_value** /*a
 }  // namespace
 
 extern "C" __attribute__((visibility("default"))) int sqlite3_motion_init(sqlite3* db, char** /*pzErrMsg*/,
-                                                                           const sqlite3_api_routines* pApi) {
+                                                                          const sqlite3_api_routines* pApi) {
   SQLITE_EXTENSION_INIT2(pApi);
   int rc = sqlite3_create_function_v2(db, "motion_version", 0, SQLITE_UTF8 | SQLITE_DETERMINISTIC | SQLITE_INNOCUOUS,
                                       nullptr, motion_version_func, nullptr, nullptr, nullptr);

@@ -23,16 +23,11 @@ std::string shortest(double d) {
 
 const char* type_name(int type) {
   switch (type) {
-    case SQLITE_INTEGER:
-      return "an INTEGER";
-    case SQLITE_FLOAT:
-      return "a REAL";
-    case SQLITE_TEXT:
-      return "TEXT";
-    case SQLITE_BLOB:
-      return "a BLOB";
-    default:
-      return "NULL";
+    case SQLITE_INTEGER: return "an INTEGER";
+    case SQLITE_FLOAT: return "a REAL";
+    case SQLITE_TEXT: return "TEXT";
+    case SQLITE_BLOB: return "a BLOB";
+    default: return "NULL";
   }
 }
 

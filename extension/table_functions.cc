@@ -30,8 +30,9 @@ struct Cursor : sqlite3_vtab_cursor {
 const TableFunction* function_of(sqlite3_vtab* vtab) { return static_cast<Table*>(vtab)->tf; }
 
 // The constraints on `frame` that narrow the decoded range, in idxNum bit order.
-constexpr unsigned char kFrameOps[] = {SQLITE_INDEX_CONSTRAINT_EQ, SQLITE_INDEX_CONSTRAINT_GT, SQLITE_INDEX_CONSTRAINT_GE,
-                                       SQLITE_INDEX_CONSTRAINT_LT, SQLITE_INDEX_CONSTRAINT_LE};
+constexpr unsigned char kFrameOps[] = {SQLITE_INDEX_CONSTRAINT_EQ, SQLITE_INDEX_CONSTRAINT_GT,
+                                       SQLITE_INDEX_CONSTRAINT_GE, SQLITE_INDEX_CONSTRAINT_LT,
+                                       SQLITE_INDEX_CONSTRAINT_LE};
 constexpr int kFrameOpCount = 5;
 constexpr int kFrameOpShift = 8;
 
@@ -48,7 +49,10 @@ void narrow_frames(int op, sqlite3_value* v, TableArgs* args) {
   std::int64_t& mn = args->frame_min;
   std::int64_t& mx = args->frame_max;
   switch (kFrameOps[op]) {
-    case SQLITE_INDEX_CONSTRAINT_EQ: mn = std::max(mn, lo); mx = std::min(mx, hi); break;  // a fraction: lo > hi
+    case SQLITE_INDEX_CONSTRAINT_EQ:
+      mn = std::max(mn, lo);
+      mx = std::min(mx, hi);
+      break;  // a fraction: lo > hi
     case SQLITE_INDEX_CONSTRAINT_GT: mn = std::max(mn, hi + 1); break;
     case SQLITE_INDEX_CONSTRAINT_GE: mn = std::max(mn, lo); break;
     case SQLITE_INDEX_CONSTRAINT_LT: mx = std::min(mx, lo - 1); break;
@@ -105,7 +109,8 @@ int table_best_index(sqlite3_vtab* vtab, sqlite3_index_info* info) {
   // SQLite plans each branch of `frame > a OR frame < b` with that branch's
   // constraints alone: no arguments there, and another plan gives them.
   bool frame_constrained = false;
-  for (int i = 0; i < info->nConstraint; ++i) frame_constrained |= tf->frame_from_arg >= 0 && info->aConstraint[i].iColumn == 0;
+  for (int i = 0; i < info->nConstraint; ++i)
+    frame_constrained |= tf->frame_from_arg >= 0 && info->aConstraint[i].iColumn == 0;
   for (int a = 0; a < tf->required_args; ++a) {
     if (((given | unusable) >> a & 1u) != 0) continue;
     if (frame_constrained && given == 0 && unusable == 0) return SQLITE_CONSTRAINT;
@@ -253,7 +258,8 @@ StatusOr<StreamArg> table_stream_arg(const TableArgs& args, const char* fn) {
   return StreamArg{bytes, std::move(info)};
 }
 
-Status table_frame_range(const TableArgs& args, int first, int frames, const char* fn, int* from, int* to, bool* empty) {
+Status table_frame_range(const TableArgs& args, int first, int frames, const char* fn, int* from, int* to,
+                         bool* empty) {
   *from = 0;
   *to = frames - 1;
   *empty = false;

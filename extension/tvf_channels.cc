@@ -27,18 +27,12 @@ class ChannelRows : public TableRows {
     const std::int64_t channels = clip_.channel_count();
     const auto& [node, channel] = layout_[static_cast<std::size_t>(row % channels)];
     switch (col) {
-      case 0:
-        sqlite3_result_int64(ctx, from_ + row / channels);
-        break;
+      case 0: sqlite3_result_int64(ctx, from_ + row / channels); break;
       case 1:
         sqlite3_result_text(ctx, node->name.c_str(), static_cast<int>(node->name.size()), SQLITE_TRANSIENT);
         break;
-      case 2:
-        sqlite3_result_text(ctx, channel_name(channel), -1, SQLITE_STATIC);
-        break;
-      default:
-        sqlite3_result_double(ctx, clip_.values[static_cast<std::size_t>(row)]);
-        break;
+      case 2: sqlite3_result_text(ctx, channel_name(channel), -1, SQLITE_STATIC); break;
+      default: sqlite3_result_double(ctx, clip_.values[static_cast<std::size_t>(row)]); break;
     }
   }
 

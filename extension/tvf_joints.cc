@@ -35,29 +35,19 @@ class JointRows : public TableRows {
     const std::size_t i = static_cast<std::size_t>(row);
     const Node& n = sk_.nodes[i];
     switch (col) {
-      case 0:
-        sqlite3_result_int64(ctx, row);
-        break;
-      case 1:
-        sqlite3_result_text(ctx, n.name.c_str(), static_cast<int>(n.name.size()), SQLITE_TRANSIENT);
-        break;
+      case 0: sqlite3_result_int64(ctx, row); break;
+      case 1: sqlite3_result_text(ctx, n.name.c_str(), static_cast<int>(n.name.size()), SQLITE_TRANSIENT); break;
       case 2:
         if (n.parent >= 0) sqlite3_result_int(ctx, n.parent);
         break;
-      case 3:
-        sqlite3_result_int(ctx, end_effector_[i] ? 1 : 0);
-        break;
+      case 3: sqlite3_result_int(ctx, end_effector_[i] ? 1 : 0); break;
       case 4:
       case 5:
-      case 6:
-        sqlite3_result_double(ctx, n.offset[col - 4]);
-        break;
+      case 6: sqlite3_result_double(ctx, n.offset[col - 4]); break;
       case 7:
         sqlite3_result_text(ctx, channels_[i].c_str(), static_cast<int>(channels_[i].size()), SQLITE_TRANSIENT);
         break;
-      default:
-        sqlite3_result_int(ctx, n.is_end_site ? 1 : 0);
-        break;
+      default: sqlite3_result_int(ctx, n.is_end_site ? 1 : 0); break;
     }
   }
 

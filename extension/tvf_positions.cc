@@ -25,17 +25,13 @@ class PositionRows : public TableRows {
   void column(sqlite3_context* ctx, std::int64_t row, int col) const override {
     const std::int64_t nodes = sk_.node_count();
     switch (col) {
-      case 0:
-        sqlite3_result_int64(ctx, first_ + row / nodes * stride_);
-        break;
+      case 0: sqlite3_result_int64(ctx, first_ + row / nodes * stride_); break;
       case 1: {
         const std::string& name = sk_.nodes[static_cast<std::size_t>(row % nodes)].name;
         sqlite3_result_text(ctx, name.c_str(), static_cast<int>(name.size()), SQLITE_TRANSIENT);
         break;
       }
-      default:
-        sqlite3_result_double(ctx, p_[static_cast<std::size_t>(row)][col - 2]);
-        break;
+      default: sqlite3_result_double(ctx, p_[static_cast<std::size_t>(row)][col - 2]); break;
     }
   }
 
@@ -75,7 +71,7 @@ const char* const kArgs[] = {"motion", "from_frame", "to_frame", "level"};
 }  // namespace
 
 const TableFunction kPositionsFunction = {
-    kName, "frame INTEGER, joint TEXT, x REAL, y REAL, z REAL", 5,   kArgs, 4, 1, "",
+    kName, "frame INTEGER, joint TEXT, x REAL, y REAL, z REAL", 5,    kArgs, 4, 1, "",
     0,     "motion_positions(m [, from, to [, level]])",        fill, 1};
 
 }  // namespace motion::sql

@@ -24,15 +24,9 @@ class TrajectoryRows : public TableRows {
   void column(sqlite3_context* ctx, std::int64_t row, int col) const override {
     const sqlite3_int64 frame = from_ + row;
     switch (col) {
-      case 0:
-        sqlite3_result_int64(ctx, frame);
-        break;
-      case 1:
-        sqlite3_result_double(ctx, static_cast<double>(frame) * frame_time_);
-        break;
-      default:
-        sqlite3_result_double(ctx, p_[static_cast<std::size_t>(row)][col - 2]);
-        break;
+      case 0: sqlite3_result_int64(ctx, frame); break;
+      case 1: sqlite3_result_double(ctx, static_cast<double>(frame) * frame_time_); break;
+      default: sqlite3_result_double(ctx, p_[static_cast<std::size_t>(row)][col - 2]); break;
     }
   }
 
@@ -61,7 +55,7 @@ const char* const kArgs[] = {"motion", "joint", "from_frame", "to_frame"};
 }  // namespace
 
 const TableFunction kTrajectoryFunction = {
-    kName, "frame INTEGER, time REAL, x REAL, y REAL, z REAL", 5,   kArgs, 4, 2, "",
+    kName, "frame INTEGER, time REAL, x REAL, y REAL, z REAL", 5,    kArgs, 4, 2, "",
     0,     "motion_trajectory(m, joint [, from, to])",         fill, 2};
 
 }  // namespace motion::sql

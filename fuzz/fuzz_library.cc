@@ -220,13 +220,13 @@ void corrupt_chunk(sqlite3* c, Session& db, Reader& in, const std::vector<std::i
 
 void one_input(sqlite3* c, Reader& in) {
   Session db(c);
-  const std::string create = std::string("CREATE VIRTUAL TABLE lib USING motion_library(name TEXT, style TEXT, options=") +
-                             kTableOptions[in.u8() % 4] + ")";
+  const std::string create =
+      std::string("CREATE VIRTUAL TABLE lib USING motion_library(name TEXT, style TEXT, options=") +
+      kTableOptions[in.u8() % 4] + ")";
   db.run(create.c_str());
   for (const std::vector<std::uint8_t>& s : seed_streams()) {
-    db.run("INSERT INTO lib(name, style, motion) VALUES ('c' || (SELECT count(*) FROM lib), 'x', ?1)", [&](sqlite3_stmt* st) {
-      sqlite3_bind_blob(st, 1, s.data(), static_cast<int>(s.size()), SQLITE_STATIC);
-    });
+    db.run("INSERT INTO lib(name, style, motion) VALUES ('c' || (SELECT count(*) FROM lib), 'x', ?1)",
+           [&](sqlite3_stmt* st) { sqlite3_bind_blob(st, 1, s.data(), static_cast<int>(s.size()), SQLITE_STATIC); });
   }
   for (int ops = 0; !in.empty() && ops < 16; ++ops) {
     const std::vector<std::int64_t> rows = db.ids("SELECT id FROM lib_chunk ORDER BY id");
@@ -251,8 +251,7 @@ void one_input(sqlite3* c, Reader& in) {
         }
         break;
       case 3: {
-        const std::string sql =
-            std::string("UPDATE lib_clip SET ") + kClipColumns[in.u8() % 9] + " = ?2 WHERE id = ?1";
+        const std::string sql = std::string("UPDATE lib_clip SET ") + kClipColumns[in.u8() % 9] + " = ?2 WHERE id = ?1";
         db.run(sql.c_str(), [&](sqlite3_stmt* s) {
           sqlite3_bind_int64(s, 1, clip);
           bind_value(s, 2, in);
@@ -300,12 +299,13 @@ void one_input(sqlite3* c, Reader& in) {
         const int slot = in.u8() % 32;
         const std::int64_t index = in.u8();
         const std::vector<std::uint8_t> b = in.bytes(255);
-        db.run("INSERT OR REPLACE INTO lib_chunk(id, data) VALUES ((?1 << 58) | (?2 << 26) | ?3, ?4)", [&](sqlite3_stmt* s) {
-          sqlite3_bind_int(s, 1, slot);
-          sqlite3_bind_int64(s, 2, clip);
-          sqlite3_bind_int64(s, 3, index);
-          sqlite3_bind_blob(s, 4, b.data(), static_cast<int>(b.size()), SQLITE_TRANSIENT);
-        });
+        db.run("INSERT OR REPLACE INTO lib_chunk(id, data) VALUES ((?1 << 58) | (?2 << 26) | ?3, ?4)",
+               [&](sqlite3_stmt* s) {
+                 sqlite3_bind_int(s, 1, slot);
+                 sqlite3_bind_int64(s, 2, clip);
+                 sqlite3_bind_int64(s, 3, index);
+                 sqlite3_bind_blob(s, 4, b.data(), static_cast<int>(b.size()), SQLITE_TRANSIENT);
+               });
         break;
       }
       default:

@@ -90,9 +90,13 @@ double round_to(double v, int digits) {
 motion::Clip make_clip(FuzzedDataProvider& in) {
   motion::Clip clip;
   clip.skeleton = make_skeleton(in);
-  clip.frames = in.ConsumeBool() ? in.ConsumeIntegralInRange(1, 40) : in.ConsumeIntegralInRange(1, 300);  // mostly short: speed
+  clip.frames =
+      in.ConsumeBool() ? in.ConsumeIntegralInRange(1, 40) : in.ConsumeIntegralInRange(1, 300);  // mostly short: speed
   const int rate = in.ConsumeIntegralInRange(0, 3);
-  clip.frame_time = rate == 0 ? 1.0 / 30.0 : rate == 1 ? 1.0 / 120.0 : rate == 2 ? 0.0083333 : in.ConsumeFloatingPointInRange(0.001, 1.0);
+  clip.frame_time = rate == 0   ? 1.0 / 30.0
+                    : rate == 1 ? 1.0 / 120.0
+                    : rate == 2 ? 0.0083333
+                                : in.ConsumeFloatingPointInRange(0.001, 1.0);
   clip.position_rule = in.ConsumeBool() ? motion::PositionRule::kAdd : motion::PositionRule::kReplace;
   const int channels = clip.channel_count();
   std::vector<Signal> sig(static_cast<std::size_t>(channels));
@@ -159,7 +163,8 @@ motion::EncodeOptions make_options(FuzzedDataProvider& in, const motion::Clip& c
   }
   if (o.codec == motion::CodecId::kIkbp && in.ConsumeBool()) o.lambda = in.ConsumeFloatingPointInRange(0.0, 10.0);
   if (o.codec == motion::CodecId::kFkbc && in.ConsumeBool()) {
-    o.roi_joints.push_back(clip.skeleton.nodes[in.ConsumeIntegralInRange<std::size_t>(0, clip.skeleton.nodes.size() - 1)].name);
+    o.roi_joints.push_back(
+        clip.skeleton.nodes[in.ConsumeIntegralInRange<std::size_t>(0, clip.skeleton.nodes.size() - 1)].name);
     const int a = in.ConsumeIntegralInRange(0, clip.frames - 1);
     o.roi_frames.emplace_back(a, in.ConsumeIntegralInRange(a, clip.frames - 1));
   }
@@ -175,14 +180,16 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
 
   if (std::getenv("MOTION_FUZZ_VERBOSE")) {  // what an input is, when reproducing one
     std::fprintf(stderr, "clip: %d frames, %d nodes, %d channels, frame time %.17g, rule %d\n", clip.frames,
-                 clip.skeleton.node_count(), clip.channel_count(), clip.frame_time, static_cast<int>(clip.position_rule));
+                 clip.skeleton.node_count(), clip.channel_count(), clip.frame_time,
+                 static_cast<int>(clip.position_rule));
     for (const motion::Node& n : clip.skeleton.nodes) {
-      std::fprintf(stderr, "  %s parent %d end %d offset %g %g %g channels", n.name.c_str(), n.parent, n.is_end_site ? 1 : 0,
-                   n.offset.x(), n.offset.y(), n.offset.z());
+      std::fprintf(stderr, "  %s parent %d end %d offset %g %g %g channels", n.name.c_str(), n.parent,
+                   n.is_end_site ? 1 : 0, n.offset.x(), n.offset.y(), n.offset.z());
       for (Channel ch : n.channels) std::fprintf(stderr, " %s", motion::channel_name(ch));
       std::fprintf(stderr, "\n");
     }
-    std::fprintf(stderr, "options: codec %s mode %s step %g max_error %g shell %g segment %d levels %d lambda %g roi %zu/%zu\n",
+    std::fprintf(stderr,
+                 "options: codec %s mode %s step %g max_error %g shell %g segment %d levels %d lambda %g roi %zu/%zu\n",
                  motion::codec_name(options.codec), motion::mode_name(options.mode), options.step, options.max_error,
                  options.shell, options.segment, options.levels, options.lambda, options.roi_joints.size(),
                  options.roi_frames.size());
@@ -234,7 +241,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   MOTION_FUZZ_CHECK(part.ok(), part.status().message().c_str());
   const std::size_t c = static_cast<std::size_t>(clip.channel_count());
   MOTION_FUZZ_CHECK(part->values.size() == static_cast<std::size_t>(to - from + 1) * c, "a range's value count");
-  MOTION_FUZZ_CHECK(c == 0 || std::memcmp(part->values.data(), back->frame(from), part->values.size() * sizeof(double)) == 0,
-                    "a range differs from the whole decode");
+  MOTION_FUZZ_CHECK(
+      c == 0 || std::memcmp(part->values.data(), back->frame(from), part->values.size() * sizeof(double)) == 0,
+      "a range differs from the whole decode");
   return 0;
 }

@@ -31,8 +31,8 @@ using Bytes = std::vector<std::uint8_t>;
 
 struct Source {
   std::string name;
-  motion::Clip clip;   // parsed, at most kStreamFrames frames
-  std::string bvh;     // BVH text of at most kBvhFrames frames
+  motion::Clip clip;  // parsed, at most kStreamFrames frames
+  std::string bvh;    // BVH text of at most kBvhFrames frames
 };
 
 constexpr int kBvhFrames = 4;
@@ -101,7 +101,8 @@ std::vector<Source> sources(const std::string& corpus_dir) {
     if (!text.ok()) continue;
     motion::StatusOr<motion::Clip> clip = motion::parse_bvh(*text, p.string());
     if (!clip.ok()) continue;
-    out.push_back({"corpus_" + p.stem().string(), first_frames(*clip, kStreamFrames), slice_bvh_text(*text, kBvhFrames)});
+    out.push_back(
+        {"corpus_" + p.stem().string(), first_frames(*clip, kStreamFrames), slice_bvh_text(*text, kBvhFrames)});
   }
   return out;
 }
@@ -186,7 +187,13 @@ int main(int argc, char** argv) {
       const int frames = s.clip.frames;
       const std::uint8_t from = static_cast<std::uint8_t>(next_random() % (frames + 2));
       const std::uint8_t to = static_cast<std::uint8_t>(from + next_random() % (frames + 2));
-      Bytes seed = {0xFF, 0x01, from, 0, to, 0, static_cast<std::uint8_t>(next_random() % 4),
+      Bytes seed = {0xFF,
+                    0x01,
+                    from,
+                    0,
+                    to,
+                    0,
+                    static_cast<std::uint8_t>(next_random() % 4),
                     static_cast<std::uint8_t>(next_random())};
       seed.insert(seed.end(), b.begin(), b.end());
       write_file(out / "stream" / (s.name + "_" + m.name), seed);
@@ -209,9 +216,14 @@ int main(int argc, char** argv) {
     const bool bvh = statement == 0 || statement == 11 || statement == 13;
     for (int k = 0; k < 4; ++k) {
       const std::string options = bvh ? kOptions[next_random() % option_count] : "";
-      Bytes seed = {static_cast<std::uint8_t>(statement), static_cast<std::uint8_t>(k == 3 ? 8 : 0),
-                    static_cast<std::uint8_t>(next_random() % 6), 0, static_cast<std::uint8_t>(3 + next_random() % 20), 0,
-                    static_cast<std::uint8_t>(next_random() % 3), static_cast<std::uint8_t>(next_random() % 8),
+      Bytes seed = {static_cast<std::uint8_t>(statement),
+                    static_cast<std::uint8_t>(k == 3 ? 8 : 0),
+                    static_cast<std::uint8_t>(next_random() % 6),
+                    0,
+                    static_cast<std::uint8_t>(3 + next_random() % 20),
+                    0,
+                    static_cast<std::uint8_t>(next_random() % 3),
+                    static_cast<std::uint8_t>(next_random() % 8),
                     static_cast<std::uint8_t>(options.size())};
       seed.insert(seed.end(), options.begin(), options.end());
       if (bvh) {
@@ -236,8 +248,17 @@ int main(int argc, char** argv) {
   for (std::uint8_t table = 0; table < 4; ++table) {
     // corrupt one byte of row r, then read every clip at level 0 and the first rows by range.
     for (std::uint8_t r = 0; r < 6; ++r) {
-      const Bytes b = {table, 0, 0, static_cast<std::uint8_t>(r * 3), 0, static_cast<std::uint8_t>(r * 17), 0,
-                       0x55, 0, 4, 2, 0, 0, 0, 1, 0, 1, 5, 0, 4, 7};
+      const Bytes b = {table, 0,
+                       0,     static_cast<std::uint8_t>(r * 3),
+                       0,     static_cast<std::uint8_t>(r * 17),
+                       0,     0x55,
+                       0,     4,
+                       2,     0,
+                       0,     0,
+                       1,     0,
+                       1,     5,
+                       0,     4,
+                       7};
       write_file(out / "library" / ("corrupt_" + std::to_string(table) + "_" + std::to_string(r)), b);
       ++counts[4];
     }

@@ -9,8 +9,8 @@
 #include <sqlite3ext.h>
 
 #include <cstdint>
-#include <cstdlib>
 #include <cstdio>
+#include <cstdlib>
 #include <string>
 
 #include "fuzz_support.h"
@@ -39,10 +39,8 @@ inline bool acceptable_rc(int rc) {
     case SQLITE_CONSTRAINT:
     case SQLITE_CORRUPT:
     case SQLITE_RANGE:
-    case SQLITE_MISMATCH:
-      return true;
-    default:
-      return false;
+    case SQLITE_MISMATCH: return true;
+    default: return false;
   }
 }
 

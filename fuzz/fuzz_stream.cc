@@ -43,9 +43,9 @@ bool rows_match(const motion::Clip& whole, const motion::Clip& part, int from, i
 
 void check_clip(const motion::StreamInfo& info, const motion::Clip& clip) {
   MOTION_FUZZ_CHECK(clip.skeleton.same_as(info.skeleton), "decoded skeleton differs from the header's");
-  MOTION_FUZZ_CHECK(clip.values.size() ==
-                        static_cast<std::size_t>(clip.frames) * static_cast<std::size_t>(clip.channel_count()),
-                    "values != frames x channels");
+  MOTION_FUZZ_CHECK(
+      clip.values.size() == static_cast<std::size_t>(clip.frames) * static_cast<std::size_t>(clip.channel_count()),
+      "values != frames x channels");
 }
 
 int pick(int raw, int frames) { return raw % (frames + 2) - 1; }
@@ -107,7 +107,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
       for (int k : needed) {
         MOTION_FUZZ_CHECK(k >= 0 && static_cast<std::size_t>(k) < info->chunks.size(), "needed_chunks out of range");
         const motion::ChunkInfo& c = info->chunks[static_cast<std::size_t>(k)];
-        if (c.offset < s.size()) std::memcpy(sparse.data() + c.offset, s.data() + c.offset, std::min(c.size, s.size() - c.offset));
+        if (c.offset < s.size())
+          std::memcpy(sparse.data() + c.offset, s.data() + c.offset, std::min(c.size, s.size() - c.offset));
       }
       motion::StatusOr<motion::Clip> l2 = motion::decode_stream_level(sparse.data(), sparse.size(), level, from, to);
       MOTION_FUZZ_CHECK(l2.ok(), "a level decode needs a chunk needed_chunks left out");
@@ -131,7 +132,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     const int node = raw_node % (info->skeleton.node_count() + 1) - (raw_node & 128 ? 1 : 0);
     motion::StatusOr<std::vector<Eigen::Vector3d>> t = motion::decode_trajectory(s.data(), s.size(), node, from, to);
     if (t.ok()) {
-      MOTION_FUZZ_CHECK(range_ok && node >= 0 && node < info->skeleton.node_count(), "a trajectory of a bad node or range");
+      MOTION_FUZZ_CHECK(range_ok && node >= 0 && node < info->skeleton.node_count(),
+                        "a trajectory of a bad node or range");
       MOTION_FUZZ_CHECK(t->size() == static_cast<std::size_t>(to - from + 1), "a trajectory of the wrong length");
     }
   }

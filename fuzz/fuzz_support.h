@@ -17,13 +17,12 @@
 namespace motion_fuzz {
 
 // A broken promise: print what and where, then abort (libFuzzer keeps the input).
-#define MOTION_FUZZ_CHECK(cond, what)                                                   \
-  do {                                                                                  \
-    if (!(cond)) {                                                                      \
-      std::fprintf(stderr, "fuzz check failed at %s:%d: %s (%s)\n", __FILE__, __LINE__, \
-                   what, #cond);                                                        \
-      std::abort();                                                                     \
-    }                                                                                   \
+#define MOTION_FUZZ_CHECK(cond, what)                                                                 \
+  do {                                                                                                \
+    if (!(cond)) {                                                                                    \
+      std::fprintf(stderr, "fuzz check failed at %s:%d: %s (%s)\n", __FILE__, __LINE__, what, #cond); \
+      std::abort();                                                                                   \
+    }                                                                                                 \
   } while (0)
 
 inline std::uint32_t load_u32(const std::uint8_t* p) {

@@ -37,10 +37,10 @@ set_tests_properties(cli PROPERTIES LABELS cli)
 add_test(NAME main_job COMMAND motion demo ${CMAKE_BINARY_DIR}/demo-test)
 set_tests_properties(main_job PROPERTIES LABELS cli)
 
-# The motion_library tests (library_*_test.cc) load the extension and count
+# The motion_library tests (extension/library_*_test.cc) load the extension and count
 # file reads with the CLI's counting VFS; tests/cli/library_cli_tests.py runs
 # motion import / ls / export.
-file(GLOB MOTION_LIBRARY_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/library_*_test.cc)
+file(GLOB MOTION_LIBRARY_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/extension/library_*_test.cc)
 foreach(src ${MOTION_LIBRARY_TESTS})
   get_filename_component(name ${src} NAME_WE)
   target_sources(${name} PRIVATE ${PROJECT_SOURCE_DIR}/tools/motion/library_counting_vfs.cc)

@@ -107,10 +107,10 @@ inline std::vector<std::string> corpus_files() {
 }  // namespace motion_test
 
 // Skips the test when the corpus is missing; fails instead when CI=true.
-#define MOTION_REQUIRE_CORPUS()                                                        \
-  do {                                                                                 \
-    if (motion_test::corpus_dir().empty()) {                                           \
+#define MOTION_REQUIRE_CORPUS()                                                                    \
+  do {                                                                                             \
+    if (motion_test::corpus_dir().empty()) {                                                       \
       if (motion_test::in_ci()) FAIL() << "CI=true but the corpus is missing: " MOTION_CORPUS_DIR; \
-      GTEST_SKIP() << "corpus not found at " MOTION_CORPUS_DIR;                        \
-    }                                                                                  \
+      GTEST_SKIP() << "corpus not found at " MOTION_CORPUS_DIR;                                    \
+    }                                                                                              \
   } while (0)

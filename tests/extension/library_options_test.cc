@@ -3,10 +3,9 @@
 // and the library table's options='{...}'. Every option of the table is
 // accepted by each and gives the same stream; errors name the option in the
 // reader's own vocabulary ("levels" in SQL, --levels on the command line).
+#include <gtest/gtest.h>
 #include <sqlite3.h>
 #include <sys/wait.h>
-
-#include <gtest/gtest.h>
 
 #include <cmath>
 #include <cstdlib>
@@ -285,8 +284,9 @@ TEST(EncodeOptionTable, DocsListEveryOption) {
 
 // The reports' text format, which nlohmann's dump() would change.
 TEST(ReportJson, KeepsTheReportsNumberAndStringFormat) {
-  ordered_json v = {{"height", 170.0}, {"small", 1e-05}, {"third", 1.0 / 3},   {"nan", std::nan("")},
-                    {"count", 7},      {"name", "a\"b\\\b\x01\xff"}, {"list", {1, 2.5}}};
+  ordered_json v = {{"height", 170.0},     {"small", 1e-05}, {"third", 1.0 / 3},
+                    {"nan", std::nan("")}, {"count", 7},     {"name", "a\"b\\\b\x01\xff"},
+                    {"list", {1, 2.5}}};
   EXPECT_EQ(motion::json_text(v),
             "{\"height\":170,\"small\":1e-05,\"third\":0.3333333333333333,\"nan\":null,\"count\":7,"
             "\"name\":\"a\\\"b\\\\\\u0008\\u0001\xff\",\"list\":[1,2.5]}");

@@ -1,9 +1,8 @@
 // The motion_library virtual table (extension/library_*.cc) through SQLite:
 // writes, transactions, failures that must lose nothing, and which shadow rows
 // a level / range / trajectory read fetches (rows removed on purpose + counting VFS).
-#include <sqlite3.h>
-
 #include <gtest/gtest.h>
+#include <sqlite3.h>
 
 #include <algorithm>
 #include <filesystem>
@@ -27,7 +26,8 @@ class Db {
     EXPECT_EQ(sqlite3_open_v2(path.c_str(), &db_, SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE, vfs), SQLITE_OK);
     sqlite3_db_config(db_, SQLITE_DBCONFIG_ENABLE_LOAD_EXTENSION, 1, nullptr);
     char* err = nullptr;
-    EXPECT_EQ(sqlite3_load_extension(db_, MOTION_EXTENSION_PATH, "sqlite3_motion_init", &err), SQLITE_OK) << (err ? err : "");
+    EXPECT_EQ(sqlite3_load_extension(db_, MOTION_EXTENSION_PATH, "sqlite3_motion_init", &err), SQLITE_OK)
+        << (err ? err : "");
     sqlite3_free(err);
   }
   ~Db() { sqlite3_close_v2(db_); }
@@ -52,7 +52,8 @@ class Db {
       return out;
     }
     int i = 1;
-    for (const std::string& t : text) sqlite3_bind_text(s, i++, t.c_str(), static_cast<int>(t.size()), SQLITE_TRANSIENT);
+    for (const std::string& t : text)
+      sqlite3_bind_text(s, i++, t.c_str(), static_cast<int>(t.size()), SQLITE_TRANSIENT);
     if (blob) sqlite3_bind_blob(s, i++, blob->data(), static_cast<int>(blob->size()), SQLITE_TRANSIENT);
     int rc;
     while ((rc = sqlite3_step(s)) == SQLITE_ROW) {
@@ -105,8 +106,9 @@ std::string builtin_bvh(const std::string& name) {
 
 // Every stored row count: clips and shadow rows.
 std::string counts(Db& db) {
-  return db.one("SELECT (SELECT count(*) FROM lib) || '/' || (SELECT count(*) FROM lib_clip) || '/' || "
-                "(SELECT count(*) FROM lib_chunk)");
+  return db.one(
+      "SELECT (SELECT count(*) FROM lib) || '/' || (SELECT count(*) FROM lib_clip) || '/' || "
+      "(SELECT count(*) FROM lib_chunk)");
 }
 
 // A library of the four builtin clips, lossless, 16-frame segments (many chunks per clip).
@@ -181,7 +183,8 @@ TEST(LibraryTable, FailedInsertsLoseNothing) {
   Db db(path);
   fill(db);
   const std::string before = counts(db);
-  const std::string bad = "HIERARCHY\nROOT a\n{\n OFFSET 0 0 0\n CHANNELS 1 Xrotation\n}\nMOTION\nFrames: 3\nFrame Time: 0.1\n1\n2\n";
+  const std::string bad =
+      "HIERARCHY\nROOT a\n{\n OFFSET 0 0 0\n CHANNELS 1 Xrotation\n}\nMOTION\nFrames: 3\nFrame Time: 0.1\n1\n2\n";
   std::string error;
   db.rows("INSERT INTO lib(name, motion) VALUES('bad', ?1)", {bad}, nullptr, &error);
   EXPECT_NE(error.find("clip 'bad':12:1"), std::string::npos) << error;
@@ -207,26 +210,34 @@ TEST(LibraryTable, FailedInsertsLoseNothing) {
   error.clear();
   db.rows("INSERT INTO lib(name, motion) VALUES(?1, ?2)", {"cut"}, &cut, &error);
   EXPECT_NE(error.find("declares"), std::string::npos) << error;
-  EXPECT_NE(db.exec("INSERT INTO lib(name, motion) VALUES('n', 42)").find("BVH text or a motion stream BLOB"), std::string::npos);
+  EXPECT_NE(db.exec("INSERT INTO lib(name, motion) VALUES('n', 42)").find("BVH text or a motion stream BLOB"),
+            std::string::npos);
   EXPECT_NE(db.exec("INSERT INTO lib(motion) VALUES('x')").find("needs a name"), std::string::npos);
-  EXPECT_NE(db.exec("INSERT INTO lib(name, motion, frames) VALUES('x', 'y', 3)").find("computed from the stream"), std::string::npos);
+  EXPECT_NE(db.exec("INSERT INTO lib(name, motion, frames) VALUES('x', 'y', 3)").find("computed from the stream"),
+            std::string::npos);
   EXPECT_EQ(counts(db), "5/5/" + std::to_string(std::stoi(before.substr(4)) + 1 + 5));
   EXPECT_EQ(db.one("PRAGMA integrity_check"), "ok");
 }
 
 TEST(LibraryTable, BadArgumentsAndParameters) {
   Db db(temp_db("args"));
-  EXPECT_NE(db.exec("CREATE VIRTUAL TABLE a USING motion_library(name TEXT, frames INT)").find("is taken"), std::string::npos);
-  EXPECT_NE(db.exec("CREATE VIRTUAL TABLE a USING motion_library(x INT NOT NULL)").find("name and a type only"), std::string::npos);
-  EXPECT_NE(db.exec("CREATE VIRTUAL TABLE a USING motion_library(codec=ikbp)").find("unknown option"), std::string::npos);
-  EXPECT_NE(db.exec("CREATE VIRTUAL TABLE a USING motion_library(options='{\"codec\":1}')").find("options"), std::string::npos);
+  EXPECT_NE(db.exec("CREATE VIRTUAL TABLE a USING motion_library(name TEXT, frames INT)").find("is taken"),
+            std::string::npos);
+  EXPECT_NE(db.exec("CREATE VIRTUAL TABLE a USING motion_library(x INT NOT NULL)").find("name and a type only"),
+            std::string::npos);
+  EXPECT_NE(db.exec("CREATE VIRTUAL TABLE a USING motion_library(codec=ikbp)").find("unknown option"),
+            std::string::npos);
+  EXPECT_NE(db.exec("CREATE VIRTUAL TABLE a USING motion_library(options='{\"codec\":1}')").find("options"),
+            std::string::npos);
   EXPECT_EQ(db.one("SELECT count(*) FROM sqlite_schema"), "0");
   fill(db);
   EXPECT_NE(db.exec("SELECT bvh FROM lib WHERE level = -1").find("level must be 0 or more"), std::string::npos);
-  EXPECT_NE(db.exec("SELECT bvh FROM lib WHERE name = 'walk_cmu' AND from_frame = 5 AND to_frame = 480").find("outside the clip's frames 0..479"),
+  EXPECT_NE(db.exec("SELECT bvh FROM lib WHERE name = 'walk_cmu' AND from_frame = 5 AND to_frame = 480")
+                .find("outside the clip's frames 0..479"),
             std::string::npos);
-  EXPECT_NE(db.exec("SELECT trajectory FROM lib WHERE name = 'walk_cmu' AND joint = 'Nope'").find("no joint named 'Nope'"),
-            std::string::npos);
+  EXPECT_NE(
+      db.exec("SELECT trajectory FROM lib WHERE name = 'walk_cmu' AND joint = 'Nope'").find("no joint named 'Nope'"),
+      std::string::npos);
   EXPECT_EQ(db.one("SELECT count(*) FROM lib WHERE level = NULL"), "0");
   // A parameter from another table (a join) is honoured.
   EXPECT_EQ(db.one("SELECT group_concat(length(l.bvh) > 0) FROM (SELECT 2 AS lv) p JOIN lib l ON l.level = p.lv "
@@ -238,7 +249,8 @@ TEST(LibraryTable, RenameDropAndShadowProtection) {
   Db db(temp_db("rename"));
   fill(db);
   ASSERT_EQ(db.exec("ALTER TABLE lib RENAME TO lib2"), "");
-  EXPECT_EQ(db.one("SELECT group_concat(name) FROM sqlite_schema WHERE type = 'table' ORDER BY name"), "lib2,lib2_clip,lib2_chunk");
+  EXPECT_EQ(db.one("SELECT group_concat(name) FROM sqlite_schema WHERE type = 'table' ORDER BY name"),
+            "lib2,lib2_clip,lib2_chunk");
   EXPECT_EQ(db.one("SELECT frames FROM lib2 WHERE name = 'kick_bandai'"), "66");
   // With SQLITE_DBCONFIG_DEFENSIVE, ordinary SQL cannot write the shadow tables.
   sqlite3_db_config(db.get(), SQLITE_DBCONFIG_DEFENSIVE, 1, nullptr);
@@ -259,13 +271,14 @@ std::string copy_keeping(const std::string& path, std::int64_t clip, const std::
   Db db(copy);
   std::string list;
   for (std::int64_t k : keep) list += (list.empty() ? "" : ",") + std::to_string(k);
-  EXPECT_EQ(db.exec("DELETE FROM lib_chunk WHERE (id >> 26) & 4294967295 = " + std::to_string(clip) + " AND id NOT IN (" +
-                    list + ")"),
+  EXPECT_EQ(db.exec("DELETE FROM lib_chunk WHERE (id >> 26) & 4294967295 = " + std::to_string(clip) +
+                    " AND id NOT IN (" + list + ")"),
             "");
   return copy;
 }
 
-std::vector<std::int64_t> expected_keys(const motion::StreamInfo& info, std::int64_t clip, int level, int from, int to) {
+std::vector<std::int64_t> expected_keys(const motion::StreamInfo& info, std::int64_t clip, int level, int from,
+                                        int to) {
   std::vector<std::int64_t> keys = {clip << 26};
   for (int i : motion::needed_chunks(info, level, from, to)) {
     keys.push_back((std::int64_t{31 - info.chunks[static_cast<std::size_t>(i)].level} << 58) | (clip << 26) | i);
@@ -296,8 +309,10 @@ TEST(LibraryTable, ReadsOnlyTheNeededChunkRows) {
   } kCases[] = {
       {"SELECT length(bvh) FROM lib WHERE name = 'walk_cmu' AND from_frame = 100 AND to_frame = 119", 0, 100, 119},
       {"SELECT length(clip) FROM lib WHERE name = 'walk_cmu' AND from_frame = 100 AND to_frame = 199", 0, 100, 199},
-      {"SELECT length(trajectory) FROM lib WHERE name = 'walk_cmu' AND joint = 'LeftToeBase' AND from_frame = 470", 0, 470, 479},
-      {"SELECT length(bvh) FROM lib WHERE name = 'walk_cmu' AND level = 2 AND from_frame = 32 AND to_frame = 40", 2, 32, 40},
+      {"SELECT length(trajectory) FROM lib WHERE name = 'walk_cmu' AND joint = 'LeftToeBase' AND from_frame = 470", 0,
+       470, 479},
+      {"SELECT length(bvh) FROM lib WHERE name = 'walk_cmu' AND level = 2 AND from_frame = 32 AND to_frame = 40", 2, 32,
+       40},
       {"SELECT length(motion) FROM lib WHERE name = 'walk_cmu'", 0, 0, 479},
   };
   for (const auto& c : kCases) {
@@ -331,7 +346,8 @@ TEST(LibraryTable, ReadsOnlyTheNeededChunkRows) {
     sqlite3_finalize(s);
     return motion::cli::read_bytes();
   };
-  const std::uint64_t part = bytes_read("SELECT length(bvh) FROM big WHERE name = 'long' AND from_frame = 100 AND to_frame = 199");
+  const std::uint64_t part =
+      bytes_read("SELECT length(bvh) FROM big WHERE name = 'long' AND from_frame = 100 AND to_frame = 199");
   const std::uint64_t whole = bytes_read("SELECT length(bvh) FROM big WHERE name = 'long'");
   const std::vector<std::uint8_t> bytes = db.blob("SELECT motion FROM big");
   motion::StatusOr<motion::StreamInfo> big = motion::read_stream_info(bytes.data(), bytes.size());
@@ -340,7 +356,8 @@ TEST(LibraryTable, ReadsOnlyTheNeededChunkRows) {
   std::size_t needed = big->header_bytes;
   for (int i : motion::needed_chunks(*big, 0, 100, 199)) needed += big->chunks[static_cast<std::size_t>(i)].size;
   EXPECT_LT(part, whole / 5) << part << " of " << whole;
-  // The needed rows' pages and the b-tree pages on the way (roots and leaves of the name index, the clip and chunk tables).
+  // The needed rows' pages and the b-tree pages on the way (roots and leaves of the name index, the clip and chunk
+  // tables).
   EXPECT_LE(part, needed + 8 * 4096u) << part << ", needed " << needed;
 }
 
@@ -379,8 +396,9 @@ TEST(LibraryTable, StreamsAboveTheLengthLimitAreRefusedBeforeReading) {
   const int bytes = std::stoi(db.one("SELECT bytes FROM lib WHERE name = 'walk_cmu'"));
   sqlite3_limit(db.get(), SQLITE_LIMIT_LENGTH, bytes - 1);
   sqlite3_stmt* s = nullptr;
-  ASSERT_EQ(sqlite3_prepare_v2(db.get(), "SELECT length(bvh) FROM lib WHERE name = 'walk_cmu' AND from_frame = 0 AND to_frame = 1",
-                               -1, &s, nullptr),
+  ASSERT_EQ(sqlite3_prepare_v2(
+                db.get(), "SELECT length(bvh) FROM lib WHERE name = 'walk_cmu' AND from_frame = 0 AND to_frame = 1", -1,
+                &s, nullptr),
             SQLITE_OK);
   EXPECT_EQ(sqlite3_step(s), SQLITE_TOOBIG);
   EXPECT_NE(std::string(sqlite3_errmsg(db.get())).find("more than SQLITE_LIMIT_LENGTH"), std::string::npos)
@@ -412,8 +430,9 @@ TEST(LibraryTable, TipTrajectoriesReadOnlyTheChunkHeads) {
   ASSERT_TRUE(reads.ok()) << reads.status().message();
   ASSERT_TRUE(reads->heads_only);
   ASSERT_EQ(reads->chunks, (std::vector<int>{1, 2, 3, 4}));
-  const std::string sql = "SELECT trajectory FROM lib WHERE name = 'walk' AND joint = 'LeftToeBase_end' AND "
-                          "from_frame = 40 AND to_frame = 130";
+  const std::string sql =
+      "SELECT trajectory FROM lib WHERE name = 'walk' AND joint = 'LeftToeBase_end' AND "
+      "from_frame = 40 AND to_frame = 130";
   const std::string expected = db.one(sql);
   std::vector<std::int64_t> keep = {std::int64_t{1} << 26};
   for (int i : reads->chunks) keep.push_back((std::int64_t{1} << 58) | (std::int64_t{1} << 26) | i);
@@ -432,17 +451,20 @@ TEST(LibraryTable, TipTrajectoriesReadOnlyTheChunkHeads) {
   }
   // Whole reads need the heads: without chunk 0's head the stream is incomplete.
   std::vector<std::int64_t> no_head = expected_keys(info, 1, 0, 0, info.frames - 1);
-  for (std::size_t i = 1; i < info.chunks.size(); ++i) no_head.push_back((std::int64_t{1} << 58) | (std::int64_t{1} << 26) | i);
+  for (std::size_t i = 1; i < info.chunks.size(); ++i)
+    no_head.push_back((std::int64_t{1} << 58) | (std::int64_t{1} << 26) | i);
   Db headless(copy_keeping(path, 1, no_head, "heads-headless"));
   EXPECT_NE(headless.exec("SELECT length(motion) FROM lib").find("index says"), std::string::npos);
   // The trajectory equals the codec's on the whole stream.
-  motion::StatusOr<std::vector<Eigen::Vector3d>> points = motion::decode_trajectory(bytes.data(), bytes.size(), tip, 40, 130);
+  motion::StatusOr<std::vector<Eigen::Vector3d>> points =
+      motion::decode_trajectory(bytes.data(), bytes.size(), tip, 40, 130);
   ASSERT_TRUE(points.ok());
   ASSERT_EQ(points->size(), 91u);
   for (int k : {0, 90}) {
     const std::string at = "$[" + std::to_string(k) + "]";
-    const std::string point = db.one("SELECT json_extract(trajectory, '" + at + "[0]') || ' ' || json_extract(trajectory, '" +
-                                     at + "[2]') FROM lib WHERE joint = 'LeftToeBase_end' AND from_frame = 40 AND to_frame = 130");
+    const std::string point =
+        db.one("SELECT json_extract(trajectory, '" + at + "[0]') || ' ' || json_extract(trajectory, '" + at +
+               "[2]') FROM lib WHERE joint = 'LeftToeBase_end' AND from_frame = 40 AND to_frame = 130");
     const std::size_t space = point.find(' ');
     ASSERT_NE(space, std::string::npos) << point;
     EXPECT_NEAR(std::stod(point.substr(0, space)), (*points)[static_cast<std::size_t>(k)].x(), 1e-9);
@@ -453,7 +475,8 @@ TEST(LibraryTable, TipTrajectoriesReadOnlyTheChunkHeads) {
 // A progressive stream: a level-L read fetches the header and the chunks of levels >= L only.
 TEST(LibraryTable, LevelReadsSkipTheFinerLevels) {
   Db db(":memory:");
-  if (!db.exec("CREATE VIRTUAL TABLE lib USING motion_library(name TEXT, options='{\"codec\":\"fkbc\",\"step\":0.5}')").empty()) {
+  if (!db.exec("CREATE VIRTUAL TABLE lib USING motion_library(name TEXT, options='{\"codec\":\"fkbc\",\"step\":0.5}')")
+           .empty()) {
     GTEST_SKIP() << "no progressive codec in this build";
   }
   std::string error;

@@ -78,7 +78,7 @@ void row(const char* name, const Measure& m, const Measure& whole) {
 // The header and chunk bytes a decode of frames [from, to] at `level` needs, and their pages.
 struct Covering {
   std::size_t bytes = 0;
-  std::string joint;                // the first end effector's tip (trajectory_reads)
+  std::string joint;                 // the first end effector's tip (trajectory_reads)
   std::size_t trajectory_bytes = 0;  // header + what a whole-clip trajectory of `joint` reads
   bool heads_only = false;           // ... the chunk heads alone
   std::string keys;                  // the <table>_chunk keys of the range's rows, comma-separated
@@ -91,7 +91,8 @@ StatusOr<Covering> covering(const std::string& db_path, const std::string& table
   sqlite3_bind_text(s.get(), 1, clip.c_str(), -1, SQLITE_TRANSIENT);
   if (sqlite3_step(s.get()) != SQLITE_ROW) return db->error("reading " + clip);
   const auto* data = static_cast<const std::uint8_t*>(sqlite3_column_blob(s.get(), 0));
-  MOTION_ASSIGN_OR_RETURN(StreamInfo info, read_stream_info(data, static_cast<std::size_t>(sqlite3_column_bytes(s.get(), 0))));
+  MOTION_ASSIGN_OR_RETURN(StreamInfo info,
+                          read_stream_info(data, static_cast<std::size_t>(sqlite3_column_bytes(s.get(), 0))));
   MOTION_ASSIGN_OR_RETURN(Statement id, db->prepare("SELECT rowid FROM " + sql_identifier(table) + " WHERE name = ?1"));
   sqlite3_bind_text(id.get(), 1, clip.c_str(), -1, SQLITE_TRANSIENT);
   if (sqlite3_step(id.get()) != SQLITE_ROW) return db->error("reading the rowid of " + clip);
@@ -101,8 +102,8 @@ StatusOr<Covering> covering(const std::string& db_path, const std::string& table
   c.keys = std::to_string(sql::library::header_key(rowid));
   for (int i : needed_chunks(info, level, from, to)) {
     c.bytes += info.chunks[static_cast<std::size_t>(i)].size;
-    c.keys += "," + std::to_string(sql::library::chunk_key(rowid, info.chunks[static_cast<std::size_t>(i)].level, i)) + "," +
-              std::to_string(sql::library::head_key(rowid, i));
+    c.keys += "," + std::to_string(sql::library::chunk_key(rowid, info.chunks[static_cast<std::size_t>(i)].level, i)) +
+              "," + std::to_string(sql::library::head_key(rowid, i));
   }
   const std::vector<int> ends = info.skeleton.end_effectors();
   if (ends.empty()) return c;
@@ -122,7 +123,8 @@ StatusOr<Covering> covering(const std::string& db_path, const std::string& table
   c.trajectory_bytes = info.header_bytes;
   c.heads_only = reads.heads_only;
   for (int i : reads.chunks) {
-    c.trajectory_bytes += reads.heads_only ? heads[static_cast<std::size_t>(i)] : info.chunks[static_cast<std::size_t>(i)].size;
+    c.trajectory_bytes +=
+        reads.heads_only ? heads[static_cast<std::size_t>(i)] : info.chunks[static_cast<std::size_t>(i)].size;
   }
   return c;
 }
@@ -159,10 +161,12 @@ int bench_library(const Args& args, const std::vector<std::string>& paths) {
   }();
   if (!sum.ok()) return fail(sum.status());
   const std::string table = sql_identifier(settings.table);
-  std::printf("# import: %zu clips (%zu failed), %d jobs, %s %s, %.3f s, BVH %zu bytes, streams %zu bytes, database %llu bytes\n",
-              sum->imported, sum->failed, settings.jobs, codec_name(settings.options.codec), mode_name(settings.options.mode),
-              sum->seconds, sum->bvh_bytes, sum->stream_bytes,
-              static_cast<unsigned long long>(std::filesystem::file_size(db_path)));
+  std::printf(
+      "# import: %zu clips (%zu failed), %d jobs, %s %s, %.3f s, BVH %zu bytes, streams %zu bytes, database %llu "
+      "bytes\n",
+      sum->imported, sum->failed, settings.jobs, codec_name(settings.options.codec), mode_name(settings.options.mode),
+      sum->seconds, sum->bvh_bytes, sum->stream_bytes,
+      static_cast<unsigned long long>(std::filesystem::file_size(db_path)));
 
   auto run = [&](const std::string& sql, const std::vector<std::string>& params, bool decode = false,
                  const std::string& warm_up = "") {
@@ -173,7 +177,8 @@ int bench_library(const Args& args, const std::vector<std::string>& paths) {
   StatusOr<std::unique_ptr<LibraryDb>> db = LibraryDb::open(db_path, false, true);
   if (!db.ok()) return fail(db.status());
   StatusOr<Statement> longest = (*db)->prepare("SELECT name, frames FROM " + table + " ORDER BY frames DESC LIMIT 1");
-  if (!longest.ok() || sqlite3_step(longest->get()) != SQLITE_ROW) return fail(Status(ErrorCode::kIo, "no clip imported"));
+  if (!longest.ok() || sqlite3_step(longest->get()) != SQLITE_ROW)
+    return fail(Status(ErrorCode::kIo, "no clip imported"));
   const std::string clip = column_text(longest->get(), 0);
   const int frames = sqlite3_column_int(longest->get(), 1);
   longest->reset();  // finalize
@@ -201,15 +206,24 @@ int bench_library(const Args& args, const std::vector<std::string>& paths) {
   row("a_preview_level3_stream", run("SELECT length(clip) FROM " + table + " WHERE level = 3", {}), all_decoded);
   row("a_preview_level3_bvh", run("SELECT length(bvh) FROM " + table + " WHERE level = 3", {}), all_bvh);
   const Measure one = run("SELECT length(motion) FROM " + table + " WHERE name = ?1", {clip});
-  row("b_range_100_199_stream", run("SELECT length(clip) FROM " + table + " WHERE name = ?1 AND from_frame = " +
-                                        std::to_string(from) + " AND to_frame = " + std::to_string(to), {clip}), one);
-  row("b_range_100_199_bvh", run("SELECT length(bvh) FROM " + table + " WHERE name = ?1 AND from_frame = " +
-                                     std::to_string(from) + " AND to_frame = " + std::to_string(to), {clip}), one);
+  row("b_range_100_199_stream",
+      run("SELECT length(clip) FROM " + table + " WHERE name = ?1 AND from_frame = " + std::to_string(from) +
+              " AND to_frame = " + std::to_string(to),
+          {clip}),
+      one);
+  row("b_range_100_199_bvh",
+      run("SELECT length(bvh) FROM " + table + " WHERE name = ?1 AND from_frame = " + std::to_string(from) +
+              " AND to_frame = " + std::to_string(to),
+          {clip}),
+      one);
   // The same with the upper b-tree pages cached: another clip's frames read first in the same transaction.
   const std::string warm = "SELECT length(clip) FROM " + table + " WHERE name = (SELECT name FROM " + table +
-                           " WHERE name <> " + sql_quote(clip) + " ORDER BY frames LIMIT 1) AND from_frame = 0 AND to_frame = 0";
-  row("b_range_100_199_stream_warm", run("SELECT length(clip) FROM " + table + " WHERE name = ?1 AND from_frame = " +
-                                             std::to_string(from) + " AND to_frame = " + std::to_string(to), {clip}, false, warm),
+                           " WHERE name <> " + sql_quote(clip) +
+                           " ORDER BY frames LIMIT 1) AND from_frame = 0 AND to_frame = 0";
+  row("b_range_100_199_stream_warm",
+      run("SELECT length(clip) FROM " + table + " WHERE name = ?1 AND from_frame = " + std::to_string(from) +
+              " AND to_frame = " + std::to_string(to),
+          {clip}, false, warm),
       one);
   StatusOr<Covering> cover = covering(db_path, settings.table, clip, 0, from, to);
   if (!cover.ok()) return fail(cover.status());
@@ -217,17 +231,19 @@ int bench_library(const Args& args, const std::vector<std::string>& paths) {
   // covering chunks', with their heads), read straight from the shadow table
   // after the same warm-up; the library's read minus this is its overhead.
   row("b_range_100_199_rows_alone_warm",
-      run("SELECT length(data || x'') FROM " + sql_identifier(settings.table + "_chunk") + " WHERE id IN (" + cover->keys + ")", {},
-          false, warm),
+      run("SELECT length(data || x'') FROM " + sql_identifier(settings.table + "_chunk") + " WHERE id IN (" +
+              cover->keys + ")",
+          {}, false, warm),
       one);
-  row("c_trajectory", run("SELECT length(trajectory) FROM " + table + " WHERE name = ?1 AND joint = ?2", {clip, cover->joint}),
-      one);
+  row("c_trajectory",
+      run("SELECT length(trajectory) FROM " + table + " WHERE name = ?1 AND joint = ?2", {clip, cover->joint}), one);
   StatusOr<Statement> page = (*db)->prepare("PRAGMA page_size");
   const int page_size = page.ok() && sqlite3_step(page->get()) == SQLITE_ROW ? sqlite3_column_int(page->get(), 0) : 0;
-  std::printf("# longest clip %s (%d frames); frames %d-%d: header + covering chunks %zu bytes, page %d bytes; "
-              "trajectory of %s: header + %s %zu bytes\n",
-              clip.c_str(), frames, from, to, cover->bytes, page_size, cover->joint.c_str(),
-              cover->heads_only ? "chunk heads" : "chunks", cover->trajectory_bytes);
+  std::printf(
+      "# longest clip %s (%d frames); frames %d-%d: header + covering chunks %zu bytes, page %d bytes; "
+      "trajectory of %s: header + %s %zu bytes\n",
+      clip.c_str(), frames, from, to, cover->bytes, page_size, cover->joint.c_str(),
+      cover->heads_only ? "chunk heads" : "chunks", cover->trajectory_bytes);
   page->reset();
   db->reset();  // close before removing the file
   if (!std::getenv("MOTION_BENCH_KEEP")) {

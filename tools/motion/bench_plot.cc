@@ -32,12 +32,13 @@ int bench_plot(const Args& args) {
   if (pid < 0) return fail(Status(ErrorCode::kIo, "cannot start python3"));
   if (pid == 0) {
     execl("/usr/bin/python3", "python3", script.c_str(), args.positional[1].c_str(), args.positional[2].c_str(),
-           static_cast<char*>(nullptr));
+          static_cast<char*>(nullptr));
     _exit(127);
   }
   int status = 0;
   if (waitpid(pid, &status, 0) < 0 || !WIFEXITED(status)) return fail(Status(ErrorCode::kIo, "python3 did not finish"));
-  if (WEXITSTATUS(status) == 127) return fail(Status(ErrorCode::kIo, "/usr/bin/python3 is not installed (bash scripts/setup)"));
+  if (WEXITSTATUS(status) == 127)
+    return fail(Status(ErrorCode::kIo, "/usr/bin/python3 is not installed (bash scripts/setup)"));
   return WEXITSTATUS(status) == 0 ? 0 : kExitFailure;
 }
 

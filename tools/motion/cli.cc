@@ -1,12 +1,11 @@
 #include "cli.h"
 
-#include <chrono>
-#include <sstream>
-
 #include <charconv>
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <iostream>
+#include <sstream>
 
 namespace motion::cli {
 
@@ -205,13 +204,16 @@ std::string encode_options_help() {
 
 Status parse_range(const Args& args, int frames, int* from, int* to) {
   std::string error;
-  if (!parse_frame_option(args, "--from", 0, from, &error) || !parse_frame_option(args, "--to", frames - 1, to, &error)) {
+  if (!parse_frame_option(args, "--from", 0, from, &error) ||
+      !parse_frame_option(args, "--to", frames - 1, to, &error)) {
     return Status(ErrorCode::kInvalidArgument, error);
   }
   return Status();
 }
 
-Status at_path(const std::string& path, const Status& status) { return Status(status.code(), path + ": " + status.message()); }
+Status at_path(const std::string& path, const Status& status) {
+  return Status(status.code(), path + ": " + status.message());
+}
 
 StatusOr<LoadedStream> load_stream(const std::string& path) {
   LoadedStream s;

@@ -99,9 +99,9 @@ Status write_binary_file(const std::string& path, const std::vector<std::uint8_t
 Status write_stdout(const std::string& text);
 
 // In a command: returns fail(status) when `expr` is not ok.
-#define MOTION_RETURN_IF_ERROR_CLI(expr)                      \
-  do {                                                        \
-    ::motion::Status motion_cli_status_ = (expr);             \
+#define MOTION_RETURN_IF_ERROR_CLI(expr)                                          \
+  do {                                                                            \
+    ::motion::Status motion_cli_status_ = (expr);                                 \
     if (!motion_cli_status_.ok()) return ::motion::cli::fail(motion_cli_status_); \
   } while (0)
 

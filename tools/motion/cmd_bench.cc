@@ -69,7 +69,8 @@ StatusOr<RoundTrip> timed_round_trip(const Clip& clip, const EncodeOptions& o, c
 
 int rotation_channel_count(const Skeleton& sk) {
   int n = 0;
-  for (const Node& node : sk.nodes) n += static_cast<int>(std::count_if(node.channels.begin(), node.channels.end(), is_rotation));
+  for (const Node& node : sk.nodes)
+    n += static_cast<int>(std::count_if(node.channels.begin(), node.channels.end(), is_rotation));
   return std::max(n, 1);
 }
 
@@ -126,9 +127,10 @@ int bench_rd(const Args& args, const std::vector<std::string>& files) {
   }
   for (double s : steps) settings.push_back({CodingMode::kStep, s});
   for (double e : bounds) settings.push_back({CodingMode::kMaxError, e});
-  std::printf("clip,codec,mode,setting,frames,joints,bytes,bits_per_value,bits_per_angle,entropy_bits_per_value,"
-              "bits_per_joint_frame,mean_position_error,max_position_error,max_shell_error,mean_angle_error,encode_fps,"
-              "decode_fps,level3_byte_fraction,level3_speedup\n");
+  std::printf(
+      "clip,codec,mode,setting,frames,joints,bytes,bits_per_value,bits_per_angle,entropy_bits_per_value,"
+      "bits_per_joint_frame,mean_position_error,max_position_error,max_shell_error,mean_angle_error,encode_fps,"
+      "decode_fps,level3_byte_fraction,level3_speedup\n");
   for (const std::string& path : files) {
     StatusOr<Clip> clip = load_bvh(args, path);
     if (!clip.ok()) return fail(clip.status());
@@ -157,9 +159,9 @@ int bench_rd(const Args& args, const std::vector<std::string>& files) {
         std::printf("%s,%s,%s,%g,%d,%d,%zu,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%s,%s\n",
                     std::filesystem::path(path).filename().c_str(), codec_name(codec), mode_name(st.mode), st.value,
                     clip->frames, clip->skeleton.joint_count(), bytes->size(), bits / values, bits / angles,
-                    rep.entropy_bits_per_value, bits / joint_frames, err->mean_position_error,
-                    err->max_position_error, err->max_shell_error, err->mean_angle_error, clip->frames / enc,
-                    clip->frames / dec, l3.byte_fraction.c_str(), l3.speedup.c_str());
+                    rep.entropy_bits_per_value, bits / joint_frames, err->mean_position_error, err->max_position_error,
+                    err->max_shell_error, err->mean_angle_error, clip->frames / enc, clip->frames / dec,
+                    l3.byte_fraction.c_str(), l3.speedup.c_str());
       }
     }
   }
@@ -173,8 +175,9 @@ int bench_archive(const Args& args, const std::vector<std::string>& files) {
     return fail(Status(ErrorCode::kInvalidArgument, error));
   }
   if (!(step > 0)) return fail(Status(ErrorCode::kInvalidArgument, "--step must be above 0"));
-  std::printf("file,bvh_bytes,motion_bytes,xz_bytes,zstd_bytes,motion_vs_xz,motion_encode_s,xz_encode_s,"
-              "zstd_encode_s,motion_decode_s,zstd_decode_s,ikbp_step_encode_s,spblf_step_encode_s\n");
+  std::printf(
+      "file,bvh_bytes,motion_bytes,xz_bytes,zstd_bytes,motion_vs_xz,motion_encode_s,xz_encode_s,"
+      "zstd_encode_s,motion_decode_s,zstd_decode_s,ikbp_step_encode_s,spblf_step_encode_s\n");
   std::size_t total[4] = {0, 0, 0, 0};
   double times[7] = {0, 0, 0, 0, 0, 0, 0};
   const std::string tmp = (std::filesystem::temp_directory_path() / "motion-bench-archive.zst").string();
@@ -207,10 +210,12 @@ int bench_archive(const Args& args, const std::vector<std::string>& files) {
     const auto zs = run_command("zstd -19 -q -c " + shell_quote(path));
     run_command("zstd -19 -q -f -o " + shell_quote(tmp) + " " + shell_quote(path));
     const auto zd = run_command("zstd -d -q -c " + shell_quote(tmp));
-    if (xz.second < 0 || zs.second < 0 || zd.second < 0) return fail(Status(ErrorCode::kIo, "xz or zstd failed on " + path));
-    std::printf("%s,%zu,%zu,%zu,%zu,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f\n", std::filesystem::path(path).filename().c_str(),
-                text->size(), bytes->size(), xz.first, zs.first, static_cast<double>(bytes->size()) / static_cast<double>(xz.first), enc,
-                xz.second, zs.second, dec, zd.second, step_s[0], step_s[1]);
+    if (xz.second < 0 || zs.second < 0 || zd.second < 0)
+      return fail(Status(ErrorCode::kIo, "xz or zstd failed on " + path));
+    std::printf("%s,%zu,%zu,%zu,%zu,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f\n",
+                std::filesystem::path(path).filename().c_str(), text->size(), bytes->size(), xz.first, zs.first,
+                static_cast<double>(bytes->size()) / static_cast<double>(xz.first), enc, xz.second, zs.second, dec,
+                zd.second, step_s[0], step_s[1]);
     total[0] += text->size();
     total[1] += bytes->size();
     total[2] += xz.first;
@@ -225,8 +230,8 @@ int bench_archive(const Args& args, const std::vector<std::string>& files) {
   }
   std::filesystem::remove(tmp);
   std::printf("TOTAL,%zu,%zu,%zu,%zu,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f\n", total[0], total[1], total[2], total[3],
-              total[2] ? static_cast<double>(total[1]) / static_cast<double>(total[2]) : 0.0, times[0], times[1], times[2], times[3],
-              times[4], times[5], times[6]);
+              total[2] ? static_cast<double>(total[1]) / static_cast<double>(total[2]) : 0.0, times[0], times[1],
+              times[2], times[3], times[4], times[5], times[6]);
   return 0;
 }
 

@@ -17,7 +17,8 @@ int run_compare(const Args& args) {
   }
   StatusOr<ErrorReport> r = compare_clips(*a, *b, shell);
   if (!r.ok()) {
-    return fail(Status(r.status().code(), args.positional[0] + " and " + args.positional[1] + ": " + r.status().message()));
+    return fail(
+        Status(r.status().code(), args.positional[0] + " and " + args.positional[1] + ": " + r.status().message()));
   }
   const Skeleton& sk = a->skeleton;
   auto name = [&](int node) { return node >= 0 ? sk.nodes[static_cast<std::size_t>(node)].name : std::string(); };

@@ -20,7 +20,8 @@ int run_export(const Args& args) {
   std::string error;
   for (int i = 0; i < 3; ++i) {
     if (!args.has(params[i])) continue;
-    if (!parse_frame_option(args, params[i], 0, &values[i], &error)) return fail(Status(ErrorCode::kInvalidArgument, error));
+    if (!parse_frame_option(args, params[i], 0, &values[i], &error))
+      return fail(Status(ErrorCode::kInvalidArgument, error));
     sql += std::string(" AND ") + columns[i] + " = ?" + std::to_string(2 + i);
   }
   StatusOr<Statement> s = (*db)->prepare(sql);

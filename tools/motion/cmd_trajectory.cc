@@ -10,7 +10,8 @@ int run_trajectory(const Args& args) {
   StatusOr<LoadedStream> s = load_stream(path);
   if (!s.ok()) return fail(s.status());
   const int node = s->info.skeleton.find(args.positional[1]);
-  if (node < 0) return fail(Status(ErrorCode::kInvalidArgument, path + ": no joint named '" + args.positional[1] + "'"));
+  if (node < 0)
+    return fail(Status(ErrorCode::kInvalidArgument, path + ": no joint named '" + args.positional[1] + "'"));
   int from = 0;
   int to = 0;
   MOTION_RETURN_IF_ERROR_CLI(parse_range(args, s->info.frames, &from, &to));

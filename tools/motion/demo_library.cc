@@ -83,19 +83,25 @@ int demo_library(const std::string& dir, const std::vector<std::string>& bvh_fil
   const std::vector<Query> queries = {
       {"clips, and the error each stream holds (its header's bound)",
        "SELECT name, frames, printf('%.2f s', frames * frame_time) AS duration, codec, bytes, "
-       "printf('%.4f', json_extract(motion_info(motion), '$.max_error')) AS max_error FROM " + t + " ORDER BY name"},
-      {"clips longer than 10 s", "SELECT name, printf('%.1f s', frames * frame_time) AS duration FROM " + t +
-                                     " WHERE frames * frame_time > 10"},
+       "printf('%.4f', json_extract(motion_info(motion), '$.max_error')) AS max_error FROM " +
+           t + " ORDER BY name"},
+      {"clips longer than 10 s",
+       "SELECT name, printf('%.1f s', frames * frame_time) AS duration FROM " + t + " WHERE frames * frame_time > 10"},
       {"the right hand's path over the first second of each clip, from the stream",
        "SELECT l.name, j.name AS joint, count(*) AS frames, printf('%.1f .. %.1f', min(p.y), max(p.y)) AS height "
-       "FROM " + t + " l, motion_joints(l.motion) j, motion_trajectory(l.motion, j.id, 0, "
-       "min(l.frames, round(1 / l.frame_time)) - 1) p "
-       "WHERE j.name IN ('Hand_R', 'RightHand') GROUP BY l.name, j.name ORDER BY l.name"},
+       "FROM " +
+           t +
+           " l, motion_joints(l.motion) j, motion_trajectory(l.motion, j.id, 0, "
+           "min(l.frames, round(1 / l.frame_time)) - 1) p "
+           "WHERE j.name IN ('Hand_R', 'RightHand') GROUP BY l.name, j.name ORDER BY l.name"},
       {"level-3 previews of every clip (1/8 of the frame rate, read from the coarse levels only)",
        "SELECT name, motion_frames(clip) AS frames, printf('%.3f', motion_frame_time(clip)) AS frame_time, "
-       "length(clip) AS bytes, bytes AS full_bytes FROM " + t + " WHERE level = 3 ORDER BY name"},
-      {"whole clips decoded to BVH, for comparison", "SELECT name, length(bvh) AS bvh_bytes FROM " + t + " ORDER BY name"},
-      {"level-3 previews decoded to BVH", "SELECT name, length(bvh) AS bvh_bytes FROM " + t + " WHERE level = 3 ORDER BY name"},
+       "length(clip) AS bytes, bytes AS full_bytes FROM " +
+           t + " WHERE level = 3 ORDER BY name"},
+      {"whole clips decoded to BVH, for comparison",
+       "SELECT name, length(bvh) AS bvh_bytes FROM " + t + " ORDER BY name"},
+      {"level-3 previews decoded to BVH",
+       "SELECT name, length(bvh) AS bvh_bytes FROM " + t + " WHERE level = 3 ORDER BY name"},
   };
   std::vector<double> times;
   for (const Query& q : queries) {

@@ -32,7 +32,9 @@ int f_read(sqlite3_file* f, void* buf, int n, sqlite3_int64 off) {
   }
   return real(f)->pMethods->xRead(real(f), buf, n, off);
 }
-int f_write(sqlite3_file* f, const void* buf, int n, sqlite3_int64 off) { return real(f)->pMethods->xWrite(real(f), buf, n, off); }
+int f_write(sqlite3_file* f, const void* buf, int n, sqlite3_int64 off) {
+  return real(f)->pMethods->xWrite(real(f), buf, n, off);
+}
 int f_truncate(sqlite3_file* f, sqlite3_int64 size) { return real(f)->pMethods->xTruncate(real(f), size); }
 int f_sync(sqlite3_file* f, int flags) { return real(f)->pMethods->xSync(real(f), flags); }
 int f_file_size(sqlite3_file* f, sqlite3_int64* size) { return real(f)->pMethods->xFileSize(real(f), size); }
@@ -45,7 +47,9 @@ int f_device(sqlite3_file* f) { return real(f)->pMethods->xDeviceCharacteristics
 int f_shm_map(sqlite3_file* f, int pg, int sz, int ext, void volatile** p) {
   return real(f)->pMethods->xShmMap(real(f), pg, sz, ext, p);
 }
-int f_shm_lock(sqlite3_file* f, int offset, int n, int flags) { return real(f)->pMethods->xShmLock(real(f), offset, n, flags); }
+int f_shm_lock(sqlite3_file* f, int offset, int n, int flags) {
+  return real(f)->pMethods->xShmLock(real(f), offset, n, flags);
+}
 void f_shm_barrier(sqlite3_file* f) { real(f)->pMethods->xShmBarrier(real(f)); }
 int f_shm_unmap(sqlite3_file* f, int del) { return real(f)->pMethods->xShmUnmap(real(f), del); }
 
@@ -83,7 +87,9 @@ int v_open(sqlite3_vfs*, sqlite3_filename name, sqlite3_file* f, int flags, int*
 }
 int v_delete(sqlite3_vfs*, const char* name, int sync) { return g_real->xDelete(g_real, name, sync); }
 int v_access(sqlite3_vfs*, const char* name, int flags, int* out) { return g_real->xAccess(g_real, name, flags, out); }
-int v_full_pathname(sqlite3_vfs*, const char* name, int n, char* out) { return g_real->xFullPathname(g_real, name, n, out); }
+int v_full_pathname(sqlite3_vfs*, const char* name, int n, char* out) {
+  return g_real->xFullPathname(g_real, name, n, out);
+}
 void* v_dl_open(sqlite3_vfs*, const char* name) { return g_real->xDlOpen(g_real, name); }
 void v_dl_error(sqlite3_vfs*, int n, char* out) { g_real->xDlError(g_real, n, out); }
 void (*v_dl_sym(sqlite3_vfs*, void* h, const char* sym))(void) { return g_real->xDlSym(g_real, h, sym); }

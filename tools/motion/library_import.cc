@@ -30,7 +30,8 @@ constexpr std::size_t kWindowPerJob = 4;
 
 bool is_bvh(const fs::path& p) {
   std::string ext = p.extension().string();
-  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  std::transform(ext.begin(), ext.end(), ext.begin(),
+                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
   return ext == ".bvh";
 }
 
@@ -195,7 +196,8 @@ std::vector<ImportFile> import_files(const std::vector<std::string>& paths, std:
     std::error_code ec;
     if (fs::is_directory(p, ec)) {
       std::vector<ImportFile> found;
-      for (auto it = fs::recursive_directory_iterator(p, ec); !ec && it != fs::recursive_directory_iterator(); it.increment(ec)) {
+      for (auto it = fs::recursive_directory_iterator(p, ec); !ec && it != fs::recursive_directory_iterator();
+           it.increment(ec)) {
         if (!it->is_regular_file(ec) || !is_bvh(it->path())) continue;
         // Lexically: fs::relative would resolve a symbolic link and name the clip after its target.
         fs::path rel = it->path().lexically_relative(p).replace_extension();
@@ -220,7 +222,8 @@ std::string create_library_sql(const std::string& table, const EncodeOptions& o)
          quoted + "')";
 }
 
-StatusOr<ImportSummary> import_into(LibraryDb& db, const std::vector<ImportFile>& files, const ImportSettings& settings) {
+StatusOr<ImportSummary> import_into(LibraryDb& db, const std::vector<ImportFile>& files,
+                                    const ImportSettings& settings) {
   const auto t0 = std::chrono::steady_clock::now();
   // WAL (persistent in the file): readers go on while the library is written and never wait for a commit.
   MOTION_RETURN_IF_ERROR(db.exec("PRAGMA journal_mode=WAL"));
@@ -228,9 +231,10 @@ StatusOr<ImportSummary> import_into(LibraryDb& db, const std::vector<ImportFile>
   if (!present) MOTION_RETURN_IF_ERROR(db.exec(create_library_sql(settings.table, settings.options)));
   MOTION_ASSIGN_OR_RETURN(std::vector<std::string> columns, db.columns(settings.table));
   const bool with_source = std::find(columns.begin(), columns.end(), "source") != columns.end();
-  MOTION_ASSIGN_OR_RETURN(Statement insert, db.prepare("INSERT INTO " + sql_identifier(settings.table) +
-                                                       (with_source ? "(name, motion, hash, source) VALUES(?1, ?2, ?3, ?4)"
-                                                                    : "(name, motion, hash) VALUES(?1, ?2, ?3)")));
+  MOTION_ASSIGN_OR_RETURN(Statement insert,
+                          db.prepare("INSERT INTO " + sql_identifier(settings.table) +
+                                     (with_source ? "(name, motion, hash, source) VALUES(?1, ?2, ?3, ?4)"
+                                                  : "(name, motion, hash) VALUES(?1, ?2, ?3)")));
   HashSet hashes;
   MOTION_RETURN_IF_ERROR(load_hashes(db, settings.table, &hashes));
 

@@ -48,6 +48,7 @@ std::string create_library_sql(const std::string& table, const EncodeOptions& o)
 // Imports `files`, creating the table when missing. Each bad file is reported
 // on stderr ("motion: PATH:LINE:COL: ...") and counted in `failed`; the call
 // fails only when the database itself fails (what was committed stays).
-StatusOr<ImportSummary> import_into(LibraryDb& db, const std::vector<ImportFile>& files, const ImportSettings& settings);
+StatusOr<ImportSummary> import_into(LibraryDb& db, const std::vector<ImportFile>& files,
+                                    const ImportSettings& settings);
 
 }  // namespace motion::cli

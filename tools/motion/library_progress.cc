@@ -21,9 +21,10 @@ std::string ImportProgress::line() const {
   char buf[160];
   std::snprintf(buf, sizeof buf, "%zu/%zu clips  %.1f clips/s  %.1f MB/s  ratio %.2f", done_, total_, rate, mbs, ratio);
   if (!terminal_) return std::string("import: ") + buf;
-  const int filled = total_ ? static_cast<int>(static_cast<double>(kBarWidth) * static_cast<double>(done_) /
-                                               static_cast<double>(total_))
-                            : kBarWidth;
+  const int filled =
+      total_
+          ? static_cast<int>(static_cast<double>(kBarWidth) * static_cast<double>(done_) / static_cast<double>(total_))
+          : kBarWidth;
   return "[" + std::string(static_cast<std::size_t>(filled), '#') +
          std::string(static_cast<std::size_t>(kBarWidth - filled), '-') + "]  " + buf;
 }

@@ -12,32 +12,64 @@ namespace {
 using motion::cli::Command;
 
 const Command kCommands[] = {
-    {"info", "motion info FILE [--position-rule replace|add]", {"--position-rule"}, {}, 1, 1,
-     motion::cli::run_info},
-    {"convert", "motion convert IN.bvh OUT.bvh [--position-rule replace|add]", {"--position-rule"}, {}, 2, 2,
+    {"info", "motion info FILE [--position-rule replace|add]", {"--position-rule"}, {}, 1, 1, motion::cli::run_info},
+    {"convert",
+     "motion convert IN.bvh OUT.bvh [--position-rule replace|add]",
+     {"--position-rule"},
+     {},
+     2,
+     2,
      motion::cli::run_convert},
-    {"positions", "motion positions IN.bvh [--from A] [--to B] [--position-rule replace|add]",
-     {"--from", "--to", "--position-rule"}, {}, 1, 1, motion::cli::run_positions},
-    {"compare", "motion compare A.bvh B.bvh [--shell D] [--position-rule replace|add]", {"--position-rule", "--shell"}, {}, 2, 2,
+    {"positions",
+     "motion positions IN.bvh [--from A] [--to B] [--position-rule replace|add]",
+     {"--from", "--to", "--position-rule"},
+     {},
+     1,
+     1,
+     motion::cli::run_positions},
+    {"compare",
+     "motion compare A.bvh B.bvh [--shell D] [--position-rule replace|add]",
+     {"--position-rule", "--shell"},
+     {},
+     2,
+     2,
      motion::cli::run_compare},
-    {"encode",
-     "motion encode IN.bvh OUT.mot " + motion::cli::encode_options_usage() + " [--position-rule replace|add]",
+    {"encode", "motion encode IN.bvh OUT.mot " + motion::cli::encode_options_usage() + " [--position-rule replace|add]",
      motion::cli::with_encode_value_flags({"--position-rule"}), motion::cli::with_encode_switch_flags({}), 2, 2,
      motion::cli::run_encode, true},
-    {"decode", "motion decode IN.mot OUT.bvh [--from A] [--to B] [--level L]", {"--from", "--to", "--level"}, {}, 2, 2,
+    {"decode",
+     "motion decode IN.mot OUT.bvh [--from A] [--to B] [--level L]",
+     {"--from", "--to", "--level"},
+     {},
+     2,
+     2,
      motion::cli::run_decode},
-    {"trajectory", "motion trajectory IN.mot JOINT [--from A] [--to B]", {"--from", "--to"}, {}, 2, 2,
+    {"trajectory",
+     "motion trajectory IN.mot JOINT [--from A] [--to B]",
+     {"--from", "--to"},
+     {},
+     2,
+     2,
      motion::cli::run_trajectory},
     {"import", "motion import DB PATH... " + motion::cli::encode_options_usage() + " [--jobs N] [--table T]",
      motion::cli::with_encode_value_flags({"--jobs", "--table"}), motion::cli::with_encode_switch_flags({}), 2, 100000,
      motion::cli::run_import, true},
     {"ls", "motion ls DB [--table T]", {"--table"}, {}, 1, 1, motion::cli::run_ls},
-    {"export", "motion export DB NAME OUT.bvh [--from A] [--to B] [--level L] [--table T]",
-     {"--from", "--to", "--level", "--table"}, {}, 3, 3, motion::cli::run_export},
+    {"export",
+     "motion export DB NAME OUT.bvh [--from A] [--to B] [--level L] [--table T]",
+     {"--from", "--to", "--level", "--table"},
+     {},
+     3,
+     3,
+     motion::cli::run_export},
     {"bench",
      "motion bench rd|archive|library PATH... [--codec ikbp,fkbc,spblf,ibkf,dwt] [--steps S,...] "
      "[--max-errors E,...] [--step S (archive)] [--position-rule replace|add] | motion bench plot CSV OUT.png",
-     {"--codec", "--steps", "--max-errors", "--step", "--position-rule"}, {}, 2, 100000, motion::cli::run_bench},
+     {"--codec", "--steps", "--max-errors", "--step", "--position-rule"},
+     {},
+     2,
+     100000,
+     motion::cli::run_bench},
     {"demo", "motion demo [DIR]", {}, {}, 0, 1, motion::cli::run_demo},
 };
 
@@ -66,8 +98,9 @@ int main(int argc, char** argv) {
     if (name != c.name) continue;
     if (argc == 3 && (std::strcmp(argv[2], "--help") == 0 || std::strcmp(argv[2], "-h") == 0)) {
       std::cout << "usage: " << c.usage << "\n";
-      if (c.encode_options) std::cout << "\nencode options (docs/cli.md; in SQL the JSON keys of docs/sql.md):\n"
-                                      << motion::cli::encode_options_help();
+      if (c.encode_options)
+        std::cout << "\nencode options (docs/cli.md; in SQL the JSON keys of docs/sql.md):\n"
+                  << motion::cli::encode_options_help();
       return 0;
     }
     motion::cli::Args args;

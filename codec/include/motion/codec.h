@@ -36,10 +36,10 @@ struct EncodeOptions {
   int segment = 0;         // frames per segment (intra frame every N); 0: the codec's default
   double lambda = -1.0;    // IKBP damping; < 0: the default
   // FKBC and DWT:
-  int levels = -1;         // wavelet levels K (0..8); < 0: the default (kDefaultWaveletLevels)
-  std::vector<std::string> roi_joints;             // FKBC: constraint joints (node names, End Sites as "<joint>_end")
-  std::vector<std::pair<int, int>> roi_frames;     // FKBC: constraint frames, inclusive 0-based ranges
-  bool fk_compensation = true;                     // FKBC: off only for the ablation
+  int levels = -1;                              // wavelet levels K (0..8); < 0: the default (kDefaultWaveletLevels)
+  std::vector<std::string> roi_joints;          // FKBC: constraint joints (node names, End Sites as "<joint>_end")
+  std::vector<std::pair<int, int>> roi_frames;  // FKBC: constraint frames, inclusive 0-based ranges
+  bool fk_compensation = true;                  // FKBC: off only for the ablation
 };
 
 // Default wavelet levels of FKBC and DWT.
@@ -56,15 +56,15 @@ inline constexpr int kRoiShift = 2;
 
 struct EncodeReport {
   std::size_t bytes = 0;
-  std::size_t values = 0;                // frames x channels
-  double bits_per_value = 0.0;           // 8 x bytes / values
-  double entropy_bits_per_value = 0.0;   // zeroth-order entropy of the coded residual symbols / values
-  double max_position_error = 0.0;       // of the decoded stream against the input, joints and End Sites
+  std::size_t values = 0;               // frames x channels
+  double bits_per_value = 0.0;          // 8 x bytes / values
+  double entropy_bits_per_value = 0.0;  // zeroth-order entropy of the coded residual symbols / values
+  double max_position_error = 0.0;      // of the decoded stream against the input, joints and End Sites
   double mean_position_error = 0.0;
-  double max_shell_error = 0.0;          // at the virtual points (0 when shell is 0)
-  double step = 0.0;                     // the base step used
+  double max_shell_error = 0.0;  // at the virtual points (0 when shell is 0)
+  double step = 0.0;             // the base step used
   double shell = 0.0;
-  int attempts = 0;                      // kMaxError: encode-decode-check rounds
+  int attempts = 0;  // kMaxError: encode-decode-check rounds
 };
 
 // Encodes `clip`. Fails with kInvalidArgument for bad options or kUnsupported.
@@ -91,7 +91,7 @@ struct StreamInfo {
   double frame_time = 0.0;
   int segment_frames = 0;
   int segments = 0;
-  std::size_t bytes = 0;        // the whole stream
+  std::size_t bytes = 0;  // the whole stream
   std::size_t header_bytes = 0;
   double step = 0.0;
   double max_error = 0.0;

@@ -31,14 +31,13 @@
 
 namespace motion {
 
-
 struct JointAngleSpec {
-  int node = -1;          // index into Skeleton::nodes (a joint, never an End Site)
+  int node = -1;  // index into Skeleton::nodes (a joint, never an End Site)
   AngleKind kind = AngleKind::kEuler;
-  int primary_child = -1;          // the child node whose link is u0 (kSwingTwist)
+  int primary_child = -1;                         // the child node whose link is u0 (kSwingTwist)
   Eigen::Vector3d u0 = Eigen::Vector3d::UnitX();  // unit rest direction of that link
-  int pole_axis = 1;               // 0, 1, 2: world X, Y or Z is the spherical pole
-  int rotation_channels = 0;       // how many rotation channels the joint has
+  int pole_axis = 1;                              // 0, 1, 2: world X, Y or Z is the spherical pole
+  int rotation_channels = 0;                      // how many rotation channels the joint has
 };
 
 // The layout of a converted clip: one spec per joint (End Sites excluded), in node order.
@@ -56,10 +55,12 @@ struct ConvertedClip {
   std::vector<double> positions;  // frames x (position channels of the skeleton), file order
 
   double* at(int frame, int joint) {
-    return angles.data() + (static_cast<std::size_t>(frame) * layout.joints.size() + static_cast<std::size_t>(joint)) * 3;
+    return angles.data() +
+           (static_cast<std::size_t>(frame) * layout.joints.size() + static_cast<std::size_t>(joint)) * 3;
   }
   const double* at(int frame, int joint) const {
-    return angles.data() + (static_cast<std::size_t>(frame) * layout.joints.size() + static_cast<std::size_t>(joint)) * 3;
+    return angles.data() +
+           (static_cast<std::size_t>(frame) * layout.joints.size() + static_cast<std::size_t>(joint)) * 3;
   }
 };
 
@@ -93,8 +94,8 @@ double closed_loop_twist(const JointAngleSpec& spec, const Eigen::Matrix3d& pare
                          const Eigen::Matrix3d& world);
 // A joint's rebuilt world rotation from its converted angles (or Euler values
 // for kEuler) and its parent's rebuilt world rotation.
-Eigen::Matrix3d rebuild_joint_rotation(const Node& node, const JointAngleSpec& spec, const Eigen::Matrix3d& parent_world,
-                                       const double* angles);
+Eigen::Matrix3d rebuild_joint_rotation(const Node& node, const JointAngleSpec& spec,
+                                       const Eigen::Matrix3d& parent_world, const double* angles);
 
 // Euler angles (degrees) of rotation `r` for the rotation-channel axes
 // `axes[0..2]` (three distinct axes, 0/1/2 = X/Y/Z), so that

@@ -43,10 +43,10 @@ enum class OptionKind {
 };
 
 struct EncodeOption {
-  const char* name;           // the JSON key and the EncodeOptions field: "max_error"
-  const char* flag;           // the command-line flag: "--max-error" ("--no-fk-compensation" for fk_compensation)
+  const char* name;  // the JSON key and the EncodeOptions field: "max_error"
+  const char* flag;  // the command-line flag: "--max-error" ("--no-fk-compensation" for fk_compensation)
   OptionKind kind;
-  double min;                 // kNumber, kInteger: the range
+  double min;  // kNumber, kInteger: the range
   double max;
   bool above_min;             // kNumber: min itself is refused
   bool flag_sets;             // kSwitch: the value the command-line flag sets

@@ -17,8 +17,8 @@ struct NodeError {
   int node = -1;
   double mean_position_error = 0.0;  // eq. 25: mean over frames
   double max_position_error = 0.0;
-  int max_frame = 0;                 // frame of the maximum
-  double max_shell_error = 0.0;      // at this joint's virtual points (when a shell is given)
+  int max_frame = 0;             // frame of the maximum
+  double max_shell_error = 0.0;  // at this joint's virtual points (when a shell is given)
 };
 
 struct ErrorReport {
@@ -27,9 +27,9 @@ struct ErrorReport {
   double max_position_error = 0.0;
   int max_frame = 0;
   int max_node = -1;
-  double mean_angle_error = 0.0;     // eq. 27-28, degrees
-  double max_shell_error = 0.0;      // at the virtual points (0 unless a shell distance is given)
-  std::vector<NodeError> per_node;   // every node, node order
+  double mean_angle_error = 0.0;         // eq. 27-28, degrees
+  double max_shell_error = 0.0;          // at the virtual points (0 unless a shell distance is given)
+  std::vector<NodeError> per_node;       // every node, node order
   std::vector<NodeError> end_effectors;  // the skeleton's end effectors, node order
 };
 

@@ -27,7 +27,7 @@ const char* position_rule_name(PositionRule r);  // "replace" / "add"
 
 struct Node {
   std::string name;
-  int parent = -1;               // index into Skeleton::nodes, -1 for a root
+  int parent = -1;  // index into Skeleton::nodes, -1 for a root
   bool is_end_site = false;
   Eigen::Vector3d offset = Eigen::Vector3d::Zero();
   std::vector<Channel> channels;  // in file order; empty for End Sites

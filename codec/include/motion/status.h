@@ -85,9 +85,9 @@ class StatusOr {
 #define MOTION_CONCAT(a, b) MOTION_CONCAT_INNER(a, b)
 
 // Returns from the enclosing function when `expr` (a Status) is not ok.
-#define MOTION_RETURN_IF_ERROR(expr)            \
-  do {                                          \
-    ::motion::Status motion_status_ = (expr);   \
+#define MOTION_RETURN_IF_ERROR(expr)                 \
+  do {                                               \
+    ::motion::Status motion_status_ = (expr);        \
     if (!motion_status_.ok()) return motion_status_; \
   } while (0)
 

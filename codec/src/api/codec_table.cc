@@ -17,19 +17,24 @@ namespace motion::codecs {
 namespace {
 
 // The codecs' own signatures, adapted to the table's.
-StatusOr<EncodedStream> spblf_encode(const Clip& c, stream::StreamHeader h, const EncodeExtras&, const std::vector<int>* e) {
+StatusOr<EncodedStream> spblf_encode(const Clip& c, stream::StreamHeader h, const EncodeExtras&,
+                                     const std::vector<int>* e) {
   return encode_spblf(c, std::move(h), e);
 }
-StatusOr<EncodedStream> ikbp_encode(const Clip& c, stream::StreamHeader h, const EncodeExtras&, const std::vector<int>* e) {
+StatusOr<EncodedStream> ikbp_encode(const Clip& c, stream::StreamHeader h, const EncodeExtras&,
+                                    const std::vector<int>* e) {
   return encode_ikbp(c, std::move(h), e);
 }
-StatusOr<EncodedStream> fkbc_encode(const Clip& c, stream::StreamHeader h, const EncodeExtras& x, const std::vector<int>* e) {
+StatusOr<EncodedStream> fkbc_encode(const Clip& c, stream::StreamHeader h, const EncodeExtras& x,
+                                    const std::vector<int>* e) {
   return encode_fkbc(c, std::move(h), x.roi, x.fk_compensation, e);
 }
-StatusOr<EncodedStream> ibkf_encode(const Clip& c, stream::StreamHeader h, const EncodeExtras&, const std::vector<int>* e) {
+StatusOr<EncodedStream> ibkf_encode(const Clip& c, stream::StreamHeader h, const EncodeExtras&,
+                                    const std::vector<int>* e) {
   return encode_ibkf(c, std::move(h), e);
 }
-StatusOr<EncodedStream> dwt_encode(const Clip& c, stream::StreamHeader h, const EncodeExtras&, const std::vector<int>* e) {
+StatusOr<EncodedStream> dwt_encode(const Clip& c, stream::StreamHeader h, const EncodeExtras&,
+                                   const std::vector<int>* e) {
   return encode_dwt(c, std::move(h), e);
 }
 

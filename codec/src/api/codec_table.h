@@ -9,8 +9,6 @@
 // modes, and lossless_* below say how a lossless stream is read and written.
 #pragma once
 
-#include "core/encoder_side.h"
-
 #include <cstddef>
 #include <cstdint>
 #include <vector>
@@ -19,6 +17,7 @@
 
 #include "codecs/encoded_stream.h"
 #include "codecs/fkbc/fkbc_model.h"
+#include "core/encoder_side.h"
 #include "motion/skeleton.h"
 #include "motion/status.h"
 #include "motion/wire_ids.h"
@@ -45,11 +44,11 @@ struct TipOps {
 
 struct CodecEntry {
   CodecId id;
-  const char* name;     // as the command line and SQL spell it: "spblf", ...
-  const char* label;    // as messages name it: "SPBLF", ...
-  bool wavelet;         // lossy streams use the progressive structure (levels)
-  bool roi;             // takes ROI joints and frames
-  bool lambda;          // takes an IK damping (and stores it in the header)
+  const char* name;   // as the command line and SQL spell it: "spblf", ...
+  const char* label;  // as messages name it: "SPBLF", ...
+  bool wavelet;       // lossy streams use the progressive structure (levels)
+  bool roi;           // takes ROI joints and frames
+  bool lambda;        // takes an IK damping (and stores it in the header)
 
   // Encoder (lossy modes; `exponents` null: the codec's default step plan).
   StatusOr<EncodedStream> (*encode)(const Clip& clip, stream::StreamHeader header, const EncodeExtras& extras,

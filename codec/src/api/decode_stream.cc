@@ -2,10 +2,10 @@
 #include <algorithm>
 
 #include "api/codec_table.h"
-#include "transcode/reencode.h"
 #include "motion/codec.h"
 #include "motion/kinematics.h"
 #include "stream/stream_header.h"
+#include "transcode/reencode.h"
 
 namespace motion {
 namespace {
@@ -28,13 +28,14 @@ Status check_range(int frames, int from, int to) {
 Status chunk_starts_inside(const stream::StreamHeader& h, std::size_t size, std::size_t index) {
   const stream::ChunkEntry& c = h.chunks[index];
   if (c.offset <= size) return Status();
-  return Status(ErrorCode::kTruncated, "stream offset " + std::to_string(size) + ": truncated: chunk " + std::to_string(index) +
-                                           " starts at " + std::to_string(c.offset));
+  return Status(ErrorCode::kTruncated, "stream offset " + std::to_string(size) + ": truncated: chunk " +
+                                           std::to_string(index) + " starts at " + std::to_string(c.offset));
 }
 
 // Chunk `index`'s bytes, checked against the index (present, CRC).
-StatusOr<std::pair<const std::uint8_t*, std::size_t>> checked_chunk(const stream::StreamHeader& h, const std::uint8_t* data,
-                                                                    std::size_t size, std::size_t index) {
+StatusOr<std::pair<const std::uint8_t*, std::size_t>> checked_chunk(const stream::StreamHeader& h,
+                                                                    const std::uint8_t* data, std::size_t size,
+                                                                    std::size_t index) {
   const stream::ChunkEntry& c = h.chunks[index];
   MOTION_RETURN_IF_ERROR(chunk_starts_inside(h, size, index));
   MOTION_RETURN_IF_ERROR(stream::verify_chunk(h, index, data + c.offset, size - static_cast<std::size_t>(c.offset)));
@@ -94,7 +95,8 @@ StatusOr<std::vector<Eigen::Vector3d>> tip_trajectory(const stream::StreamHeader
     }
   }
   if (out.size() != static_cast<std::size_t>(to - from + 1)) {
-    return Status(ErrorCode::kCorrupt, "stream offset " + std::to_string(h.header_size) + ": the chunk index does not cover the range");
+    return Status(ErrorCode::kCorrupt,
+                  "stream offset " + std::to_string(h.header_size) + ": the chunk index does not cover the range");
   }
   return out;
 }
@@ -118,11 +120,10 @@ StatusOr<Clip> decode_progressive(const stream::StreamHeader& h, const std::uint
   const std::size_t channels = static_cast<std::size_t>(clip.channel_count());
   std::vector<double> rows;
   for (int s = from / seg; s <= to / seg; ++s) {
-    MOTION_ASSIGN_OR_RETURN(
-        std::vector<std::vector<double>> signals,
-        codecs::decode_progressive_segment(h, codec.setup, s, level, [&](int l) {
-          return checked_chunk(h, data, size, codecs::progressive_chunk(h, s, l));
-        }));
+    MOTION_ASSIGN_OR_RETURN(std::vector<std::vector<double>> signals,
+                            codecs::decode_progressive_segment(h, codec.setup, s, level, [&](int l) {
+                              return checked_chunk(h, data, size, codecs::progressive_chunk(h, s, l));
+                            }));
     // Frames of this segment at `level`; a clip without channels has no signals to count them.
     const int n = signals.empty() ? (std::min(seg, static_cast<int>(h.frames) - s * seg) + stride - 1) / stride
                                   : static_cast<int>(signals[0].size());
@@ -131,7 +132,8 @@ StatusOr<Clip> decode_progressive(const stream::StreamHeader& h, const std::uint
     for (int k = 0; k < n; ++k) {
       const int f = s * seg + k * stride;
       if (f < from || f > to) continue;
-      clip.values.insert(clip.values.end(), rows.begin() + static_cast<std::ptrdiff_t>(static_cast<std::size_t>(k) * channels),
+      clip.values.insert(clip.values.end(),
+                         rows.begin() + static_cast<std::ptrdiff_t>(static_cast<std::size_t>(k) * channels),
                          rows.begin() + static_cast<std::ptrdiff_t>(static_cast<std::size_t>(k + 1) * channels));
       ++clip.frames;
     }
@@ -169,8 +171,8 @@ StatusOr<StreamInfo> read_stream_info(const std::uint8_t* data, std::size_t size
   info.frames = static_cast<int>(h.frames);
   info.frame_time = h.frame_time;
   info.segment_frames = static_cast<int>(h.segment_frames);
-  info.segments = static_cast<int>(std::count_if(h.chunks.begin(), h.chunks.end(),
-                                                [](const stream::ChunkEntry& c) { return c.level == 0; }));
+  info.segments = static_cast<int>(
+      std::count_if(h.chunks.begin(), h.chunks.end(), [](const stream::ChunkEntry& c) { return c.level == 0; }));
   info.header_bytes = h.header_size;
   info.bytes = h.header_size;
   for (const stream::ChunkEntry& c : h.chunks) info.bytes += c.size;
@@ -218,7 +220,8 @@ int max_preview_level(const StreamInfo& info) {
 
 namespace {
 
-StatusOr<Clip> decode_range(const stream::StreamHeader& h, const std::uint8_t* data, std::size_t size, int from, int to) {
+StatusOr<Clip> decode_range(const stream::StreamHeader& h, const std::uint8_t* data, std::size_t size, int from,
+                            int to) {
   MOTION_RETURN_IF_ERROR(check_range(static_cast<int>(h.frames), from, to));
   if (codecs::is_progressive(h)) return decode_progressive(h, data, size, 0, from, to);
   Clip clip;
@@ -321,7 +324,8 @@ StatusOr<std::vector<std::uint8_t>> preview_stream(const std::uint8_t* data, std
     return codecs::progressive_preview(h, data, size, level);
   }
   MOTION_ASSIGN_OR_RETURN(Clip clip, decode_stream_level(data, size, level, 0, static_cast<int>(h.frames) - 1));
-  return encode_clip(clip, codecs::reencode_options(h.codec, h.mode, h.step, static_cast<int>(h.segment_frames), h.lambda));
+  return encode_clip(clip,
+                     codecs::reencode_options(h.codec, h.mode, h.step, static_cast<int>(h.segment_frames), h.lambda));
 }
 
 StatusOr<std::vector<Eigen::Vector3d>> decode_trajectory(const std::uint8_t* data, std::size_t size, int node, int from,

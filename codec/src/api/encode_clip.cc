@@ -8,11 +8,11 @@
 #include "api/codec_table.h"
 #include "codecs/ikbp/ikbp_model.h"
 #include "entropy/symbol_entropy.h"
-#include "stream/stream_header.h"
 #include "motion/codec.h"
 #include "motion/encode_option_table.h"
 #include "motion/kinematics.h"
 #include "motion/metrics.h"
+#include "stream/stream_header.h"
 
 namespace motion {
 namespace {
@@ -32,7 +32,8 @@ using Extras = codecs::EncodeExtras;
 StatusOr<Trial> encode_once(const Clip& clip, const stream::StreamHeader& header, const Extras& extras,
                             const std::vector<int>* exponents = nullptr) {
   const codecs::CodecEntry* codec = codecs::find_codec(header.codec);
-  if (!codec) return Status(ErrorCode::kUnsupported, "unknown codec id " + std::to_string(static_cast<int>(header.codec)));
+  if (!codec)
+    return Status(ErrorCode::kUnsupported, "unknown codec id " + std::to_string(static_cast<int>(header.codec)));
   MOTION_ASSIGN_OR_RETURN(codecs::EncodedStream enc, codecs::encode_with(*codec, clip, header, extras, exponents));
   Trial t;
   t.bytes = stream::write_stream(enc.header, enc.chunks);
@@ -151,7 +152,8 @@ StatusOr<std::optional<Trial>> search_max_error(const Clip& clip, stream::Stream
 }  // namespace
 
 int default_segment_frames(double frame_time, bool wavelet, int levels) {
-  const double seconds = kDefaultSegmentSeconds / (frame_time > 0 && std::isfinite(frame_time) ? frame_time : 1.0 / 30.0);
+  const double seconds =
+      kDefaultSegmentSeconds / (frame_time > 0 && std::isfinite(frame_time) ? frame_time : 1.0 / 30.0);
   const double frames = std::clamp(std::round(seconds), kMinDefaultSegment, kMaxDefaultSegment);
   if (!wavelet) return static_cast<int>(frames);
   int n = 1 << std::clamp(levels, 0, 8);
@@ -176,14 +178,16 @@ StatusOr<std::vector<std::uint8_t>> encode_clip(const Clip& clip, const EncodeOp
       options.segment > 0 ? options.segment : default_segment_frames(clip.frame_time, wavelet, header.levels));
   if (wavelet) {
     if (header.segment_frames % (1u << header.levels) != 0) {
-      return Status(ErrorCode::kInvalidArgument, "--segment " + std::to_string(header.segment_frames) +
-                                                     " must be a multiple of 2^levels = " +
-                                                     std::to_string(1u << header.levels));
+      return Status(ErrorCode::kInvalidArgument,
+                    "--segment " + std::to_string(header.segment_frames) +
+                        " must be a multiple of 2^levels = " + std::to_string(1u << header.levels));
     }
   }
   MOTION_ASSIGN_OR_RETURN(const Extras extras, resolve_extras(clip, options));
   header.skeleton = clip.skeleton;
-  header.shell = options.mode == CodingMode::kMaxError ? (options.shell >= 0 ? options.shell : kDefaultShellFraction * scale) : 0.0;
+  header.shell = options.mode == CodingMode::kMaxError
+                     ? (options.shell >= 0 ? options.shell : kDefaultShellFraction * scale)
+                     : 0.0;
   if (codec.lambda) {
     header.lambda = options.lambda >= 0 ? options.lambda : codecs::kDefaultLambdaFraction * scale;
   }

@@ -3,8 +3,8 @@
 
 #include <charconv>
 #include <cmath>
-#include <cstdlib>
 #include <cstddef>
+#include <cstdlib>
 #include <string>
 #include <string_view>
 
@@ -80,8 +80,7 @@ class Lexer {
     }
     while (pos_ < text_.size()) {
       c = text_[pos_];
-      if (c == ' ' || c == '\t' || c == '\r' || c == '\n' || c == '{' || c == '}' || c == '\f' ||
-          c == '\v') {
+      if (c == ' ' || c == '\t' || c == '\r' || c == '\n' || c == '{' || c == '}' || c == '\f' || c == '\v') {
         break;
       }
       ++pos_;
@@ -101,8 +100,7 @@ class Lexer {
     while (end < text_.size() && text_[end] != '\n') ++end;
     pos_ = end;
     std::size_t last = end;
-    while (last > token_start_ && (text_[last - 1] == ' ' || text_[last - 1] == '\t' ||
-                                   text_[last - 1] == '\r')) {
+    while (last > token_start_ && (text_[last - 1] == ' ' || text_[last - 1] == '\t' || text_[last - 1] == '\r')) {
       --last;
     }
     return text_.substr(token_start_, last - token_start_);
@@ -132,7 +130,8 @@ class Lexer {
     if (ec == std::errc::result_out_of_range) {
       // from_chars leaves *out alone on overflow and on underflow alike; tell
       // them apart from the decimal exponent (no strtod: it follows the locale).
-      if (!underflows(p, ptr)) return error_at(pos_, ErrorCode::kBadNumber, "number out of range: '" + word_at(pos_) + "'");
+      if (!underflows(p, ptr))
+        return error_at(pos_, ErrorCode::kBadNumber, "number out of range: '" + word_at(pos_) + "'");
       *out = *p == '-' ? -0.0 : 0.0;
     } else if (!std::isfinite(*out)) {
       return error_at(pos_, ErrorCode::kBadNumber, "expected a finite number, found '" + word_at(pos_) + "'");
@@ -146,7 +145,8 @@ class Lexer {
     return Status(code, source_ + ":" + std::to_string(line_) + ":" + std::to_string(column_at(p)) + ": " + what);
   }
   Status error_at(const Mark& m, ErrorCode code, const std::string& what) const {
-    return Status(code, source_ + ":" + std::to_string(m.line) + ":" + std::to_string(m.pos - m.line_start + 1) + ": " + what);
+    return Status(
+        code, source_ + ":" + std::to_string(m.line) + ":" + std::to_string(m.pos - m.line_start + 1) + ": " + what);
   }
   Status error_here(ErrorCode code, const std::string& what) const { return error_at(pos_, code, what); }
   // The printable word at p (at most 40 characters), for messages.

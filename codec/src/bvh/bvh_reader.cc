@@ -54,7 +54,8 @@ class HierarchyParser {
  private:
   Status expected(const std::string& what, std::string_view found) {
     ErrorCode code = found.empty() ? ErrorCode::kUnexpectedEnd : ErrorCode::kSyntax;
-    return lx_.error_at(lx_.token_start(), code, "expected " + what + ", found " + quoted(found, lx_, lx_.token_start()));
+    return lx_.error_at(lx_.token_start(), code,
+                        "expected " + what + ", found " + quoted(found, lx_, lx_.token_start()));
   }
 
   Status read_name(std::string* name) {
@@ -72,14 +73,16 @@ class HierarchyParser {
       return lx_.error_at(start + n.size() - 1, ErrorCode::kSyntax, "a joint name may not end with '{'");
     }
     if (n.size() > kMaxNameLength) {
-      return lx_.error_at(start, ErrorCode::kLimit, "a joint name longer than " + std::to_string(kMaxNameLength) + " characters");
+      return lx_.error_at(start, ErrorCode::kLimit,
+                          "a joint name longer than " + std::to_string(kMaxNameLength) + " characters");
     }
     for (std::size_t i = 0; i < n.size(); ++i) {
       unsigned char u = static_cast<unsigned char>(n[i]);
       if ((u < 0x20 && u != '\t') || u == 0x7f) {
         return lx_.error_at(start + i, ErrorCode::kSyntax,
-                            u == '\r' ? std::string("carriage return inside a joint name (a file with CR-only line ends?)")
-                                       : "control character in a joint name");
+                            u == '\r'
+                                ? std::string("carriage return inside a joint name (a file with CR-only line ends?)")
+                                : "control character in a joint name");
       }
     }
     *name = std::string(n);
@@ -124,15 +127,17 @@ class HierarchyParser {
     MOTION_RETURN_IF_ERROR(lx_.number(&count_d));
     // Range first: casting an out-of-range double to int is undefined.
     if (!(count_d >= 0 && count_d <= 6) || count_d != static_cast<int>(count_d)) {
-      return lx_.error_at(at, ErrorCode::kBadChannel, "channel count must be an integer from 0 to 6, found '" + lx_.word_at(at) + "'");
+      return lx_.error_at(at, ErrorCode::kBadChannel,
+                          "channel count must be an integer from 0 to 6, found '" + lx_.word_at(at) + "'");
     }
     int count = static_cast<int>(count_d);
     bool seen_pos[3] = {false, false, false};
     for (int i = 0; i < count; ++i) {
       lx_.skip_blank();
       if (lx_.at_line_end()) {
-        return lx_.error_here(lx_.at_end() ? ErrorCode::kUnexpectedEnd : ErrorCode::kBadChannel, "CHANNELS says " + std::to_string(count) + " but lists " +
-                                                          std::to_string(i) + " channel names");
+        return lx_.error_here(
+            lx_.at_end() ? ErrorCode::kUnexpectedEnd : ErrorCode::kBadChannel,
+            "CHANNELS says " + std::to_string(count) + " but lists " + std::to_string(i) + " channel names");
       }
       std::string_view w = lx_.next_token();
       Channel c;
@@ -143,7 +148,8 @@ class HierarchyParser {
       }
       if (is_position(c)) {
         if (seen_pos[channel_axis(c)]) {
-          return lx_.error_at(lx_.token_start(), ErrorCode::kBadChannel, "channel '" + std::string(w) + "' listed twice");
+          return lx_.error_at(lx_.token_start(), ErrorCode::kBadChannel,
+                              "channel '" + std::string(w) + "' listed twice");
         }
         seen_pos[channel_axis(c)] = true;
       }
@@ -151,8 +157,9 @@ class HierarchyParser {
     }
     lx_.skip_blank();
     if (!lx_.at_line_end()) {
-      return lx_.error_here(ErrorCode::kBadChannel, "CHANNELS says " + std::to_string(count) +
-                                                        " but lists more channel names: '" + lx_.word_at(lx_.pos()) + "'");
+      return lx_.error_here(
+          ErrorCode::kBadChannel,
+          "CHANNELS says " + std::to_string(count) + " but lists more channel names: '" + lx_.word_at(lx_.pos()) + "'");
     }
     return Status();
   }
@@ -208,8 +215,9 @@ class HierarchyParser {
         t = lx_.next_token();
         if (t != "Site") return expected("'Site' after 'End'", t);
         if (has_end_site.back()) {
-          return lx_.error_at(at, ErrorCode::kSyntax, "joint '" + sk_.nodes[static_cast<std::size_t>(stack.back())].name +
-                                                          "' has a second End Site");
+          return lx_.error_at(
+              at, ErrorCode::kSyntax,
+              "joint '" + sk_.nodes[static_cast<std::size_t>(stack.back())].name + "' has a second End Site");
         }
         has_end_site.back() = true;
         Node e;
@@ -236,9 +244,9 @@ class HierarchyParser {
         }
         MOTION_RETURN_IF_ERROR(add_node(std::move(e), &index, at));
       } else if (t.empty()) {
-        return lx_.error_here(ErrorCode::kUnexpectedEnd,
-                              "the file ends inside joint '" + sk_.nodes[static_cast<std::size_t>(stack.back())].name +
-                                  "': expected 'JOINT', 'End Site' or '}'");
+        return lx_.error_here(ErrorCode::kUnexpectedEnd, "the file ends inside joint '" +
+                                                             sk_.nodes[static_cast<std::size_t>(stack.back())].name +
+                                                             "': expected 'JOINT', 'End Site' or '}'");
       } else if (t == "MOTION") {
         return lx_.error_at(lx_.token_start(), ErrorCode::kSyntax,
                             "'MOTION' before joint '" + sk_.nodes[static_cast<std::size_t>(stack.back())].name +
@@ -312,7 +320,8 @@ Status parse_motion(Lexer& lx, std::size_t text_size, Clip& clip) {
   }
   lx.skip_blank();
   if (!lx.at_line_end()) {
-    return lx.error_here(ErrorCode::kSyntax, "expected the end of the line after Frame Time, found '" + lx.word_at(lx.pos()) + "'");
+    return lx.error_here(ErrorCode::kSyntax,
+                         "expected the end of the line after Frame Time, found '" + lx.word_at(lx.pos()) + "'");
   }
   lx.consume_newline();
 
@@ -341,7 +350,8 @@ Status parse_motion(Lexer& lx, std::size_t text_size, Clip& clip) {
       lx.skip_blank();
       if (lx.at_line_end()) {
         return lx.error_here(ErrorCode::kRowLength, "frame " + std::to_string(rows) + " has " + std::to_string(c) +
-                                                        " values; the hierarchy has " + std::to_string(channels) + " channels");
+                                                        " values; the hierarchy has " + std::to_string(channels) +
+                                                        " channels");
       }
       double x;
       MOTION_RETURN_IF_ERROR(lx.number(&x));
@@ -349,8 +359,8 @@ Status parse_motion(Lexer& lx, std::size_t text_size, Clip& clip) {
     }
     lx.skip_blank();
     if (!lx.at_line_end()) {
-      return lx.error_here(ErrorCode::kRowLength, "frame " + std::to_string(rows) + " has more than " +
-                                                      std::to_string(channels) + " values");
+      return lx.error_here(ErrorCode::kRowLength,
+                           "frame " + std::to_string(rows) + " has more than " + std::to_string(channels) + " values");
     }
     lx.consume_newline();
     ++rows;

@@ -23,8 +23,8 @@ constexpr std::int64_t kResidualLimit = std::int64_t{1} << 61;
 
 Status finish(const RangeDecoder& rc, std::size_t base, std::size_t size) {
   if (rc.overrun()) {
-    return Status(ErrorCode::kTruncated, "stream offset " + std::to_string(base + size) +
-                                             ": truncated: the segment's coded data ends early");
+    return Status(ErrorCode::kTruncated,
+                  "stream offset " + std::to_string(base + size) + ": truncated: the segment's coded data ends early");
   }
   return Status();
 }
@@ -103,7 +103,8 @@ Status decode_lossless(const ChannelSetup& setup, const std::uint8_t* data, std:
         const std::int64_t dk = entropy::decode_residual(rc, models->scale[cls]);
         if (dk < -64 || dk > 64) return corrupt(base, "decimal scale step " + std::to_string(dk) + " out of range");
         const std::int64_t kk = h.last_scale + dk;
-        if (kk < 0 || kk > quant::kMaxScale) return corrupt(base, "decimal scale " + std::to_string(kk) + " out of range");
+        if (kk < 0 || kk > quant::kMaxScale)
+          return corrupt(base, "decimal scale " + std::to_string(kk) + " out of range");
         k = static_cast<int>(kk);
       }
       const std::int64_t r = entropy::decode_residual(rc, models->value[cls][prev_bucket[cu]][frame_bucket]);
@@ -155,7 +156,8 @@ Status decode_quantised(const ChannelSetup& setup, const std::uint8_t* data, std
 
 Status decode_channel_segment(const ChannelSetup& setup, const std::uint8_t* data, std::size_t size, std::size_t base,
                               int frames, int stride, double* rows) {
-  if (size < 4) return Status(ErrorCode::kTruncated, "stream offset " + std::to_string(base + size) + ": truncated segment");
+  if (size < 4)
+    return Status(ErrorCode::kTruncated, "stream offset " + std::to_string(base + size) + ": truncated segment");
   const std::uint32_t expected = chunk_checksum(data);
   Status s = setup.mode == CodingMode::kLossless
                  ? decode_lossless(setup, data + 4, size - 4, base + 4, frames, stride, rows)

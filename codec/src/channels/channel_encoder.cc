@@ -70,7 +70,8 @@ double plan_cost(const std::vector<Scaled>& seq, const double* rows, int stride,
     const Scaled& s = seq[f];
     if (s.exception) {
       bits += 80;
-      h.push(exception_history_value(rows[f * static_cast<std::size_t>(stride) + static_cast<std::size_t>(c)], h.last_scale),
+      h.push(exception_history_value(rows[f * static_cast<std::size_t>(stride) + static_cast<std::size_t>(c)],
+                                     h.last_scale),
              h.last_scale);
       continue;
     }
@@ -135,7 +136,8 @@ StatusOr<std::vector<std::uint8_t>> encode_lossless(const ChannelSetup& setup, c
     const std::vector<bool> all(setup.triples.size(), true);
     std::vector<std::optional<RotationPredictor>> predictors;
     for (int c = 0; c < channels; ++c) {
-      if (setup.triple_of[static_cast<std::size_t>(c)] >= 0) rotation[static_cast<std::size_t>(c)].assign(static_cast<std::size_t>(frames), 0.0);
+      if (setup.triple_of[static_cast<std::size_t>(c)] >= 0)
+        rotation[static_cast<std::size_t>(c)].assign(static_cast<std::size_t>(frames), 0.0);
     }
     for (int f = 2; f < frames; ++f) {
       begin_triples(setup, rows, f, stride, all, &predictors);

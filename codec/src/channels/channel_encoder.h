@@ -1,12 +1,11 @@
 // Internal: codes one segment of channel values (see channel_coding_shared.h).
 #pragma once
 
-#include "core/encoder_side.h"
-
 #include <cstdint>
 #include <vector>
 
 #include "channels/channel_model.h"
+#include "core/encoder_side.h"
 #include "motion/status.h"
 
 namespace motion::codecs {

@@ -4,7 +4,6 @@
 
 #include "motion/converted_angles.h"
 #include "motion/kinematics.h"
-
 #include "quant/decimal.h"
 
 namespace motion::codecs {
@@ -41,7 +40,8 @@ void describe_channels(const Skeleton& sk, ChannelSetup* setup) {
       ++count;
     }
     if (count != 3 || !distinct) continue;
-    for (int k = 0; k < 3; ++k) setup->triple_of[static_cast<std::size_t>(t.channel[k])] = static_cast<int>(setup->triples.size());
+    for (int k = 0; k < 3; ++k)
+      setup->triple_of[static_cast<std::size_t>(t.channel[k])] = static_cast<int>(setup->triples.size());
     setup->triples.push_back(t);
   }
 }

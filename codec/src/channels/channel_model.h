@@ -19,10 +19,10 @@
 #include <Eigen/Core>
 
 #include "entropy/residual_model.h"
-#include "predict/rotation_predictor.h"
-#include "stream/chunk_framing.h"
 #include "motion/skeleton.h"
 #include "motion/wire_ids.h"
+#include "predict/rotation_predictor.h"
+#include "stream/chunk_framing.h"
 
 namespace motion::codecs {
 

@@ -14,7 +14,8 @@ StatusOr<ChannelSetup> channel_setup_from_params(const stream::StreamHeader& h, 
   describe_channels(h.skeleton, &s);
   stream::ByteReader r = stream::params_reader(h);
   const std::uint64_t channels = r.varint();
-  if (!r.ok() || channels != s.classes.size()) return stream::params_error(h, codec, "channel count does not match the skeleton");
+  if (!r.ok() || channels != s.classes.size())
+    return stream::params_error(h, codec, "channel count does not match the skeleton");
   if (h.mode != CodingMode::kLossless) {
     if (!(h.step > 0)) return stream::params_error(h, codec, "the base step must be positive");
     s.steps.resize(s.classes.size());

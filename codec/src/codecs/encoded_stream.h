@@ -2,13 +2,12 @@
 // codecs with one chunk per segment.
 #pragma once
 
-#include "core/encoder_side.h"
-
 #include <cstdint>
 #include <utility>
 #include <vector>
 
 #include "channels/channel_encoder.h"
+#include "core/encoder_side.h"
 #include "motion/status.h"
 #include "stream/stream_header.h"
 

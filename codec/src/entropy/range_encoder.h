@@ -1,11 +1,10 @@
 // Internal: the binary range encoder (see range_coder_shared.h).
 #pragma once
 
-#include "core/encoder_side.h"
-
 #include <cstdint>
 #include <vector>
 
+#include "core/encoder_side.h"
 #include "entropy/range_coder_shared.h"
 
 namespace motion::entropy {

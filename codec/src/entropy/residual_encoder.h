@@ -2,7 +2,6 @@
 #pragma once
 
 #include "core/encoder_side.h"
-
 #include "entropy/range_encoder.h"
 #include "entropy/residual_model.h"
 

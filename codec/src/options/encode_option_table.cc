@@ -320,19 +320,22 @@ std::optional<OptionError> check_encode_options(const EncodeOptions& options, co
     if (!field_ok(o, options)) return must_be(o);
   }
   const codecs::CodecEntry* codec = codecs::find_codec(options.codec);
-  if (!codec) return OptionError{"{codec} must be one of " + codec_list(false) + ", not id " + std::to_string(static_cast<int>(options.codec))};
+  if (!codec)
+    return OptionError{"{codec} must be one of " + codec_list(false) + ", not id " +
+                       std::to_string(static_cast<int>(options.codec))};
   const bool wavelet = codec->wavelet;
   if (options.levels >= 0 && !wavelet) {
     return OptionError{"{levels} applies to the " + codecs_with(&codecs::CodecEntry::wavelet) + " codecs"};
   }
   if ((!options.roi_joints.empty() || !options.roi_frames.empty()) && !codec->roi) {
-    return OptionError{"{roi_joints} and {roi_frames} apply to the " + codecs_with(&codecs::CodecEntry::roi) + " codec"};
+    return OptionError{"{roi_joints} and {roi_frames} apply to the " + codecs_with(&codecs::CodecEntry::roi) +
+                       " codec"};
   }
   if (wavelet && options.mode != CodingMode::kLossless && options.segment > 0) {
     const int least = 1 << (options.levels >= 0 ? options.levels : kDefaultWaveletLevels);
     if (options.segment % least != 0) {
-      return OptionError{"{segment} must be a multiple of 2^levels = " + std::to_string(least) +
-                         " with the " + codecs_with(&codecs::CodecEntry::wavelet) + " codecs, not " + std::to_string(options.segment)};
+      return OptionError{"{segment} must be a multiple of 2^levels = " + std::to_string(least) + " with the " +
+                         codecs_with(&codecs::CodecEntry::wavelet) + " codecs, not " + std::to_string(options.segment)};
     }
   }
   if (!clip) return std::nullopt;

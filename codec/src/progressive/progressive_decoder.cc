@@ -28,7 +28,8 @@ StatusOr<std::vector<std::vector<double>>> decode_progressive_segment(
     MOTION_ASSIGN_OR_RETURN(const auto bytes, chunk(l));
     const auto [data, size] = bytes;
     const stream::ChunkEntry& c = h.chunks[progressive_chunk(h, segment, l)];
-    MOTION_ASSIGN_OR_RETURN(std::uint32_t crc, decode_wavelet_chunk(ws, l + base, setup.tracks, data, size, c.offset, &q));
+    MOTION_ASSIGN_OR_RETURN(std::uint32_t crc,
+                            decode_wavelet_chunk(ws, l + base, setup.tracks, data, size, c.offset, &q));
     crcs.push_back(crc);
   }
   std::vector<std::vector<std::vector<double>>> recon(setup.tracks.size());
@@ -40,9 +41,9 @@ StatusOr<std::vector<std::vector<double>>> decode_progressive_segment(
     for (const auto& r : recon) signals.push_back(&r[at(l - level)]);
     if (signals_checksum(signals) != crcs[at(h.levels - l)]) {
       const stream::ChunkEntry& c = h.chunks[progressive_chunk(h, segment, l)];
-      return Status(ErrorCode::kChecksum, "stream offset " + std::to_string(c.offset) + ": the decoded values of level " +
-                                              std::to_string(l) + " of segment " + std::to_string(segment) +
-                                              " do not match their checksum");
+      return Status(ErrorCode::kChecksum, "stream offset " + std::to_string(c.offset) +
+                                              ": the decoded values of level " + std::to_string(l) + " of segment " +
+                                              std::to_string(segment) + " do not match their checksum");
     }
   }
   std::vector<std::vector<double>> out;

@@ -17,7 +17,8 @@ Status encode_progressive(int total_frames, const ProgressiveSetup& setup, strea
   const int levels = header.levels;
   const int segments = (total_frames + seg - 1) / seg;
   // chunks[level][segment]
-  std::vector<std::vector<std::vector<std::uint8_t>>> chunks(at(levels + 1), std::vector<std::vector<std::uint8_t>>(at(segments)));
+  std::vector<std::vector<std::vector<std::uint8_t>>> chunks(at(levels + 1),
+                                                             std::vector<std::vector<std::uint8_t>>(at(segments)));
   for (int s = 0; s < segments; ++s) {
     const int first = s * seg;
     const int frames = std::min(seg, total_frames - first);
@@ -27,7 +28,8 @@ Status encode_progressive(int total_frames, const ProgressiveSetup& setup, strea
     std::vector<std::vector<std::int64_t>> q(setup.tracks.size());
     std::vector<std::vector<std::vector<double>>> recon(setup.tracks.size());
     for (std::size_t t = 0; t < setup.tracks.size(); ++t) {
-      MOTION_ASSIGN_OR_RETURN(q[t], quantize_track(ws, setup.tracks[t], roi, setup.shift, source.signal(static_cast<int>(t))));
+      MOTION_ASSIGN_OR_RETURN(
+          q[t], quantize_track(ws, setup.tracks[t], roi, setup.shift, source.signal(static_cast<int>(t))));
       recon[t] = reconstruct_track(ws, setup.tracks[t], roi, setup.shift, q[t], 0);
       source.decoded(static_cast<int>(t), recon[t][0]);
       for (std::int64_t v : q[t]) out.log.by_class[setup.tracks[t].klass].push_back(v);

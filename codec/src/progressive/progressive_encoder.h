@@ -1,12 +1,11 @@
 // Internal: encoding the progressive structure (progressive/progressive_layout.h).
 #pragma once
 
-#include "core/encoder_side.h"
-
 #include <functional>
 #include <vector>
 
 #include "codecs/encoded_stream.h"
+#include "core/encoder_side.h"
 #include "progressive/progressive_layout.h"
 
 namespace motion::codecs {

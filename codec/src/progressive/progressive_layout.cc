@@ -32,7 +32,8 @@ Status read_geometry(const stream::StreamHeader& h, stream::ByteReader& r, Geome
     return Status(ErrorCode::kCorrupt, "stream offset " + std::to_string(h.params_offset) + ": " + what);
   };
   if (levels > 30 || g->segment_frames == 0 || g->segment_frames % (std::uint64_t{1} << levels) != 0) {
-    return bad("segment length " + std::to_string(g->segment_frames) + " is not a multiple of 2^" + std::to_string(levels));
+    return bad("segment length " + std::to_string(g->segment_frames) + " is not a multiple of 2^" +
+               std::to_string(levels));
   }
   if ((g->frames + stride - 1) / stride != h.frames || g->segment_frames / stride != h.segment_frames) {
     return bad("the original frames and segment length do not match the header");
@@ -59,7 +60,8 @@ Status check_progressive_index(const stream::StreamHeader& h) {
     return Status(ErrorCode::kCorrupt, "stream offset " + std::to_string(h.header_size) + ": " + what);
   };
   if (h.segment_frames == 0 || h.segment_frames % (1u << h.levels) != 0) {
-    return bad("segment length " + std::to_string(h.segment_frames) + " is not a multiple of 2^" + std::to_string(h.levels));
+    return bad("segment length " + std::to_string(h.segment_frames) + " is not a multiple of 2^" +
+               std::to_string(h.levels));
   }
   const int segments = segment_count(h);
   if (h.chunks.size() != at(segments) * at(h.levels + 1)) {
@@ -99,7 +101,9 @@ StatusOr<std::vector<std::uint8_t>> progressive_preview(const stream::StreamHead
   for (std::size_t i = 0; i < h.chunks.size(); ++i) {
     const stream::ChunkEntry& c = h.chunks[i];
     if (c.level < level) continue;
-    if (c.offset > size) return Status(ErrorCode::kTruncated, "stream offset " + std::to_string(size) + ": truncated before chunk " + std::to_string(i));
+    if (c.offset > size)
+      return Status(ErrorCode::kTruncated,
+                    "stream offset " + std::to_string(size) + ": truncated before chunk " + std::to_string(i));
     MOTION_RETURN_IF_ERROR(stream::verify_chunk(h, i, data + c.offset, size - static_cast<std::size_t>(c.offset)));
     stream::ChunkEntry e;
     e.first_frame = static_cast<std::uint32_t>(c.first_frame / stride);

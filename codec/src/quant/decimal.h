@@ -11,7 +11,7 @@
 
 namespace motion::quant {
 
-inline constexpr int kMaxScale = 22;                        // 10^22 is the largest exact power of ten
+inline constexpr int kMaxScale = 22;  // 10^22 is the largest exact power of ten
 inline constexpr std::int64_t kMaxExact = std::int64_t{1} << 53;
 
 // Shortest decimal of a finite v: v == digits * 10^exponent, digits without

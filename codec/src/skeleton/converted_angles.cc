@@ -56,19 +56,22 @@ Status check_spec(const Skeleton& sk, const JointAngleSpec& spec) {
   std::array<int, 3> axes{};
   const int rotations = rotation_axes(node, &axes);
   if (spec.rotation_channels != rotations) {
-    return invalid("angle layout: " + label + " has " + std::to_string(rotations) + " rotation channels, the layout says " +
-                   std::to_string(spec.rotation_channels));
+    return invalid("angle layout: " + label + " has " + std::to_string(rotations) +
+                   " rotation channels, the layout says " + std::to_string(spec.rotation_channels));
   }
   if (rotations > 3) return invalid("angle layout: " + label + " has more than 3 rotation channels");
   if (node.parent >= spec.node) return invalid("angle layout: " + label + " comes before its parent");
   if (spec.kind == AngleKind::kEuler) return Status::ok_status();
   if (spec.kind != AngleKind::kSwingTwist) return invalid("angle layout: " + label + " has an unknown angle kind");
-  if (!three_distinct_axes(node)) return invalid("angle layout: " + label + " needs 3 distinct rotation axes for swing-twist");
+  if (!three_distinct_axes(node))
+    return invalid("angle layout: " + label + " needs 3 distinct rotation axes for swing-twist");
   if (std::find(node.children.begin(), node.children.end(), spec.primary_child) == node.children.end()) {
     return invalid("angle layout: the primary child of " + label + " is not one of its children");
   }
-  if (!spec.u0.allFinite() || std::abs(spec.u0.norm() - 1.0) > 1e-9) return invalid("angle layout: u0 of " + label + " is not a unit vector");
-  if (spec.pole_axis < 0 || spec.pole_axis > 2) return invalid("angle layout: the pole axis of " + label + " is not 0, 1 or 2");
+  if (!spec.u0.allFinite() || std::abs(spec.u0.norm() - 1.0) > 1e-9)
+    return invalid("angle layout: u0 of " + label + " is not a unit vector");
+  if (spec.pole_axis < 0 || spec.pole_axis > 2)
+    return invalid("angle layout: the pole axis of " + label + " is not 0, 1 or 2");
   return Status::ok_status();
 }
 
@@ -83,8 +86,8 @@ Status check_layout(const Skeleton& sk, const AngleLayout& layout) {
     if (sk.nodes[at(i)].is_end_site) continue;
     const JointAngleSpec& spec = layout.joints[k];
     if (spec.node != i) {
-      return invalid("angle layout entry " + std::to_string(k) + " is node " + std::to_string(spec.node) + ", expected " +
-                     joint_label(sk, i));
+      return invalid("angle layout entry " + std::to_string(k) + " is node " + std::to_string(spec.node) +
+                     ", expected " + joint_label(sk, i));
     }
     MOTION_RETURN_IF_ERROR(check_spec(sk, spec));
     ++k;
@@ -184,8 +187,8 @@ Eigen::Matrix3d parent_world(const Node& node, const std::vector<Eigen::Matrix3d
 }
 
 // One joint of one frame, Euler -> converted; returns the rebuilt W'_j.
-Eigen::Matrix3d convert_joint(const Node& node, const JointAngleSpec& spec, const Eigen::Matrix3d& w, const Eigen::Matrix3d& wp,
-                              const double* row, const double* prev, double* out) {
+Eigen::Matrix3d convert_joint(const Node& node, const JointAngleSpec& spec, const Eigen::Matrix3d& w,
+                              const Eigen::Matrix3d& wp, const double* row, const double* prev, double* out) {
   if (spec.kind == AngleKind::kEuler) {
     read_rotations(node, row, out);
     return wp * euler_local(node, out);
@@ -250,7 +253,8 @@ AngleLayout choose_angle_layout(const Clip& clip) {
   std::vector<Transform> w;
   for (int f = 0; f < clip.frames; ++f) {
     world_transforms(sk, clip.frame(f), clip.position_rule, &w);
-    for (std::size_t k = 0; k < layout.joints.size(); ++k) sum[k] += w[at(layout.joints[k].node)].rotation * layout.joints[k].u0;
+    for (std::size_t k = 0; k < layout.joints.size(); ++k)
+      sum[k] += w[at(layout.joints[k].node)].rotation * layout.joints[k].u0;
   }
   for (std::size_t k = 0; k < layout.joints.size(); ++k) {
     if (layout.joints[k].kind != AngleKind::kSwingTwist) continue;
@@ -282,8 +286,8 @@ StatusOr<ConvertedClip> to_converted(const Clip& clip, const AngleLayout& layout
       const JointAngleSpec& spec = layout.joints[k];
       const Node& node = sk.nodes[at(spec.node)];
       const double* prev = f > 0 ? out.at(f - 1, static_cast<int>(k)) : zero;
-      rebuilt[at(spec.node)] = convert_joint(node, spec, w[at(spec.node)].rotation, parent_world(node, rebuilt), row, prev,
-                                             out.at(f, static_cast<int>(k)));
+      rebuilt[at(spec.node)] = convert_joint(node, spec, w[at(spec.node)].rotation, parent_world(node, rebuilt), row,
+                                             prev, out.at(f, static_cast<int>(k)));
     }
     for (const Node& node : sk.nodes) {
       for (std::size_t i = 0; i < node.channels.size(); ++i) {
@@ -299,7 +303,8 @@ Status from_converted(const ConvertedClip& converted, Clip* clip) {
   const AngleLayout& layout = converted.layout;
   MOTION_RETURN_IF_ERROR(check_layout(sk, layout));
   if (converted.frames != clip->frames || converted.frames < 0) {
-    return invalid("converted clip has " + std::to_string(converted.frames) + " frames, the clip " + std::to_string(clip->frames));
+    return invalid("converted clip has " + std::to_string(converted.frames) + " frames, the clip " +
+                   std::to_string(clip->frames));
   }
   const std::size_t frames = at(converted.frames);
   if (converted.angles.size() != frames * layout.joints.size() * 3 ||
@@ -325,7 +330,8 @@ Status from_converted(const ConvertedClip& converted, Clip* clip) {
       rotation_axes(node, &axes);
       double prev[3];
       if (f > 0) read_rotations(node, clip->frame(f - 1), prev);
-      const Eigen::Vector3d e = euler_from_matrix(wp.transpose() * rebuilt[at(spec.node)], axes.data(), f > 0 ? prev : nullptr);
+      const Eigen::Vector3d e =
+          euler_from_matrix(wp.transpose() * rebuilt[at(spec.node)], axes.data(), f > 0 ? prev : nullptr);
       write_rotations(node, e.data(), row);
     }
     for (const Node& node : sk.nodes) {

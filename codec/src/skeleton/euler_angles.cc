@@ -48,7 +48,8 @@ Eigen::Vector3d euler_from_matrix(const Eigen::Matrix3d& r, const int axes[3], c
   Eigen::Vector3d first(a * kToDegrees, b * kToDegrees, c * kToDegrees);
   if (near == nullptr) return first;
   // The other family: (a + 180, 180 - b, c + 180).
-  const Eigen::Vector3d second = wrapped_near(Eigen::Vector3d(first[0] + 180.0, 180.0 - first[1], first[2] + 180.0), near);
+  const Eigen::Vector3d second =
+      wrapped_near(Eigen::Vector3d(first[0] + 180.0, 180.0 - first[1], first[2] + 180.0), near);
   first = wrapped_near(first, near);
   return squared_distance(second, near) < squared_distance(first, near) ? second : first;
 }

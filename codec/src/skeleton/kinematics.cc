@@ -73,7 +73,8 @@ std::vector<Eigen::Vector3d> world_positions(const Clip& clip, int frame) {
 StatusOr<std::vector<Eigen::Vector3d>> world_positions(const Clip& clip, int from, int to) {
   if (from < 0 || to >= clip.frames || from > to) {
     return Status(ErrorCode::kInvalidArgument, "frame range " + std::to_string(from) + ".." + std::to_string(to) +
-                                                   " is outside the clip's frames 0.." + std::to_string(clip.frames - 1));
+                                                   " is outside the clip's frames 0.." +
+                                                   std::to_string(clip.frames - 1));
   }
   const std::size_t nodes = static_cast<std::size_t>(clip.skeleton.node_count());
   std::vector<Eigen::Vector3d> out(static_cast<std::size_t>(to - from + 1) * nodes);

@@ -73,7 +73,8 @@ bool Skeleton::same_as(const Skeleton& other) const {
   for (std::size_t i = 0; i < nodes.size(); ++i) {
     const Node& a = nodes[i];
     const Node& b = other.nodes[i];
-    if (a.name != b.name || a.parent != b.parent || a.is_end_site != b.is_end_site || a.channels != b.channels) return false;
+    if (a.name != b.name || a.parent != b.parent || a.is_end_site != b.is_end_site || a.channels != b.channels)
+      return false;
     for (int k = 0; k < 3; ++k) {
       if (a.offset[k] != b.offset[k]) return false;
     }

@@ -81,8 +81,9 @@ class ByteReader {
   bool need(std::size_t n, const char* what) {
     if (!ok()) return false;
     if (size_ - pos_ < n) {
-      error_ = Status(ErrorCode::kTruncated, "stream offset " + std::to_string(offset()) + ": truncated: expected " +
-                                                 std::string(what) + ", " + std::to_string(size_ - pos_) + " bytes left");
+      error_ =
+          Status(ErrorCode::kTruncated, "stream offset " + std::to_string(offset()) + ": truncated: expected " +
+                                            std::string(what) + ", " + std::to_string(size_ - pos_) + " bytes left");
       return false;
     }
     return true;

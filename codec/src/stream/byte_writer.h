@@ -25,9 +25,7 @@ class ByteWriter {
     out_.push_back(static_cast<std::uint8_t>(v));
   }
   // Zigzag-mapped signed varint.
-  void svarint(std::int64_t v) {
-    varint((static_cast<std::uint64_t>(v) << 1) ^ static_cast<std::uint64_t>(v >> 63));
-  }
+  void svarint(std::int64_t v) { varint((static_cast<std::uint64_t>(v) << 1) ^ static_cast<std::uint64_t>(v >> 63)); }
   void bytes(const std::uint8_t* p, std::size_t n) { out_.insert(out_.end(), p, p + n); }
   void bytes(const std::vector<std::uint8_t>& v) { bytes(v.data(), v.size()); }
   // Length-prefixed string.

@@ -1,8 +1,8 @@
 #include "stream/skeleton_blob.h"
 
-#include <cmath>
-
 #include <zstd.h>
+
+#include <cmath>
 
 #include "stream/byte_reader.h"
 #include "stream/byte_writer.h"
@@ -45,7 +45,8 @@ StatusOr<Skeleton> read_skeleton_blob(const std::uint8_t* data, std::size_t size
   // A serialised skeleton compresses a few times at most: refuse claims far beyond (zstd RLE could expand much more).
   if (raw_size > 64 * std::uint64_t{head.remaining()} + 65536) {
     return Status(ErrorCode::kCorrupt, "stream offset " + std::to_string(base) + ": the skeleton section claims " +
-                                           std::to_string(raw_size) + " bytes from " + std::to_string(head.remaining()));
+                                           std::to_string(raw_size) + " bytes from " +
+                                           std::to_string(head.remaining()));
   }
   const unsigned long long frame_size = ZSTD_getFrameContentSize(data + head.pos(), head.remaining());
   if (frame_size == ZSTD_CONTENTSIZE_ERROR || frame_size != raw_size) {
@@ -55,8 +56,8 @@ StatusOr<Skeleton> read_skeleton_blob(const std::uint8_t* data, std::size_t size
   std::vector<std::uint8_t> raw(static_cast<std::size_t>(raw_size));
   const std::size_t got = ZSTD_decompress(raw.data(), raw.size(), data + head.pos(), head.remaining());
   if (ZSTD_isError(got) || got != raw.size()) {
-    return Status(ErrorCode::kCorrupt, "stream offset " + std::to_string(base + head.pos()) +
-                                           ": the skeleton section does not decompress");
+    return Status(ErrorCode::kCorrupt,
+                  "stream offset " + std::to_string(base + head.pos()) + ": the skeleton section does not decompress");
   }
   ByteReader r(raw.data(), raw.size(), 0);
   auto fail = [&](const std::string& what) {
@@ -74,9 +75,11 @@ StatusOr<Skeleton> read_skeleton_blob(const std::uint8_t* data, std::size_t size
     for (int k = 0; k < 3; ++k) n.offset[k] = r.f64();
     const std::uint8_t channels = r.u8();
     if (!r.ok()) return fail(r.status().message());
-    if (parent > i) return fail("node " + std::to_string(i) + " has parent " + std::to_string(parent - 1) + " (must precede it)");
+    if (parent > i)
+      return fail("node " + std::to_string(i) + " has parent " + std::to_string(parent - 1) + " (must precede it)");
     n.parent = static_cast<int>(parent) - 1;
-    if (channels > 6 || (n.is_end_site && channels != 0)) return fail("node " + std::to_string(i) + " has " + std::to_string(channels) + " channels");
+    if (channels > 6 || (n.is_end_site && channels != 0))
+      return fail("node " + std::to_string(i) + " has " + std::to_string(channels) + " channels");
     bool seen_position[3] = {false, false, false};
     for (std::uint8_t c = 0; c < channels; ++c) {
       const std::uint8_t id = r.u8();

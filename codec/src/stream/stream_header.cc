@@ -70,15 +70,19 @@ StatusOr<std::size_t> read_header_size(const std::uint8_t* data, std::size_t siz
   if (size < 4 || std::memcmp(data, kStreamMagic, 4) != 0) {
     return Status(ErrorCode::kBadMagic, "stream offset 0: not a motion value (bad magic)");
   }
-  if (size < kPrefixSize) return Status(ErrorCode::kTruncated, at(size) + "truncated: the header prefix needs 12 bytes");
+  if (size < kPrefixSize)
+    return Status(ErrorCode::kTruncated, at(size) + "truncated: the header prefix needs 12 bytes");
   if (data[4] == 0 || data[4] > kFormatVersion) {
     return Status(ErrorCode::kBadVersion, at(4) + "format version " + std::to_string(data[4]) +
-                                              " is not supported (this build reads 1.." + std::to_string(kFormatVersion) + ")");
+                                              " is not supported (this build reads 1.." +
+                                              std::to_string(kFormatVersion) + ")");
   }
   if (!known_codec(data[5])) return Status(ErrorCode::kCorrupt, at(5) + "unknown codec id " + std::to_string(data[5]));
   const std::uint32_t header_size = static_cast<std::uint32_t>(data[8]) | (static_cast<std::uint32_t>(data[9]) << 8) |
-                                    (static_cast<std::uint32_t>(data[10]) << 16) | (static_cast<std::uint32_t>(data[11]) << 24);
-  if (header_size < kPrefixSize + 4) return Status(ErrorCode::kCorrupt, at(8) + "header size " + std::to_string(header_size) + " is too small");
+                                    (static_cast<std::uint32_t>(data[10]) << 16) |
+                                    (static_cast<std::uint32_t>(data[11]) << 24);
+  if (header_size < kPrefixSize + 4)
+    return Status(ErrorCode::kCorrupt, at(8) + "header size " + std::to_string(header_size) + " is too small");
   return static_cast<std::size_t>(header_size);
 }
 
@@ -89,9 +93,9 @@ StatusOr<StreamHeader> parse_stream_header(const std::uint8_t* data, std::size_t
                                              " bytes, " + std::to_string(size) + " present");
   }
   const std::size_t crc_at = header_size - 4;
-  const std::uint32_t stored = static_cast<std::uint32_t>(data[crc_at]) | (static_cast<std::uint32_t>(data[crc_at + 1]) << 8) |
-                               (static_cast<std::uint32_t>(data[crc_at + 2]) << 16) |
-                               (static_cast<std::uint32_t>(data[crc_at + 3]) << 24);
+  const std::uint32_t stored =
+      static_cast<std::uint32_t>(data[crc_at]) | (static_cast<std::uint32_t>(data[crc_at + 1]) << 8) |
+      (static_cast<std::uint32_t>(data[crc_at + 2]) << 16) | (static_cast<std::uint32_t>(data[crc_at + 3]) << 24);
   if (crc32c(data, crc_at) != stored) return Status(ErrorCode::kChecksum, at(crc_at) + "header checksum mismatch");
 
   StreamHeader h;
@@ -111,11 +115,13 @@ StatusOr<StreamHeader> parse_stream_header(const std::uint8_t* data, std::size_t
   h.levels = r.u8();
   if (!r.ok()) return r.status();
   if (mode > 2) return Status(ErrorCode::kCorrupt, at(kPrefixSize) + "unknown coding mode " + std::to_string(mode));
-  if (rule > 1) return Status(ErrorCode::kCorrupt, at(kPrefixSize + 1) + "unknown position rule " + std::to_string(rule));
+  if (rule > 1)
+    return Status(ErrorCode::kCorrupt, at(kPrefixSize + 1) + "unknown position rule " + std::to_string(rule));
   h.mode = static_cast<CodingMode>(mode);
   h.position_rule = static_cast<PositionRule>(rule);
   if (h.frames < 1) return Status(ErrorCode::kCorrupt, at(frames_at) + "a stream needs at least one frame");
-  if (!(h.frame_time > 0) || !std::isfinite(h.frame_time)) return Status(ErrorCode::kCorrupt, at(frames_at) + "bad frame time");
+  if (!(h.frame_time > 0) || !std::isfinite(h.frame_time))
+    return Status(ErrorCode::kCorrupt, at(frames_at) + "bad frame time");
   for (double v : {h.step, h.max_error, h.shell, h.lambda}) {
     if (!std::isfinite(v) || v < 0) return Status(ErrorCode::kCorrupt, at(kPrefixSize + 2) + "bad coding parameter");
   }
@@ -123,7 +129,8 @@ StatusOr<StreamHeader> parse_stream_header(const std::uint8_t* data, std::size_t
   const std::uint64_t skeleton_size = r.count(r.remaining(), "skeleton section size");
   const std::uint8_t* skeleton = r.skip(static_cast<std::size_t>(skeleton_size), "the skeleton section");
   if (!r.ok()) return r.status();
-  MOTION_ASSIGN_OR_RETURN(h.skeleton, read_skeleton_blob(skeleton, static_cast<std::size_t>(skeleton_size), skeleton_at));
+  MOTION_ASSIGN_OR_RETURN(h.skeleton,
+                          read_skeleton_blob(skeleton, static_cast<std::size_t>(skeleton_size), skeleton_at));
   const std::uint64_t params_size = r.count(std::min<std::uint64_t>(r.remaining(), kMaxParams), "parameter block size");
   h.params_offset = r.offset();
   const std::uint8_t* params = r.skip(static_cast<std::size_t>(params_size), "the parameter block");
@@ -144,7 +151,8 @@ StatusOr<StreamHeader> parse_stream_header(const std::uint8_t* data, std::size_t
     if (!r.ok()) return r.status();
     if (c.frames == 0 || std::uint64_t{c.first_frame} + c.frames > h.frames) {
       return Status(ErrorCode::kCorrupt, at(entry_at) + "chunk frames " + std::to_string(c.first_frame) + "+" +
-                                             std::to_string(c.frames) + " exceed the stream's " + std::to_string(h.frames));
+                                             std::to_string(c.frames) + " exceed the stream's " +
+                                             std::to_string(h.frames));
     }
     if (c.level > h.levels) return Status(ErrorCode::kCorrupt, at(entry_at) + "chunk level beyond the stream's levels");
     c.offset = offset;
@@ -160,8 +168,8 @@ StatusOr<StreamHeader> parse_stream_header(const std::uint8_t* data, std::size_t
     const ChunkEntry& c = h.chunks[i];
     if (std::uint64_t{c.frames} * per_frame > 728 * std::uint64_t{c.size} + 65536) {
       return Status(ErrorCode::kCorrupt, at(header_size) + "chunk " + std::to_string(i) + " claims " +
-                                             std::to_string(c.frames) + " frames, more than its " + std::to_string(c.size) +
-                                             " bytes can hold");
+                                             std::to_string(c.frames) + " frames, more than its " +
+                                             std::to_string(c.size) + " bytes can hold");
     }
     std::uint32_t& n = next[c.level];
     if (c.first_frame != n) {
@@ -196,14 +204,17 @@ Status verify_chunk(const StreamHeader& h, std::size_t index, const std::uint8_t
   return Status();
 }
 
-ByteReader params_reader(const StreamHeader& h) { return ByteReader(h.params.data(), h.params.size(), h.params_offset); }
+ByteReader params_reader(const StreamHeader& h) {
+  return ByteReader(h.params.data(), h.params.size(), h.params_offset);
+}
 
 Status params_error(const StreamHeader& h, const std::string& codec, const std::string& what) {
   const std::string prefix = "stream offset ";
   const std::string label = codec + " parameters: ";
   if (what.rfind(prefix, 0) == 0) {
     const std::size_t colon = what.find(": ");
-    if (colon != std::string::npos) return Status(ErrorCode::kCorrupt, what.substr(0, colon + 2) + label + what.substr(colon + 2));
+    if (colon != std::string::npos)
+      return Status(ErrorCode::kCorrupt, what.substr(0, colon + 2) + label + what.substr(colon + 2));
   }
   return Status(ErrorCode::kCorrupt, prefix + std::to_string(h.params_offset) + ": " + label + what);
 }

@@ -24,9 +24,9 @@ inline constexpr std::uint32_t kMaxFrames = 0x7FFFFFFF;
 struct ChunkEntry {
   std::uint32_t first_frame = 0;
   std::uint32_t frames = 0;
-  std::uint8_t level = 0;   // 0 for codecs without levels
-  std::uint32_t size = 0;   // bytes
-  std::uint32_t crc = 0;    // CRC-32C of the chunk's bytes
+  std::uint8_t level = 0;    // 0 for codecs without levels
+  std::uint32_t size = 0;    // bytes
+  std::uint32_t crc = 0;     // CRC-32C of the chunk's bytes
   std::uint64_t offset = 0;  // from the start of the stream (derived, not stored)
 };
 
@@ -45,8 +45,8 @@ struct StreamHeader {
   Skeleton skeleton;
   std::vector<std::uint8_t> params;  // codec-specific parameters
   std::vector<ChunkEntry> chunks;
-  std::size_t header_size = 0;       // derived: bytes before chunk 0
-  std::size_t params_offset = 0;     // derived: where the parameter block starts in the stream
+  std::size_t header_size = 0;    // derived: bytes before chunk 0
+  std::size_t params_offset = 0;  // derived: where the parameter block starts in the stream
 };
 
 // Serialises header and chunks; fills in sizes, CRCs and offsets.

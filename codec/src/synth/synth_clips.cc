@@ -82,22 +82,56 @@ constexpr Bone kBandaiBones[] = {
 };
 
 // The role of a joint in the procedural motion.
-enum class Role { kRoot, kHips, kSpine, kNeck, kUpperLegL, kUpperLegR, kKneeL, kKneeR, kFootL, kFootR,
-                  kUpperArmL, kUpperArmR, kElbowL, kElbowR, kOther };
+enum class Role {
+  kRoot,
+  kHips,
+  kSpine,
+  kNeck,
+  kUpperLegL,
+  kUpperLegR,
+  kKneeL,
+  kKneeR,
+  kFootL,
+  kFootR,
+  kUpperArmL,
+  kUpperArmR,
+  kElbowL,
+  kElbowR,
+  kOther
+};
 
 Role role_of(const std::string& n) {
-  struct Entry { const char* name; Role role; };
+  struct Entry {
+    const char* name;
+    Role role;
+  };
   static const Entry kRoles[] = {
-      {"Hips", Role::kHips}, {"Spine", Role::kSpine}, {"Chest", Role::kSpine}, {"Spine1", Role::kSpine},
-      {"Neck1", Role::kNeck}, {"Neck", Role::kNeck},
-      {"LeftUpLeg", Role::kUpperLegL}, {"UpperLeg_L", Role::kUpperLegL},
-      {"RightUpLeg", Role::kUpperLegR}, {"UpperLeg_R", Role::kUpperLegR},
-      {"LeftLeg", Role::kKneeL}, {"LowerLeg_L", Role::kKneeL}, {"RightLeg", Role::kKneeR}, {"LowerLeg_R", Role::kKneeR},
-      {"LeftFoot", Role::kFootL}, {"Foot_L", Role::kFootL}, {"RightFoot", Role::kFootR}, {"Foot_R", Role::kFootR},
-      {"LeftArm", Role::kUpperArmL}, {"UpperArm_L", Role::kUpperArmL},
-      {"RightArm", Role::kUpperArmR}, {"UpperArm_R", Role::kUpperArmR},
-      {"LeftForeArm", Role::kElbowL}, {"LowerArm_L", Role::kElbowL},
-      {"RightForeArm", Role::kElbowR}, {"LowerArm_R", Role::kElbowR},
+      {"Hips", Role::kHips},
+      {"Spine", Role::kSpine},
+      {"Chest", Role::kSpine},
+      {"Spine1", Role::kSpine},
+      {"Neck1", Role::kNeck},
+      {"Neck", Role::kNeck},
+      {"LeftUpLeg", Role::kUpperLegL},
+      {"UpperLeg_L", Role::kUpperLegL},
+      {"RightUpLeg", Role::kUpperLegR},
+      {"UpperLeg_R", Role::kUpperLegR},
+      {"LeftLeg", Role::kKneeL},
+      {"LowerLeg_L", Role::kKneeL},
+      {"RightLeg", Role::kKneeR},
+      {"LowerLeg_R", Role::kKneeR},
+      {"LeftFoot", Role::kFootL},
+      {"Foot_L", Role::kFootL},
+      {"RightFoot", Role::kFootR},
+      {"Foot_R", Role::kFootR},
+      {"LeftArm", Role::kUpperArmL},
+      {"UpperArm_L", Role::kUpperArmL},
+      {"RightArm", Role::kUpperArmR},
+      {"UpperArm_R", Role::kUpperArmR},
+      {"LeftForeArm", Role::kElbowL},
+      {"LowerArm_L", Role::kElbowL},
+      {"RightForeArm", Role::kElbowR},
+      {"LowerArm_R", Role::kElbowR},
   };
   for (const Entry& e : kRoles) {
     if (n == e.name) return e.role;
@@ -131,9 +165,17 @@ Pose pose_for(SynthAction action, Role role, double t, double hip_height) {
     case SynthAction::kWalk: {
       const double ph = 2.0 * pi * t / 1.1;  // 1.1 s per stride
       switch (role) {
-        case Role::kRoot: p.tz = 120.0 * t; p.ty = hip_height + 1.5 * std::cos(2 * ph); p.tx = 2.0 * std::sin(ph);
-                          a[1] = 6.0 * std::sin(ph); a[2] = 2.0 * std::sin(ph); break;
-        case Role::kSpine: a[1] = -4.0 * std::sin(ph); a[0] = 3.0; break;
+        case Role::kRoot:
+          p.tz = 120.0 * t;
+          p.ty = hip_height + 1.5 * std::cos(2 * ph);
+          p.tx = 2.0 * std::sin(ph);
+          a[1] = 6.0 * std::sin(ph);
+          a[2] = 2.0 * std::sin(ph);
+          break;
+        case Role::kSpine:
+          a[1] = -4.0 * std::sin(ph);
+          a[0] = 3.0;
+          break;
         case Role::kNeck: a[1] = 2.0 * std::sin(ph); break;
         case Role::kUpperLegL: a[0] = -25.0 * std::sin(ph); break;
         case Role::kUpperLegR: a[0] = 25.0 * std::sin(ph); break;
@@ -141,8 +183,14 @@ Pose pose_for(SynthAction action, Role role, double t, double hip_height) {
         case Role::kKneeR: a[0] = 30.0 * (1.0 + std::sin(ph + 1.2 + pi)); break;
         case Role::kFootL: a[0] = -10.0 * std::sin(ph + 0.6); break;
         case Role::kFootR: a[0] = 10.0 * std::sin(ph + 0.6); break;
-        case Role::kUpperArmL: a[2] = -72.0; a[1] = 20.0 * std::sin(ph); break;
-        case Role::kUpperArmR: a[2] = 72.0; a[1] = 20.0 * std::sin(ph); break;
+        case Role::kUpperArmL:
+          a[2] = -72.0;
+          a[1] = 20.0 * std::sin(ph);
+          break;
+        case Role::kUpperArmR:
+          a[2] = 72.0;
+          a[1] = 20.0 * std::sin(ph);
+          break;
         case Role::kElbowL: a[1] = 15.0 + 10.0 * std::sin(ph); break;
         case Role::kElbowR: a[1] = -15.0 + 10.0 * std::sin(ph); break;
         default: break;
@@ -153,11 +201,21 @@ Pose pose_for(SynthAction action, Role role, double t, double hip_height) {
       const double spin = 360.0 * t / 2.5;  // one turn per 2.5 s
       const double ph = 2.0 * pi * t / 1.25;
       switch (role) {
-        case Role::kRoot: p.ty = hip_height - 6.0 * (1.0 - std::cos(ph)); a[1] = spin; break;
+        case Role::kRoot:
+          p.ty = hip_height - 6.0 * (1.0 - std::cos(ph));
+          a[1] = spin;
+          break;
         case Role::kSpine: a[2] = 5.0 * std::sin(ph); break;
-        case Role::kUpperLegL: a[0] = -20.0 * (1.0 - std::cos(ph)); a[2] = -10.0; break;
-        case Role::kUpperLegR: a[0] = -20.0 * (1.0 - std::cos(ph)); a[2] = 10.0; break;
-        case Role::kKneeL: case Role::kKneeR: a[0] = 40.0 * (1.0 - std::cos(ph)); break;
+        case Role::kUpperLegL:
+          a[0] = -20.0 * (1.0 - std::cos(ph));
+          a[2] = -10.0;
+          break;
+        case Role::kUpperLegR:
+          a[0] = -20.0 * (1.0 - std::cos(ph));
+          a[2] = 10.0;
+          break;
+        case Role::kKneeL:
+        case Role::kKneeR: a[0] = 40.0 * (1.0 - std::cos(ph)); break;
         case Role::kUpperArmL: a[2] = 170.0 + 9.0 * std::sin(ph); break;  // overhead: near 180
         case Role::kUpperArmR: a[2] = -170.0 - 9.0 * std::sin(ph); break;
         case Role::kElbowL: a[2] = 10.0 * std::sin(ph); break;
@@ -170,14 +228,24 @@ Pose pose_for(SynthAction action, Role role, double t, double hip_height) {
       const double k = smooth_bump(t, 0.6, 1.6);
       const double ph = 2.0 * pi * t;
       switch (role) {
-        case Role::kRoot: p.ty = hip_height - 3.0 * k; a[0] = 10.0 * k; a[1] = 1.0 * std::sin(ph); break;
+        case Role::kRoot:
+          p.ty = hip_height - 3.0 * k;
+          a[0] = 10.0 * k;
+          a[1] = 1.0 * std::sin(ph);
+          break;
         case Role::kSpine: a[0] = 8.0 * k; break;
         case Role::kUpperLegR: a[0] = -95.0 * k; break;
         case Role::kKneeR: a[0] = 70.0 * smooth_bump(t, 0.6, 1.1) + 20.0 * k; break;
         case Role::kFootR: a[0] = 30.0 * k; break;
         case Role::kKneeL: a[0] = 10.0 * k; break;
-        case Role::kUpperArmL: a[2] = -60.0 + 20.0 * k; a[0] = -30.0 * k; break;
-        case Role::kUpperArmR: a[2] = 60.0 - 20.0 * k; a[0] = 30.0 * k; break;
+        case Role::kUpperArmL:
+          a[2] = -60.0 + 20.0 * k;
+          a[0] = -30.0 * k;
+          break;
+        case Role::kUpperArmR:
+          a[2] = 60.0 - 20.0 * k;
+          a[0] = 30.0 * k;
+          break;
         case Role::kElbowL: a[1] = 40.0 * k; break;
         case Role::kElbowR: a[1] = -40.0 * k; break;
         default: break;

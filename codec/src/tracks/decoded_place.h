@@ -19,10 +19,10 @@ namespace motion::codecs {
 // the walk itself (the same operations in the same order), so the results do
 // not depend on what is cached. Filled by the IKBP loop (codecs/ikbp/ikbp_loop.h) as it decodes.
 struct PlaceCache {
-  int frame = -1;                        // the frame the entries are of; -1: none yet
-  std::vector<double> row;               // frame's position channels in a frame row
-  std::vector<char> final_joint;         // per layout joint
-  std::vector<char> known;               // per node: position and rotation hold
+  int frame = -1;                         // the frame the entries are of; -1: none yet
+  std::vector<double> row;                // frame's position channels in a frame row
+  std::vector<char> final_joint;          // per layout joint
+  std::vector<char> known;                // per node: position and rotation hold
   std::vector<Eigen::Vector3d> position;  // p_n
   std::vector<Eigen::Matrix3d> rotation;  // W_n (after the node's own rotation)
 };

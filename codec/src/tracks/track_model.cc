@@ -19,7 +19,8 @@ TrackModel make_track_base(const Skeleton& sk, const AngleLayout& layout, Positi
   m.layout = layout;
   m.rule = rule;
   m.joint_of_node.assign(at(sk.node_count()), -1);
-  for (std::size_t k = 0; k < layout.joints.size(); ++k) m.joint_of_node[at(layout.joints[k].node)] = static_cast<int>(k);
+  for (std::size_t k = 0; k < layout.joints.size(); ++k)
+    m.joint_of_node[at(layout.joints[k].node)] = static_cast<int>(k);
   for (const Node& n : sk.nodes) {
     for (std::size_t i = 0; i < n.channels.size(); ++i) {
       if (is_position(n.channels[i])) m.position_channels.push_back(n.first_channel + static_cast<int>(i));
@@ -27,7 +28,8 @@ TrackModel make_track_base(const Skeleton& sk, const AngleLayout& layout, Positi
   }
   m.derived.assign(layout.joints.size(), false);
   m.var_of_joint.assign(layout.joints.size(), -1);
-  for (std::size_t p = 0; p < m.position_channels.size(); ++p) m.tracks.push_back({kTrackPosition, -1, 0, static_cast<int>(p), -1});
+  for (std::size_t p = 0; p < m.position_channels.size(); ++p)
+    m.tracks.push_back({kTrackPosition, -1, 0, static_cast<int>(p), -1});
   for (int n = 0; n < sk.node_count(); ++n) m.chains.push_back(sk.chain_to(n));
   return m;
 }
@@ -69,10 +71,12 @@ std::vector<int> default_track_exponents(const TrackModel& m, double shell) {
 
 Status check_rotation_channels(const Skeleton& sk, const char* codec) {
   for (const Node& n : sk.nodes) {
-    const auto rotations = std::count_if(n.channels.begin(), n.channels.end(), [](Channel c) { return is_rotation(c); });
+    const auto rotations =
+        std::count_if(n.channels.begin(), n.channels.end(), [](Channel c) { return is_rotation(c); });
     if (rotations > 3) {
       return Status(ErrorCode::kUnsupported, "joint '" + n.name + "' has " + std::to_string(rotations) +
-                                                 " rotation channels; " + codec + " codes at most 3 (use --codec spblf)");
+                                                 " rotation channels; " + codec +
+                                                 " codes at most 3 (use --codec spblf)");
     }
   }
   return Status();
@@ -105,9 +109,9 @@ std::vector<double> track_steps(const TrackModel& m, double base, const std::vec
   std::vector<double> steps(m.tracks.size());
   for (std::size_t i = 0; i < m.tracks.size(); ++i) {
     const int k = m.tracks[i].kind;
-    double unit = base;                                                   // file units, degrees
+    double unit = base;  // file units, degrees
     if (k == kTrackPsi || k == kTrackChain || k == kTrackFree) unit = base * radians;
-    if (k == kTrackTip) unit = base * radians * ref;                      // the position error of a base-step rotation at the reference arm
+    if (k == kTrackTip) unit = base * radians * ref;  // the position error of a base-step rotation at the reference arm
     steps[i] = unit * std::exp2(exponents[i] / 4.0);
   }
   return steps;
@@ -130,7 +134,8 @@ void write_exponents(stream::ByteWriter& w, const std::vector<int>& exponents) {
 Status read_angle_layout(const Skeleton& sk, stream::ByteReader& r, AngleLayout* layout) {
   auto bad = [](const std::string& what) { return Status(ErrorCode::kCorrupt, "angle layout: " + what); };
   const std::uint64_t joints = r.varint();
-  if (!r.ok() || joints != static_cast<std::uint64_t>(sk.joint_count())) return bad("joint count does not match the skeleton");
+  if (!r.ok() || joints != static_cast<std::uint64_t>(sk.joint_count()))
+    return bad("joint count does not match the skeleton");
   layout->joints.clear();
   for (int i = 0; i < sk.node_count(); ++i) {
     const Node& n = sk.nodes[at(i)];
@@ -156,7 +161,8 @@ Status read_angle_layout(const Skeleton& sk, stream::ByteReader& r, AngleLayout*
     if (s.kind == AngleKind::kSwingTwist) {
       const bool in_range = child >= 1 && child <= static_cast<std::uint64_t>(sk.node_count());
       s.primary_child = in_range ? static_cast<int>(child) - 1 : -1;
-      const bool is_child = in_range && std::find(n.children.begin(), n.children.end(), s.primary_child) != n.children.end();
+      const bool is_child =
+          in_range && std::find(n.children.begin(), n.children.end(), s.primary_child) != n.children.end();
       if (!is_child || s.rotation_channels != 3 || !distinct || !(sk.nodes[at(s.primary_child)].offset.norm() > 0)) {
         return bad("joint " + n.name + ": not a valid swing-twist joint");
       }

@@ -29,10 +29,10 @@ enum TrackKind : int {
 
 struct Track {
   int kind = 0;
-  int joint = -1;      // layout index (Euler, psi, chain, free)
-  int component = 0;   // 0..2 (angle slot, or tip axis)
-  int position = -1;   // index among the skeleton's position channels
-  int tip = -1;        // index into TrackModel::tips
+  int joint = -1;     // layout index (Euler, psi, chain, free)
+  int component = 0;  // 0..2 (angle slot, or tip axis)
+  int position = -1;  // index among the skeleton's position channels
+  int tip = -1;       // index into TrackModel::tips
 };
 
 // Everything derived from skeleton + angle layout: the tracks of a frame in
@@ -41,18 +41,18 @@ struct TrackModel {
   Skeleton skeleton;
   AngleLayout layout;
   PositionRule rule = PositionRule::kAdd;
-  std::vector<int> joint_of_node;       // node -> layout index, -1 for End Sites
-  std::vector<int> position_channels;   // channel index of each position channel
-  std::vector<Track> tracks;        // coding order within a frame
-  std::vector<int> tips;                // tip node of each IK end effector
-  std::vector<int> last_link;           // layout index of the joint whose direction each tip sets
-  std::vector<int> chain_vars;          // layout indices of the IK variables (2 angles each)
-  std::vector<int> var_of_joint;        // layout index -> index into chain_vars, or -1
+  std::vector<int> joint_of_node;               // node -> layout index, -1 for End Sites
+  std::vector<int> position_channels;           // channel index of each position channel
+  std::vector<Track> tracks;                    // coding order within a frame
+  std::vector<int> tips;                        // tip node of each IK end effector
+  std::vector<int> last_link;                   // layout index of the joint whose direction each tip sets
+  std::vector<int> chain_vars;                  // layout indices of the IK variables (2 angles each)
+  std::vector<int> var_of_joint;                // layout index -> index into chain_vars, or -1
   std::vector<std::vector<int>> tip_path_vars;  // per tip: chain_vars indices along its path
-  std::vector<bool> derived;            // per layout joint: direction set from a tip
-  std::vector<std::vector<int>> chains;  // per node: Skeleton::chain_to
-  std::vector<int> last_track;          // per layout joint: its last track, -1 when it has none
-  int position_tracks = 0;              // the first tracks of a frame: the position channels
+  std::vector<bool> derived;                    // per layout joint: direction set from a tip
+  std::vector<std::vector<int>> chains;         // per node: Skeleton::chain_to
+  std::vector<int> last_track;                  // per layout joint: its last track, -1 when it has none
+  int position_tracks = 0;                      // the first tracks of a frame: the position channels
   double lambda = 0.0;
 };
 
@@ -84,6 +84,5 @@ void write_angle_layout(stream::ByteWriter& w, const AngleLayout& layout);
 Status read_angle_layout(const Skeleton& sk, stream::ByteReader& r, AngleLayout* layout);
 void write_exponents(stream::ByteWriter& w, const std::vector<int>& exponents);
 Status read_exponents(stream::ByteReader& r, std::vector<int>* exponents);
-
 
 }  // namespace motion::codecs

@@ -1,8 +1,8 @@
 #include "motion/transcode.h"
 
+#include "api/codec_table.h"
 #include "motion/codec.h"
 #include "transcode/reencode.h"
-#include "api/codec_table.h"
 
 namespace motion {
 
@@ -14,7 +14,8 @@ StatusOr<std::vector<std::uint8_t>> encode_part(const std::uint8_t* stream, std:
     return preview_stream(stream, size, level);
   }
   MOTION_ASSIGN_OR_RETURN(const Clip part, decode_stream_level(stream, size, level, from, to));
-  return encode_clip(part, codecs::reencode_options(info.codec, info.mode, info.step, info.segment_frames, info.lambda));
+  return encode_clip(part,
+                     codecs::reencode_options(info.codec, info.mode, info.step, info.segment_frames, info.lambda));
 }
 
 }  // namespace motion

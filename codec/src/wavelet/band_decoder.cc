@@ -14,10 +14,12 @@ std::size_t at(int i) { return static_cast<std::size_t>(i); }
 
 }  // namespace
 
-StatusOr<std::uint32_t> decode_wavelet_chunk(const WaveletSegment& ws, int level, const std::vector<WaveletTrack>& tracks,
-                                             const std::uint8_t* data, std::size_t size, std::uint64_t offset,
+StatusOr<std::uint32_t> decode_wavelet_chunk(const WaveletSegment& ws, int level,
+                                             const std::vector<WaveletTrack>& tracks, const std::uint8_t* data,
+                                             std::size_t size, std::uint64_t offset,
                                              std::vector<std::vector<std::int64_t>>* q) {
-  if (size < 4) return Status(ErrorCode::kTruncated, "stream offset " + std::to_string(offset + size) + ": truncated chunk");
+  if (size < 4)
+    return Status(ErrorCode::kTruncated, "stream offset " + std::to_string(offset + size) + ": truncated chunk");
   const std::uint32_t crc = chunk_checksum(data);
   const int b = band_of_chunk(ws, level);
   if (b < 0) return crc;

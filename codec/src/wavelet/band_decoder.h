@@ -12,8 +12,9 @@ namespace motion::codecs {
 
 // Reads chunk `level` into the tracks' coefficient arrays (sized ws.frames),
 // returning the checksum it stores. `offset` is the chunk's stream offset, for messages.
-StatusOr<std::uint32_t> decode_wavelet_chunk(const WaveletSegment& ws, int level, const std::vector<WaveletTrack>& tracks,
-                                             const std::uint8_t* data, std::size_t size, std::uint64_t offset,
+StatusOr<std::uint32_t> decode_wavelet_chunk(const WaveletSegment& ws, int level,
+                                             const std::vector<WaveletTrack>& tracks, const std::uint8_t* data,
+                                             std::size_t size, std::uint64_t offset,
                                              std::vector<std::vector<std::int64_t>>* q);
 
 }  // namespace motion::codecs

@@ -13,7 +13,8 @@ std::size_t at(int i) { return static_cast<std::size_t>(i); }
 
 }  // namespace
 
-std::vector<std::uint8_t> encode_wavelet_chunk(const WaveletSegment& ws, int level, const std::vector<WaveletTrack>& tracks,
+std::vector<std::uint8_t> encode_wavelet_chunk(const WaveletSegment& ws, int level,
+                                               const std::vector<WaveletTrack>& tracks,
                                                const std::vector<std::vector<std::int64_t>>& q,
                                                const std::vector<const std::vector<double>*>& signals) {
   entropy::RangeEncoder rc;

@@ -116,7 +116,8 @@ StatusOr<std::vector<std::int64_t>> quantize_track(const WaveletSegment& ws, con
   for (int i = 0; i < ws.frames; ++i) {
     const double x = signal[at(i)] / steps[at(i)];
     if (!(std::fabs(x) < 0x1p48)) {
-      return Status(ErrorCode::kInvalidArgument, "a wavelet coefficient is too large for the step " + std::to_string(track.step));
+      return Status(ErrorCode::kInvalidArgument,
+                    "a wavelet coefficient is too large for the step " + std::to_string(track.step));
     }
     q[at(i)] = std::llround(x);
   }

@@ -35,8 +35,8 @@ inline constexpr int kWaveletTrackClasses = 4;  // chosen by the codec: e.g. pos
 
 struct WaveletSegment {
   int frames = 0;
-  int levels = 0;         // K_s, applied to this segment
-  int stream_levels = 0;  // K
+  int levels = 0;               // K_s, applied to this segment
+  int stream_levels = 0;        // K
   std::vector<int> band_start;  // coarsest first
   std::vector<int> band_size;
   std::vector<double> gain;     // synthesis L2 norm of each band's basis functions
@@ -53,9 +53,9 @@ WaveletSegment wavelet_segment(int frames, int stream_levels);
 
 // What the coder needs to know of one track.
 struct WaveletTrack {
-  int klass = 0;        // 0 .. kWaveletTrackClasses - 1
-  double step = 1.0;    // the sample-domain step
-  bool roi = false;     // every coefficient in the ROI
+  int klass = 0;      // 0 .. kWaveletTrackClasses - 1
+  double step = 1.0;  // the sample-domain step
+  bool roi = false;   // every coefficient in the ROI
 };
 
 // Per-coefficient ROI flags from segment-local frame ranges (inclusive).

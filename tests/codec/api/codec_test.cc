@@ -1,12 +1,13 @@
 // The codecs through the public API: lossless exactness, the max-error
 // guarantee (joints, End Sites and virtual points), range decoding, and bad
 // streams failing with errors that name an offset.
+#include "motion/codec.h"
+
 #include <gtest/gtest.h>
 
 #include <cstring>
 
 #include "motion/bvh.h"
-#include "motion/codec.h"
 #include "motion/kinematics.h"
 #include "motion/metrics.h"
 #include "motion/synth.h"
@@ -46,8 +47,8 @@ TEST(Lossless, BuiltinClipsDecodeToTheSameDoubles) {
 
 TEST(Lossless, SpecialValuesSurvive) {
   Clip clip = synth_clip(SynthStyle::kCmu, SynthAction::kWalk, 40);
-  const std::vector<double> special = {-0.0, 0.0, 5e-324, -1e-310, 1.7976931348623157e308, 0.1, 1.0 / 3.0,
-                                       123456789012345678.0, -2.5e-7, 1e22, 1e23};
+  const std::vector<double> special = {
+      -0.0, 0.0, 5e-324, -1e-310, 1.7976931348623157e308, 0.1, 1.0 / 3.0, 123456789012345678.0, -2.5e-7, 1e22, 1e23};
   for (std::size_t i = 0; i < special.size(); ++i) clip.values[i * 7 + 3] = special[i];
   std::vector<std::uint8_t> bytes = encode_or_die(clip, lossless());
   StatusOr<Clip> back = decode_stream(bytes.data(), bytes.size());

@@ -18,11 +18,11 @@
 #include <string>
 #include <vector>
 
+#include "../extension/shared/library_hash.h"
 #include "motion/codec.h"
 #include "motion/kinematics.h"
 #include "motion/synth.h"
 #include "motion/version.h"
-#include "../extension/shared/library_hash.h"
 
 namespace motion {
 namespace {
@@ -44,15 +44,24 @@ struct Recipe {
 };
 
 const Recipe kRecipes[] = {
-    {"spblf_lossless_walk_cmu.mot", SynthStyle::kCmu, SynthAction::kWalk, 90, CodecId::kSpblf, CodingMode::kLossless, 0, 32, -1},
-    {"spblf_step_kick_bandai.mot", SynthStyle::kBandai, SynthAction::kKick, 66, CodecId::kSpblf, CodingMode::kStep, 0.5, 32, -1},
-    {"ikbp_lossless_kick_bandai.mot", SynthStyle::kBandai, SynthAction::kKick, 66, CodecId::kIkbp, CodingMode::kLossless, 0, 0, -1},
-    {"ikbp_max_error_walk_cmu.mot", SynthStyle::kCmu, SynthAction::kWalk, 120, CodecId::kIkbp, CodingMode::kMaxError, 0.2, 64, -1},
-    {"ikbp_step_dance_bandai.mot", SynthStyle::kBandai, SynthAction::kDance, 80, CodecId::kIkbp, CodingMode::kStep, 0.5, 32, -1},
-    {"fkbc_step_walk_bandai.mot", SynthStyle::kBandai, SynthAction::kWalk, 96, CodecId::kFkbc, CodingMode::kStep, 0.5, 64, 3},
-    {"fkbc_max_error_walk_cmu.mot", SynthStyle::kCmu, SynthAction::kWalk, 120, CodecId::kFkbc, CodingMode::kMaxError, 0.2, 0, -1},
-    {"ibkf_step_dance_bandai.mot", SynthStyle::kBandai, SynthAction::kDance, 80, CodecId::kIbkf, CodingMode::kStep, 0.5, 0, -1},
-    {"dwt_step_kick_bandai.mot", SynthStyle::kBandai, SynthAction::kKick, 66, CodecId::kDwt, CodingMode::kStep, 0.5, 32, 2},
+    {"spblf_lossless_walk_cmu.mot", SynthStyle::kCmu, SynthAction::kWalk, 90, CodecId::kSpblf, CodingMode::kLossless, 0,
+     32, -1},
+    {"spblf_step_kick_bandai.mot", SynthStyle::kBandai, SynthAction::kKick, 66, CodecId::kSpblf, CodingMode::kStep, 0.5,
+     32, -1},
+    {"ikbp_lossless_kick_bandai.mot", SynthStyle::kBandai, SynthAction::kKick, 66, CodecId::kIkbp,
+     CodingMode::kLossless, 0, 0, -1},
+    {"ikbp_max_error_walk_cmu.mot", SynthStyle::kCmu, SynthAction::kWalk, 120, CodecId::kIkbp, CodingMode::kMaxError,
+     0.2, 64, -1},
+    {"ikbp_step_dance_bandai.mot", SynthStyle::kBandai, SynthAction::kDance, 80, CodecId::kIkbp, CodingMode::kStep, 0.5,
+     32, -1},
+    {"fkbc_step_walk_bandai.mot", SynthStyle::kBandai, SynthAction::kWalk, 96, CodecId::kFkbc, CodingMode::kStep, 0.5,
+     64, 3},
+    {"fkbc_max_error_walk_cmu.mot", SynthStyle::kCmu, SynthAction::kWalk, 120, CodecId::kFkbc, CodingMode::kMaxError,
+     0.2, 0, -1},
+    {"ibkf_step_dance_bandai.mot", SynthStyle::kBandai, SynthAction::kDance, 80, CodecId::kIbkf, CodingMode::kStep, 0.5,
+     0, -1},
+    {"dwt_step_kick_bandai.mot", SynthStyle::kBandai, SynthAction::kKick, 66, CodecId::kDwt, CodingMode::kStep, 0.5, 32,
+     2},
 };
 
 std::uint64_t hash_values(const std::vector<double>& values) {
@@ -92,8 +101,8 @@ StatusOr<std::string> fingerprint(const std::vector<std::uint8_t>& bytes) {
                           decode_trajectory(bytes.data(), bytes.size(), trajectory_node(info.skeleton), 0, last));
   std::vector<double> xyz;
   for (const Eigen::Vector3d& p : path) xyz.insert(xyz.end(), {p.x(), p.y(), p.z()});
-  return std::to_string(info.frames) + " " + hex(hash_values(whole.values)) + " " + hex(hash_values(level1.values)) + " " +
-         hex(hash_values(xyz));
+  return std::to_string(info.frames) + " " + hex(hash_values(whole.values)) + " " + hex(hash_values(level1.values)) +
+         " " + hex(hash_values(xyz));
 }
 
 // file -> fingerprint, from MANIFEST ("# ..." lines are comments).
@@ -133,8 +142,8 @@ TEST(Golden, EveryRecipeHasAStreamAndAManifestLine) {
       if (manifest.count(r.file) || fs::exists(kDir / r.file)) continue;
       StatusOr<std::vector<std::uint8_t>> bytes = encode_recipe(r);
       ASSERT_TRUE(bytes.ok()) << r.file << ": " << bytes.status().message();
-      std::ofstream(kDir / r.file, std::ios::binary).write(reinterpret_cast<const char*>(bytes->data()),
-                                                             static_cast<std::streamsize>(bytes->size()));
+      std::ofstream(kDir / r.file, std::ios::binary)
+          .write(reinterpret_cast<const char*>(bytes->data()), static_cast<std::streamsize>(bytes->size()));
       StatusOr<std::string> f = fingerprint(*bytes);
       ASSERT_TRUE(f.ok()) << r.file << ": " << f.status().message();
       out << r.file << " " << *f << "\n";

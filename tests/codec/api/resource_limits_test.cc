@@ -99,8 +99,10 @@ TEST(ResourceLimits, StreamsClaimingTwoToThe31FramesAreRefusedCheaply) {
   const struct {
     CodecId codec;
     CodingMode mode;
-  } kCases[] = {{CodecId::kSpblf, CodingMode::kLossless}, {CodecId::kSpblf, CodingMode::kStep},
-                {CodecId::kIkbp, CodingMode::kStep},      {CodecId::kIbkf, CodingMode::kStep}};
+  } kCases[] = {{CodecId::kSpblf, CodingMode::kLossless},
+                {CodecId::kSpblf, CodingMode::kStep},
+                {CodecId::kIkbp, CodingMode::kStep},
+                {CodecId::kIbkf, CodingMode::kStep}};
   for (const auto& c : kCases) {
     const std::vector<std::uint8_t> forged = claiming_frames(encoded(clip, c.codec, c.mode, 0.5), 0x7fffffffu);
     ASSERT_FALSE(forged.empty());
@@ -121,7 +123,8 @@ TEST(ResourceLimits, StreamsClaimingTwoToThe31FramesAreRefusedCheaply) {
 
 TEST(ResourceLimits, BvhClaimingHugeFrameCountsIsRefusedCheaply) {
   const std::string header =
-      "HIERARCHY\nROOT Hips\n{\n  OFFSET 0 0 0\n  CHANNELS 6 Xposition Yposition Zposition Zrotation Xrotation Yrotation\n"
+      "HIERARCHY\nROOT Hips\n{\n  OFFSET 0 0 0\n  CHANNELS 6 Xposition Yposition Zposition Zrotation Xrotation "
+      "Yrotation\n"
       "  End Site\n  {\n    OFFSET 0 10 0\n  }\n}\nMOTION\n";
   for (const char* frames : {"2147483647", "2147483648", "100000000", "99999999999999999999"}) {
     const std::string text = header + "Frames: " + frames + "\nFrame Time: 0.033333\n1 2 3 4 5 6\n1 2 3 4 5 6\n";

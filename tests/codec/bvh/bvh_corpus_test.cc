@@ -3,6 +3,7 @@
 // skeleton, a second write repeats the first byte for byte, the position rule
 // is the one docs/bvh.md predicts, and the counts match what the files say.
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <bit>
 #include <cmath>
@@ -14,8 +15,6 @@
 #include <string>
 #include <string_view>
 #include <vector>
-
-#include <unistd.h>
 
 #include "motion/bvh.h"
 #include "test_support.h"
@@ -32,11 +31,12 @@ std::uint64_t bits(double v) { return std::bit_cast<std::uint64_t>(v); }
 // Same doubles, bit for bit (-0 differs from 0), reporting the first difference.
 ::testing::AssertionResult same_bits(const std::vector<double>& a, const std::vector<double>& b) {
   if (a.size() != b.size()) return ::testing::AssertionFailure() << "sizes " << a.size() << " and " << b.size();
-  if (a.empty() || std::memcmp(a.data(), b.data(), a.size() * sizeof(double)) == 0) return ::testing::AssertionSuccess();
+  if (a.empty() || std::memcmp(a.data(), b.data(), a.size() * sizeof(double)) == 0)
+    return ::testing::AssertionSuccess();
   for (std::size_t i = 0; i < a.size(); ++i) {
     if (bits(a[i]) != bits(b[i])) {
-      return ::testing::AssertionFailure() << "value " << i << ": " << a[i] << " (0x" << std::hex << bits(a[i]) << ") vs "
-                                           << b[i] << " (0x" << bits(b[i]) << ")";
+      return ::testing::AssertionFailure() << "value " << i << ": " << a[i] << " (0x" << std::hex << bits(a[i])
+                                           << ") vs " << b[i] << " (0x" << bits(b[i]) << ")";
     }
   }
   return ::testing::AssertionFailure() << "memcmp differs but no value does";
@@ -97,7 +97,8 @@ TEST(BvhCorpus, EveryFileParses) {
     if (!r.ok()) continue;
     EXPECT_GE(r->frames, 1) << path;
     EXPECT_GT(r->frame_time, 0.0) << path;
-    EXPECT_EQ(r->values.size(), static_cast<std::size_t>(r->frames) * static_cast<std::size_t>(r->channel_count())) << path;
+    EXPECT_EQ(r->values.size(), static_cast<std::size_t>(r->frames) * static_cast<std::size_t>(r->channel_count()))
+        << path;
     for (double v : r->values) {
       ASSERT_TRUE(std::isfinite(v)) << path;
     }
@@ -164,7 +165,8 @@ TEST(BvhCorpus, PositionRule) {
     EXPECT_EQ(motion::detect_position_rule(l.clip), expected);
     // The override wins over the rule.
     motion::BvhReadOptions opt;
-    opt.position_rule = expected == motion::PositionRule::kAdd ? motion::PositionRule::kReplace : motion::PositionRule::kAdd;
+    opt.position_rule =
+        expected == motion::PositionRule::kAdd ? motion::PositionRule::kReplace : motion::PositionRule::kAdd;
     auto forced = motion::parse_bvh(l.text, l.path, opt);
     ASSERT_TRUE(forced.ok());
     EXPECT_EQ(forced->position_rule, *opt.position_rule);

@@ -93,7 +93,9 @@ std::string with(const std::string& text, std::string_view from, std::string_vie
 std::string with(std::string_view from, std::string_view to) { return with(kBase, from, to); }
 
 // The hierarchy of kBase followed by a MOTION section.
-std::string with_motion(std::string_view motion) { return kBase.substr(0, kBase.find("MOTION\n")) + std::string(motion); }
+std::string with_motion(std::string_view motion) {
+  return kBase.substr(0, kBase.find("MOTION\n")) + std::string(motion);
+}
 
 // Lines of a text ("\n" separated; the last line may be empty).
 std::vector<std::string_view> lines_of(std::string_view text) {
@@ -138,10 +140,8 @@ bool is_parser_code(ErrorCode c) {
     case ErrorCode::kFrameCount:
     case ErrorCode::kFrameTime:
     case ErrorCode::kRowLength:
-    case ErrorCode::kLimit:
-      return true;
-    default:
-      return false;
+    case ErrorCode::kLimit: return true;
+    default: return false;
   }
 }
 
@@ -322,7 +322,8 @@ TEST(BvhMalformed, NestingHundredThousandDeep) {
 TEST(BvhMalformed, NestingBeyondACustomLimit) {
   motion::BvhReadOptions opt;
   opt.max_depth = 2;  // ROOT and one level of JOINT
-  std::string text = with("    End Site\n", "    JOINT Deeper\n    {\n      OFFSET 0 1 0\n      CHANNELS 0\n    }\n    End Site\n");
+  std::string text =
+      with("    End Site\n", "    JOINT Deeper\n    {\n      OFFSET 0 1 0\n      CHANNELS 0\n    }\n    End Site\n");
   EXPECT_TRUE(fails(text, ErrorCode::kTooDeep, 10, 5, "nested more than 2 deep", opt));
 }
 
@@ -393,8 +394,8 @@ TEST(BvhMalformed, ChannelsCountMissing) {
 
 TEST(BvhMalformed, ChannelsCountNotANumber) {
   // A word where a number belongs is kBadNumber, here as everywhere.
-  EXPECT_TRUE(fails(with("CHANNELS 3 Zrotation", "CHANNELS Zrotation"), ErrorCode::kBadNumber, 9, 14,
-                    "found 'Zrotation'"));
+  EXPECT_TRUE(
+      fails(with("CHANNELS 3 Zrotation", "CHANNELS Zrotation"), ErrorCode::kBadNumber, 9, 14, "found 'Zrotation'"));
 }
 
 TEST(BvhMalformed, PositionChannelTwice) {
@@ -415,7 +416,8 @@ TEST(BvhMalformed, DuplicateJointName) {
 
 TEST(BvhMalformed, JointNamedLikeAnEndSite) {
   // Spine's End Site is named Spine_end; a later joint may not take the name.
-  std::string text = with("  }\n}\nMOTION", "  }\n  JOINT Spine_end\n  {\n    OFFSET 0 0 1\n    CHANNELS 0\n  }\n}\nMOTION");
+  std::string text =
+      with("  }\n}\nMOTION", "  }\n  JOINT Spine_end\n  {\n    OFFSET 0 0 1\n    CHANNELS 0\n  }\n}\nMOTION");
   EXPECT_TRUE(fails(text, ErrorCode::kDuplicateName, 15, 9, "already the name of an End Site"));
 }
 
@@ -440,7 +442,8 @@ TEST(BvhMalformed, EndSiteWithJointInside) {
 }
 
 TEST(BvhMalformed, EndSiteWithChannels) {
-  std::string text = with("      OFFSET 0 5 0\n", "      OFFSET 0 5 0\n      CHANNELS 3 Zrotation Xrotation Yrotation\n");
+  std::string text =
+      with("      OFFSET 0 5 0\n", "      OFFSET 0 5 0\n      CHANNELS 3 Zrotation Xrotation Yrotation\n");
   EXPECT_TRUE(fails(text, ErrorCode::kSyntax, 13, 7, "found 'CHANNELS' inside it"));
 }
 
@@ -464,7 +467,8 @@ TEST(BvhMalformed, MissingOffset) {
 }
 
 TEST(BvhMalformed, OffsetWithTwoNumbers) {
-  EXPECT_TRUE(fails(with("OFFSET 0 10 0", "OFFSET 0 10"), ErrorCode::kSyntax, 8, 16, "expected 3 numbers after OFFSET"));
+  EXPECT_TRUE(
+      fails(with("OFFSET 0 10 0", "OFFSET 0 10"), ErrorCode::kSyntax, 8, 16, "expected 3 numbers after OFFSET"));
 }
 
 TEST(BvhMalformed, OffsetWithFourNumbers) {
@@ -494,12 +498,12 @@ struct BadValue {
 TEST(BvhMalformed, BadValuesInRows) {
   // Each replaces the 4th value of row 1 (line 19, column 8).
   const BadValue cases[] = {
-      {"nan", "finite"},         {"NaN", "finite"},          {"-nan", "finite"},      {"inf", "finite"},
-      {"-inf", "finite"},        {"infinity", "finite"},     {"1e999", "out of range"}, {"-1e999", "out of range"},
-      {"1e400", "out of range"}, {"1.5x", "found '1.5x'"},   {"1,5", "found '1,5'"},   {"abc", "found 'abc'"},
-      {"--1", "found '--1'"},    {"+-1", "found '+-1'"},     {"++1", "found '++1'"},   {"1e", "found '1e'"},
-      {"1e+", "found '1e+'"},    {"0x10", "found '0x10'"},   {".", "found '.'"},       {"-", "found '-'"},
-      {"+", "found '+'"},        {"1..2", "found '1..2'"},   {"1{", "found '1{'"},     {"\x01", "found '\\x01'"},
+      {"nan", "finite"},         {"NaN", "finite"},        {"-nan", "finite"},        {"inf", "finite"},
+      {"-inf", "finite"},        {"infinity", "finite"},   {"1e999", "out of range"}, {"-1e999", "out of range"},
+      {"1e400", "out of range"}, {"1.5x", "found '1.5x'"}, {"1,5", "found '1,5'"},    {"abc", "found 'abc'"},
+      {"--1", "found '--1'"},    {"+-1", "found '+-1'"},   {"++1", "found '++1'"},    {"1e", "found '1e'"},
+      {"1e+", "found '1e+'"},    {"0x10", "found '0x10'"}, {".", "found '.'"},        {"-", "found '-'"},
+      {"+", "found '+'"},        {"1..2", "found '1..2'"}, {"1{", "found '1{'"},      {"\x01", "found '\\x01'"},
   };
   for (const BadValue& c : cases) {
     std::string text = with_motion(std::string("MOTION\nFrames: 2\nFrame Time: 0.033333\n0 90 0 ") + c.text +
@@ -525,7 +529,8 @@ TEST(BvhMalformed, RowTooLong) {
 
 TEST(BvhMalformed, EmptyRowIsSkippedButShortRowIsNot) {
   // A row of only spaces is a blank line (skipped); Frames then disagrees.
-  EXPECT_TRUE(fails(with("0.5 90 0 1 2 3 4 5 6\n", "   \n"), ErrorCode::kFrameCount, 21, 1, "ends after 1 motion rows"));
+  EXPECT_TRUE(
+      fails(with("0.5 90 0 1 2 3 4 5 6\n", "   \n"), ErrorCode::kFrameCount, 21, 1, "ends after 1 motion rows"));
 }
 
 TEST(BvhMalformed, ValuesWithoutChannels) {
@@ -536,11 +541,13 @@ TEST(BvhMalformed, ValuesWithoutChannels) {
 // ---- Frames and Frame Time -------------------------------------------------------
 
 TEST(BvhMalformed, FramesMoreThanRows) {
-  EXPECT_TRUE(fails(with("Frames: 2", "Frames: 3"), ErrorCode::kFrameCount, 21, 1, "ends after 2 motion rows; 'Frames: 3' (line 17)"));
+  EXPECT_TRUE(fails(with("Frames: 2", "Frames: 3"), ErrorCode::kFrameCount, 21, 1,
+                    "ends after 2 motion rows; 'Frames: 3' (line 17)"));
 }
 
 TEST(BvhMalformed, FramesFewerThanRows) {
-  EXPECT_TRUE(fails(with("Frames: 2", "Frames: 1"), ErrorCode::kFrameCount, 20, 1, "more motion rows than 'Frames: 1'"));
+  EXPECT_TRUE(
+      fails(with("Frames: 2", "Frames: 1"), ErrorCode::kFrameCount, 20, 1, "more motion rows than 'Frames: 1'"));
 }
 
 TEST(BvhMalformed, FramesZero) {
@@ -560,11 +567,13 @@ TEST(BvhMalformed, FramesNotANumber) {
 }
 
 TEST(BvhMalformed, FramesMissing) {
-  EXPECT_TRUE(fails(with("Frames: 2", "Frames:"), ErrorCode::kSyntax, 17, 8, "expected a number, found the end of the line"));
+  EXPECT_TRUE(
+      fails(with("Frames: 2", "Frames:"), ErrorCode::kSyntax, 17, 8, "expected a number, found the end of the line"));
 }
 
 TEST(BvhMalformed, FrameTimeMissing) {
-  EXPECT_TRUE(fails(with("Frame Time: 0.033333", "Frame Time:\t"), ErrorCode::kSyntax, 18, 13, "found the end of the line"));
+  EXPECT_TRUE(
+      fails(with("Frame Time: 0.033333", "Frame Time:\t"), ErrorCode::kSyntax, 18, 13, "found the end of the line"));
   std::string text = kBase.substr(0, kBase.find("0.033333"));
   EXPECT_TRUE(fails(text, ErrorCode::kUnexpectedEnd, 18, 13, "expected a number, found the end of the file"));
 }
@@ -613,12 +622,13 @@ TEST(BvhMalformed, FrameTimeNegativeZero) {
 }
 
 TEST(BvhMalformed, FrameTimeNegative) {
-  EXPECT_TRUE(fails(with("Frame Time: 0.033333", "Frame Time: -0.033333"), ErrorCode::kFrameTime, 18, 13,
-                    "found '-0.033333'"));
+  EXPECT_TRUE(
+      fails(with("Frame Time: 0.033333", "Frame Time: -0.033333"), ErrorCode::kFrameTime, 18, 13, "found '-0.033333'"));
 }
 
 TEST(BvhMalformed, FrameTimeUnderflowsToZero) {
-  EXPECT_TRUE(fails(with("Frame Time: 0.033333", "Frame Time: 1e-400"), ErrorCode::kFrameTime, 18, 13, "found '1e-400'"));
+  EXPECT_TRUE(
+      fails(with("Frame Time: 0.033333", "Frame Time: 1e-400"), ErrorCode::kFrameTime, 18, 13, "found '1e-400'"));
 }
 
 TEST(BvhMalformed, FrameTimeNaNAndInfinity) {
@@ -629,7 +639,8 @@ TEST(BvhMalformed, FrameTimeNaNAndInfinity) {
 }
 
 TEST(BvhMalformed, FrameTimeTrailingGarbage) {
-  EXPECT_TRUE(fails(with("Frame Time: 0.033333", "Frame Time: 0.033333 fps"), ErrorCode::kSyntax, 18, 22, "found 'fps'"));
+  EXPECT_TRUE(
+      fails(with("Frame Time: 0.033333", "Frame Time: 0.033333 fps"), ErrorCode::kSyntax, 18, 22, "found 'fps'"));
 }
 
 // ---- Truncated files -----------------------------------------------------------
@@ -734,7 +745,8 @@ Clip parse_ok(std::string_view text, const motion::BvhReadOptions& opt = {}) {
 const std::vector<double> kBaseValues = {0, 90, 0, 1, 2, 3, 4, 5, 6, 0.5, 90, 0, 1, 2, 3, 4, 5, 6};
 
 std::string replace_all(std::string s, std::string_view from, std::string_view to) {
-  for (std::size_t at = s.find(from); at != std::string::npos; at = s.find(from, at + to.size())) s.replace(at, from.size(), to);
+  for (std::size_t at = s.find(from); at != std::string::npos; at = s.find(from, at + to.size()))
+    s.replace(at, from.size(), to);
   return s;
 }
 
@@ -857,7 +869,8 @@ TEST(BvhDialects, AnyChannelCountOnAnyJoint) {
       EXPECT_EQ(r->values.size(), static_cast<std::size_t>(2 * (root_n + joint_n)));
       ASSERT_EQ(r->skeleton.nodes[1].channels.size(), static_cast<std::size_t>(joint_n));
       for (int i = 0; i < joint_n; ++i) {
-        EXPECT_STREQ(motion::channel_name(r->skeleton.nodes[1].channels[static_cast<std::size_t>(i)]), names[(i + 3) % 6]);
+        EXPECT_STREQ(motion::channel_name(r->skeleton.nodes[1].channels[static_cast<std::size_t>(i)]),
+                     names[(i + 3) % 6]);
       }
     }
   }

@@ -83,7 +83,8 @@ TEST(Fkbc, CorpusSampleHoldsTheBound) {
     EXPECT_LE(std::max(err->max_position_error, err->max_shell_error), 0.1) << name;
     StatusOr<StreamInfo> info = read_stream_info(bytes.data(), bytes.size());
     ASSERT_TRUE(info.ok());
-    EXPECT_EQ(info->levels, kDefaultWaveletLevels) << name << ": expected a progressive stream, not the lossless fallback";
+    EXPECT_EQ(info->levels, kDefaultWaveletLevels)
+        << name << ": expected a progressive stream, not the lossless fallback";
   }
 }
 
@@ -97,9 +98,11 @@ TEST(Fkbc, LevelDecodeReadsOnlyItsPrefixAndApproximatesTheSubsampledClip) {
   ASSERT_EQ(info->level_bytes.size(), 5u);
   EXPECT_EQ(info->level_bytes[0], bytes.size());
   for (int level = 1; level <= 4; ++level) {
-    EXPECT_LT(info->level_bytes[static_cast<std::size_t>(level)], info->level_bytes[static_cast<std::size_t>(level - 1)]);
+    EXPECT_LT(info->level_bytes[static_cast<std::size_t>(level)],
+              info->level_bytes[static_cast<std::size_t>(level - 1)]);
     // Only the first level_bytes[level] bytes are present: the decode must not need more.
-    std::vector<std::uint8_t> prefix(bytes.begin(), bytes.begin() + static_cast<std::ptrdiff_t>(info->level_bytes[static_cast<std::size_t>(level)]));
+    std::vector<std::uint8_t> prefix(
+        bytes.begin(), bytes.begin() + static_cast<std::ptrdiff_t>(info->level_bytes[static_cast<std::size_t>(level)]));
     StatusOr<Clip> lv = decode_stream_level(prefix.data(), prefix.size(), level, 0, clip.frames - 1);
     ASSERT_TRUE(lv.ok()) << "level " << level << ": " << lv.status().message();
     const int stride = 1 << level;
@@ -118,7 +121,8 @@ TEST(Fkbc, LevelDecodeReadsOnlyItsPrefixAndApproximatesTheSubsampledClip) {
   StatusOr<Clip> part = decode_stream_level(bytes.data(), bytes.size(), 2, 250, 530);
   ASSERT_TRUE(whole.ok() && part.ok());
   ASSERT_EQ(part->frames, (528 - 252) / 4 + 1);
-  EXPECT_EQ(0, std::memcmp(part->frame(0), whole->frame(252 / 4), static_cast<std::size_t>(clip.channel_count()) * sizeof(double)));
+  EXPECT_EQ(0, std::memcmp(part->frame(0), whole->frame(252 / 4),
+                           static_cast<std::size_t>(clip.channel_count()) * sizeof(double)));
 }
 
 TEST(Fkbc, RangeEqualsTheSliceOfAWholeDecode) {
@@ -164,7 +168,8 @@ double max_error_at(const Clip& a, const Clip& b, const std::vector<int>& nodes,
     world_transforms(a.skeleton, a.frame(f), a.position_rule, &wa);
     world_transforms(b.skeleton, b.frame(f), b.position_rule, &wb);
     for (int n : nodes) {
-      worst = std::max(worst, (wa[static_cast<std::size_t>(n)].translation - wb[static_cast<std::size_t>(n)].translation).norm());
+      worst = std::max(
+          worst, (wa[static_cast<std::size_t>(n)].translation - wb[static_cast<std::size_t>(n)].translation).norm());
     }
   }
   return worst;
@@ -263,7 +268,8 @@ TEST(Fkbc, LosslessStreamsAreBitExact) {
     EXPECT_TRUE(same_values(clip, *back)) << codec_name(codec);
     StatusOr<Clip> lv = decode_stream_level(bytes.data(), bytes.size(), 2, 0, clip.frames - 1);
     ASSERT_TRUE(lv.ok()) << lv.status().message();
-    EXPECT_EQ(0, std::memcmp(lv->frame(1), clip.frame(4), static_cast<std::size_t>(clip.channel_count()) * sizeof(double)));
+    EXPECT_EQ(
+        0, std::memcmp(lv->frame(1), clip.frame(4), static_cast<std::size_t>(clip.channel_count()) * sizeof(double)));
   }
 }
 

@@ -8,12 +8,9 @@
 #include "codecs/ibkf/ibkf_decoder.h"
 #include "codecs/ibkf/ibkf_model.h"
 #include "codecs/spblf/spblf_encoder.h"
-#include "interpolate/pchip.h"
-#include "codecs/ibkf/ibkf_model.h"
-#include "codecs/spblf/spblf_encoder.h"
-#include "interpolate/pchip.h"
 #include "entropy/range_encoder.h"
 #include "entropy/residual_encoder.h"
+#include "interpolate/pchip.h"
 #include "motion/bvh.h"
 #include "motion/codec.h"
 #include "motion/kinematics.h"
@@ -292,7 +289,8 @@ TEST(Ibkf, CorruptChunksFailWithAnOffset) {
         continue;
       }
       ++failed;
-      EXPECT_TRUE(s.code() == ErrorCode::kChecksum || s.code() == ErrorCode::kCorrupt || s.code() == ErrorCode::kTruncated)
+      EXPECT_TRUE(s.code() == ErrorCode::kChecksum || s.code() == ErrorCode::kCorrupt ||
+                  s.code() == ErrorCode::kTruncated)
           << s.message();
       EXPECT_NE(s.message().find("stream offset"), std::string::npos) << s.message();
     }
@@ -309,7 +307,8 @@ TEST(Ibkf, CorruptChunksFailWithAnOffset) {
   std::vector<std::uint8_t> forged = codecs::with_checksum(0, rc.finish());
   Status s = codecs::decode_ibkf_chunk(*h, 1, forged.data(), forged.size(), rows.data());
   EXPECT_EQ(s.code(), ErrorCode::kCorrupt) << s.message();
-  EXPECT_NE(s.message().find("stream offset " + std::to_string(c.offset + 4) + ": key-frame gap 1000"), std::string::npos)
+  EXPECT_NE(s.message().find("stream offset " + std::to_string(c.offset + 4) + ": key-frame gap 1000"),
+            std::string::npos)
       << s.message();
 }
 

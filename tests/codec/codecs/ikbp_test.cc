@@ -48,13 +48,15 @@ double worst_tip_error(const Clip& clip, const std::vector<std::uint8_t>& bytes)
     StatusOr<TrajectoryReads> reads = trajectory_reads(bytes.data(), bytes.size(), node, 0, clip.frames - 1);
     EXPECT_TRUE(reads.ok());
     if (!reads.ok() || !reads->heads_only) continue;
-    StatusOr<std::vector<Eigen::Vector3d>> tip = decode_trajectory(bytes.data(), bytes.size(), node, 0, clip.frames - 1);
+    StatusOr<std::vector<Eigen::Vector3d>> tip =
+        decode_trajectory(bytes.data(), bytes.size(), node, 0, clip.frames - 1);
     EXPECT_TRUE(tip.ok());
     if (!tip.ok()) continue;
     worst = std::max(worst, 0.0);
     for (int f = 0; f < clip.frames; ++f) {
       world_transforms(clip.skeleton, clip.frame(f), clip.position_rule, &w);
-      worst = std::max(worst, ((*tip)[static_cast<std::size_t>(f)] - w[static_cast<std::size_t>(node)].translation).norm());
+      worst =
+          std::max(worst, ((*tip)[static_cast<std::size_t>(f)] - w[static_cast<std::size_t>(node)].translation).norm());
     }
   }
   return worst;
@@ -180,7 +182,8 @@ TEST(Ikbp, TipTrajectoryReadsOnlyTheCheckedChunkHeads) {
     const ChunkInfo& c = info->chunks[i];
     ASSERT_GT((*heads)[i], 9u);
     ASSERT_LT((*heads)[i], c.size);
-    std::copy_n(bytes->begin() + static_cast<std::ptrdiff_t>(c.offset), (*heads)[i], sparse.begin() + static_cast<std::ptrdiff_t>(c.offset));
+    std::copy_n(bytes->begin() + static_cast<std::ptrdiff_t>(c.offset), (*heads)[i],
+                sparse.begin() + static_cast<std::ptrdiff_t>(c.offset));
   }
   StatusOr<std::vector<Eigen::Vector3d>> full = decode_trajectory(bytes->data(), bytes->size(), tip, 60, 140);
   StatusOr<std::vector<Eigen::Vector3d>> part = decode_trajectory(sparse.data(), sparse.size(), tip, 60, 140);
@@ -197,7 +200,8 @@ TEST(Ikbp, TipTrajectoryReadsOnlyTheCheckedChunkHeads) {
     EXPECT_NE(p.status().message().find("stream offset"), std::string::npos);
   }
   // A non-tip joint needs whole chunks.
-  StatusOr<TrajectoryReads> other = trajectory_reads(bytes->data(), info->header_bytes, clip.skeleton.find("RightFingerBase"), 60, 140);
+  StatusOr<TrajectoryReads> other =
+      trajectory_reads(bytes->data(), info->header_bytes, clip.skeleton.find("RightFingerBase"), 60, 140);
   ASSERT_TRUE(other.ok());
   EXPECT_FALSE(other->heads_only);
 }

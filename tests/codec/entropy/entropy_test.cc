@@ -78,9 +78,21 @@ TEST(RangeCoder, BitsRoundTripWithSkewedAndDirectBits) {
 }
 
 TEST(ResidualCoder, ExtremeValuesRoundTrip) {
-  std::vector<std::int64_t> v = {0, 1, -1, 2, -2, 3, 1000, -1000, std::numeric_limits<std::int64_t>::max(),
-                                  std::numeric_limits<std::int64_t>::min(), std::int64_t{1} << 32,
-                                  -(std::int64_t{1} << 33) + 1, 0, 0, 7};
+  std::vector<std::int64_t> v = {0,
+                                 1,
+                                 -1,
+                                 2,
+                                 -2,
+                                 3,
+                                 1000,
+                                 -1000,
+                                 std::numeric_limits<std::int64_t>::max(),
+                                 std::numeric_limits<std::int64_t>::min(),
+                                 std::int64_t{1} << 32,
+                                 -(std::int64_t{1} << 33) + 1,
+                                 0,
+                                 0,
+                                 7};
   bool overrun = true;
   EXPECT_EQ(decode_all(encode_all(v), v.size(), &overrun), v);
   EXPECT_FALSE(overrun);

@@ -1,4 +1,6 @@
 // Error metrics (paper eq. 25-28, docs/method.md#measures) on hand-made clips.
+#include "motion/metrics.h"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -6,7 +8,6 @@
 #include <string>
 #include <vector>
 
-#include "motion/metrics.h"
 #include "motion/skeleton.h"
 #include "motion/status.h"
 #include "test_support.h"

@@ -31,7 +31,8 @@ const std::vector<Channel> kPos = {Channel::kXposition, Channel::kYposition, Cha
 
 // ---- building clips by hand ------------------------------------------------
 
-int add_joint(Clip* clip, const std::string& name, int parent, const Eigen::Vector3d& offset, std::vector<Channel> channels) {
+int add_joint(Clip* clip, const std::string& name, int parent, const Eigen::Vector3d& offset,
+              std::vector<Channel> channels) {
   motion::Node n;
   n.name = name;
   n.parent = parent;
@@ -148,7 +149,8 @@ Eigen::Matrix3d random_rotation(std::mt19937_64* rng) {
 }
 
 Eigen::Matrix3d euler_matrix(const int axes[3], const Eigen::Vector3d& a) {
-  return motion::axis_rotation(axes[0], a[0]) * motion::axis_rotation(axes[1], a[1]) * motion::axis_rotation(axes[2], a[2]);
+  return motion::axis_rotation(axes[0], a[0]) * motion::axis_rotation(axes[1], a[1]) *
+         motion::axis_rotation(axes[2], a[2]);
 }
 
 double max_diff(const Eigen::Matrix3d& a, const Eigen::Matrix3d& b) { return (a - b).cwiseAbs().maxCoeff(); }
@@ -207,9 +209,11 @@ TEST(ConvertedAnglesCorpus, ZeroLengthLinksAndLeafJointsFallBackToEuler) {
   const std::vector<Expect> cases = {
       // LHipJoint has OFFSET 0 0 0 but its own link (to LeftUpLeg) is defined;
       // Hips and Spine1, whose children are all at 0 0 0, are the ones that fall back.
-      {"/cmu/01_01.bvh", {"Hips", "Spine1", "LeftHand", "RightHand"},
+      {"/cmu/01_01.bvh",
+       {"Hips", "Spine1", "LeftHand", "RightHand"},
        {"LHipJoint", "LeftUpLeg", "LowerBack", "Neck", "LeftArm", "LeftFingerBase", "LThumb"}},
-      {"/bandai1/dataset-1_walk_normal_001.bvh", {"Head", "Hand_L", "Hand_R", "Toes_L", "Toes_R"},
+      {"/bandai1/dataset-1_walk_normal_001.bvh",
+       {"Head", "Hand_L", "Hand_R", "Toes_L", "Toes_R"},
        {"joint_Root", "Hips", "Chest", "UpperArm_L", "Foot_R"}},
       {"/exporters/sinusoidal.bvh", {"child3"}, {"base", "child1", "child2"}},
   };
@@ -360,8 +364,8 @@ TEST(ConvertedAngles, ZeroLengthLinkJointsFallBackToEulerValues) {
     }
   }
   RoundTrip r = round_trip(clip);
-  EXPECT_EQ(spec_of(r.converted, root).kind, AngleKind::kEuler);  // its only child is at 0 0 0
-  EXPECT_EQ(spec_of(r.converted, hand).kind, AngleKind::kEuler);     // its children are all at 0 0 0
+  EXPECT_EQ(spec_of(r.converted, root).kind, AngleKind::kEuler);      // its only child is at 0 0 0
+  EXPECT_EQ(spec_of(r.converted, hand).kind, AngleKind::kEuler);      // its children are all at 0 0 0
   EXPECT_EQ(spec_of(r.converted, hip).kind, AngleKind::kSwingTwist);  // zero OFFSET, but its own link is defined
   EXPECT_EQ(spec_of(r.converted, leg).kind, AngleKind::kSwingTwist);
   EXPECT_EQ(spec_of(r.converted, finger).kind, AngleKind::kSwingTwist);
@@ -422,7 +426,8 @@ TEST(ConvertedAngles, BranchingJointTwistMovesOtherChildrenAndTheyRoundTrip) {
 TEST(ConvertedAngles, OneAndTwoRotationChannelJointsFallBackToEuler) {
   Clip clip;
   const int root = add_joint(&clip, "root", -1, Eigen::Vector3d::Zero(), concat(kPos, {Channel::kYrotation}));
-  const int two = add_joint(&clip, "two", root, Eigen::Vector3d(0.0, 2.0, 0.0), {Channel::kXrotation, Channel::kZrotation});
+  const int two =
+      add_joint(&clip, "two", root, Eigen::Vector3d(0.0, 2.0, 0.0), {Channel::kXrotation, Channel::kZrotation});
   const int three = add_joint(&clip, "three", two, Eigen::Vector3d(0.0, 2.0, 0.0), rotations({1, 0, 2}));
   const int none = add_joint(&clip, "none", three, Eigen::Vector3d(1.0, 0.0, 0.0), kPos);
   add_end(&clip, none, Eigen::Vector3d(1.0, 0.0, 0.0));

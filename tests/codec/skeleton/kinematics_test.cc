@@ -4,6 +4,8 @@
 // position-channel rules, several roots, an order-change invariance property,
 // and the whole corpus against an independent forward kinematics written here
 // with plain double arrays.
+#include "motion/kinematics.h"
+
 #include <gtest/gtest.h>
 
 #include <array>
@@ -15,7 +17,6 @@
 #include <vector>
 
 #include "motion/bvh.h"
-#include "motion/kinematics.h"
 #include "motion/skeleton.h"
 #include "motion/status.h"
 #include "test_support.h"
@@ -511,7 +512,7 @@ TEST(Skeleton, LinkLengthIsOffsetNorm) {
   EXPECT_DOUBLE_EQ(sk.link_length(4), 5.0);
   EXPECT_DOUBLE_EQ(sk.link_length(5), 0.0);
   EXPECT_DOUBLE_EQ(sk.link_length(6), std::sqrt(85.0));  // (-2, -9, 0)
-  EXPECT_DOUBLE_EQ(sk.link_length(3), 4.0);             // an End Site's link
+  EXPECT_DOUBLE_EQ(sk.link_length(3), 4.0);              // an End Site's link
 }
 
 TEST(Kinematics, SkeletonHeightIsFrameZeroYExtentIncludingEndSites) {

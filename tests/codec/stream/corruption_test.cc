@@ -358,8 +358,7 @@ std::vector<Call> calls_for(const motion::StreamInfo& info) {
     case ErrorCode::kBadVersion:
     case ErrorCode::kTruncated:
     case ErrorCode::kChecksum:
-    case ErrorCode::kCorrupt:
-      break;
+    case ErrorCode::kCorrupt: break;
     default:
       return ::testing::AssertionFailure() << "code " << static_cast<int>(s.code()) << " (" << s.message() << ")";
   }

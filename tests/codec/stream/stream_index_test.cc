@@ -84,7 +84,8 @@ TEST(Limits, ValuesTooLargeForTheStepFailToEncodeRatherThanDecode) {
 
 TEST(Limits, JointNamesLongerThanStreamsStoreAreRefusedByTheReader) {
   const std::string name(5000, 'a');
-  const std::string bvh = "HIERARCHY\nROOT " + name + "\n{\n OFFSET 0 0 0\n CHANNELS 1 Xrotation\n}\nMOTION\nFrames: 1\nFrame Time: 0.1\n0\n";
+  const std::string bvh = "HIERARCHY\nROOT " + name +
+                          "\n{\n OFFSET 0 0 0\n CHANNELS 1 Xrotation\n}\nMOTION\nFrames: 1\nFrame Time: 0.1\n0\n";
   StatusOr<Clip> c = parse_bvh(bvh, "long.bvh");
   ASSERT_FALSE(c.ok());
   EXPECT_EQ(c.status().code(), ErrorCode::kLimit);
@@ -93,7 +94,8 @@ TEST(Limits, JointNamesLongerThanStreamsStoreAreRefusedByTheReader) {
 
 TEST(Limits, IkbpRefusesJointsWithMoreThanThreeRotationChannels) {
   const std::string bvh =
-      "HIERARCHY\nROOT a\n{\n OFFSET 0 0 0\n CHANNELS 4 Zrotation Xrotation Zrotation Yrotation\n JOINT b\n {\n  OFFSET 0 1 0\n"
+      "HIERARCHY\nROOT a\n{\n OFFSET 0 0 0\n CHANNELS 4 Zrotation Xrotation Zrotation Yrotation\n JOINT b\n {\n  "
+      "OFFSET 0 1 0\n"
       "  CHANNELS 3 Zrotation Xrotation Yrotation\n  End Site\n  {\n   OFFSET 0 1 0\n  }\n }\n}\nMOTION\nFrames: 2\n"
       "Frame Time: 0.1\n1 2 3 4 5 6 7\n1 2 3 4 5 6 7\n";
   StatusOr<Clip> c = parse_bvh(bvh, "four.bvh");

@@ -5,9 +5,9 @@
 #include <cmath>
 #include <random>
 
-#include "wavelet/cdf97.h"
-#include "wavelet/band_encoder.h"
 #include "wavelet/band_decoder.h"
+#include "wavelet/band_encoder.h"
+#include "wavelet/cdf97.h"
 
 namespace motion::wavelet {
 namespace {
@@ -26,7 +26,8 @@ TEST(Cdf97, PerfectReconstructionForEveryLengthAndLevel) {
       }
       cdf97_inverse(y, levels);
       double worst = 0;
-      for (int i = 0; i < n; ++i) worst = std::max(worst, std::fabs(y[static_cast<std::size_t>(i)] - x[static_cast<std::size_t>(i)]));
+      for (int i = 0; i < n; ++i)
+        worst = std::max(worst, std::fabs(y[static_cast<std::size_t>(i)] - x[static_cast<std::size_t>(i)]));
       ASSERT_LE(worst, 1e-12) << "n=" << n << " levels=" << levels;
     }
   }
@@ -84,8 +85,10 @@ TEST(WaveletSegment, SupportsBoundEverySynthesisBasis) {
             hi = std::max(hi, f);
           }
         }
-        ASSERT_GE(lo, ws.support_lo[static_cast<std::size_t>(i)]) << "n " << n << " levels " << levels << " coefficient " << i;
-        ASSERT_LE(hi, ws.support_hi[static_cast<std::size_t>(i)]) << "n " << n << " levels " << levels << " coefficient " << i;
+        ASSERT_GE(lo, ws.support_lo[static_cast<std::size_t>(i)])
+            << "n " << n << " levels " << levels << " coefficient " << i;
+        ASSERT_LE(hi, ws.support_hi[static_cast<std::size_t>(i)])
+            << "n " << n << " levels " << levels << " coefficient " << i;
       }
     }
   }

@@ -21,8 +21,8 @@ StatusOr<ProgressiveCodec> dwt_codec(const stream::StreamHeader& h) {
   if (!st.ok()) return stream::params_error(h, "DWT", st.message());
   const std::size_t channels = static_cast<std::size_t>(h.skeleton.channel_count());
   if (exponents.size() != channels || r.remaining() != 0) {
-    return stream::params_error(h, "DWT", std::to_string(exponents.size()) + " step exponents for " + std::to_string(channels) +
-                                              " channels");
+    return stream::params_error(
+        h, "DWT", std::to_string(exponents.size()) + " step exponents for " + std::to_string(channels) + " channels");
   }
   if (!(h.step > 0)) return stream::params_error(h, "DWT", "the base step must be positive");
   ProgressiveCodec codec;

@@ -43,7 +43,8 @@ StatusOr<EncodedStream> encode_dwt(const Clip& clip, stream::StreamHeader header
                              std::vector<double> x(at(frames));
                              for (int f = 0; f < frames; ++f) {
                                const double v = clip.values[at(first + f) * channels + at(t)];
-                               x[at(f)] = f > 0 && rotation[at(t)] ? v + 360.0 * std::round((x[at(f - 1)] - v) / 360.0) : v;
+                               x[at(f)] =
+                                   f > 0 && rotation[at(t)] ? v + 360.0 * std::round((x[at(f - 1)] - v) / 360.0) : v;
                              }
                              return x;
                            },

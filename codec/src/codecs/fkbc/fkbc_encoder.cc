@@ -1,15 +1,15 @@
 // FKBC encoding: track signals with forward-kinematics compensation.
+#include "codecs/fkbc/fkbc_encoder.h"
+
 #include <algorithm>
 #include <array>
 #include <cmath>
 #include <numbers>
 
-#include "codecs/fkbc/fkbc_encoder.h"
-
+#include "motion/kinematics.h"
 #include "progressive/progressive_encoder.h"
 #include "tracks/decoded_place.h"
 #include "tracks/fk_compensation.h"
-#include "motion/kinematics.h"
 
 namespace motion::codecs {
 namespace {
@@ -21,7 +21,8 @@ double unwrap(double x, double prev, double period) { return x + period * std::r
 // The encoder's view of one segment: the targets and what is decoded so far.
 class FkbcSource {
  public:
-  FkbcSource(const TrackModel& m, const ConvertedClip& target, const std::vector<std::vector<Transform>>& world, bool fk)
+  FkbcSource(const TrackModel& m, const ConvertedClip& target, const std::vector<std::vector<Transform>>& world,
+             bool fk)
       : m_(m), target_(target), world_(world), fk_(fk) {}
 
   void begin_segment(int first, int frames) {
@@ -106,7 +107,8 @@ class FkbcSource {
       const std::size_t pc = m_.position_channels.size();
       rows_.assign(at(frames_) * channels, 0.0);
       for (int g = 0; g < frames_; ++g) {
-        for (std::size_t p = 0; p < pc; ++p) rows_[at(g) * channels + at(m_.position_channels[p])] = decoded_.positions[at(g) * pc + p];
+        for (std::size_t p = 0; p < pc; ++p)
+          rows_[at(g) * channels + at(m_.position_channels[p])] = decoded_.positions[at(g) * pc + p];
       }
     }
     return rows_.data() + at(f) * at(m_.skeleton.channel_count());
@@ -173,9 +175,10 @@ StatusOr<EncodedStream> encode_fkbc(const Clip& clip, stream::StreamHeader heade
   const ProgressiveSetup setup = fkbc_setup(model, track_steps(model, header.step, exponents), roi);
   MOTION_ASSIGN_OR_RETURN(ConvertedClip target, to_converted(clip, layout));
   std::vector<std::vector<Transform>> world(at(clip.frames));
-  for (int f = 0; f < clip.frames; ++f) world_transforms(clip.skeleton, clip.frame(f), clip.position_rule, &world[at(f)]);
-  header.params = write_fkbc_params(Geometry{0, header.frames, header.segment_frames}, model, exponents, roi,
-                                    fk_compensation);
+  for (int f = 0; f < clip.frames; ++f)
+    world_transforms(clip.skeleton, clip.frame(f), clip.position_rule, &world[at(f)]);
+  header.params =
+      write_fkbc_params(Geometry{0, header.frames, header.segment_frames}, model, exponents, roi, fk_compensation);
   FkbcSource fkbc(model, target, world, fk_compensation);
   ProgressiveSource source{[&](int first, int frames) { fkbc.begin_segment(first, frames); },
                            [&](int t) { return fkbc.signal(t); },

@@ -1,12 +1,11 @@
 // Internal: FKBC's encoder (codecs/fkbc/fkbc_model.h).
 #pragma once
 
-#include "core/encoder_side.h"
-
 #include <vector>
 
 #include "codecs/encoded_stream.h"
 #include "codecs/fkbc/fkbc_model.h"
+#include "core/encoder_side.h"
 
 namespace motion::codecs {
 

@@ -1,7 +1,7 @@
 // FKBC: the track model and the parameter block.
-#include <algorithm>
-
 #include "codecs/fkbc/fkbc_model.h"
+
+#include <algorithm>
 
 namespace motion::codecs {
 namespace {
@@ -26,7 +26,8 @@ TrackModel make_fkbc_model(const Skeleton& sk, const AngleLayout& layout, Positi
   for (std::size_t j = 0; j < layout.joints.size(); ++j) {
     const JointAngleSpec& s = layout.joints[j];
     if (s.kind == AngleKind::kEuler) {
-      for (int c = 0; c < s.rotation_channels && c < 3; ++c) m.tracks.push_back({kTrackEuler, static_cast<int>(j), c, -1, -1});
+      for (int c = 0; c < s.rotation_channels && c < 3; ++c)
+        m.tracks.push_back({kTrackEuler, static_cast<int>(j), c, -1, -1});
       continue;
     }
     for (int c = 0; c < 3; ++c) m.tracks.push_back({c < 2 ? kTrackFree : kTrackPsi, static_cast<int>(j), c, -1, -1});
@@ -53,7 +54,8 @@ std::vector<bool> roi_tracks(const TrackModel& m, const std::vector<int>& nodes)
   }
   std::vector<bool> out;
   for (const Track& t : m.tracks) {
-    out.push_back(t.kind == kTrackPosition ? channel_in[at(m.position_channels[at(t.position)])] : joint_in[at(t.joint)]);
+    out.push_back(t.kind == kTrackPosition ? channel_in[at(m.position_channels[at(t.position)])]
+                                           : joint_in[at(t.joint)]);
   }
   return out;
 }
@@ -103,14 +105,16 @@ StatusOr<FkbcParams> read_fkbc_params(const stream::StreamHeader& h) {
   p.model = make_fkbc_model(h.skeleton, layout, h.position_rule);
   const TrackModel* model = &p.model;
   if (exponents.size() != model->tracks.size()) {
-    return bad(std::to_string(exponents.size()) + " step exponents for " + std::to_string(model->tracks.size()) + " tracks");
+    return bad(std::to_string(exponents.size()) + " step exponents for " + std::to_string(model->tracks.size()) +
+               " tracks");
   }
   if (!(h.step > 0)) return bad("the base step must be positive");
   RoiSpec& roi = p.roi;
   (void)r.u8();  // flags
   roi.shift = r.u8();
   const std::uint64_t nodes = r.count(r.remaining(), "ROI node count");
-  for (std::uint64_t i = 0; i < nodes && r.ok(); ++i) roi.nodes.push_back(static_cast<int>(r.count(static_cast<std::uint64_t>(h.skeleton.node_count() - 1), "ROI node")));
+  for (std::uint64_t i = 0; i < nodes && r.ok(); ++i)
+    roi.nodes.push_back(static_cast<int>(r.count(static_cast<std::uint64_t>(h.skeleton.node_count() - 1), "ROI node")));
   const std::uint64_t ranges = r.count(r.remaining(), "ROI frame range count");
   for (std::uint64_t i = 0; i < ranges && r.ok(); ++i) {
     const int a = static_cast<int>(r.count(geometry.frames - 1, "ROI first frame"));

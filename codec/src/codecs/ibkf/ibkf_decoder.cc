@@ -59,7 +59,8 @@ StatusOr<LossyChunk> lossy_chunk(const stream::StreamHeader& header, std::size_t
   out.frames = static_cast<int>(c.frames);
   out.base = static_cast<std::size_t>(c.offset);
   if (out.frames < 1) return corrupt(out.base, "a segment of no frames");
-  if (size < 4) return Status(ErrorCode::kTruncated, "stream offset " + std::to_string(out.base + size) + ": truncated segment");
+  if (size < 4)
+    return Status(ErrorCode::kTruncated, "stream offset " + std::to_string(out.base + size) + ": truncated segment");
   return out;
 }
 

@@ -84,7 +84,8 @@ StatusOr<std::vector<std::uint8_t>> encode_segment(const ChannelSetup& setup, co
       const double x = v / setup.steps[at(c)];
       if (!(std::fabs(x) < 2.0e15)) {  // |Q| < 2^51, as SPBLF
         return Status(ErrorCode::kInvalidArgument, "channel " + std::to_string(c) + " frame " + std::to_string(f) +
-                                                       ": value too large for step " + std::to_string(setup.steps[at(c)]));
+                                                       ": value too large for step " +
+                                                       std::to_string(setup.steps[at(c)]));
       }
       q[k] = std::llround(x);
       y[k] = static_cast<double>(q[k]) * setup.steps[at(c)];
@@ -118,7 +119,8 @@ StatusOr<std::vector<std::uint8_t>> encode_segment(const ChannelSetup& setup, co
     }
   }
   interpolate(keys, frames, channels, decoded.data());
-  std::vector<std::uint8_t> chunk = with_checksum(values_checksum(decoded.data(), frames, channels, channels), rc.finish());
+  std::vector<std::uint8_t> chunk =
+      with_checksum(values_checksum(decoded.data(), frames, channels, channels), rc.finish());
   pad_for_reader(&chunk, frames, channels);
   return chunk;
 }

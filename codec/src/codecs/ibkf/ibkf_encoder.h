@@ -1,11 +1,10 @@
 // Internal: IBKF's encoder (codecs/ibkf/ibkf_model.h).
 #pragma once
 
-#include "core/encoder_side.h"
-
 #include <vector>
 
 #include "codecs/encoded_stream.h"
+#include "core/encoder_side.h"
 
 namespace motion::codecs {
 

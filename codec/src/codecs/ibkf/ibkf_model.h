@@ -53,7 +53,8 @@ void interval_values(const std::vector<int>& keys, int i, const double* y, const
   const double* db = slopes + at(b) * at(channels);
   for (int f = a + 1; f < b; ++f) {
     for (int c = 0; c < channels; ++c) {
-      emit(f, c, hermite(static_cast<double>(a), static_cast<double>(b), ya[c], yb[c], da[c], db[c], static_cast<double>(f)));
+      emit(f, c,
+           hermite(static_cast<double>(a), static_cast<double>(b), ya[c], yb[c], da[c], db[c], static_cast<double>(f)));
     }
   }
 }

@@ -3,10 +3,10 @@
 
 #include "codecs/ikbp/ikbp_loop.h"
 #include "codecs/ikbp/ikbp_model.h"
-#include "stream/chunk_framing.h"
 #include "entropy/range_decoder.h"
 #include "entropy/residual_decoder.h"
 #include "stream/byte_reader.h"
+#include "stream/chunk_framing.h"
 #include "stream/crc32c.h"
 
 namespace motion::codecs {
@@ -56,8 +56,9 @@ StatusOr<Decoding> decoding_for(const stream::StreamHeader& h) {
   MOTION_RETURN_IF_ERROR(read_ikbp_params(h, &layout, &exponents));
   Decoding d{make_ikbp_model(h.skeleton, layout, h.position_rule, h.lambda), {}};
   if (exponents.size() != d.model.tracks.size()) {
-    return stream::params_error(h, "IKBP", std::to_string(exponents.size()) + " step exponents for " +
-                                               std::to_string(d.model.tracks.size()) + " tracks");
+    return stream::params_error(
+        h, "IKBP",
+        std::to_string(exponents.size()) + " step exponents for " + std::to_string(d.model.tracks.size()) + " tracks");
   }
   if (!(h.step > 0)) return stream::params_error(h, "IKBP", "the base step must be positive");
   d.steps = track_steps(d.model, h.step, exponents);
@@ -76,7 +77,8 @@ struct Streams {
 // Reads the head of a chunk of `size` bytes (of which only the head need be
 // present) and checks the tip stream's CRC.
 StatusOr<Streams> split_chunk(const stream::ChunkEntry& c, const std::uint8_t* data, std::size_t size) {
-  if (size < 4) return Status(ErrorCode::kTruncated, "stream offset " + std::to_string(c.offset + size) + ": truncated segment");
+  if (size < 4)
+    return Status(ErrorCode::kTruncated, "stream offset " + std::to_string(c.offset + size) + ": truncated segment");
   stream::ByteReader r(data + 4, size - 4, c.offset + 4);
   const std::uint64_t tip_size = r.count(r.remaining(), "tip stream size");
   const std::uint8_t* tips = r.skip(static_cast<std::size_t>(tip_size), "the tip stream");
@@ -84,7 +86,8 @@ StatusOr<Streams> split_chunk(const stream::ChunkEntry& c, const std::uint8_t* d
   const std::uint32_t crc = r.u32();
   if (!r.ok()) return r.status();
   if (stream::crc32c(data + 4, r.pos() - 4) != crc) {
-    return Status(ErrorCode::kChecksum, "stream offset " + std::to_string(crc_at) + ": the tip stream's checksum does not match");
+    return Status(ErrorCode::kChecksum,
+                  "stream offset " + std::to_string(crc_at) + ": the tip stream's checksum does not match");
   }
   Streams s;
   s.tips = tips;
@@ -125,9 +128,11 @@ StatusOr<std::vector<std::vector<Eigen::Vector3d>>> decode_ikbp_tips(const strea
   DecoderIO io(d.model, s.tips, s.tip_size, nullptr, 0);
   std::vector<std::vector<Eigen::Vector3d>> tips = run_ikbp_tips(d.model, d.steps, static_cast<int>(c.frames), io);
   if (io.tips_overrun()) {
-    return Status(ErrorCode::kTruncated, "stream offset " + std::to_string(c.offset) + ": truncated: the tip stream ends early");
+    return Status(ErrorCode::kTruncated,
+                  "stream offset " + std::to_string(c.offset) + ": truncated: the tip stream ends early");
   }
-  if (io.bad()) return Status(ErrorCode::kCorrupt, "stream offset " + std::to_string(c.offset) + ": residual out of range");
+  if (io.bad())
+    return Status(ErrorCode::kCorrupt, "stream offset " + std::to_string(c.offset) + ": residual out of range");
   return tips;
 }
 
@@ -151,11 +156,14 @@ Status decode_ikbp_chunk(const stream::StreamHeader& h, std::size_t index, const
   ConvertedClip decoded;
   MOTION_RETURN_IF_ERROR(run_ikbp_segment(model, steps, static_cast<int>(c.frames), io, &decoded));
   if (io.overrun()) {
-    return Status(ErrorCode::kTruncated, "stream offset " + std::to_string(c.offset + size) + ": truncated: the segment's coded data ends early");
+    return Status(ErrorCode::kTruncated, "stream offset " + std::to_string(c.offset + size) +
+                                             ": truncated: the segment's coded data ends early");
   }
-  if (io.bad()) return Status(ErrorCode::kCorrupt, "stream offset " + std::to_string(c.offset) + ": residual out of range");
+  if (io.bad())
+    return Status(ErrorCode::kCorrupt, "stream offset " + std::to_string(c.offset) + ": residual out of range");
   if (converted_checksum(decoded) != expected) {
-    return Status(ErrorCode::kChecksum, "stream offset " + std::to_string(c.offset) + ": decoded values differ from the encoder's (checksum mismatch)");
+    return Status(ErrorCode::kChecksum, "stream offset " + std::to_string(c.offset) +
+                                            ": decoded values differ from the encoder's (checksum mismatch)");
   }
   Clip seg;
   seg.skeleton = h.skeleton;

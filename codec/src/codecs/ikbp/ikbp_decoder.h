@@ -26,8 +26,9 @@ StatusOr<std::size_t> ikbp_chunk_head_size(const stream::StreamHeader& header, s
 
 // The decoded positions of every tip over chunk `index`'s frames ([frame][tip]),
 // from its head alone (the bytes after it may be absent). Checks the head's CRC.
-StatusOr<std::vector<std::vector<Eigen::Vector3d>>> decode_ikbp_tips(const stream::StreamHeader& header, std::size_t index,
-                                                                     const std::uint8_t* data, std::size_t size);
+StatusOr<std::vector<std::vector<Eigen::Vector3d>>> decode_ikbp_tips(const stream::StreamHeader& header,
+                                                                     std::size_t index, const std::uint8_t* data,
+                                                                     std::size_t size);
 
 // decode_ikbp_tips of one tip.
 StatusOr<std::vector<Eigen::Vector3d>> decode_ikbp_tip(const stream::StreamHeader& header, std::size_t index, int tip,

@@ -1,18 +1,19 @@
 // IKBP encoding: targets from the clip, residuals chosen in the closed loop.
+#include "codecs/ikbp/ikbp_encoder.h"
+
 #include <algorithm>
 #include <cmath>
 #include <numbers>
 
-#include "codecs/ikbp/ikbp_encoder.h"
 #include "codecs/ikbp/ikbp_loop.h"
 #include "codecs/ikbp/ikbp_model.h"
-#include "stream/chunk_framing.h"
-#include "tracks/fk_compensation.h"
 #include "entropy/range_encoder.h"
 #include "entropy/residual_encoder.h"
 #include "motion/kinematics.h"
 #include "stream/byte_writer.h"
+#include "stream/chunk_framing.h"
 #include "stream/crc32c.h"
+#include "tracks/fk_compensation.h"
 
 namespace motion::codecs {
 namespace {
@@ -44,7 +45,8 @@ class EncoderIO : public ResidualIO {
     double phi = 0.0;
     if (!aim_link(spec, decoded_place(m_, decoded, frame, spec.node, places).position,
                   decoded_translation(m_, decoded, frame, spec.primary_child),
-                  world_[static_cast<std::size_t>(first_ + frame)], target_.at(first_ + frame, joint)[1], &theta, &phi)) {
+                  world_[static_cast<std::size_t>(first_ + frame)], target_.at(first_ + frame, joint)[1], &theta,
+                  &phi)) {
       return;
     }
     has_aim_[static_cast<std::size_t>(joint)] = true;
@@ -56,7 +58,10 @@ class EncoderIO : public ResidualIO {
     const int f = first_ + frame;
     double actual = 0.0;
     switch (t.kind) {
-      case kTrackPosition: actual = target_.positions[static_cast<std::size_t>(f) * m_.position_channels.size() + static_cast<std::size_t>(t.position)]; break;
+      case kTrackPosition:
+        actual = target_.positions[static_cast<std::size_t>(f) * m_.position_channels.size() +
+                                   static_cast<std::size_t>(t.position)];
+        break;
       case kTrackTip: actual = tips_[static_cast<std::size_t>(f)][static_cast<std::size_t>(t.tip)][t.component]; break;
       case kTrackPsi: {
         // Closed loop: the twist against the decoded parent and direction.
@@ -70,12 +75,13 @@ class EncoderIO : public ResidualIO {
       case kTrackChain:
       case kTrackFree:
         actual = has_aim_[static_cast<std::size_t>(t.joint)] ? aimed_[static_cast<std::size_t>(t.joint)][t.component]
-                                                              : target_.at(f, t.joint)[t.component];
+                                                             : target_.at(f, t.joint)[t.component];
         break;
       default: actual = target_.at(f, t.joint)[t.component]; break;
     }
     // Angles are periodic: code the representative nearest the prediction.
-    const bool periodic = t.kind == kTrackEuler || t.kind == kTrackPsi || (t.component == 1 && t.kind != kTrackTip && t.kind != kTrackPosition);
+    const bool periodic = t.kind == kTrackEuler || t.kind == kTrackPsi ||
+                          (t.component == 1 && t.kind != kTrackTip && t.kind != kTrackPosition);
     if (periodic) {
       const double period = t.kind == kTrackEuler ? 360.0 : 2.0 * std::numbers::pi;
       actual += period * std::round((predicted - actual) / period);
@@ -88,7 +94,8 @@ class EncoderIO : public ResidualIO {
       overflow_ = true;
     }
     entropy::encode_residual(t.kind == kTrackTip ? tip_rc_ : rc_, model, r);
-    if ((t.kind == kTrackChain || t.kind == kTrackFree) && t.component == 1) coded_frame_[static_cast<std::size_t>(t.joint)] = frame;
+    if ((t.kind == kTrackChain || t.kind == kTrackFree) && t.component == 1)
+      coded_frame_[static_cast<std::size_t>(t.joint)] = frame;
     if (log_) log_->by_class[t.kind].push_back(r);
     return r;
   }
@@ -141,17 +148,22 @@ StatusOr<EncodedStream> encode_ikbp(const Clip& clip, stream::StreamHeader heade
   std::vector<std::vector<Transform>> world(static_cast<std::size_t>(clip.frames));
   for (int f = 0; f < clip.frames; ++f) {
     world_transforms(clip.skeleton, clip.frame(f), clip.position_rule, &world[static_cast<std::size_t>(f)]);
-    for (int t : model.tips) tips[static_cast<std::size_t>(f)].push_back(world[static_cast<std::size_t>(f)][static_cast<std::size_t>(t)].translation);
+    for (int t : model.tips)
+      tips[static_cast<std::size_t>(f)].push_back(
+          world[static_cast<std::size_t>(f)][static_cast<std::size_t>(t)].translation);
   }
   header.params = write_ikbp_params(model, exponents);
   EncodedStream out;
-  const Status coded = encode_segments(clip.frames, header, out, [&](int first, int frames) -> StatusOr<std::vector<std::uint8_t>> {
-    ConvertedClip decoded;
-    EncoderIO io(model, target, tips, world, first, &decoded, &out.log);
-    MOTION_RETURN_IF_ERROR(run_ikbp_segment(model, steps, frames, io, &decoded));
-    if (io.overflow()) return Status(ErrorCode::kInvalidArgument, "a value is too large for the step " + std::to_string(header.step));
-    return with_checksum(converted_checksum(decoded), io.finish());
-  });
+  const Status coded =
+      encode_segments(clip.frames, header, out, [&](int first, int frames) -> StatusOr<std::vector<std::uint8_t>> {
+        ConvertedClip decoded;
+        EncoderIO io(model, target, tips, world, first, &decoded, &out.log);
+        MOTION_RETURN_IF_ERROR(run_ikbp_segment(model, steps, frames, io, &decoded));
+        if (io.overflow())
+          return Status(ErrorCode::kInvalidArgument,
+                        "a value is too large for the step " + std::to_string(header.step));
+        return with_checksum(converted_checksum(decoded), io.finish());
+      });
   MOTION_RETURN_IF_ERROR(coded);
   out.header = std::move(header);
   return out;

@@ -9,11 +9,10 @@
 // (write_ikbp_params).
 #pragma once
 
-#include "core/encoder_side.h"
-
 #include <vector>
 
 #include "codecs/encoded_stream.h"
+#include "core/encoder_side.h"
 
 namespace motion::codecs {
 

@@ -19,7 +19,6 @@ std::uint32_t converted_checksum(const ConvertedClip& c) {
          (values_checksum(c.positions.data(), static_cast<int>(c.positions.size()), 1, 1) * 0x9E3779B1u);
 }
 
-
 namespace {
 
 // The decoded state of the segment.
@@ -71,7 +70,8 @@ std::vector<Eigen::Vector3d> frame_positions(const Segment& s, int f, const doub
 }
 
 // d(link direction)/d(theta) and /d(phi), times the link length, at (theta, phi).
-void direction_jacobian(const JointAngleSpec& spec, double r, const double* a, Eigen::Vector3d* dt, Eigen::Vector3d* dp) {
+void direction_jacobian(const JointAngleSpec& spec, double r, const double* a, Eigen::Vector3d* dt,
+                        Eigen::Vector3d* dp) {
   const double st = std::sin(a[0]), ct = std::cos(a[0]), sp = std::sin(a[1]), cp = std::cos(a[1]);
   const int p = spec.pole_axis;
   dt->setZero();
@@ -122,7 +122,8 @@ std::vector<double> ik_prediction(Segment& s, int f) {
       }
     }
   }
-  const std::vector<double> da = predict::damped_least_squares_step(jac, rows, n, e, std::vector<double>(at(n), 0.0), m.lambda);
+  const std::vector<double> da =
+      predict::damped_least_squares_step(jac, rows, n, e, std::vector<double>(at(n), 0.0), m.lambda);
   std::vector<double> pred(at(n));
   for (std::size_t k = 0; k < m.chain_vars.size(); ++k) {
     pred[2 * k] = angles[3 * at(m.chain_vars[k])] + da[2 * k];
@@ -146,9 +147,10 @@ void derive_direction(Segment& s, int f, int j, int e) {
 
 }  // namespace
 
-std::vector<std::vector<Eigen::Vector3d>> run_ikbp_tips(const TrackModel& m, const std::vector<double>& steps, int frames,
-                                                        ResidualIO& io) {
-  std::vector<std::vector<Eigen::Vector3d>> tips(at(frames), std::vector<Eigen::Vector3d>(m.tips.size(), Eigen::Vector3d::Zero()));
+std::vector<std::vector<Eigen::Vector3d>> run_ikbp_tips(const TrackModel& m, const std::vector<double>& steps,
+                                                        int frames, ResidualIO& io) {
+  std::vector<std::vector<Eigen::Vector3d>> tips(at(frames),
+                                                 std::vector<Eigen::Vector3d>(m.tips.size(), Eigen::Vector3d::Zero()));
   auto contexts = std::make_unique<TrackContexts>();
   std::vector<int> prev_bucket(m.tracks.size(), 0);
   for (int f = 0; f < frames; ++f) {
@@ -158,8 +160,10 @@ std::vector<std::vector<Eigen::Vector3d>> run_ikbp_tips(const TrackModel& m, con
       if (t.kind != kTrackTip) continue;
       double pred = 0.0;
       if (f == 1) pred = tips[at(f - 1)][at(t.tip)][t.component];
-      if (f > 1) pred = velocity_prediction(tips[at(f - 1)][at(t.tip)][t.component], tips[at(f - 2)][at(t.tip)][t.component]);
-      const std::int64_t r = io.residual(f, static_cast<int>(i), pred, steps[i], contexts->value[kTrackTip][prev_bucket[i]][frame_bucket]);
+      if (f > 1)
+        pred = velocity_prediction(tips[at(f - 1)][at(t.tip)][t.component], tips[at(f - 2)][at(t.tip)][t.component]);
+      const std::int64_t r =
+          io.residual(f, static_cast<int>(i), pred, steps[i], contexts->value[kTrackTip][prev_bucket[i]][frame_bucket]);
       tips[at(f)][at(t.tip)][t.component] = pred + static_cast<double>(r) * steps[i];
       prev_bucket[i] = entropy::residual_bucket(r);
       frame_bucket = prev_bucket[i];

@@ -69,12 +69,11 @@ inline double velocity_prediction(double x1, double x2) { return 2.0 * x1 - x2; 
 // Checksum of a segment's decoded converted values, stored at the start of each chunk.
 std::uint32_t converted_checksum(const ConvertedClip& c);
 
-
 // The tips of one segment ([frame][tip]) from their own residuals alone (io
 // is asked for the tip tracks only): constant-velocity prediction, contexts
 // from the tips only. What run_ikbp_segment decodes, and all a trajectory of
 // a tip reads.
-std::vector<std::vector<Eigen::Vector3d>> run_ikbp_tips(const TrackModel& m, const std::vector<double>& steps, int frames,
-                                                        ResidualIO& io);
+std::vector<std::vector<Eigen::Vector3d>> run_ikbp_tips(const TrackModel& m, const std::vector<double>& steps,
+                                                        int frames, ResidualIO& io);
 
 }  // namespace motion::codecs

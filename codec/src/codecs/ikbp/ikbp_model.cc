@@ -62,7 +62,8 @@ TrackModel make_ikbp_model(const Skeleton& sk, const AngleLayout& layout, Positi
   for (std::size_t j = 0; j < joints; ++j) {
     const JointAngleSpec& s = layout.joints[j];
     if (s.kind != AngleKind::kEuler) continue;
-    for (int c = 0; c < s.rotation_channels && c < 3; ++c) m.tracks.push_back({kTrackEuler, static_cast<int>(j), c, -1, -1});
+    for (int c = 0; c < s.rotation_channels && c < 3; ++c)
+      m.tracks.push_back({kTrackEuler, static_cast<int>(j), c, -1, -1});
   }
   for (std::size_t t = 0; t < m.tips.size(); ++t) {
     for (int a = 0; a < 3; ++a) m.tracks.push_back({kTrackTip, -1, a, -1, static_cast<int>(t)});

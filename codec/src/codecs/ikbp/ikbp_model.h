@@ -24,8 +24,6 @@ TrackModel make_ikbp_model(const Skeleton& sk, const AngleLayout& layout, Positi
 
 // The parameter block: angle layout (per joint: kind, primary child + 1, pole) and exponents.
 std::vector<std::uint8_t> write_ikbp_params(const TrackModel& model, const std::vector<int>& exponents);
-Status read_ikbp_params(const stream::StreamHeader& header, AngleLayout* layout,
-                        std::vector<int>* exponents);
-
+Status read_ikbp_params(const stream::StreamHeader& header, AngleLayout* layout, std::vector<int>* exponents);
 
 }  // namespace motion::codecs

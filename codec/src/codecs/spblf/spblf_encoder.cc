@@ -24,8 +24,9 @@ StepPlan spblf_step_plan(const Skeleton& sk, double shell) {
   return plan;
 }
 
-StatusOr<EncodedStream> encode_channel_codec(const Clip& clip, stream::StreamHeader header, const std::vector<int>* given,
-                                             const std::string& codec, SegmentCoder code) {
+StatusOr<EncodedStream> encode_channel_codec(const Clip& clip, stream::StreamHeader header,
+                                             const std::vector<int>* given, const std::string& codec,
+                                             SegmentCoder code) {
   const std::vector<int> exponents = given ? *given : spblf_step_plan(clip.skeleton, header.shell).exponents;
   EncodedStream out;
   const int channels = clip.channel_count();

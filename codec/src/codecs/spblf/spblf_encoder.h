@@ -4,13 +4,12 @@
 // channels/channel_params.h.
 #pragma once
 
-#include "core/encoder_side.h"
-
 #include <string>
 #include <vector>
 
 #include "channels/channel_model.h"
 #include "codecs/encoded_stream.h"
+#include "core/encoder_side.h"
 #include "motion/skeleton.h"
 
 namespace motion::codecs {
@@ -23,8 +22,9 @@ using SegmentCoder = StatusOr<std::vector<std::uint8_t>> (*)(const ChannelSetup&
 
 // A codec with SPBLF's parameter block and one chunk per segment, each from
 // `code`; `codec` names it in messages. Exponents as encode_spblf's.
-StatusOr<EncodedStream> encode_channel_codec(const Clip& clip, stream::StreamHeader header, const std::vector<int>* exponents,
-                                             const std::string& codec, SegmentCoder code);
+StatusOr<EncodedStream> encode_channel_codec(const Clip& clip, stream::StreamHeader header,
+                                             const std::vector<int>* exponents, const std::string& codec,
+                                             SegmentCoder code);
 
 // Encodes with SPBLF. `header` carries mode, step, shell, segment length and
 // frame data already; step modes use `exponents` (default: spblf_step_plan's).
