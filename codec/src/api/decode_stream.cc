@@ -212,7 +212,9 @@ std::vector<int> needed_chunks(const StreamInfo& info, int level, int from, int 
 }
 
 int max_preview_level(const StreamInfo& info) {
-  if (info.levels > 0) return info.levels;
+  // A progressive stream offers its own levels, none above them (K may be 0).
+  const codecs::CodecEntry* codec = codecs::find_codec(info.codec);
+  if (info.levels > 0 || (codec && codec->wavelet && info.mode != CodingMode::kLossless)) return info.levels;
   int level = 0;
   while (level < 30 && (std::int64_t{2} << level) <= info.frames) ++level;
   return level;
@@ -288,6 +290,8 @@ Clip subsample(const Clip& clip, int from, int level) {
 
 Status check_level(const stream::StreamHeader& h, int level) {
   StreamInfo limits;
+  limits.codec = h.codec;
+  limits.mode = h.mode;
   limits.levels = h.levels;
   limits.frames = static_cast<int>(h.frames);
   const int top = max_preview_level(limits);

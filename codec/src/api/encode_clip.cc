@@ -56,7 +56,7 @@ StatusOr<Extras> resolve_extras(const Clip& clip, const EncodeOptions& o) {
   e.fk_compensation = o.fk_compensation;
   for (const std::string& name : o.roi_joints) {
     const int node = clip.skeleton.find(name);
-    if (node < 0) return Status(ErrorCode::kInvalidArgument, "--roi-joints: no joint named '" + name + "'");
+    if (node < 0) return Status(ErrorCode::kInvalidArgument, "\"roi_joints\": no joint named '" + name + "'");
     e.roi.nodes.push_back(node);
   }
   e.roi.frames = o.roi_frames;
@@ -176,13 +176,7 @@ StatusOr<std::vector<std::uint8_t>> encode_clip(const Clip& clip, const EncodeOp
   if (wavelet) header.levels = static_cast<std::uint8_t>(options.levels >= 0 ? options.levels : kDefaultWaveletLevels);
   header.segment_frames = static_cast<std::uint32_t>(
       options.segment > 0 ? options.segment : default_segment_frames(clip.frame_time, wavelet, header.levels));
-  if (wavelet) {
-    if (header.segment_frames % (1u << header.levels) != 0) {
-      return Status(ErrorCode::kInvalidArgument,
-                    "--segment " + std::to_string(header.segment_frames) +
-                        " must be a multiple of 2^levels = " + std::to_string(1u << header.levels));
-    }
-  }
+  // check_options has refused a given segment that is not a multiple of 2^levels; the default is one.
   MOTION_ASSIGN_OR_RETURN(const Extras extras, resolve_extras(clip, options));
   header.skeleton = clip.skeleton;
   header.shell = options.mode == CodingMode::kMaxError

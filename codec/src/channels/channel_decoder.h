@@ -1,4 +1,4 @@
-// Internal: decodes one segment of channel values (see channel_coding_shared.h).
+// Internal: decodes one segment of channel values (see channel_model.h).
 #pragma once
 
 #include <cstdint>

@@ -1,4 +1,4 @@
-// Internal: codes one segment of channel values (see channel_coding_shared.h).
+// Internal: codes one segment of channel values (see channel_model.h).
 #pragma once
 
 #include <cstdint>

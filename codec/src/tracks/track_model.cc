@@ -76,7 +76,7 @@ Status check_rotation_channels(const Skeleton& sk, const char* codec) {
     if (rotations > 3) {
       return Status(ErrorCode::kUnsupported, "joint '" + n.name + "' has " + std::to_string(rotations) +
                                                  " rotation channels; " + codec +
-                                                 " codes at most 3 (use --codec spblf)");
+                                                 " codes at most 3 (the spblf codec codes any number)");
     }
   }
   return Status();

@@ -17,7 +17,7 @@ using motion::Channel;
 
 // fuzz_roundtrip: a progressive (DWT, FKBC) stream of a skeleton without
 // channels decoded to 0 frames, since the decoder counted a segment's frames
-// from its track signals, of which there are none (codecs/stream_decode.cc).
+// from its track signals, of which there are none (api/decode_stream.cc).
 TEST(FuzzRegression, ProgressiveClipWithoutChannelsKeepsItsFrames) {
   motion::Skeleton sk;
   motion_test::add_joint(&sk, "j0", -1, -33.37, -20, 12.63, {});

@@ -16,7 +16,7 @@
 
 namespace motion::codecs {
 
-// One exponent per IKBP track (ikbp_shared.h), owners as StepPlan says.
+// One exponent per IKBP track (ikbp_model.h), owners as StepPlan says.
 StepPlan ikbp_step_plan(const Clip& clip, double shell, double lambda);
 
 StatusOr<EncodedStream> encode_ikbp(const Clip& clip, stream::StreamHeader header,
