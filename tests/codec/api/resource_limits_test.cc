@@ -139,41 +139,125 @@ TEST(ResourceLimits, BvhClaimingHugeFrameCountsIsRefusedCheaply) {
   }
 }
 
-TEST(ResourceLimits, SkeletonClaimsAreCheckedAgainstTheirBytes) {
-  // A stream whose skeleton section claims a raw size far beyond its zstd frame.
-  const Clip clip = synth_clip(SynthStyle::kBandai, SynthAction::kKick, 10);
-  std::vector<std::uint8_t> bytes = encoded(clip, CodecId::kSpblf, CodingMode::kLossless, 0);
-  StatusOr<stream::StreamHeader> h = stream::parse_stream_header(bytes.data(), bytes.size());
-  ASSERT_TRUE(h.ok());
-  // Many nodes: each costs bytes in the raw skeleton, so the claim is bounded by the section's size.
-  Skeleton big;
-  for (int i = 0; i < 20000; ++i) {
-    Node n;
-    n.name = "j" + std::to_string(i);
-    n.parent = i - 1;
-    n.offset = Eigen::Vector3d(0, 1, 0);
-    n.channels = {Channel::kZrotation};
-    big.nodes.push_back(n);
+// --- hand-forged headers (docs/format.md), independent of the stream writer ---
+
+// CRC-32C as docs/format.md section 0 defines it (reflected 0x82F63B78, init and final XOR 0xFFFFFFFF).
+std::uint32_t doc_crc32c(const std::uint8_t* p, std::size_t n) {
+  std::uint32_t crc = 0xFFFFFFFFu;
+  for (std::size_t i = 0; i < n; ++i) {
+    crc ^= p[i];
+    for (int k = 0; k < 8; ++k) crc = (crc >> 1) ^ (0x82F63B78u & (0u - (crc & 1u)));
   }
-  big.finalize();
-  stream::StreamHeader forged = *h;
-  forged.skeleton = big;  // 20000 joints, one channel each: 20000 values per frame
-  forged.params.clear();
-  std::vector<std::vector<std::uint8_t>> chunks;
-  for (const stream::ChunkEntry& c : h->chunks) {
-    chunks.emplace_back(bytes.begin() + static_cast<std::ptrdiff_t>(c.offset),
-                        bytes.begin() + static_cast<std::ptrdiff_t>(c.offset + c.size));
-  }
-  const std::vector<std::uint8_t> stream = stream::write_stream(forged, chunks);
-  const std::size_t peak = peak_during([&] {
-    StatusOr<Clip> back = decode_stream(stream.data(), stream.size());
-    EXPECT_FALSE(back.ok());
-  });
-  // The skeleton itself is what the header holds (a few MB); no frames x 20000 values.
-  EXPECT_LT(peak, 64 * kMiB);
+  return crc ^ 0xFFFFFFFFu;
 }
 
-// Peak heap use of a decode against the bytes of what it returns.
+std::uint64_t read_varint(const std::vector<std::uint8_t>& b, std::size_t* pos) {
+  std::uint64_t v = 0;
+  for (int shift = 0;; shift += 7) {
+    const std::uint8_t byte = b.at((*pos)++);
+    v |= std::uint64_t{byte & 0x7Fu} << shift;
+    if (!(byte & 0x80u)) return v;
+  }
+}
+
+void put_varint(std::vector<std::uint8_t>* out, std::uint64_t v) {
+  do {
+    out->push_back(static_cast<std::uint8_t>((v & 0x7Fu) | (v >= 0x80 ? 0x80u : 0u)));
+    v >>= 7;
+  } while (v != 0);
+}
+
+struct SkeletonForgery {
+  std::vector<std::uint8_t> bytes;
+  std::size_t raw_size_offset = 0;  // where the skeleton section's varint R starts
+  std::size_t zstd_offset = 0;      // where its zstd frame starts
+  std::uint64_t true_raw_size = 0;
+};
+
+// `bytes` with the skeleton section's uncompressed size R (docs/format.md
+// section 3) replaced by `claim`: the section size S, the header size H and the
+// header CRC rewritten to match, the zstd frame and everything else untouched.
+SkeletonForgery claiming_raw_size(const std::vector<std::uint8_t>& bytes, std::uint64_t claim) {
+  SkeletonForgery out;
+  const std::uint32_t h = static_cast<std::uint32_t>(bytes[8]) | static_cast<std::uint32_t>(bytes[9]) << 8 |
+                          static_cast<std::uint32_t>(bytes[10]) << 16 | static_cast<std::uint32_t>(bytes[11]) << 24;
+  std::size_t pos = 12 + 2 + 4 * 8;  // mode, position rule, step, max_error, shell, lambda
+  read_varint(bytes, &pos);          // frames
+  pos += 8;                          // frame_time
+  read_varint(bytes, &pos);          // segment_frames
+  pos += 1;                          // levels
+  const std::size_t s_offset = pos;
+  const std::uint64_t section = read_varint(bytes, &pos);
+  const std::size_t r_offset = pos;
+  out.true_raw_size = read_varint(bytes, &pos);
+  const std::size_t zstd = pos;
+  const std::size_t section_end = r_offset + static_cast<std::size_t>(section);
+  std::vector<std::uint8_t> r;
+  put_varint(&r, claim);
+  std::vector<std::uint8_t> f(bytes.begin(), bytes.begin() + static_cast<std::ptrdiff_t>(s_offset));
+  put_varint(&f, section - (zstd - r_offset) + r.size());
+  out.raw_size_offset = f.size();
+  f.insert(f.end(), r.begin(), r.end());
+  out.zstd_offset = f.size();
+  f.insert(f.end(), bytes.begin() + static_cast<std::ptrdiff_t>(zstd),
+           bytes.begin() + static_cast<std::ptrdiff_t>(h - 4));
+  const std::uint32_t new_h = static_cast<std::uint32_t>(f.size() + 4);
+  for (int k = 0; k < 4; ++k) f[8 + static_cast<std::size_t>(k)] = static_cast<std::uint8_t>(new_h >> (8 * k));
+  const std::uint32_t crc = doc_crc32c(f.data(), f.size());
+  for (int k = 0; k < 4; ++k) f.push_back(static_cast<std::uint8_t>(crc >> (8 * k)));
+  f.insert(f.end(), bytes.begin() + static_cast<std::ptrdiff_t>(h), bytes.end());
+  EXPECT_LE(section_end, h - 4u);
+  out.bytes = std::move(f);
+  return out;
+}
+
+TEST(ResourceLimits, SkeletonClaimsAreCheckedAgainstTheirBytes) {
+  const std::uint8_t check[] = {'1', '2', '3', '4', '5', '6', '7', '8', '9'};
+  ASSERT_EQ(doc_crc32c(check, sizeof check), 0xE3069283u) << "the test's CRC-32C is not the format's";
+  const Clip clip = synth_clip(SynthStyle::kBandai, SynthAction::kKick, 10);
+  const std::vector<std::uint8_t> bytes = encoded(clip, CodecId::kSpblf, CodingMode::kLossless, 0);
+  {
+    // The forgery itself is sound: the true size, rewritten, decodes.
+    const SkeletonForgery same = claiming_raw_size(bytes, claiming_raw_size(bytes, 1).true_raw_size);
+    EXPECT_EQ(same.bytes, bytes);
+    StatusOr<Clip> back = decode_stream(same.bytes.data(), same.bytes.size());
+    ASSERT_TRUE(back.ok()) << back.status().message();
+  }
+  // 2^30 (the largest raw size allowed) from a frame of a few hundred bytes: the
+  // ratio check (at most 64 x the compressed bytes + 65536) refuses it, naming R's offset.
+  const std::uint64_t kMaxRaw = std::uint64_t{1} << 30;
+  const SkeletonForgery huge = claiming_raw_size(bytes, kMaxRaw);
+  std::string message;
+  const std::size_t peak = peak_during([&] {
+    StatusOr<Clip> back = decode_stream(huge.bytes.data(), huge.bytes.size());
+    ASSERT_FALSE(back.ok());
+    EXPECT_EQ(back.status().code(), ErrorCode::kCorrupt);
+    message = back.status().message();
+  });
+  EXPECT_NE(message.find("stream offset " + std::to_string(huge.raw_size_offset) + ": the skeleton section claims " +
+                         std::to_string(kMaxRaw) + " bytes"),
+            std::string::npos)
+      << message;
+  EXPECT_LT(peak, kMiB) << message;
+  // Within the ratio but not the zstd frame's declared size: the frame check, at the frame.
+  const SkeletonForgery off = claiming_raw_size(bytes, huge.true_raw_size + 1);
+  StatusOr<Clip> back = decode_stream(off.bytes.data(), off.bytes.size());
+  ASSERT_FALSE(back.ok());
+  EXPECT_EQ(back.status().code(), ErrorCode::kCorrupt);
+  EXPECT_NE(back.status().message().find("stream offset " + std::to_string(off.zstd_offset) +
+                                         ": the skeleton section is not a zstd frame of the declared size"),
+            std::string::npos)
+      << back.status().message();
+  // Beyond 2^30: refused as a count, before the ratio is looked at.
+  const SkeletonForgery over = claiming_raw_size(bytes, kMaxRaw + 1);
+  back = decode_stream(over.bytes.data(), over.bytes.size());
+  ASSERT_FALSE(back.ok());
+  EXPECT_NE(back.status().message().find("stream offset " + std::to_string(over.raw_size_offset) + ": skeleton size " +
+                                         std::to_string(kMaxRaw + 1) + " exceeds the limit"),
+            std::string::npos)
+      << back.status().message();
+}
+
 TEST(ResourceLimits, DecodingAllocatesASmallMultipleOfItsOutput) {
   const Clip clip = synth_clip(SynthStyle::kBandai, SynthAction::kDance, 2000);
   const std::size_t output = clip.values.size() * sizeof(double);
