@@ -5,8 +5,11 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
 #include <cstring>
 
+#include "bound_checks.h"
 #include "motion/bvh.h"
 #include "motion/kinematics.h"
 #include "motion/metrics.h"
@@ -73,23 +76,20 @@ TEST(Lossless, EveryCorpusClipIsBitExactAndItsBvhReparsesIdentically) {
   }
 }
 
+EncodeOptions spblf_max_error(double e) {
+  EncodeOptions o;
+  o.codec = CodecId::kSpblf;
+  o.mode = CodingMode::kMaxError;
+  o.max_error = e;
+  return o;
+}
+
 TEST(MaxError, BoundHoldsOnJointsEndSitesAndVirtualPoints) {
   for (const SynthClip& s : builtin_clips()) {
     for (double e : {1.0, 0.1, 0.01}) {
-      EncodeOptions o;
-      o.codec = CodecId::kSpblf;
-      o.mode = CodingMode::kMaxError;
-      o.max_error = e;
-      EncodeReport r;
-      std::vector<std::uint8_t> bytes = encode_or_die(s.clip, o, &r);
-      StatusOr<Clip> back = decode_stream(bytes.data(), bytes.size());
-      ASSERT_TRUE(back.ok()) << back.status().message();
-      const double shell = kDefaultShellFraction * skeleton_height(s.clip);
-      StatusOr<ErrorReport> err = compare_clips(s.clip, *back, shell);
-      ASSERT_TRUE(err.ok());
-      EXPECT_LE(err->max_position_error, e) << s.name << " E=" << e;
-      EXPECT_LE(err->max_shell_error, e) << s.name << " E=" << e;
-      EXPECT_GT(err->max_position_error, 0.0) << s.name << ": a lossy mode that loses nothing is suspicious";
+      std::vector<std::uint8_t> bytes = encode_or_die(s.clip, spblf_max_error(e));
+      motion_test::expect_within_bound(s.clip, bytes, CodecId::kSpblf, e, motion_test::documented_shell(s.clip), false,
+                                       s.name + " E=" + std::to_string(e));
     }
   }
 }
@@ -100,31 +100,41 @@ TEST(MaxError, CorpusSampleHoldsTheBound) {
   for (const char* name : {"/cmu/01_01.bvh", "/bandai1/dataset-1_walk_normal_001.bvh", "/exporters/mocapbank.bvh"}) {
     StatusOr<Clip> clip = read_bvh_file(dir + name);
     ASSERT_TRUE(clip.ok());
-    EncodeOptions o;
-    o.codec = CodecId::kSpblf;
-    o.mode = CodingMode::kMaxError;
-    o.max_error = 0.1;
-    std::vector<std::uint8_t> bytes = encode_or_die(*clip, o);
-    StatusOr<Clip> back = decode_stream(bytes.data(), bytes.size());
-    ASSERT_TRUE(back.ok());
-    StatusOr<ErrorReport> err = compare_clips(*clip, *back, kDefaultShellFraction * skeleton_height(*clip));
-    EXPECT_LE(err->max_position_error, 0.1) << name;
-    EXPECT_LE(err->max_shell_error, 0.1) << name;
+    std::vector<std::uint8_t> bytes = encode_or_die(*clip, spblf_max_error(0.1));
+    motion_test::expect_within_bound(*clip, bytes, CodecId::kSpblf, 0.1, motion_test::documented_shell(*clip), false,
+                                     name);
   }
 }
 
+// Every channel within half its step, each channel's step from the documented
+// lever-arm rule (bound_checks.h), not from the planner; and each channel
+// uses its half step (a finer step than documented would not).
 TEST(Step, QuantisationErrorIsHalfAStepPerChannel) {
+  // Every channel moves (a few degrees or units of deterministic noise), so
+  // that each one's quantisation error shows its step.
   Clip clip = synth_clip(SynthStyle::kCmu, SynthAction::kKick, 100);
+  for (std::size_t i = 0; i < clip.values.size(); ++i) clip.values[i] += 3.0 * std::sin(0.7 * static_cast<double>(i));
   EncodeOptions o;
   o.codec = CodecId::kSpblf;
   o.mode = CodingMode::kStep;
   o.step = 0.05;
   std::vector<std::uint8_t> bytes = encode_or_die(clip, o);
+  StatusOr<StreamInfo> info = read_stream_info(bytes.data(), bytes.size());
+  ASSERT_TRUE(info.ok());
+  EXPECT_EQ(info->mode, CodingMode::kStep);
   StatusOr<Clip> back = decode_stream(bytes.data(), bytes.size());
   ASSERT_TRUE(back.ok());
-  // Root position channels use the base step itself.
-  for (int f = 0; f < clip.frames; ++f) {
-    for (int c = 0; c < 3; ++c) EXPECT_LE(std::fabs(clip.frame(f)[c] - back->frame(f)[c]), 0.025 + 1e-12);
+  const std::vector<int> e = motion_test::documented_step_exponents(clip.skeleton);
+  for (int c = 0; c < clip.channel_count(); ++c) {
+    const double step = o.step * std::exp2(e[static_cast<std::size_t>(c)] / 4.0);
+    double worst = 0;
+    for (int f = 0; f < clip.frames; ++f) {
+      const double d = motion_test::channel_difference(clip.skeleton, c, back->frame(f)[c], clip.frame(f)[c]);
+      worst = std::max(worst, std::fabs(d) / step);
+    }
+    EXPECT_LE(worst, 0.5 + 1e-9) << "channel " << c << " (e = " << e[static_cast<std::size_t>(c)] << ")";
+    EXPECT_GE(worst, 0.45) << "channel " << c << " (e = " << e[static_cast<std::size_t>(c)]
+                           << "): finer than its documented step";
   }
 }
 

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstring>
 
+#include "bound_checks.h"
 #include "motion/bvh.h"
 #include "motion/codec.h"
 #include "motion/kinematics.h"
@@ -44,19 +45,12 @@ TEST(Fkbc, MaxErrorHoldsOnJointsEndSitesAndVirtualPoints) {
       // The first 300 frames (two segments) keep the sanitizer run short.
       s.clip.frames = std::min(s.clip.frames, 300);
       s.clip.values.resize(static_cast<std::size_t>(s.clip.frames) * static_cast<std::size_t>(s.clip.channel_count()));
-      const double height = skeleton_height(s.clip);
       EncodeOptions o;
       o.codec = codec;
-      o.max_error = 0.002 * height;
-      EncodeReport r;
-      std::vector<std::uint8_t> bytes = encode_ok(s.clip, o, &r);
-      StatusOr<Clip> back = decode_stream(bytes.data(), bytes.size());
-      ASSERT_TRUE(back.ok()) << back.status().message();
-      StatusOr<ErrorReport> err = compare_clips(s.clip, *back, r.shell);
-      ASSERT_TRUE(err.ok());
-      EXPECT_LE(err->max_position_error, o.max_error) << s.name << " " << codec_name(codec);
-      EXPECT_LE(err->max_shell_error, o.max_error) << s.name << " " << codec_name(codec);
-      EXPECT_GT(err->max_position_error, 0.0) << s.name << ": a lossy stream was expected";
+      o.max_error = 0.002 * skeleton_height(s.clip);
+      std::vector<std::uint8_t> bytes = encode_ok(s.clip, o);
+      motion_test::expect_within_bound(s.clip, bytes, codec, o.max_error, motion_test::documented_shell(s.clip), false,
+                                       s.name + " " + codec_name(codec));
     }
   }
 }
@@ -66,23 +60,21 @@ TEST(Fkbc, CorpusSampleHoldsTheBound) {
   for (const char* name : {"cmu/01_01.bvh", "bandai1/dataset-1_walk_normal_001.bvh"}) {
     StatusOr<Clip> clip = read_bvh_file(motion_test::corpus_dir() + "/" + name);
     ASSERT_TRUE(clip.ok()) << clip.status().message();
-    // The first 600 frames in 256-frame segments (three; two, 300 frames, in the
-    // sanitizer run) keep it short.
-    clip->frames = std::min(clip->frames, motion_test::corpus_stride() > 1 ? 300 : 600);
+    // The first 160 frames in 64-frame segments: three segments (64, 64, 32) in
+    // every run, short enough for the sanitizer one.
+    ASSERT_GE(clip->frames, 160) << name;
+    clip->frames = 160;
     clip->values.resize(static_cast<std::size_t>(clip->frames) * static_cast<std::size_t>(clip->channel_count()));
     EncodeOptions o;
-    o.segment = 256;
+    o.segment = 64;
     o.codec = CodecId::kFkbc;
     o.max_error = 0.1;
-    EncodeReport r;
-    std::vector<std::uint8_t> bytes = encode_ok(*clip, o, &r);
-    StatusOr<Clip> back = decode_stream(bytes.data(), bytes.size());
-    ASSERT_TRUE(back.ok());
-    StatusOr<ErrorReport> err = compare_clips(*clip, *back, r.shell);
-    ASSERT_TRUE(err.ok());
-    EXPECT_LE(std::max(err->max_position_error, err->max_shell_error), 0.1) << name;
+    std::vector<std::uint8_t> bytes = encode_ok(*clip, o);
+    motion_test::expect_within_bound(*clip, bytes, CodecId::kFkbc, 0.1, motion_test::documented_shell(*clip), false,
+                                     name);
     StatusOr<StreamInfo> info = read_stream_info(bytes.data(), bytes.size());
     ASSERT_TRUE(info.ok());
+    EXPECT_EQ(info->segments, 3) << name;
     EXPECT_EQ(info->levels, kDefaultWaveletLevels)
         << name << ": expected a progressive stream, not the lossless fallback";
   }

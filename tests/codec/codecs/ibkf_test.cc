@@ -5,9 +5,9 @@
 #include <cmath>
 #include <cstring>
 
+#include "bound_checks.h"
 #include "codecs/ibkf/ibkf_decoder.h"
 #include "codecs/ibkf/ibkf_model.h"
-#include "codecs/spblf/spblf_encoder.h"
 #include "entropy/range_encoder.h"
 #include "entropy/residual_encoder.h"
 #include "interpolate/pchip.h"
@@ -125,24 +125,27 @@ TEST(Pchip, IsMonotoneWhereTheDataAreAndStaysWithinEachInterval) {
 
 // --- the codec -------------------------------------------------------------
 
-// Every channel within kIbkfTolerance x its step (rotations modulo 360).
+// The documented promise at --step S (docs/codecs.md, IBKF): every channel of
+// every frame within 2 step_c of the input, rotations modulo 360, step_c from the
+// documented lever-arm rule (bound_checks.h), neither from the planner nor from
+// the encoder's tolerance constant.
+constexpr double kPromisedSteps = 2.0;
+
 // `min_used`: the worst error must reach this (the bound is used, not far from it).
 void expect_channels_within_steps(const Clip& clip, const Clip& back, double step, const std::string& what,
                                   double min_used = 0.25) {
   ASSERT_EQ(back.frames, clip.frames) << what;
-  const codecs::StepPlan plan = codecs::spblf_step_plan(clip.skeleton, 0.0);
-  const std::vector<int> classes = codecs::channel_classes(clip.skeleton);
+  const std::vector<int> e = motion_test::documented_step_exponents(clip.skeleton);
   const int channels = clip.channel_count();
   double worst = 0;  // in steps
   for (int f = 0; f < clip.frames; ++f) {
     for (int c = 0; c < channels; ++c) {
-      const double sc = step * std::exp2(plan.exponents[static_cast<std::size_t>(c)] / 4.0);
-      double d = back.frame(f)[c] - clip.frame(f)[c];
-      if (classes[static_cast<std::size_t>(c)] == codecs::kRotation) d -= 360.0 * std::round(d / 360.0);
+      const double sc = step * std::exp2(e[static_cast<std::size_t>(c)] / 4.0);
+      const double d = motion_test::channel_difference(clip.skeleton, c, back.frame(f)[c], clip.frame(f)[c]);
       worst = std::max(worst, std::fabs(d) / sc);
     }
   }
-  EXPECT_LE(worst, codecs::kIbkfTolerance * (1 + 1e-9)) << what;
+  EXPECT_LE(worst, kPromisedSteps * (1 + 1e-9)) << what;
   EXPECT_GE(worst, min_used) << what << ": the bound should be nearly used, not far from it";
 }
 
@@ -178,16 +181,9 @@ TEST(Ibkf, MaxErrorHoldsOnJointsEndSitesAndVirtualPoints) {
     EncodeOptions o;
     o.codec = CodecId::kIbkf;
     o.max_error = 0.002 * skeleton_height(s.clip);
-    EncodeReport r;
-    std::vector<std::uint8_t> bytes = encode_ok(s.clip, o, &r);
-    StatusOr<StreamInfo> info = read_stream_info(bytes.data(), bytes.size());
-    ASSERT_TRUE(info.ok());
-    EXPECT_EQ(info->mode, CodingMode::kMaxError) << s.name << ": a lossy stream was expected";
-    StatusOr<ErrorReport> err = compare_clips(s.clip, decode_ok(bytes), r.shell);
-    ASSERT_TRUE(err.ok());
-    EXPECT_LE(err->max_position_error, o.max_error) << s.name;
-    EXPECT_LE(err->max_shell_error, o.max_error) << s.name;
-    EXPECT_GT(err->max_position_error, 0.0) << s.name;
+    std::vector<std::uint8_t> bytes = encode_ok(s.clip, o);
+    motion_test::expect_within_bound(s.clip, bytes, CodecId::kIbkf, o.max_error, motion_test::documented_shell(s.clip),
+                                     false, s.name);
   }
 }
 
@@ -197,15 +193,9 @@ TEST(Ibkf, MaxErrorHoldsOnTheCorpusSample) {
   EncodeOptions o;
   o.codec = CodecId::kIbkf;
   o.max_error = 0.1;
-  EncodeReport r;
-  std::vector<std::uint8_t> bytes = encode_ok(clip, o, &r);
-  StatusOr<StreamInfo> info = read_stream_info(bytes.data(), bytes.size());
-  ASSERT_TRUE(info.ok());
-  EXPECT_EQ(info->mode, CodingMode::kMaxError);
-  StatusOr<ErrorReport> err = compare_clips(clip, decode_ok(bytes), r.shell);
-  ASSERT_TRUE(err.ok());
-  EXPECT_LE(err->max_position_error, 0.1);
-  EXPECT_LE(err->max_shell_error, 0.1);
+  std::vector<std::uint8_t> bytes = encode_ok(clip, o);
+  motion_test::expect_within_bound(clip, bytes, CodecId::kIbkf, 0.1, motion_test::documented_shell(clip), false,
+                                   "01_01");
   EXPECT_LT(key_frames(bytes), clip.frames);
 }
 

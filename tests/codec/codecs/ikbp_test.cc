@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstring>
 
+#include "bound_checks.h"
 #include "motion/bvh.h"
 #include "motion/codec.h"
 #include "motion/kinematics.h"
@@ -26,53 +27,31 @@ EncodeOptions ikbp(CodingMode mode, double value) {
 }
 
 // Encodes, decodes and returns the errors (shell at the default distance).
-ErrorReport round_trip(const Clip& clip, const EncodeOptions& o, std::vector<std::uint8_t>* out = nullptr) {
+ErrorReport round_trip(const Clip& clip, const EncodeOptions& o) {
   StatusOr<std::vector<std::uint8_t>> bytes = encode_clip(clip, o);
   EXPECT_TRUE(bytes.ok()) << bytes.status().message();
   if (!bytes.ok()) return {};
   StatusOr<Clip> back = decode_stream(bytes->data(), bytes->size());
   EXPECT_TRUE(back.ok()) << back.status().message();
   if (!back.ok()) return {};
-  StatusOr<ErrorReport> err = compare_clips(clip, *back, kDefaultShellFraction * skeleton_height(clip));
+  StatusOr<ErrorReport> err = compare_clips(clip, *back, motion_test::documented_shell(clip));
   EXPECT_TRUE(err.ok());
-  if (out) *out = std::move(*bytes);
   return err.ok() ? *err : ErrorReport();
 }
 
-// The largest distance of a tip trajectory (read from the chunk heads) from
-// the original's positions, over every tip of the stream; -1 without tips.
-double worst_tip_error(const Clip& clip, const std::vector<std::uint8_t>& bytes) {
-  double worst = -1.0;
-  std::vector<Transform> w;
-  for (int node = 0; node < clip.skeleton.node_count(); ++node) {
-    StatusOr<TrajectoryReads> reads = trajectory_reads(bytes.data(), bytes.size(), node, 0, clip.frames - 1);
-    EXPECT_TRUE(reads.ok());
-    if (!reads.ok() || !reads->heads_only) continue;
-    StatusOr<std::vector<Eigen::Vector3d>> tip =
-        decode_trajectory(bytes.data(), bytes.size(), node, 0, clip.frames - 1);
-    EXPECT_TRUE(tip.ok());
-    if (!tip.ok()) continue;
-    worst = std::max(worst, 0.0);
-    for (int f = 0; f < clip.frames; ++f) {
-      world_transforms(clip.skeleton, clip.frame(f), clip.position_rule, &w);
-      worst =
-          std::max(worst, ((*tip)[static_cast<std::size_t>(f)] - w[static_cast<std::size_t>(node)].translation).norm());
-    }
-  }
-  return worst;
+// A max-error IKBP stream of `clip` at `e`: a lossy stream (not the lossless
+// fallback), joints, End Sites, virtual points and every tip trajectory (read
+// from the chunk heads, which can differ from the whole decode's positions)
+// within e.
+void expect_ikbp_bound(const Clip& clip, double e, const std::string& what) {
+  const std::vector<std::uint8_t> bytes = motion_test::encode_ok(clip, ikbp(CodingMode::kMaxError, e));
+  motion_test::expect_within_bound(clip, bytes, CodecId::kIkbp, e, motion_test::documented_shell(clip), true,
+                                   what + " E=" + std::to_string(e));
 }
 
-// Joints, End Sites, virtual points, and the tip trajectories read from the
-// chunk heads (which can differ from the whole decode's positions).
 TEST(Ikbp, BuiltinClipsHoldTheBound) {
   for (const SynthClip& s : builtin_clips()) {
-    for (double e : {1.0, 0.1}) {
-      std::vector<std::uint8_t> bytes;
-      ErrorReport err = round_trip(s.clip, ikbp(CodingMode::kMaxError, e), &bytes);
-      EXPECT_LE(err.max_position_error, e) << s.name;
-      EXPECT_LE(err.max_shell_error, e) << s.name;
-      EXPECT_LE(worst_tip_error(s.clip, bytes), e) << s.name;
-    }
+    for (double e : {1.0, 0.1}) expect_ikbp_bound(s.clip, e, s.name);
   }
 }
 
@@ -85,13 +64,7 @@ TEST(Ikbp, TipTrajectoriesHoldTheBound) {
     if (s.name != "walk_cmu") continue;
     StatusOr<Clip> clip = parse_bvh(format_bvh(s.clip));
     ASSERT_TRUE(clip.ok());
-    for (double e : {0.311809192638472, 0.3}) {
-      std::vector<std::uint8_t> bytes;
-      round_trip(*clip, ikbp(CodingMode::kMaxError, e), &bytes);
-      const double worst = worst_tip_error(*clip, bytes);
-      EXPECT_GE(worst, 0.0) << "a lossy IKBP stream has tips";
-      EXPECT_LE(worst, e);
-    }
+    for (double e : {0.311809192638472, 0.3}) expect_ikbp_bound(*clip, e, s.name);
     return;
   }
   FAIL() << "no built-in clip walk_cmu";
@@ -117,22 +90,27 @@ TEST(Ikbp, CorpusSampleHoldsTheBound) {
   for (std::size_t i = 0; i < files.size(); i += 12) {
     StatusOr<Clip> clip = read_bvh_file(files[i]);
     ASSERT_TRUE(clip.ok());
-    std::vector<std::uint8_t> bytes;
-    ErrorReport err = round_trip(*clip, ikbp(CodingMode::kMaxError, 0.1), &bytes);
-    EXPECT_LE(err.max_position_error, 0.1) << files[i];
-    EXPECT_LE(err.max_shell_error, 0.1) << files[i];
-    EXPECT_LE(worst_tip_error(*clip, bytes), 0.1) << files[i];
+    expect_ikbp_bound(*clip, 0.1, files[i]);
   }
 }
 
+// Bit for bit the parsed input: the clip as a BVH file, parsed back, is what the stream must give.
 TEST(Ikbp, LosslessIsExact) {
-  Clip clip = synth_clip(SynthStyle::kBandai, SynthAction::kDance, 90);
-  std::vector<std::uint8_t> bytes;
-  ErrorReport err = round_trip(clip, ikbp(CodingMode::kLossless, 0), &bytes);
-  EXPECT_EQ(err.max_position_error, 0.0);
+  StatusOr<Clip> clip = parse_bvh(format_bvh(synth_clip(SynthStyle::kBandai, SynthAction::kDance, 90)));
+  ASSERT_TRUE(clip.ok()) << clip.status().message();
+  const std::vector<std::uint8_t> bytes = motion_test::encode_ok(*clip, ikbp(CodingMode::kLossless, 0));
   StatusOr<StreamInfo> info = read_stream_info(bytes.data(), bytes.size());
   ASSERT_TRUE(info.ok());
   EXPECT_EQ(info->codec, CodecId::kIkbp);
+  EXPECT_EQ(info->mode, CodingMode::kLossless);
+  StatusOr<Clip> back = decode_stream(bytes.data(), bytes.size());
+  ASSERT_TRUE(back.ok()) << back.status().message();
+  EXPECT_TRUE(back->skeleton.same_as(clip->skeleton));
+  ASSERT_EQ(back->values.size(), clip->values.size());
+  for (std::size_t i = 0; i < clip->values.size(); ++i) {
+    ASSERT_EQ(0, std::memcmp(&back->values[i], &clip->values[i], sizeof(double)))
+        << "value " << i << ": " << back->values[i] << " for " << clip->values[i];
+  }
 }
 
 TEST(Ikbp, RangeEqualsTheSliceOfTheWholeDecode) {
