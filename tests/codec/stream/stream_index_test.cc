@@ -3,8 +3,10 @@
 // bytes can carry. Streams rebuilt with valid checksums reach these checks.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <string>
 
+#include "bound_checks.h"
 #include "motion/bvh.h"
 #include "motion/codec.h"
 #include "motion/synth.h"
@@ -75,10 +77,23 @@ TEST(Limits, ValuesTooLargeForTheStepFailToEncodeRatherThanDecode) {
   o.mode = CodingMode::kStep;
   o.step = 0.1;
   StatusOr<std::vector<std::uint8_t>> s = encode_clip(clip, o);
-  if (s.ok()) {
-    EXPECT_TRUE(decode_stream(s->data(), s->size()).ok()) << "the encoder wrote a stream its decoder refuses";
-  } else {
+  if (!s.ok()) {
     EXPECT_EQ(s.status().code(), ErrorCode::kInvalidArgument);
+    return;
+  }
+  // A stream it did write must decode to the values, each within half its
+  // documented step (plus the rounding of a double of that size).
+  StatusOr<Clip> back = decode_stream(s->data(), s->size());
+  ASSERT_TRUE(back.ok()) << "the encoder wrote a stream its decoder refuses: " << back.status().message();
+  ASSERT_EQ(back->values.size(), clip.values.size());
+  const std::vector<int> e = motion_test::documented_step_exponents(clip.skeleton);
+  for (int f = 0; f < clip.frames; ++f) {
+    for (int c = 0; c < clip.channel_count(); ++c) {
+      const double v = clip.frame(f)[c];
+      const double step = o.step * std::exp2(e[static_cast<std::size_t>(c)] / 4.0);
+      const double d = motion_test::channel_difference(clip.skeleton, c, back->frame(f)[c], v);
+      EXPECT_LE(std::fabs(d), step / 2 + 4 * std::fabs(v) * 0x1p-52) << "frame " << f << " channel " << c;
+    }
   }
 }
 
