@@ -25,6 +25,7 @@
 
 #include "fuzz_support.h"
 #include "motion/codec.h"
+#include "motion/kinematics.h"
 #include "motion/metrics.h"
 #include "motion/skeleton.h"
 
@@ -222,16 +223,47 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     MOTION_FUZZ_CHECK(std::memcmp(back->values.data(), clip.values.data(), clip.values.size() * sizeof(double)) == 0,
                       "a lossless stream is not bit exact");
   }
-  if (options.mode == motion::CodingMode::kMaxError && info->mode != motion::CodingMode::kLossless) {
-    MOTION_FUZZ_CHECK(info->mode == motion::CodingMode::kMaxError, "a max-error encode gave a step stream");
-    motion::StatusOr<motion::ErrorReport> err = motion::compare_clips(clip, *back, info->shell);
-    MOTION_FUZZ_CHECK(err.ok(), err.status().message().c_str());
-    const double worst = std::max(err->max_position_error, err->max_shell_error);
-    if (!(worst <= info->max_error)) {
-      std::fprintf(stderr, "max error %.17g (joints %.17g, shell %.17g) over the bound %.17g\n", worst,
-                   err->max_position_error, err->max_shell_error, info->max_error);
+  if (options.mode == motion::CodingMode::kMaxError) {
+    // The bound and shell asked for, by the rules of motion/codec.h (defaults as
+    // fractions of the skeleton height, 1 when it is 0 or not finite), never the
+    // values the stream's header reports.
+    const double height = motion::skeleton_height(clip);
+    const double scale = std::isfinite(height) && height > 0 ? height : 1.0;
+    const double bound = options.max_error > 0 ? options.max_error : motion::kDefaultMaxErrorFraction * scale;
+    const double shell = options.shell >= 0 ? options.shell : motion::kDefaultShellFraction * scale;
+    MOTION_FUZZ_CHECK(info->max_error == bound, "the stream's header reports another bound than the one asked for");
+    MOTION_FUZZ_CHECK(info->shell == shell, "the stream's header reports another shell than the one asked for");
+    if (info->mode != motion::CodingMode::kLossless) {
+      MOTION_FUZZ_CHECK(info->mode == motion::CodingMode::kMaxError, "a max-error encode gave a step stream");
+      motion::StatusOr<motion::ErrorReport> err = motion::compare_clips(clip, *back, shell);
+      MOTION_FUZZ_CHECK(err.ok(), err.status().message().c_str());
+      const double worst = std::max(err->max_position_error, err->max_shell_error);
+      if (!(worst <= bound)) {
+        std::fprintf(stderr, "max error %.17g (joints %.17g, shell %.17g) over the bound %.17g\n", worst,
+                     err->max_position_error, err->max_shell_error, bound);
+      }
+      MOTION_FUZZ_CHECK(worst <= bound, "a max-error stream is over its bound");
+      // The tips a lossy stream codes by position, as decode_trajectory reads them.
+      std::vector<motion::Transform> w;
+      for (int node = 0; node < clip.skeleton.node_count(); ++node) {
+        motion::StatusOr<motion::TrajectoryReads> reads =
+            motion::trajectory_reads(stream->data(), stream->size(), node, 0, clip.frames - 1);
+        MOTION_FUZZ_CHECK(reads.ok(), reads.status().message().c_str());
+        if (!reads->heads_only) continue;
+        motion::StatusOr<std::vector<Eigen::Vector3d>> tip =
+            motion::decode_trajectory(stream->data(), stream->size(), node, 0, clip.frames - 1);
+        MOTION_FUZZ_CHECK(tip.ok(), tip.status().message().c_str());
+        MOTION_FUZZ_CHECK(tip->size() == static_cast<std::size_t>(clip.frames), "a tip trajectory's frame count");
+        for (int f = 0; f < clip.frames; ++f) {
+          motion::world_transforms(clip.skeleton, clip.frame(f), clip.position_rule, &w);
+          const double d = ((*tip)[static_cast<std::size_t>(f)] - w[static_cast<std::size_t>(node)].translation).norm();
+          if (!(d <= bound)) {
+            std::fprintf(stderr, "tip %d frame %d: %.17g over the bound %.17g\n", node, f, d, bound);
+          }
+          MOTION_FUZZ_CHECK(d <= bound, "a tip trajectory is over the bound");
+        }
+      }
     }
-    MOTION_FUZZ_CHECK(worst <= info->max_error, "a max-error stream is over its bound");
   }
 
   // A range decodes to the rows of the whole decode.
