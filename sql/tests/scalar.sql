@@ -17,6 +17,31 @@ SELECT motion_info(bvh) FROM clip WHERE name = 'tiny';
 .print == lossless round trip: values exact, text canonical
 SELECT c.name, m.codec, motion_decode(motion_encode(motion_decode(m.m), '{"lossless":true}')) = motion_decode(m.m)
 FROM clip c JOIN motions m USING (name) WHERE m.codec LIKE '%lossless' ORDER BY 1, 2;
+-- Every decoded channel value against the clip's BVH text, value by value: each token of
+-- the MOTION section printed back with the token's own decimals (the fixture's 18 channels).
+WITH RECURSIVE
+  cols(pos, joint, channel) AS (VALUES (0, 'Hips', 'Xposition'), (1, 'Hips', 'Yposition'), (2, 'Hips', 'Zposition'),
+    (3, 'Hips', 'Zrotation'), (4, 'Hips', 'Xrotation'), (5, 'Hips', 'Yrotation'), (6, 'Spine', 'Zrotation'),
+    (7, 'Spine', 'Xrotation'), (8, 'Spine', 'Yrotation'), (9, 'Head', 'Zrotation'), (10, 'Head', 'Xrotation'),
+    (11, 'Head', 'Yrotation'), (12, 'LeftLeg', 'Zrotation'), (13, 'LeftLeg', 'Xrotation'), (14, 'LeftLeg', 'Yrotation'),
+    (15, 'LeftFoot', 'Zrotation'), (16, 'LeftFoot', 'Xrotation'), (17, 'LeftFoot', 'Yrotation')),
+  lines(name, frame, line, rest) AS (
+    SELECT name, -1, NULL, substr(bvh, instr(bvh, 'Frame Time: 0.04') + 17) FROM clip
+    UNION ALL
+    SELECT name, frame + 1, substr(rest, 1, instr(rest, char(10)) - 1), substr(rest, instr(rest, char(10)) + 1)
+    FROM lines WHERE instr(rest, char(10)) > 0),
+  toks(name, frame, pos, tok, rest) AS (
+    SELECT name, frame, -1, NULL, line || ' ' FROM lines WHERE frame >= 0
+    UNION ALL
+    SELECT name, frame, pos + 1, substr(rest, 1, instr(rest, ' ') - 1), substr(rest, instr(rest, ' ') + 1)
+    FROM toks WHERE instr(rest, ' ') > 0)
+SELECT m.codec, t.name, count(*), sum(printf('%.' || (CASE WHEN instr(t.tok, '.') > 0
+                                                           THEN length(t.tok) - instr(t.tok, '.') ELSE 0 END) || 'f',
+                                             c.value) <> t.tok)
+FROM motions m JOIN toks t ON t.name = m.name AND t.pos >= 0 JOIN cols USING (pos)
+     JOIN motion_channels(m.m) c ON c.frame = t.frame AND c.joint = cols.joint AND c.channel = cols.channel
+WHERE m.codec LIKE '%lossless'
+GROUP BY 1, 2 ORDER BY 1, 2;
 SELECT count(*) FROM motions a, motions b
 WHERE a.name = b.name AND a.codec = 'spblf_lossless' AND b.codec = 'ikbp_lossless'
   AND motion_decode(a.m) = motion_decode(b.m);
@@ -51,4 +76,7 @@ FROM (SELECT label, motion_encode((SELECT bvh FROM clip WHERE name = 'long'), op
 .print == NULL in, NULL out
 SELECT quote(motion_encode(NULL)), quote(motion_decode(NULL)), quote(motion_preview(NULL, 1)), quote(motion_info(NULL)),
        quote(motion_frames(NULL)), quote(motion_codec(NULL));
-SELECT motion_version() = (SELECT motion_version());
+-- The version the project declares (CMakeLists.txt: project(... VERSION x.y.z ...)), read here.
+SELECT motion_version() = substr(v, 1, instr(v, ' ') - 1)
+FROM (SELECT substr(t, instr(t, 'project(sqlite_motion VERSION ') + 30) AS v
+      FROM (SELECT CAST(readfile('../../CMakeLists.txt') AS TEXT) AS t));
