@@ -56,7 +56,7 @@ set_tests_properties(cli_library PROPERTIES LABELS cli)
 
 # Concurrency and crash safety of the library (docs/reliability.md, "Concurrency"): one
 # `motion import` writer and four reader processes for 60 s, then SIGKILLs mid-import and
-# resumes. Skipped (77) without the corpus, failed without it under CI=true.
+# resumes. Skipped (77) without the corpus, failed without it under CI (CI set to anything).
 add_test(NAME cli_concurrency COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/cli/concurrency_tests.py
          $<TARGET_FILE:motion> $<TARGET_FILE:motion_extension> ${MOTION_CORPUS_DIR})
 set_tests_properties(cli_concurrency PROPERTIES LABELS cli TIMEOUT 300 SKIP_RETURN_CODE 77)

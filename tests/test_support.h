@@ -78,9 +78,11 @@ inline std::string corpus_dir() {
   return std::filesystem::is_directory(p, ec) ? p.string() : std::string();
 }
 
+// Under CI: the variable CI set to anything non-empty (CI=true, CI=1, ...), as CI
+// services set it and .ci/run does. There a missing corpus fails instead of skipping.
 inline bool in_ci() {
   const char* ci = std::getenv("CI");
-  return ci != nullptr && std::string(ci) == "true";
+  return ci != nullptr && ci[0] != '\0';
 }
 
 // MOTION_CORPUS_STRIDE=N (N > 1): the whole-corpus sweeps take every Nth file
@@ -106,11 +108,11 @@ inline std::vector<std::string> corpus_files() {
 
 }  // namespace motion_test
 
-// Skips the test when the corpus is missing; fails instead when CI=true.
-#define MOTION_REQUIRE_CORPUS()                                                                    \
-  do {                                                                                             \
-    if (motion_test::corpus_dir().empty()) {                                                       \
-      if (motion_test::in_ci()) FAIL() << "CI=true but the corpus is missing: " MOTION_CORPUS_DIR; \
-      GTEST_SKIP() << "corpus not found at " MOTION_CORPUS_DIR;                                    \
-    }                                                                                              \
+// Skips the test when the corpus is missing; fails instead under CI (in_ci()).
+#define MOTION_REQUIRE_CORPUS()                                                                      \
+  do {                                                                                               \
+    if (motion_test::corpus_dir().empty()) {                                                         \
+      if (motion_test::in_ci()) FAIL() << "CI is set but the corpus is missing: " MOTION_CORPUS_DIR; \
+      GTEST_SKIP() << "corpus not found at " MOTION_CORPUS_DIR;                                      \
+    }                                                                                                \
   } while (0)

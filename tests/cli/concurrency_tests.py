@@ -26,7 +26,7 @@ usage: concurrency_tests.py MOTION EXTENSION CORPUS_DIR [SECONDS]
    exactly once.
 
 The clips are symbolic links (in a temporary folder) to files of CORPUS_DIR;
-when it is missing the test is skipped (exit 77), and fails under CI=true.
+when it is missing the test is skipped (exit 77), and fails under CI (CI set to anything).
 `--reader ...` runs one reader process (internal).
 """
 import hashlib
@@ -41,7 +41,7 @@ import tempfile
 import time
 
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "support"))
-from checks import Checks  # noqa: E402
+from checks import Checks, in_ci  # noqa: E402
 
 # Fast (lossless IKBP) and with several chunks per clip, so that range reads fetch part of a stream.
 OPTIONS = ["--lossless", "--segment", "60"]
@@ -446,8 +446,8 @@ class Driver:
     def main(self):
         bandai = os.path.join(self.corpus, "bandai1")
         if not os.path.isdir(bandai):
-            if os.environ.get("CI") == "true":
-                self.check(False, f"CI=true but the corpus is missing: {self.corpus}")
+            if in_ci():
+                self.check(False, f"CI is set but the corpus is missing: {self.corpus}")
                 return self.checks.summary()
             print(f"skip: no corpus at {self.corpus}")
             return 77

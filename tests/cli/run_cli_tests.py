@@ -6,7 +6,7 @@ usage: run_cli_tests.py MOTION CORPUS_DIR
 Cases with fixed expected output live in cases/NAME.{args,stdout,stderr,status}
 (args: one argument per line; "{tmp}" and "{cases}" are substituted). The rest
 are property checks written below. Corpus checks run when CORPUS_DIR exists and
-fail when CI=true and it does not.
+fail under CI (CI set to anything) when it does not.
 """
 import json
 import os
@@ -21,7 +21,7 @@ HERE = os.path.dirname(os.path.abspath(__file__))
 CASES = os.path.join(HERE, "cases")
 
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "support"))
-from checks import Checks  # noqa: E402
+from checks import Checks, in_ci  # noqa: E402
 
 checks = Checks()
 check = checks.check
@@ -190,7 +190,7 @@ def bench_cases(tmp):
 
 def corpus_cases(tmp):
     if not os.path.isdir(CORPUS):
-        check(os.environ.get("CI") != "true", f"CI=true but the corpus is missing: {CORPUS}")
+        check(not in_ci(), f"CI is set but the corpus is missing: {CORPUS}")
         return
     files = []
     for root, _, names in os.walk(CORPUS):

@@ -21,7 +21,7 @@ import sys
 import tempfile
 
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "support"))
-from checks import Checks  # noqa: E402
+from checks import Checks, in_ci  # noqa: E402
 
 CONFIGS = [
     ("spblf_lossless", ["--codec", "spblf", "--lossless"]),
@@ -100,7 +100,7 @@ def main():
             excerpt(src, dst, frames)
             inputs.append(dst)
         else:
-            check(os.environ.get("CI") != "true", f"corpus file {src} is missing")
+            check(not in_ci(), f"corpus file {src} is missing")
 
     for bvh in inputs:
         base = os.path.splitext(os.path.basename(bvh))[0]

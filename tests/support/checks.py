@@ -5,7 +5,14 @@
     ...
     sys.exit(checks.summary())
 """
+import os
 import subprocess
+
+
+def in_ci():
+    """True under CI: the variable CI set to anything non-empty (CI=true, CI=1, CI=yes...).
+    There a missing corpus or a skipped check fails instead of skipping."""
+    return bool(os.environ.get("CI"))
 
 
 class Checks:
