@@ -475,13 +475,13 @@ TEST(LibraryTable, TipTrajectoriesReadOnlyTheChunkHeads) {
 // A progressive stream: a level-L read fetches the header and the chunks of levels >= L only.
 TEST(LibraryTable, LevelReadsSkipTheFinerLevels) {
   Db db(":memory:");
-  if (!db.exec("CREATE VIRTUAL TABLE lib USING motion_library(name TEXT, options='{\"codec\":\"fkbc\",\"step\":0.5}')")
-           .empty()) {
-    GTEST_SKIP() << "no progressive codec in this build";
-  }
+  // FKBC is the progressive codec of every build: a table or an encode that fails is a failure.
+  ASSERT_EQ(
+      db.exec("CREATE VIRTUAL TABLE lib USING motion_library(name TEXT, options='{\"codec\":\"fkbc\",\"step\":0.5}')"),
+      "");
   std::string error;
   db.rows("INSERT INTO lib(name, motion) VALUES('walk', ?1)", {builtin_bvh("walk_bandai")}, nullptr, &error);
-  if (!error.empty()) GTEST_SKIP() << "fkbc does not encode yet: " << error;
+  ASSERT_EQ(error, "") << "fkbc encode of walk_bandai";
   const motion::StreamInfo info = stream_info(db, "walk");
   ASSERT_GT(info.levels, 0);
   const std::string path = temp_db("levels");
