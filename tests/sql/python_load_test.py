@@ -6,8 +6,10 @@ usage: python_load_test.py EXTENSION MOTION CORPUS_DIR
 
 EXTENSION is build/lib/motion.so, MOTION the `motion` command (its `demo`
 writes the synthetic clips), CORPUS_DIR ../shared/corpus: its checks run when
-cmu/01_01.bvh exists and fail when CI=true and it does not. Prints
-"N passed, N failed" and exits 1 on any failure.
+cmu/01_01.bvh exists and fail under CI (CI set to anything) when it does not.
+The sqlite3 shell (for sql/examples/clips.sql) and nm (for the exported symbols)
+are required: without them the test fails, it does not leave their checks out.
+Prints "N passed, N failed" and exits 1 on any failure.
 """
 import math
 import os
@@ -20,7 +22,7 @@ import tempfile
 
 EXTENSION, MOTION, CORPUS = (os.path.abspath(a) for a in sys.argv[1:4])
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "support"))
-from checks import Checks  # noqa: E402
+from checks import Checks, in_ci  # noqa: E402
 
 checks = Checks(echo=True)
 check = checks.check
@@ -87,9 +89,9 @@ def check_surface(db):
     for m in ("motion_trajectory", "motion_positions", "motion_joints", "motion_channels"):
         check(m in modules, f"module {m} registered")
     nm = subprocess.run(["nm", "-D", "--defined-only", EXTENSION], capture_output=True, text=True)
-    if nm.returncode == 0:
-        exported = [line.split()[-1] for line in nm.stdout.splitlines() if " T " in line]
-        check(exported == ["sqlite3_motion_init"], f"exported functions: {exported}")
+    check(nm.returncode == 0, f"nm -D {EXTENSION}: exit {nm.returncode}: {nm.stderr}")
+    exported = [line.split()[-1] for line in nm.stdout.splitlines() if " T " in line]
+    check(exported == ["sqlite3_motion_init"], f"exported functions: {exported}")
 
 
 def check_lossless(db, name, bvh):
@@ -195,8 +197,8 @@ def check_errors(db, m):
 def check_example(root):
     """sql/examples/clips.sql runs in the sqlite3 shell from a folder holding build/demo."""
     shell = shutil.which("sqlite3")
+    check(shell is not None, "a sqlite3 shell on PATH for sql/examples/clips.sql (scripts/setup installs it)")
     if shell is None:
-        print("skip: no sqlite3 shell for sql/examples/clips.sql")
         return
     example = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "sql", "examples", "clips.sql")
     with open(example, encoding="utf-8") as f:
@@ -241,8 +243,8 @@ def main():
         check(len(lossy) < len(m) / 3, f"01_01: IKBP stream {len(lossy)} bytes vs lossless {len(m)}")
         check(db.execute("SELECT count(*) FROM motion_joints(?)", (m,)).fetchone()[0] == len({j for _, j in exact}),
               "01_01: motion_joints lists every node")
-    elif os.environ.get("CI") == "true":
-        check(False, f"corpus clip {corpus_clip} missing under CI")
+    elif in_ci():
+        check(False, f"CI is set but the corpus clip {corpus_clip} is missing")
     else:
         print(f"skip: {corpus_clip} missing")
     return checks.summary()
