@@ -16,13 +16,16 @@ add_test(NAME sql_python_load
 set_tests_properties(sql_python_load PROPERTIES LABELS sql TIMEOUT 900)
 
 # The Node example (better-sqlite3), skipped (exit 77) until scripts/setup has
-# run `npm install` in examples/node.
+# installed Node.js and run `npm install` in examples/node; failed instead under
+# CI (CI set to anything non-empty).
 find_program(NODE_EXECUTABLE node)
 if(NODE_EXECUTABLE)
   add_test(NAME sql_node_example
            COMMAND ${NODE_EXECUTABLE} ${PROJECT_SOURCE_DIR}/examples/node/example.js $<TARGET_FILE:motion_extension>)
 else()
-  add_test(NAME sql_node_example COMMAND /usr/bin/python3 -c "print('skip: node not found'); raise SystemExit(77)")
+  add_test(NAME sql_node_example
+           COMMAND /usr/bin/python3 -c
+                   "import os; print('skip: node not found (bash scripts/setup installs it)'); raise SystemExit(1 if os.environ.get('CI') else 77)")
 endif()
 set_tests_properties(sql_node_example PROPERTIES LABELS sql SKIP_RETURN_CODE 77)
 

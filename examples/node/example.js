@@ -4,8 +4,8 @@
 //
 // Writes a tiny BVH clip in JavaScript, encodes it with motion_encode, reads it
 // back with the scalar and table-valued functions, and checks what it printed,
-// so that it doubles as a test (exit 1 on a wrong answer). Exits 77 (a skipped
-// test for ctest) when better-sqlite3 is not installed.
+// so that it doubles as a test (exit 1 on a wrong answer). Without better-sqlite3
+// it exits 77 (a skipped test for ctest), or 1 under CI (CI set to anything).
 'use strict';
 
 const path = require('path');
@@ -14,7 +14,12 @@ let Database;
 try {
   Database = require('better-sqlite3');
 } catch (e) {
-  console.log(`skip: better-sqlite3 is not installed (run npm install in ${__dirname}): ${e.code || e.message}`);
+  const why = `better-sqlite3 is not installed (bash scripts/setup runs npm install in ${__dirname}): ${e.code || e.message}`;
+  if (process.env.CI) {
+    console.error(`FAIL: CI is set and ${why}`);
+    process.exit(1);
+  }
+  console.log(`skip: ${why}`);
   process.exit(77);
 }
 
