@@ -10,9 +10,15 @@
 // around the same streams and BVH; for roundtrip: deterministic random bytes.
 // Written at test time into the build directory, never into the source tree:
 // the corpus's clips must not be copied into the repository.
+//
+// Without CORPUS_DIR (or when it is not a folder) only the synthetic clips are
+// seeded, and it says so ("skip: ..."); under CI (CI set to anything non-empty)
+// that fails (exit 1), as does a corpus that gives no seed or a corpus file
+// that cannot be read or parsed: the corpus seeds are never left out silently.
 #include <algorithm>
 #include <cstdint>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
@@ -78,7 +84,14 @@ std::string slice_bvh_text(const std::string& text, int frames) {
   return out;
 }
 
-std::vector<Source> sources(const std::string& corpus_dir) {
+// What sources() took from the corpus: the files it seeded, and the ones it left out.
+struct CorpusUse {
+  bool found = false;
+  int seeded = 0;
+  std::vector<std::string> left_out;  // "path: why"
+};
+
+std::vector<Source> sources(const std::string& corpus_dir, CorpusUse* use) {
   std::vector<Source> out;
   for (const motion::SynthClip& s : motion::builtin_clips()) {
     out.push_back({s.name, first_frames(s.clip, kStreamFrames), motion::format_bvh(first_frames(s.clip, kBvhFrames))});
@@ -88,6 +101,7 @@ std::vector<Source> sources(const std::string& corpus_dir) {
   out.push_back({"dance_cmu", motion::synth_clip(motion::SynthStyle::kCmu, motion::SynthAction::kDance, 1), ""});
   out.back().bvh = motion::format_bvh(out.back().clip);
   if (corpus_dir.empty() || !fs::is_directory(corpus_dir)) return out;
+  use->found = true;
   std::vector<fs::path> files;
   for (const auto& e : fs::recursive_directory_iterator(corpus_dir)) {
     if (e.is_regular_file() && e.path().extension() == ".bvh") files.push_back(e.path());
@@ -98,9 +112,16 @@ std::vector<Source> sources(const std::string& corpus_dir) {
   for (const fs::path& p : files) {
     if (p.parent_path().filename() == "bandai1" && bandai++ % 25 != 0) continue;
     motion::StatusOr<std::string> text = motion::read_file(p.string());
-    if (!text.ok()) continue;
+    if (!text.ok()) {
+      use->left_out.push_back(p.string() + ": " + text.status().message());
+      continue;
+    }
     motion::StatusOr<motion::Clip> clip = motion::parse_bvh(*text, p.string());
-    if (!clip.ok()) continue;
+    if (!clip.ok()) {
+      use->left_out.push_back(p.string() + ": " + clip.status().message());
+      continue;
+    }
+    ++use->seeded;
     out.push_back(
         {"corpus_" + p.stem().string(), first_frames(*clip, kStreamFrames), slice_bvh_text(*text, kBvhFrames)});
   }
@@ -169,7 +190,19 @@ int main(int argc, char** argv) {
     fs::remove_all(out / t);
     fs::create_directories(out / t);
   }
-  const std::vector<Source> src = sources(corpus);
+  CorpusUse use;
+  const std::vector<Source> src = sources(corpus, &use);
+  const char* ci = std::getenv("CI");
+  const bool in_ci = ci != nullptr && ci[0] != '\0';
+  bool corpus_ok = true;
+  if (!use.found) {
+    std::cout << "skip: fuzz_seeds: no corpus folder at '" << corpus << "': synthetic seeds only\n";
+    corpus_ok = false;
+  } else if (use.seeded == 0 || !use.left_out.empty()) {
+    std::cout << "fuzz_seeds: " << use.seeded << " corpus files seeded, " << use.left_out.size() << " left out\n";
+    for (const std::string& l : use.left_out) std::cout << "fuzz_seeds: left out " << l << "\n";
+    corpus_ok = false;
+  }
   int counts[5] = {0, 0, 0, 0, 0};
 
   // bvh
@@ -265,6 +298,10 @@ int main(int argc, char** argv) {
   }
   std::cout << "fuzz_seeds: " << src.size() << " clips; seeds: bvh " << counts[0] << ", stream " << counts[1]
             << ", roundtrip " << counts[2] << ", sql " << counts[3] << ", library " << counts[4] << " in "
-            << out.string() << "\n";
+            << out.string() << " (" << use.seeded << " from the corpus)\n";
+  if (!corpus_ok && in_ci) {
+    std::cerr << "fuzz_seeds: CI is set and the corpus seeds are incomplete (above)\n";
+    return 1;
+  }
   return 0;
 }
