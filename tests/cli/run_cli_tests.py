@@ -179,8 +179,21 @@ def bench_cases(tmp):
     rows = [dict(zip(head, line.split(","))) for line in lines[1:]]
     check([r["file"] for r in rows] == ["tiny.bvh", "TOTAL"], f"bench archive rows: {lines[1:]}")
     if len(rows) == 2:
-        check(rows[0]["bvh_bytes"] == str(os.path.getsize(clip)), f"bvh_bytes {rows[0]['bvh_bytes']}")
-        check(all(float(rows[1][k]) > 0 for k in want[6:]), f"bench archive times: {rows[1]}")
+        one, total = rows
+        check(one["bvh_bytes"] == str(os.path.getsize(clip)), f"bvh_bytes {one['bvh_bytes']}")
+        # Sizes are counts: positive, and the TOTAL row adds them up (one file: equal).
+        sizes = want[1:5]
+        check(all(one[k].isdigit() and int(one[k]) > 0 for k in sizes), f"bench archive sizes: {one}")
+        check(all(total[k] == one[k] for k in sizes), f"bench archive TOTAL sizes: {total} vs {one}")
+        if all(one[k].isdigit() and int(one[k]) > 0 for k in sizes):
+            ratio = int(one["motion_bytes"]) / int(one["xz_bytes"])
+            check(one["motion_vs_xz"] == f"{ratio:.4f}", f"motion_vs_xz {one['motion_vs_xz']} vs {ratio:.4f}")
+        # Times are seconds printed with 4 decimals: how long they are is for benchmarks, not
+        # for this test (a fast machine prints 0.0000); the TOTAL row's equal the file's.
+        times = want[6:]
+        check(all(re.fullmatch(r"[0-9]+\.[0-9]{4}", r[k] or "") for r in rows for k in times),
+              f"bench archive times: {rows}")
+        check(all(total[k] == one[k] for k in times), f"bench archive TOTAL times: {total} vs {one}")
     for args, what in ((("archive", clip, "--step", "x"), "--step takes a number"),
                        (("rd", clip, "--steps", "0.5,abc"), "--steps takes a number"),
                        (("rd", clip, "--max-errors", "-1"), "--max-errors takes a number")):
