@@ -5,7 +5,7 @@
 // Every corpus file is loaded into memory first, so the timings cover parsing
 // (bytes of BVH text per second) and formatting (bytes of text produced per
 // second) only, never disk reads. Targets (issue): parse >= 150 MB/s, write
-// >= 100 MB/s on one core.
+// >= 100 MB/s on one core. BM_Refuse*: the reader's refusals of hostile input.
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
@@ -157,6 +157,38 @@ void BM_FormatLargest(benchmark::State& state) {
   state.SetLabel(std::filesystem::path(c.names[i]).filename().string());
 }
 BENCHMARK(BM_FormatLargest)->Unit(benchmark::kMillisecond);
+
+// Refusals of hostile input (tests/codec/bvh/bvh_malformed_test.cc bounds their work by
+// allocation counts; their time is measured here). No corpus needed.
+void BM_RefuseDeepNesting(benchmark::State& state) {
+  // ROOT then 100,000 nested JOINTs: refused at depth 256.
+  std::string text = "HIERARCHY\nROOT j0\n{\nOFFSET 0 0 0\nCHANNELS 0\n";
+  for (int i = 1; i <= 100000; ++i) text += "JOINT j" + std::to_string(i) + "\n{\nOFFSET 0 0 0\nCHANNELS 0\n";
+  for (int i = 0; i <= 100000; ++i) text += "}\n";
+  text += "MOTION\nFrames: 1\nFrame Time: 1\n";
+  for (auto _ : state) {
+    motion::StatusOr<motion::Clip> clip = motion::parse_bvh(text, "deep.bvh");
+    if (clip.ok()) state.SkipWithError("parsed");
+    benchmark::DoNotOptimize(clip);
+  }
+}
+BENCHMARK(BM_RefuseDeepNesting)->Unit(benchmark::kMicrosecond);
+
+void BM_RefuseFrameClaim(benchmark::State& state) {
+  // Two rows under a huge Frames line: 10^12 (over the limit) or 2^31-1 (not backed).
+  const std::string claim = state.range(0) == 0 ? "1000000000000" : "2147483647";
+  const std::string text =
+      "HIERARCHY\nROOT Hips\n{\n  OFFSET 0 0 0\n  CHANNELS 6 Xposition Yposition Zposition Zrotation Xrotation "
+      "Yrotation\n  End Site\n  {\n    OFFSET 0 5 0\n  }\n}\nMOTION\nFrames: " +
+      claim + "\nFrame Time: 0.033333\n0 90 0 1 2 3\n0 90 0 1 2 3\n";
+  for (auto _ : state) {
+    motion::StatusOr<motion::Clip> clip = motion::parse_bvh(text, "claim.bvh");
+    if (clip.ok()) state.SkipWithError("parsed");
+    benchmark::DoNotOptimize(clip);
+  }
+  state.SetLabel("Frames: " + claim);
+}
+BENCHMARK(BM_RefuseFrameClaim)->Arg(0)->Arg(1)->Unit(benchmark::kMicrosecond);
 
 }  // namespace
 

@@ -7,7 +7,6 @@
 #include <gtest/gtest.h>
 
 #include <atomic>
-#include <chrono>
 #include <cmath>
 #include <cstddef>
 #include <cstdlib>
@@ -20,12 +19,19 @@
 
 #include "motion/bvh.h"
 
-// Global operator new, replaced to record the largest single request: a parse
-// of a few hundred bytes that claims 10^12 or 2^31-1 frames must not ask for
-// more than a few kilobytes at once.
+// Global operator new, replaced to count the requests, their bytes and the
+// largest single one: a parse of a few hundred bytes that claims 10^12 or
+// 2^31-1 frames must not ask for more than a few kilobytes at once, and a
+// parse refused at a limit must not do work proportional to what follows it.
+// These counts bound the work where a wall-clock threshold would not (timing
+// is for bench/bvh_bench.cc).
 namespace {
 std::atomic<std::size_t> g_largest_allocation{0};
+std::atomic<std::size_t> g_allocations{0};
+std::atomic<std::size_t> g_allocated_bytes{0};
 void note_allocation(std::size_t n) {
+  g_allocations.fetch_add(1, std::memory_order_relaxed);
+  g_allocated_bytes.fetch_add(n, std::memory_order_relaxed);
   std::size_t seen = g_largest_allocation.load(std::memory_order_relaxed);
   while (n > seen && !g_largest_allocation.compare_exchange_weak(seen, n, std::memory_order_relaxed)) {
   }
@@ -196,8 +202,24 @@ std::size_t largest_allocation_in(F&& f) {
   return g_largest_allocation.load();
 }
 
-double seconds_since(std::chrono::steady_clock::time_point t0) {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+// What f() allocated: how many requests, how many bytes in all, the largest.
+struct Allocations {
+  std::size_t count = 0;
+  std::size_t bytes = 0;
+  std::size_t largest = 0;
+};
+template <typename F>
+Allocations allocations_in(F&& f) {
+  g_allocations.store(0);
+  g_allocated_bytes.store(0);
+  g_largest_allocation.store(0);
+  f();
+  return {g_allocations.load(), g_allocated_bytes.load(), g_largest_allocation.load()};
+}
+
+// The allocations of parse_bvh(text) alone (fails() and its checks allocate too).
+Allocations parse_allocations(std::string_view text) {
+  return allocations_in([&] { (void)parse_bvh(text, kName); });
 }
 
 TEST(BvhMalformed, BaseFileParses) {
@@ -310,13 +332,22 @@ TEST(BvhMalformed, BraceInsteadOfOffset) {
 TEST(BvhMalformed, NestingHundredThousandDeep) {
   // Built here: ROOT then 100,000 nested JOINTs. Depth 256 (the root counts)
   // is the limit, so the 256th JOINT fails: line 6 + 4 * 255, column 1.
-  std::string text = "HIERARCHY\nROOT j0\n{\nOFFSET 0 0 0\nCHANNELS 0\n";
-  for (int i = 1; i <= 100000; ++i) text += "JOINT j" + std::to_string(i) + "\n{\nOFFSET 0 0 0\nCHANNELS 0\n";
-  for (int i = 0; i <= 100000; ++i) text += "}\n";
-  text += "MOTION\nFrames: 1\nFrame Time: 1\n";
-  auto t0 = std::chrono::steady_clock::now();
+  auto nested = [](int depth) {
+    std::string text = "HIERARCHY\nROOT j0\n{\nOFFSET 0 0 0\nCHANNELS 0\n";
+    for (int i = 1; i <= depth; ++i) text += "JOINT j" + std::to_string(i) + "\n{\nOFFSET 0 0 0\nCHANNELS 0\n";
+    for (int i = 0; i <= depth; ++i) text += "}\n";
+    return text + "MOTION\nFrames: 1\nFrame Time: 1\n";
+  };
+  const std::string text = nested(100000);
   EXPECT_TRUE(fails(text, ErrorCode::kTooDeep, 6 + 4 * 255, 1, "nested more than 256 deep"));
-  EXPECT_LT(seconds_since(t0), 2.0);
+  // The work stops at the limit: the same allocations (count and bytes) as a file
+  // nested 300 deep, refused at the same place; work on the 4 MB past the limit (or a
+  // copy of it) would show here. 285 allocations, 79,727 bytes (g++ 12, 2026-12).
+  const Allocations deep = parse_allocations(text);
+  const Allocations shallow = parse_allocations(nested(300));
+  EXPECT_EQ(deep.count, shallow.count);
+  EXPECT_EQ(deep.bytes, shallow.bytes);
+  EXPECT_LT(deep.bytes, text.size() / 16);
 }
 
 TEST(BvhMalformed, NestingBeyondACustomLimit) {
@@ -580,11 +611,15 @@ TEST(BvhMalformed, FrameTimeMissing) {
 
 TEST(BvhMalformed, FramesTrillionFailsFastWithoutAllocating) {
   std::string text = with("Frames: 2", "Frames: 1000000000000");
-  auto t0 = std::chrono::steady_clock::now();
   std::size_t largest = largest_allocation_in(
       [&] { EXPECT_TRUE(fails(text, ErrorCode::kLimit, 17, 9, "1000000000000 is more than 2147483647")); });
-  EXPECT_LT(seconds_since(t0), 1.0);
   EXPECT_LT(largest, std::size_t{64} << 10);
+  // Fails fast: no more allocations than the refusal of an honest claim one row short
+  // ("Frames: 3"), so nothing that grows with the claim.
+  const Allocations a = parse_allocations(text);
+  const Allocations honest = parse_allocations(with("Frames: 2", "Frames: 3"));
+  EXPECT_LE(a.count, honest.count);
+  EXPECT_LE(a.bytes, honest.bytes);
 }
 
 TEST(BvhMalformed, FramesBeyondAnyInteger) {
@@ -596,12 +631,17 @@ TEST(BvhMalformed, FramesBeyondAnyInteger) {
 
 TEST(BvhMalformed, FramesAtTheLimitWithTwoRowsAllocatesOnlyForTheRows) {
   std::string text = with("Frames: 2", "Frames: 2147483647");
-  auto t0 = std::chrono::steady_clock::now();
   std::size_t largest = largest_allocation_in([&] {
     EXPECT_TRUE(fails(text, ErrorCode::kFrameCount, 21, 1, "ends after 2 motion rows; 'Frames: 2147483647'"));
   });
-  EXPECT_LT(seconds_since(t0), 1.0);
   EXPECT_LT(largest, std::size_t{64} << 10);
+  // Work for the two rows there are: the allocations of the same refusal for an honest
+  // claim one row short ("Frames: 3"), the longer number in the message aside; not
+  // requests that grow with the claimed 2^31-1 rows.
+  const Allocations a = parse_allocations(text);
+  const Allocations honest = parse_allocations(with("Frames: 2", "Frames: 3"));
+  EXPECT_EQ(a.count, honest.count);
+  EXPECT_LE(a.bytes, honest.bytes + 64);
 }
 
 TEST(BvhMalformed, AllocationTrackerSeesTheReader) {
