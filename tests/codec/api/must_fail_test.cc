@@ -18,7 +18,9 @@
 
 namespace {
 
-std::filesystem::path must_fail_dir() { return std::filesystem::path(__FILE__).parent_path() / "data" / "must_fail"; }
+std::filesystem::path must_fail_dir() {
+  return std::filesystem::path(MOTION_SOURCE_DIR) / "tests" / "data" / "must_fail";
+}
 
 struct Entry {
   std::string file;
