@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 #include <sqlite3.h>
 #include <sys/wait.h>
+#include <unistd.h>
 
 #include <cmath>
 #include <cstdlib>
@@ -35,10 +36,20 @@ const motion::Clip& test_clip() {
   return clip;
 }
 
+// One folder per process (ctest runs this file's tests in parallel
+// processes), removed when the process ends.
+struct WorkDir {
+  fs::path path = fs::temp_directory_path() / ("motion-options-test-" + std::to_string(getpid()));
+  WorkDir() { fs::create_directories(path); }
+  ~WorkDir() {
+    std::error_code ec;
+    fs::remove_all(path, ec);
+  }
+};
+
 fs::path work_dir() {
-  const fs::path dir = fs::temp_directory_path() / "motion-options-test";
-  fs::create_directories(dir);
-  return dir;
+  static const WorkDir dir;
+  return dir.path;
 }
 
 std::string bvh_path() {
