@@ -29,8 +29,8 @@ const char* const kStatements[] = {
     "SELECT length(m), motion_info(m), motion_decode(m, ?3, ?4) FROM (SELECT motion_encode(?1, ?2) AS m)",
     "SELECT motion_decode(?1, ?3, ?4)",
     "SELECT length(p), motion_info(p), motion_frames(p) FROM (SELECT motion_preview(?1, ?5) AS p)",
-    "SELECT motion_info(?1), motion_frames(?1), motion_frame_time(?1), motion_duration(?1), motion_joint_count(?1), "
-    "motion_codec(?1)",
+    ("SELECT motion_info(?1), motion_frames(?1), motion_frame_time(?1), motion_duration(?1), "
+     "motion_joint_count(?1), motion_codec(?1)"),
     "SELECT count(*), total(x + y + z), max(time) FROM motion_trajectory(?1, ?6, ?3, ?4)",
     "SELECT count(*), total(x), max(frame) FROM motion_positions(?1, ?3, ?4, ?5)",
     "SELECT * FROM motion_joints(?1)",
