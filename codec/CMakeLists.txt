@@ -23,6 +23,7 @@ endfunction()
 motion_codec_layer(motion_codec_base USES Eigen3::Eigen SOURCES
   src/core/status.cc
   src/core/version.cc
+  src/core/work_budget.cc
   src/bvh/bvh_reader.cc
   src/bvh/bvh_writer.cc
   src/bvh/position_rule.cc

@@ -76,7 +76,7 @@ int x_disconnect(sqlite3_vtab* vt) {
 }
 
 int x_destroy(sqlite3_vtab* vt) {
-  return guarded_vtab(vt, [&] {
+  return guarded_vtab(vt, as_table(vt)->db, [&] {
     LibraryTable* t = as_table(vt);
     t->store.close();
     Status s = exec(t->db, "DROP TABLE IF EXISTS " + shadow_table(t->schema, t->name, "chunk") +
@@ -88,7 +88,7 @@ int x_destroy(sqlite3_vtab* vt) {
 }
 
 int x_rename(sqlite3_vtab* vt, const char* new_name) {
-  return guarded_vtab(vt, [&] {
+  return guarded_vtab(vt, as_table(vt)->db, [&] {
     LibraryTable* t = as_table(vt);
     t->store.close();
     std::string sql;

@@ -114,7 +114,7 @@ StatusOr<int> int_parameter(sqlite3_value* v, const char* column) {
 }
 
 int x_filter(sqlite3_vtab_cursor* cur, int idx_num, const char*, int argc, sqlite3_value** argv) {
-  return guarded_vtab(cur->pVtab, [&] {
+  return guarded_vtab(cur->pVtab, as_table(cur->pVtab)->db, [&] {
     LibraryCursor* c = as_cursor(cur);
     LibraryTable* t = c->table();
     c->reset();

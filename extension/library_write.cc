@@ -228,7 +228,7 @@ Status delete_clip(LibraryTable* t, sqlite3_int64 id) {
 }
 
 int x_update(sqlite3_vtab* vt, int argc, sqlite3_value** argv, sqlite3_int64* rowid) {
-  return guarded_vtab(vt, [&] {
+  return guarded_vtab(vt, as_table(vt)->db, [&] {
     LibraryTable* t = as_table(vt);
     Status s;
     if (argc == 1) {

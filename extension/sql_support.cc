@@ -10,6 +10,7 @@ void result_status(sqlite3_context* ctx, const Status& status) {
   const std::string message = "motion: " + status.message();
   sqlite3_result_error(ctx, message.c_str(), static_cast<int>(message.size()));
   if (status.code() == ErrorCode::kLimit) sqlite3_result_error_code(ctx, SQLITE_TOOBIG);
+  if (status.code() == ErrorCode::kInterrupted) sqlite3_result_error_code(ctx, SQLITE_INTERRUPT);
 }
 
 namespace {
@@ -105,6 +106,7 @@ void result_text(sqlite3_context* ctx, std::string_view text) {
 int vtab_status(sqlite3_vtab* vtab, const Status& status) {
   sqlite3_free(vtab->zErrMsg);
   vtab->zErrMsg = sqlite3_mprintf("motion: %s", status.message().c_str());
+  if (status.code() == ErrorCode::kInterrupted) return SQLITE_INTERRUPT;
   return status.code() == ErrorCode::kLimit ? SQLITE_TOOBIG : SQLITE_ERROR;
 }
 

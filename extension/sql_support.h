@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "motion/status.h"
+#include "sql_work_scope.h"
 
 SQLITE_EXTENSION_INIT3
 
@@ -64,11 +65,13 @@ Status check_length(sqlite3* db, std::size_t bytes, const char* what);
 void result_blob(sqlite3_context* ctx, const std::vector<std::uint8_t>& bytes);
 void result_text(sqlite3_context* ctx, std::string_view text);
 
-// Runs `body` so that no exception leaves it: std::bad_alloc becomes
+// Runs `body` under the work limits of the context's connection
+// (SqlWorkScope) so that no exception leaves it: std::bad_alloc becomes
 // sqlite3_result_error_nomem, anything else an error naming the exception.
 template <typename Body>
 void guarded(sqlite3_context* ctx, Body&& body) noexcept {
   try {
+    SqlWorkScope limits(sqlite3_context_db_handle(ctx));
     body();
   } catch (const std::bad_alloc&) {
     sqlite3_result_error_nomem(ctx);
@@ -80,15 +83,16 @@ void guarded(sqlite3_context* ctx, Body&& body) noexcept {
 }
 
 // For virtual table methods: sets vtab->zErrMsg to "motion: <message>" and
-// returns SQLITE_TOOBIG for kLimit, else SQLITE_ERROR.
+// returns SQLITE_TOOBIG for kLimit, SQLITE_INTERRUPT for kInterrupted, else SQLITE_ERROR.
 int vtab_status(sqlite3_vtab* vtab, const Status& status);
 
-// Runs `body` (returning an SQLite result code) so that no exception leaves
-// it: std::bad_alloc gives SQLITE_NOMEM, anything else SQLITE_ERROR with the
-// exception's text in vtab->zErrMsg.
+// Runs `body` (returning an SQLite result code) under the work limits of
+// `db` (SqlWorkScope) so that no exception leaves it: std::bad_alloc gives SQLITE_NOMEM, anything else SQLITE_ERROR
+// with the exception's text in vtab->zErrMsg.
 template <typename Body>
-int guarded_vtab(sqlite3_vtab* vtab, Body&& body) noexcept {
+int guarded_vtab(sqlite3_vtab* vtab, sqlite3* db, Body&& body) noexcept {
   try {
+    SqlWorkScope limits(db);
     return body();
   } catch (const std::bad_alloc&) {
     return SQLITE_NOMEM;

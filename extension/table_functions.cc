@@ -11,6 +11,7 @@ namespace {
 
 struct Table : sqlite3_vtab {
   const TableFunction* tf = nullptr;
+  sqlite3* db = nullptr;  // for the work limits of a call (SqlWorkScope)
 };
 
 struct Cursor : sqlite3_vtab_cursor {
@@ -76,6 +77,7 @@ int table_connect(sqlite3* db, void* aux, int /*argc*/, const char* const* /*arg
     sqlite3_vtab_config(db, SQLITE_VTAB_INNOCUOUS);
     auto* table = new Table();
     table->tf = tf;
+    table->db = db;
     *out = table;
     return SQLITE_OK;
   } catch (const std::bad_alloc&) {
@@ -166,7 +168,7 @@ int table_close(sqlite3_vtab_cursor* base) {
 
 int table_filter(sqlite3_vtab_cursor* base, int idx_num, const char* /*idx_str*/, int argc, sqlite3_value** argv) {
   auto* cursor = static_cast<Cursor*>(base);
-  return guarded_vtab(cursor->pVtab, [&]() -> int {
+  return guarded_vtab(cursor->pVtab, static_cast<Table*>(cursor->pVtab)->db, [&]() -> int {
     const TableFunction* tf = function_of(cursor->pVtab);
     cursor->rows.reset();
     cursor->row = 0;

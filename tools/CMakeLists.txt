@@ -2,6 +2,7 @@
 add_executable(motion
   motion/main.cc
   motion/cli.cc
+  motion/cli_interrupt.cc
   motion/cmd_info.cc
   motion/cmd_convert.cc
   motion/cmd_positions.cc

@@ -13,6 +13,7 @@
 #include <thread>
 #include <unordered_set>
 
+#include "cli_interrupt.h"
 #include "library_progress.h"
 #include "motion/encode_options_json.h"
 #include "shared/library_hash.h"
@@ -244,6 +245,7 @@ StatusOr<ImportSummary> import_into(LibraryDb& db, const std::vector<ImportFile>
   std::vector<std::thread> workers;
   for (std::size_t w = 0; w < std::min(jobs, files.size()); ++w) {
     workers.emplace_back([&] {
+      const InterruptScope interruptible;  // Ctrl-C stops an encode mid-file
       for (std::size_t i; (i = next.fetch_add(1)) < files.size();) {
         queue.wait_for_room(i);
         queue.put(i, encode_file(files[i], settings.options, &hashes));
@@ -261,6 +263,17 @@ StatusOr<ImportSummary> import_into(LibraryDb& db, const std::vector<ImportFile>
     Outcome o = queue.take(i);
     bvh_read += o.bvh_bytes;
     Status error = o.error;
+    if (error.code() == ErrorCode::kInterrupted || interrupted()) {
+      // Keep what is finished: commit the clips inserted so far; a rerun skips them (content hashes).
+      fatal_error = writer.maybe_commit(true);
+      if (fatal_error.ok()) {
+        fatal_error = Status(
+            ErrorCode::kInterrupted,
+            "interrupted after " + std::to_string(sum.imported + sum.skipped) + " of " + std::to_string(files.size()) +
+                " files; the clips imported so far are stored, and the same import goes on from there");
+      }
+      break;
+    }
     if (error.ok() && o.skipped) {
       sum.skipped += 1;
     } else if (error.ok()) {

@@ -4,6 +4,7 @@
 #include <iostream>
 
 #include "cli.h"
+#include "cli_interrupt.h"
 #include "library_db.h"
 #include "motion/version.h"
 
@@ -84,6 +85,8 @@ int print_usage(std::ostream& os) {
 
 int main(int argc, char** argv) {
   std::signal(SIGPIPE, SIG_IGN);  // a closed pipe is a write error, not a signal
+  motion::cli::install_interrupt_handler();
+  const motion::cli::InterruptScope interruptible;
   if (argc < 2) {
     print_usage(std::cerr);
     return motion::cli::kExitUsage;
@@ -106,7 +109,8 @@ int main(int argc, char** argv) {
     motion::cli::Args args;
     if (!motion::cli::parse_args(c, argc, argv, 2, &args)) return motion::cli::kExitUsage;
     try {
-      return c.run(args);
+      const int rc = c.run(args);
+      return motion::cli::interrupted() ? motion::cli::kExitInterrupted : rc;
     } catch (const std::bad_alloc&) {
       std::cerr << "motion: out of memory\n";
       return motion::cli::kExitFailure;

@@ -35,6 +35,7 @@ enum class ErrorCode : int {
   kTruncated = 17,         // a stream ends before what it declares
   kChecksum = 18,          // a header or segment checksum does not match
   kCorrupt = 19,           // a stream field is out of range or inconsistent
+  kInterrupted = 20,       // the caller's interrupt hook stopped the work (motion/work_limits.h)
 };
 
 // Short stable name of an error code ("syntax", "frame_count", ...).

@@ -2,6 +2,7 @@
 #include <algorithm>
 
 #include "api/codec_table.h"
+#include "core/work_budget.h"
 #include "motion/codec.h"
 #include "motion/kinematics.h"
 #include "stream/stream_header.h"
@@ -14,6 +15,12 @@ Status decode_chunk(const stream::StreamHeader& h, std::size_t index, const std:
                     double* rows) {
   // parse_stream_header accepts only the ids of the table.
   return codecs::decode_chunk_with(*codecs::find_codec(h.codec), h, index, data, size, rows);
+}
+
+// "decoding frames a..b" (" at level L"): names a decode in a kLimit message.
+std::string decoding_what(int from, int to, int level) {
+  return "decoding frames " + std::to_string(from) + ".." + std::to_string(to) +
+         (level > 0 ? " at level " + std::to_string(level) : "");
 }
 
 Status check_range(int frames, int from, int to) {
@@ -118,8 +125,12 @@ StatusOr<Clip> decode_progressive(const stream::StreamHeader& h, const std::uint
   clip.frame_time = h.frame_time * stride;
   clip.position_rule = h.position_rule;
   const std::size_t channels = static_cast<std::size_t>(clip.channel_count());
+  MOTION_RETURN_IF_ERROR(
+      core::check_decoded_values(std::uint64_t{channels} * static_cast<std::uint64_t>((to - from) / stride + 1 + seg),
+                                 decoding_what(from, to, level)));
   std::vector<double> rows;
   for (int s = from / seg; s <= to / seg; ++s) {
+    MOTION_RETURN_IF_ERROR(core::poll_interrupt(core::kPollEvery));
     MOTION_ASSIGN_OR_RETURN(std::vector<std::vector<double>> signals,
                             codecs::decode_progressive_segment(h, codec.setup, s, level, [&](int l) {
                               return checked_chunk(h, data, size, codecs::progressive_chunk(h, s, l));
@@ -232,6 +243,10 @@ StatusOr<Clip> decode_range(const stream::StreamHeader& h, const std::uint8_t* d
   clip.position_rule = h.position_rule;
   clip.frames = to - from + 1;
   const std::size_t channels = static_cast<std::size_t>(clip.channel_count());
+  std::uint64_t widest = 0;  // frames of the longest chunk read
+  for (std::size_t i : level0_chunks(h, from, to)) widest = std::max<std::uint64_t>(widest, h.chunks[i].frames);
+  MOTION_RETURN_IF_ERROR(core::check_decoded_values(std::uint64_t{channels} * (std::uint64_t(clip.frames) + widest),
+                                                    decoding_what(from, to, 0)));
   clip.values.assign(static_cast<std::size_t>(clip.frames) * channels, 0.0);
   std::vector<double> rows;
   int covered = 0;
@@ -240,6 +255,7 @@ StatusOr<Clip> decode_range(const stream::StreamHeader& h, const std::uint8_t* d
     const stream::ChunkEntry& c = h.chunks[i];
     const int first = static_cast<int>(c.first_frame);
     const int last = first + static_cast<int>(c.frames) - 1;
+    MOTION_RETURN_IF_ERROR(core::poll_interrupt(core::kPollEvery));
     rows.assign(static_cast<std::size_t>(c.frames) * channels, 0.0);
     MOTION_RETURN_IF_ERROR(decode_chunk(h, i, data + c.offset, c.size, rows.data()));
     const int a = std::max(first, from);

@@ -7,6 +7,7 @@
 #include <unordered_set>
 
 #include "bvh_lexer.h"
+#include "core/work_budget.h"
 #include "motion/bvh.h"
 
 namespace motion {
@@ -346,6 +347,7 @@ Status parse_motion(Lexer& lx, std::size_t text_size, Clip& clip) {
     if (channels == 0) {
       return lx.error_here(ErrorCode::kRowLength, "the skeleton has no channels but a motion row has values");
     }
+    MOTION_RETURN_IF_ERROR(core::poll_interrupt(static_cast<std::uint64_t>(channels)));
     for (int c = 0; c < channels; ++c) {
       lx.skip_blank();
       if (lx.at_line_end()) {

@@ -5,6 +5,7 @@
 #include <string>
 #include <vector>
 
+#include "core/work_budget.h"
 #include "entropy/range_decoder.h"
 #include "entropy/residual_decoder.h"
 #include "quant/decimal.h"
@@ -120,6 +121,7 @@ Status decode_lossless(const ChannelSetup& setup, const std::uint8_t* data, std:
       h.push(n, k);
     }
     if (rc.overrun()) return finish(rc, base, size);
+    MOTION_RETURN_IF_ERROR(core::poll_interrupt(static_cast<std::uint64_t>(channels)));
   }
   return finish(rc, base, size);
 }
@@ -148,6 +150,7 @@ Status decode_quantised(const ChannelSetup& setup, const std::uint8_t* data, std
       frame_bucket = prev_bucket[cu];
     }
     if (rc.overrun()) return finish(rc, base, size);
+    MOTION_RETURN_IF_ERROR(core::poll_interrupt(static_cast<std::uint64_t>(channels)));
   }
   return finish(rc, base, size);
 }

@@ -8,6 +8,7 @@
 
 #include "channels/channel_encoder.h"
 #include "core/encoder_side.h"
+#include "core/work_budget.h"
 #include "motion/status.h"
 #include "stream/stream_header.h"
 
@@ -25,6 +26,7 @@ template <typename Code>
 Status encode_segments(int total_frames, stream::StreamHeader& header, EncodedStream& out, Code code) {
   const int seg = static_cast<int>(header.segment_frames);
   for (int first = 0; first < total_frames; first += seg) {
+    MOTION_RETURN_IF_ERROR(core::poll_interrupt(core::kPollEvery));
     const int frames = total_frames - first < seg ? total_frames - first : seg;
     stream::ChunkEntry entry;
     entry.first_frame = static_cast<std::uint32_t>(first);

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 
+#include "core/work_budget.h"
 #include "wavelet/band_encoder.h"
 
 namespace motion::codecs {
@@ -20,6 +21,7 @@ Status encode_progressive(int total_frames, const ProgressiveSetup& setup, strea
   std::vector<std::vector<std::vector<std::uint8_t>>> chunks(at(levels + 1),
                                                              std::vector<std::vector<std::uint8_t>>(at(segments)));
   for (int s = 0; s < segments; ++s) {
+    MOTION_RETURN_IF_ERROR(core::poll_interrupt(core::kPollEvery));
     const int first = s * seg;
     const int frames = std::min(seg, total_frames - first);
     const WaveletSegment ws = wavelet_segment(frames, levels);

@@ -3,6 +3,7 @@
 #include <memory>
 #include <string>
 
+#include "core/work_budget.h"
 #include "entropy/range_decoder.h"
 #include "entropy/residual_decoder.h"
 #include "stream/chunk_framing.h"
@@ -28,6 +29,7 @@ StatusOr<std::uint32_t> decode_wavelet_chunk(const WaveletSegment& ws, int level
   constexpr std::int64_t kLimit = std::int64_t{1} << 50;  // coefficients are below 2^48, their differences below 2^49
   for (std::size_t t = 0; t < tracks.size(); ++t) {
     int prev = 0;
+    MOTION_RETURN_IF_ERROR(core::poll_interrupt(static_cast<std::uint64_t>(ws.band_size[at(b)])));
     std::vector<std::int64_t>& qt = (*q)[t];
     for (int k = 0; k < ws.band_size[at(b)]; ++k) {
       const std::int64_t r = entropy::decode_residual(rc, models->m[tracks[t].klass][prev][parent_class(ws, b, qt, k)]);

@@ -6,6 +6,7 @@
 
 #include "channels/channel_params.h"
 #include "codecs/ibkf/ibkf_model.h"
+#include "core/work_budget.h"
 #include "entropy/range_decoder.h"
 #include "entropy/residual_decoder.h"
 
@@ -79,6 +80,7 @@ Status decode_ibkf_chunk(const stream::StreamHeader& header, std::size_t index, 
   std::vector<std::int64_t> prev(at(channels), 0);
   std::vector<int> prev_bucket(at(channels), 0);
   for (int key : keys) {
+    MOTION_RETURN_IF_ERROR(core::poll_interrupt(static_cast<std::uint64_t>(chunk.frames) / keys.size() * at(channels)));
     int frame_bucket = 0;
     double* row = rows + at(key) * at(channels);
     for (int c = 0; c < channels; ++c) {

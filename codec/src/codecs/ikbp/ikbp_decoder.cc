@@ -55,6 +55,9 @@ StatusOr<Decoding> decoding_for(const stream::StreamHeader& h) {
   std::vector<int> exponents;
   MOTION_RETURN_IF_ERROR(read_ikbp_params(h, &layout, &exponents));
   Decoding d{make_ikbp_model(h.skeleton, layout, h.position_rule, h.lambda), {}};
+  if (Status s = check_ikbp_tips(d.model); !s.ok()) {
+    return Status(s.code(), "stream offset " + std::to_string(h.params_offset) + ": " + s.message());
+  }
   if (exponents.size() != d.model.tracks.size()) {
     return stream::params_error(
         h, "IKBP",

@@ -141,6 +141,9 @@ StatusOr<EncodedStream> encode_ikbp(const Clip& clip, stream::StreamHeader heade
   MOTION_RETURN_IF_ERROR(check_rotation_channels(clip.skeleton, "IKBP"));
   const AngleLayout layout = choose_angle_layout(clip);
   const TrackModel model = make_ikbp_model(clip.skeleton, layout, clip.position_rule, header.lambda);
+  if (Status s = check_ikbp_tips(model); !s.ok()) {
+    return Status(s.code(), s.message() + "; encode it with the codec spblf, fkbc, ibkf or dwt");
+  }
   const std::vector<int> exponents = given ? *given : default_track_exponents(model, header.shell);
   const std::vector<double> steps = track_steps(model, header.step, exponents);
   MOTION_ASSIGN_OR_RETURN(ConvertedClip target, to_converted(clip, layout));

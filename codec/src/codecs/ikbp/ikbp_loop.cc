@@ -3,6 +3,7 @@
 #include <cmath>
 #include <memory>
 
+#include "core/work_budget.h"
 #include "motion/kinematics.h"
 #include "predict/ik_predictor.h"
 #include "stream/chunk_framing.h"
@@ -183,7 +184,11 @@ Status run_ikbp_segment(const TrackModel& m, const std::vector<double>& steps, i
   std::vector<int> tip_of_last(m.layout.joints.size(), -1);
   for (std::size_t e = 0; e < m.last_link.size(); ++e) tip_of_last[at(m.last_link[e])] = static_cast<int>(e);
   io.places = &s.places;
+  // The IK solve of a frame costs about (3 T)^2 x (chain angles) operations.
+  const std::uint64_t frame_work =
+      m.tracks.size() + std::uint64_t{9} * m.tips.size() * m.tips.size() * (2 * m.chain_vars.size() + 1);
   for (int f = 0; f < frames; ++f) {
+    MOTION_RETURN_IF_ERROR(core::poll_interrupt(frame_work));
     int frame_bucket = 0;  // previous residual of the main stream in this frame
     std::vector<double> ik;
     for (std::size_t i = 0; i < m.tracks.size(); ++i) {

@@ -20,6 +20,13 @@ bool linked_to(const AngleLayout& layout, int joint, int child) {
 
 }  // namespace
 
+Status check_ikbp_tips(const TrackModel& model) {
+  if (model.tips.size() <= kMaxIkbpTips) return Status();
+  return Status(ErrorCode::kLimit, "IKBP: the skeleton has " + std::to_string(model.tips.size()) +
+                                       " end effectors, more than the " + std::to_string(kMaxIkbpTips) +
+                                       " its inverse kinematics solves for (its cost per frame grows as their cube)");
+}
+
 TrackModel make_ikbp_model(const Skeleton& sk, const AngleLayout& layout, PositionRule rule, double lambda) {
   TrackModel m = make_track_base(sk, layout, rule);
   m.lambda = lambda;

@@ -19,6 +19,15 @@ namespace motion::codecs {
 // Default IKBP damping when none is given: this fraction of the skeleton height.
 inline constexpr double kDefaultLambdaFraction = 1.0;
 
+// The most end effectors (tips) an IKBP model may have: the damped
+// least-squares step of a frame costs about (3 T)^2 x (chain angles) + (3 T)^3 / 6
+// operations, so a frame's IK work per coded value stays below (3 T)^2 / 2 = 4608
+// (docs/reliability.md, "Resource bounds"). Real skeletons have 5 to about 30.
+inline constexpr std::size_t kMaxIkbpTips = 32;
+
+// kLimit "IKBP: N end effectors, more than 32 ..." when the model has too many tips.
+Status check_ikbp_tips(const TrackModel& model);
+
 // Builds the model. Deterministic: encoder and decoder call it with the same inputs.
 TrackModel make_ikbp_model(const Skeleton& sk, const AngleLayout& layout, PositionRule rule, double lambda);
 
