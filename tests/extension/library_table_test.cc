@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "library_counting_vfs.h"
+#include "library_test_db.h"
 #include "motion/bvh.h"
 #include "motion/codec.h"
 #include "motion/synth.h"
@@ -18,91 +19,9 @@
 namespace {
 
 namespace fs = std::filesystem;
-
-// An open connection with the extension loaded.
-class Db {
- public:
-  explicit Db(const std::string& path, const char* vfs = nullptr) {
-    EXPECT_EQ(sqlite3_open_v2(path.c_str(), &db_, SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE, vfs), SQLITE_OK);
-    sqlite3_db_config(db_, SQLITE_DBCONFIG_ENABLE_LOAD_EXTENSION, 1, nullptr);
-    char* err = nullptr;
-    EXPECT_EQ(sqlite3_load_extension(db_, MOTION_EXTENSION_PATH, "sqlite3_motion_init", &err), SQLITE_OK)
-        << (err ? err : "");
-    sqlite3_free(err);
-  }
-  ~Db() { sqlite3_close_v2(db_); }
-  sqlite3* get() const { return db_; }
-
-  // Runs SQL; "" on success, else the error message.
-  std::string exec(const std::string& sql) {
-    char* err = nullptr;
-    const int rc = sqlite3_exec(db_, sql.c_str(), nullptr, nullptr, &err);
-    std::string out = rc == SQLITE_OK ? "" : (err ? err : "error");
-    sqlite3_free(err);
-    return out;
-  }
-  // Runs one statement with text/blob parameters; returns the first column of each row as text.
-  std::vector<std::string> rows(const std::string& sql, const std::vector<std::string>& text = {},
-                                const std::vector<std::uint8_t>* blob = nullptr, std::string* error = nullptr) {
-    sqlite3_stmt* s = nullptr;
-    std::vector<std::string> out;
-    if (sqlite3_prepare_v2(db_, sql.c_str(), -1, &s, nullptr) != SQLITE_OK) {
-      if (error) *error = sqlite3_errmsg(db_);
-      ADD_FAILURE_IF(!error, sql + ": " + sqlite3_errmsg(db_));
-      return out;
-    }
-    int i = 1;
-    for (const std::string& t : text)
-      sqlite3_bind_text(s, i++, t.c_str(), static_cast<int>(t.size()), SQLITE_TRANSIENT);
-    if (blob) sqlite3_bind_blob(s, i++, blob->data(), static_cast<int>(blob->size()), SQLITE_TRANSIENT);
-    int rc;
-    while ((rc = sqlite3_step(s)) == SQLITE_ROW) {
-      const unsigned char* v = sqlite3_column_text(s, 0);
-      out.emplace_back(v ? reinterpret_cast<const char*>(v) : "NULL");
-    }
-    if (rc != SQLITE_DONE) {
-      if (error) *error = sqlite3_errmsg(db_);
-      ADD_FAILURE_IF(!error, sql + ": " + sqlite3_errmsg(db_));
-    }
-    sqlite3_finalize(s);
-    return out;
-  }
-  // The BLOB of the first row's first column.
-  std::vector<std::uint8_t> blob(const std::string& sql, const std::vector<std::string>& text = {}) {
-    std::vector<std::string> hex = rows("SELECT hex((" + sql + "))", text);
-    std::vector<std::uint8_t> out;
-    if (hex.empty()) return out;
-    for (std::size_t i = 0; i + 1 < hex[0].size(); i += 2) {
-      out.push_back(static_cast<std::uint8_t>(std::stoi(hex[0].substr(i, 2), nullptr, 16)));
-    }
-    return out;
-  }
-  std::string one(const std::string& sql, const std::vector<std::string>& text = {}) {
-    std::vector<std::string> r = rows(sql, text);
-    return r.empty() ? "<no row>" : r[0];
-  }
-
- private:
-  static void ADD_FAILURE_IF(bool cond, const std::string& what) {
-    if (cond) ADD_FAILURE() << what;
-  }
-  sqlite3* db_ = nullptr;
-};
-
-std::string temp_db(const std::string& name) {
-  const fs::path p = fs::temp_directory_path() / ("motion-library-test-" + name + ".db");
-  fs::remove(p);
-  fs::remove(fs::path(p.string() + "-journal"));
-  return p.string();
-}
-
-std::string builtin_bvh(const std::string& name) {
-  for (const motion::SynthClip& c : motion::builtin_clips()) {
-    if (c.name == name) return motion::format_bvh(c.clip);
-  }
-  ADD_FAILURE() << "no builtin clip " << name;
-  return "";
-}
+using motion_test::builtin_bvh;
+using motion_test::Db;
+using motion_test::temp_db;
 
 // Every stored row count: clips and shadow rows.
 std::string counts(Db& db) {

@@ -1,0 +1,208 @@
+// A golden motion_library file (docs/library.md, "What a read guarantees"):
+// tests/data/golden_library/library_v1.db is a library written by an earlier
+// version of the extension from the project's own synthetic motion, and
+// MANIFEST the FNV-1a hash of the answer to each of a list of queries that
+// reads every column of every clip (whole, frame ranges, levels, joints), as
+// the version that wrote it answered them. Every later version must open the
+// file and give the same answers: a failure here means an old library no
+// longer reads as it did.
+//
+// `MOTION_GOLDEN_WRITE=1 library_golden_test` writes the file when it is
+// missing and the MANIFEST lines of queries that have none (never replaces one).
+#include <gtest/gtest.h>
+#include <sqlite3.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "library_test_db.h"
+#include "motion/bvh.h"
+#include "motion/synth.h"
+#include "shared/library_hash.h"
+
+namespace {
+
+namespace fs = std::filesystem;
+using motion_test::Db;
+
+const fs::path kDir = fs::path(MOTION_SOURCE_DIR) / "tests" / "data" / "golden_library";
+const char* const kFile = "library_v1.db";
+
+// The clips of library_v1.db: a stream BLOB per codec and mode (motion_encode
+// with `options`), and one BVH text inserted with the table's options.
+struct Recipe {
+  const char* name;
+  motion::SynthStyle style;
+  motion::SynthAction action;
+  int frames;
+  const char* options;  // nullptr: BVH text, encoded with the table's options
+  bool progressive;
+};
+
+const Recipe kRecipes[] = {
+    {"spblf_lossless", motion::SynthStyle::kCmu, motion::SynthAction::kWalk, 40,
+     R"({"codec":"spblf","lossless":true,"segment":16})", false},
+    {"spblf_step", motion::SynthStyle::kBandai, motion::SynthAction::kKick, 40,
+     R"({"codec":"spblf","step":0.5,"segment":16})", false},
+    {"ikbp_lossless", motion::SynthStyle::kBandai, motion::SynthAction::kKick, 40,
+     R"({"codec":"ikbp","lossless":true,"segment":16})", false},
+    {"ikbp_max_error", motion::SynthStyle::kCmu, motion::SynthAction::kWalk, 48,
+     R"({"codec":"ikbp","max_error":0.2,"segment":16})", false},
+    {"ibkf_step", motion::SynthStyle::kBandai, motion::SynthAction::kDance, 40,
+     R"({"codec":"ibkf","step":0.5,"segment":16})", false},
+    {"fkbc_step", motion::SynthStyle::kBandai, motion::SynthAction::kWalk, 48,
+     R"({"codec":"fkbc","step":0.5,"segment":16})", true},
+    {"dwt_step", motion::SynthStyle::kBandai, motion::SynthAction::kKick, 48,
+     R"({"codec":"dwt","step":0.5,"segment":16})", true},
+    {"table_default", motion::SynthStyle::kBandai, motion::SynthAction::kWalk, 40, nullptr, false},
+};
+
+const char* const kCreate =
+    R"(CREATE VIRTUAL TABLE lib USING motion_library(name TEXT, style TEXT, options='{"segment":16}'))";
+
+// Every query of the manifest: each column of each clip, whole, over frame
+// ranges, at levels, for joints, and the scans.
+std::vector<std::string> queries() {
+  std::vector<std::string> out = {
+      "SELECT rowid, name, style, frames, frame_time, codec, mode, levels, bytes, hash FROM lib",
+      "SELECT * FROM lib ORDER BY rowid DESC",
+      "SELECT name, length(clip) FROM lib WHERE level = 1",
+  };
+  for (const Recipe& r : kRecipes) {
+    const std::string at = std::string(" FROM lib WHERE name = '") + r.name + "'";
+    out.push_back("SELECT rowid, name, style, frames, frame_time, codec, mode, levels, bytes, hash" + at);
+    out.push_back("SELECT level, from_frame, to_frame, joint" + at + " AND level = 1 AND joint = 'Head'");
+    out.push_back("SELECT name FROM lib WHERE hash = (SELECT hash" + at + ")");
+    out.push_back("SELECT motion" + at);
+    for (const char* column : {"clip", "bvh"}) {
+      const std::string c = std::string("SELECT ") + column + at;
+      out.push_back(c);
+      out.push_back(c + " AND level = 1");
+      out.push_back(c + " AND level = 2");
+      out.push_back(c + " AND from_frame = 5 AND to_frame = 30");
+      out.push_back(c + " AND from_frame = 17");
+      out.push_back(c + " AND level = 1 AND from_frame = 3 AND to_frame = 30");
+    }
+    // The trajectories of progressive streams come with the fix of issue 19's finding 2.
+    if (r.progressive) continue;
+    const std::string t = "SELECT trajectory" + at;
+    out.push_back(t + " AND joint = 'Head'");
+    out.push_back(t + " AND joint = 'Head_end'");
+    out.push_back(t + " AND joint = 3 AND from_frame = 5 AND to_frame = 30");
+    out.push_back(t + " AND joint = 'Head_end' AND from_frame = 17");
+    out.push_back(t + " AND joint = 'Hips' AND level = 1");
+  }
+  return out;
+}
+
+// FNV-1a of every row's every column: its type, then its text or bytes.
+std::string answer_hash(sqlite3* db, const std::string& sql, std::string* error) {
+  sqlite3_stmt* s = nullptr;
+  if (sqlite3_prepare_v2(db, sql.c_str(), -1, &s, nullptr) != SQLITE_OK) {
+    *error = sqlite3_errmsg(db);
+    return "";
+  }
+  std::uint64_t h = motion::library::kFnvOffsetBasis;
+  int rc;
+  while ((rc = sqlite3_step(s)) == SQLITE_ROW) {
+    for (int i = 0; i < sqlite3_column_count(s); ++i) {
+      const int type = sqlite3_column_type(s, i);
+      const char t = static_cast<char>('0' + type);
+      h = motion::library::content_hash(&t, 1, h);
+      const void* p = type == SQLITE_BLOB ? sqlite3_column_blob(s, i) : sqlite3_column_text(s, i);
+      h = motion::library::content_hash(p, static_cast<std::size_t>(sqlite3_column_bytes(s, i)), h);
+    }
+    const char row_end = '\n';
+    h = motion::library::content_hash(&row_end, 1, h);
+  }
+  if (rc != SQLITE_DONE) *error = sqlite3_errmsg(db);
+  sqlite3_finalize(s);
+  std::ostringstream out;
+  out << std::hex << h;
+  return out.str();
+}
+
+// query -> hash, from MANIFEST's lines "library_v1.db HASH QUERY".
+std::map<std::string, std::string> manifest() {
+  std::map<std::string, std::string> out;
+  std::ifstream in(kDir / "MANIFEST");
+  std::string line;
+  while (std::getline(in, line)) {
+    if (line.empty() || line[0] == '#') continue;
+    std::istringstream fields(line);
+    std::string file, hash;
+    fields >> file >> hash;
+    std::string query;
+    std::getline(fields >> std::ws, query);
+    if (file == kFile) out[query] = hash;
+  }
+  return out;
+}
+
+void write_library(const fs::path& path) {
+  Db db(path.string());
+  ASSERT_EQ(db.exec("PRAGMA page_size = 1024"), "");
+  ASSERT_EQ(db.exec(kCreate), "");
+  for (const Recipe& r : kRecipes) {
+    const std::string bvh = motion::format_bvh(motion::synth_clip(r.style, r.action, r.frames));
+    std::string error;
+    if (r.options) {
+      db.rows("INSERT INTO lib(name, style, motion) VALUES(?1, ?3, motion_encode(?2, ?3))", {r.name, bvh, r.options},
+              nullptr, &error);
+    } else {
+      db.rows("INSERT INTO lib(name, style, motion) VALUES(?1, 'text', ?2)", {r.name, bvh}, nullptr, &error);
+    }
+    ASSERT_EQ(error, "") << r.name;
+  }
+  ASSERT_EQ(db.exec("VACUUM"), "");
+}
+
+// A scratch copy of the golden file: reads never touch the repository's.
+std::string golden_copy(const std::string& name) {
+  const std::string copy = motion_test::temp_db(name);
+  fs::copy_file(kDir / kFile, copy, fs::copy_options::overwrite_existing);
+  return copy;
+}
+
+TEST(LibraryGolden, OldLibraryAnswersEveryQueryAsItDid) {
+  const bool write = std::getenv("MOTION_GOLDEN_WRITE") != nullptr;
+  if (write && !fs::exists(kDir / kFile)) {
+    fs::create_directories(kDir);
+    write_library(kDir / kFile);
+  }
+  ASSERT_TRUE(fs::exists(kDir / kFile)) << (kDir / kFile) << " is missing (MOTION_GOLDEN_WRITE=1 writes it)";
+  std::map<std::string, std::string> expected = manifest();
+  Db db(golden_copy("golden"));
+  std::ofstream add;
+  if (write) add.open(kDir / "MANIFEST", std::ios::app);
+  int checked = 0;
+  int added = 0;
+  for (const std::string& q : queries()) {
+    std::string error;
+    const std::string hash = answer_hash(db.get(), q, &error);
+    EXPECT_EQ(error, "") << q;
+    const auto it = expected.find(q);
+    if (it == expected.end()) {
+      if (write && error.empty()) {
+        add << kFile << " " << hash << " " << q << "\n";
+        ++added;
+        continue;
+      }
+      ADD_FAILURE() << "no MANIFEST line for: " << q;
+      continue;
+    }
+    EXPECT_EQ(hash, it->second) << q;
+    ++checked;
+    expected.erase(it);
+  }
+  // Every line of the manifest is a query of this test: none is dropped silently.
+  for (const auto& [q, hash] : expected) ADD_FAILURE() << "MANIFEST line without its query: " << q;
+  EXPECT_GT(checked + added, 100);
+}
+
+}  // namespace
