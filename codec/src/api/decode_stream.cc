@@ -328,8 +328,8 @@ StatusOr<std::vector<std::uint8_t>> preview_stream(const std::uint8_t* data, std
     return codecs::progressive_preview(h, data, size, level);
   }
   MOTION_ASSIGN_OR_RETURN(Clip clip, decode_stream_level(data, size, level, 0, static_cast<int>(h.frames) - 1));
-  return encode_clip(clip,
-                     codecs::reencode_options(h.codec, h.mode, h.step, static_cast<int>(h.segment_frames), h.lambda));
+  return encode_clip(
+      clip, codecs::reencode_options(h.codec, h.mode, h.step, static_cast<int>(h.segment_frames), h.levels, h.lambda));
 }
 
 StatusOr<std::vector<Eigen::Vector3d>> decode_trajectory(const std::uint8_t* data, std::size_t size, int node, int from,

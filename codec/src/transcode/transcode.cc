@@ -14,20 +14,21 @@ StatusOr<std::vector<std::uint8_t>> encode_part(const std::uint8_t* stream, std:
     return preview_stream(stream, size, level);
   }
   MOTION_ASSIGN_OR_RETURN(const Clip part, decode_stream_level(stream, size, level, from, to));
-  return encode_clip(part,
-                     codecs::reencode_options(info.codec, info.mode, info.step, info.segment_frames, info.lambda));
+  return encode_clip(
+      part, codecs::reencode_options(info.codec, info.mode, info.step, info.segment_frames, info.levels, info.lambda));
 }
 
 }  // namespace motion
 
 namespace motion::codecs {
 
-EncodeOptions reencode_options(CodecId codec, CodingMode mode, double step, int segment, double lambda) {
+EncodeOptions reencode_options(CodecId codec, CodingMode mode, double step, int segment, int levels, double lambda) {
   EncodeOptions o;
   o.codec = codec;
   o.mode = mode == CodingMode::kLossless ? CodingMode::kLossless : CodingMode::kStep;
   o.step = step;
   o.segment = segment;
+  if (find_codec(codec)->wavelet && o.mode != CodingMode::kLossless) o.levels = levels;
   if (find_codec(codec)->lambda) o.lambda = lambda;
   return o;
 }
