@@ -41,25 +41,24 @@ struct Recipe {
   motion::SynthAction action;
   int frames;
   const char* options;  // nullptr: BVH text, encoded with the table's options
-  bool progressive;
 };
 
 const Recipe kRecipes[] = {
     {"spblf_lossless", motion::SynthStyle::kCmu, motion::SynthAction::kWalk, 40,
-     R"({"codec":"spblf","lossless":true,"segment":16})", false},
+     R"({"codec":"spblf","lossless":true,"segment":16})"},
     {"spblf_step", motion::SynthStyle::kBandai, motion::SynthAction::kKick, 40,
-     R"({"codec":"spblf","step":0.5,"segment":16})", false},
+     R"({"codec":"spblf","step":0.5,"segment":16})"},
     {"ikbp_lossless", motion::SynthStyle::kBandai, motion::SynthAction::kKick, 40,
-     R"({"codec":"ikbp","lossless":true,"segment":16})", false},
+     R"({"codec":"ikbp","lossless":true,"segment":16})"},
     {"ikbp_max_error", motion::SynthStyle::kCmu, motion::SynthAction::kWalk, 48,
-     R"({"codec":"ikbp","max_error":0.2,"segment":16})", false},
+     R"({"codec":"ikbp","max_error":0.2,"segment":16})"},
     {"ibkf_step", motion::SynthStyle::kBandai, motion::SynthAction::kDance, 40,
-     R"({"codec":"ibkf","step":0.5,"segment":16})", false},
+     R"({"codec":"ibkf","step":0.5,"segment":16})"},
     {"fkbc_step", motion::SynthStyle::kBandai, motion::SynthAction::kWalk, 48,
-     R"({"codec":"fkbc","step":0.5,"segment":16})", true},
+     R"({"codec":"fkbc","step":0.5,"segment":16})"},
     {"dwt_step", motion::SynthStyle::kBandai, motion::SynthAction::kKick, 48,
-     R"({"codec":"dwt","step":0.5,"segment":16})", true},
-    {"table_default", motion::SynthStyle::kBandai, motion::SynthAction::kWalk, 40, nullptr, false},
+     R"({"codec":"dwt","step":0.5,"segment":16})"},
+    {"table_default", motion::SynthStyle::kBandai, motion::SynthAction::kWalk, 40, nullptr},
 };
 
 const char* const kCreate =
@@ -88,8 +87,6 @@ std::vector<std::string> queries() {
       out.push_back(c + " AND from_frame = 17");
       out.push_back(c + " AND level = 1 AND from_frame = 3 AND to_frame = 30");
     }
-    // The trajectories of progressive streams come with the fix of issue 19's finding 2.
-    if (r.progressive) continue;
     const std::string t = "SELECT trajectory" + at;
     out.push_back(t + " AND joint = 'Head'");
     out.push_back(t + " AND joint = 'Head_end'");

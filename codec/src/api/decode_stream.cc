@@ -1,5 +1,7 @@
 // Decoding streams: header info, whole clips, frame ranges, trajectories.
 #include <algorithm>
+#include <cstdint>
+#include <limits>
 
 #include "api/codec_table.h"
 #include "motion/codec.h"
@@ -42,22 +44,33 @@ StatusOr<std::pair<const std::uint8_t*, std::size_t>> checked_chunk(const stream
   return std::pair<const std::uint8_t*, std::size_t>(data + c.offset, c.size);
 }
 
-// The chunks of level 0 that cover [from, to], in stream order.
-std::vector<std::size_t> level0_chunks(const stream::StreamHeader& h, int from, int to) {
+// The chunks of levels lowest..highest whose frames meet [from, to], in
+// stream order: the one rule for which chunks a read needs, over the header's
+// index (the decoders, trajectory_reads) and StreamInfo's (needed_chunks).
+template <typename Chunk>
+std::vector<std::size_t> chunks_meeting(const std::vector<Chunk>& chunks, int lowest, int highest, int from, int to) {
   std::vector<std::size_t> out;
-  for (std::size_t i = 0; i < h.chunks.size(); ++i) {
-    const stream::ChunkEntry& c = h.chunks[i];
-    const int first = static_cast<int>(c.first_frame);
-    const int last = first + static_cast<int>(c.frames) - 1;
-    if (c.level == 0 && last >= from && first <= to) out.push_back(i);
+  for (std::size_t i = 0; i < chunks.size(); ++i) {
+    const Chunk& c = chunks[i];
+    const auto first = static_cast<std::int64_t>(c.first_frame);
+    const std::int64_t last = first + static_cast<std::int64_t>(c.frames) - 1;
+    const int level = static_cast<int>(c.level);
+    if (level >= lowest && level <= highest && last >= from && first <= to) out.push_back(i);
   }
   return out;
 }
 
-// The chunks of level 0 that cover [from, to], each checked against its CRC.
+// The chunks a full-rate decode of frames [from, to] reads, in stream order:
+// every level of the covering segments of a progressive stream, the covering
+// (level-0) chunks of the others.
+std::vector<std::size_t> full_rate_chunks(const stream::StreamHeader& h, int from, int to) {
+  return chunks_meeting(h.chunks, 0, codecs::is_progressive(h) ? static_cast<int>(h.levels) : 0, from, to);
+}
+
+// The chunks of a non-progressive stream that cover [from, to], each checked against its CRC.
 StatusOr<std::vector<std::size_t>> covering_chunks(const stream::StreamHeader& h, const std::uint8_t* data,
                                                    std::size_t size, int from, int to) {
-  std::vector<std::size_t> out = level0_chunks(h, from, to);
+  std::vector<std::size_t> out = full_rate_chunks(h, from, to);
   for (std::size_t i : out) MOTION_RETURN_IF_ERROR(checked_chunk(h, data, size, i).status());
   return out;
 }
@@ -83,7 +96,7 @@ StatusOr<int> trajectory_tip(const stream::StreamHeader& h, int node, int from, 
 StatusOr<std::vector<Eigen::Vector3d>> tip_trajectory(const stream::StreamHeader& h, const std::uint8_t* data,
                                                       std::size_t size, int tip, int from, int to) {
   std::vector<Eigen::Vector3d> out;
-  for (std::size_t i : level0_chunks(h, from, to)) {
+  for (std::size_t i : full_rate_chunks(h, from, to)) {
     const stream::ChunkEntry& c = h.chunks[i];
     MOTION_RETURN_IF_ERROR(chunk_starts_inside(h, size, i));
     const std::size_t available = std::min<std::size_t>(c.size, size - static_cast<std::size_t>(c.offset));
@@ -203,9 +216,7 @@ StatusOr<StreamInfo> read_stream_info(const std::uint8_t* data, std::size_t size
 std::vector<int> needed_chunks(const StreamInfo& info, int level, int from, int to) {
   const int lowest = std::min(std::max(level, 0), info.levels);
   std::vector<int> out;
-  for (std::size_t i = 0; i < info.chunks.size(); ++i) {
-    const ChunkInfo& c = info.chunks[i];
-    if (c.level < lowest || c.first_frame > to || c.first_frame + c.frames - 1 < from) continue;
+  for (std::size_t i : chunks_meeting(info.chunks, lowest, std::numeric_limits<int>::max(), from, to)) {
     out.push_back(static_cast<int>(i));
   }
   return out;
@@ -361,7 +372,8 @@ StatusOr<TrajectoryReads> trajectory_reads(const std::uint8_t* data, std::size_t
   MOTION_ASSIGN_OR_RETURN(int tip, trajectory_tip(h, node, from, to));
   TrajectoryReads out;
   out.heads_only = tip >= 0;
-  for (std::size_t i : level0_chunks(h, from, to)) out.chunks.push_back(static_cast<int>(i));
+  // What decode_trajectory reads: the tips' chunks (heads), or those of a full-rate decode of the range.
+  for (std::size_t i : full_rate_chunks(h, from, to)) out.chunks.push_back(static_cast<int>(i));
   return out;
 }
 
