@@ -15,6 +15,12 @@ constexpr std::size_t kMaxStreamBytes = std::size_t{1} << 31;
 
 }  // namespace
 
+std::vector<int> all_chunks(const StreamInfo& info) {
+  std::vector<int> all(info.chunks.size());
+  for (std::size_t i = 0; i < all.size(); ++i) all[i] = static_cast<int>(i);
+  return all;
+}
+
 ClipStore::ClipStore(sqlite3* db, std::string schema, std::string table)
     : db_(db), schema_(std::move(schema)), table_(std::move(table)) {}
 
@@ -117,6 +123,10 @@ Status ClipStore::read_chunks(std::int64_t clip, const std::vector<int>& chunks,
                                                     c.size - head, out, chunk));
     if (head + body != c.size) return Status(ErrorCode::kCorrupt, chunk + ": its row is missing");
   }
+  // Every chunk fetched is checked against its CRC here, before any reader
+  // hands out its bytes (`motion`, a whole `clip`, a preview's copied bands).
+  const Status crc = check_chunks(out->bytes.data(), out->bytes.size(), chunks);
+  if (!crc.ok()) return Status(crc.code(), what + ": " + crc.message());
   return Status();
 }
 
@@ -133,9 +143,7 @@ Status ClipStore::read_heads(std::int64_t clip, const std::vector<int>& chunks, 
 
 StatusOr<PartialStream> ClipStore::read_all(std::int64_t clip, const std::string& what) {
   MOTION_ASSIGN_OR_RETURN(PartialStream s, read_header(clip, what));
-  std::vector<int> all(s.info.chunks.size());
-  for (std::size_t i = 0; i < all.size(); ++i) all[i] = static_cast<int>(i);
-  MOTION_RETURN_IF_ERROR(read_chunks(clip, all, &s, what));
+  MOTION_RETURN_IF_ERROR(read_chunks(clip, all_chunks(s.info), &s, what));
   return s;
 }
 

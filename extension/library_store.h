@@ -21,6 +21,9 @@ struct PartialStream {
   std::size_t bytes_read = 0;  // header + chunk bytes fetched from the table
 };
 
+// Every chunk of a stream: 0 .. info.chunks.size() - 1.
+std::vector<int> all_chunks(const StreamInfo& info);
+
 // The statements of one table, prepared on first use and kept until close().
 class ClipStore {
  public:
@@ -35,7 +38,7 @@ class ClipStore {
 
   // The header row of `clip`, parsed. `what` names the clip in errors.
   StatusOr<PartialStream> read_header(std::int64_t clip, const std::string& what);
-  // Fetches the chunks `chunks` (indices into info.chunks) into `s`.
+  // Fetches the chunks `chunks` (indices into info.chunks) into `s`, each checked against its CRC.
   Status read_chunks(std::int64_t clip, const std::vector<int>& chunks, PartialStream* s, const std::string& what);
   // Fetches only the heads of the chunks `chunks` (chunk_head_sizes), as trajectory_reads asks.
   Status read_heads(std::int64_t clip, const std::vector<int>& chunks, PartialStream* s, const std::string& what);

@@ -58,6 +58,9 @@ StatusOr<NewStream> stream_from_value(const LibraryTable* t, sqlite3_value* v, c
                                              " bytes, its header declares " + std::to_string(info->bytes));
   }
   if (is_stream) {
+    // Every chunk's CRC (a decode reads only the chunks it needs), then the values.
+    Status crc = check_chunks(out.bytes.data(), out.bytes.size(), all_chunks(*info));
+    if (!crc.ok()) return Status(crc.code(), what + ": " + crc.message());
     StatusOr<Clip> check = decode_stream(out.bytes.data(), out.bytes.size());
     if (!check.ok()) return Status(check.status().code(), what + ": " + check.status().message());
   }

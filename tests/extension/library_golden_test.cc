@@ -34,16 +34,8 @@ const fs::path kDir = fs::path(MOTION_SOURCE_DIR) / "tests" / "data" / "golden_l
 const char* const kFile = "library_v1.db";
 
 // The clips of library_v1.db: a stream BLOB per codec and mode (motion_encode
-// with `options`), and one BVH text inserted with the table's options.
-struct Recipe {
-  const char* name;
-  motion::SynthStyle style;
-  motion::SynthAction action;
-  int frames;
-  const char* options;  // nullptr: BVH text, encoded with the table's options
-};
-
-const Recipe kRecipes[] = {
+// with `options`), and one BVH text inserted with the table's options (options nullptr).
+const motion_test::SynthRecipe kRecipes[] = {
     {"spblf_lossless", motion::SynthStyle::kCmu, motion::SynthAction::kWalk, 40,
      R"({"codec":"spblf","lossless":true,"segment":16})"},
     {"spblf_step", motion::SynthStyle::kBandai, motion::SynthAction::kKick, 40,
@@ -72,7 +64,7 @@ std::vector<std::string> queries() {
       "SELECT * FROM lib ORDER BY rowid DESC",
       "SELECT name, length(clip) FROM lib WHERE level = 1",
   };
-  for (const Recipe& r : kRecipes) {
+  for (const motion_test::SynthRecipe& r : kRecipes) {
     const std::string at = std::string(" FROM lib WHERE name = '") + r.name + "'";
     out.push_back("SELECT rowid, name, style, frames, frame_time, codec, mode, levels, bytes, hash" + at);
     out.push_back("SELECT level, from_frame, to_frame, joint" + at + " AND level = 1 AND joint = 'Head'");
@@ -145,8 +137,8 @@ void write_library(const fs::path& path) {
   Db db(path.string());
   ASSERT_EQ(db.exec("PRAGMA page_size = 1024"), "");
   ASSERT_EQ(db.exec(kCreate), "");
-  for (const Recipe& r : kRecipes) {
-    const std::string bvh = motion::format_bvh(motion::synth_clip(r.style, r.action, r.frames));
+  for (const motion_test::SynthRecipe& r : kRecipes) {
+    const std::string bvh = r.bvh();
     std::string error;
     if (r.options) {
       db.rows("INSERT INTO lib(name, style, motion) VALUES(?1, ?3, motion_encode(?2, ?3))", {r.name, bvh, r.options},

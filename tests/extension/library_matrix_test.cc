@@ -11,11 +11,9 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <optional>
-#include <ostream>
 #include <set>
 #include <sstream>
 #include <string>
-#include <variant>
 #include <vector>
 
 #include "library_test_db.h"
@@ -26,51 +24,12 @@
 
 namespace {
 
+using motion_test::Bytes;
+using motion_test::bytes_of;
 using motion_test::Db;
-using Bytes = std::vector<std::uint8_t>;
-using Param = std::variant<std::int64_t, std::string, Bytes>;
-
-// Each row of `sql` (parameters ?1.. bound from `params`), each column's text or bytes; `error` set on failure.
-std::vector<std::vector<std::string>> select(sqlite3* db, const std::string& sql, const std::vector<Param>& params,
-                                             std::string* error) {
-  std::vector<std::vector<std::string>> out;
-  sqlite3_stmt* s = nullptr;
-  if (sqlite3_prepare_v2(db, sql.c_str(), -1, &s, nullptr) != SQLITE_OK) {
-    *error = sqlite3_errmsg(db);
-    return out;
-  }
-  for (std::size_t i = 0; i < params.size(); ++i) {
-    const int at = static_cast<int>(i + 1);
-    if (const auto* n = std::get_if<std::int64_t>(&params[i])) sqlite3_bind_int64(s, at, *n);
-    if (const auto* t = std::get_if<std::string>(&params[i]))
-      sqlite3_bind_text(s, at, t->data(), static_cast<int>(t->size()), SQLITE_TRANSIENT);
-    if (const auto* b = std::get_if<Bytes>(&params[i]))
-      sqlite3_bind_blob(s, at, b->data(), static_cast<int>(b->size()), SQLITE_TRANSIENT);
-  }
-  int rc;
-  while ((rc = sqlite3_step(s)) == SQLITE_ROW) {
-    std::vector<std::string> row;
-    for (int i = 0; i < sqlite3_column_count(s); ++i) {
-      const void* p = sqlite3_column_type(s, i) == SQLITE_BLOB ? sqlite3_column_blob(s, i) : sqlite3_column_text(s, i);
-      row.emplace_back(static_cast<const char*>(p), static_cast<std::size_t>(sqlite3_column_bytes(s, i)));
-    }
-    out.push_back(std::move(row));
-  }
-  if (rc != SQLITE_DONE) *error = sqlite3_errmsg(db);
-  sqlite3_finalize(s);
-  return out;
-}
-
-// The first column of the one row of `sql`; a failure (or no row) is reported under `what`.
-std::string one(sqlite3* db, const std::string& sql, const std::vector<Param>& params, const std::string& what) {
-  std::string error;
-  std::vector<std::vector<std::string>> rows = select(db, sql, params, &error);
-  EXPECT_EQ(error, "") << what << ": " << sql;
-  EXPECT_EQ(rows.size(), 1u) << what << ": " << sql;
-  return rows.empty() || rows[0].empty() ? std::string() : rows[0][0];
-}
-
-Bytes bytes_of(const std::string& s) { return Bytes(s.begin(), s.end()); }
+using motion_test::one;
+using motion_test::Param;
+using motion_test::select;
 
 // The frames [from, to] of a read; nullopt: the parameter is not given.
 struct Part {
@@ -225,14 +184,8 @@ void check_every_column(sqlite3* db, const std::string& table, const std::string
   EXPECT_TRUE(bytes_of(one(db, "SELECT motion FROM " + table + " WHERE name = ?1", {name}, label)) == m) << label;
 }
 
-struct Config {
-  const char* label;
-  motion::SynthStyle style;
-  motion::SynthAction action;
-  int frames;
-  const char* options;  // the table's: the clip goes in as BVH text
-};
-
+// The streams of the matrix (options: the table's; the clip goes in as BVH text).
+using Config = motion_test::SynthRecipe;
 const Config kConfigs[] = {
     {"spblf_lossless", motion::SynthStyle::kCmu, motion::SynthAction::kWalk, 40,
      R"({"codec":"spblf","lossless":true,"segment":16})"},
@@ -274,8 +227,6 @@ const Config kConfigs[] = {
      R"({"codec":"dwt","max_error":0.05,"segment":16})"},
 };
 
-void PrintTo(const Config& c, std::ostream* os) { *os << c.label; }
-
 class LibraryMatrix : public testing::TestWithParam<Config> {};
 
 TEST_P(LibraryMatrix, EveryColumnAndPartAgreesWithTheFunctions) {
@@ -289,17 +240,17 @@ TEST_P(LibraryMatrix, EveryColumnAndPartAgreesWithTheFunctions) {
   db.rows("INSERT INTO lib(name, motion) VALUES('other', ?1)",
           {motion::format_bvh(motion::synth_clip(c.style, motion::SynthAction::kDance, 20))}, nullptr, &error);
   ASSERT_EQ(error, "");
-  const std::string bvh = motion::format_bvh(motion::synth_clip(c.style, c.action, c.frames));
+  const std::string bvh = c.bvh();
   db.rows("INSERT INTO lib(name, motion) VALUES('c', ?1)", {bvh}, nullptr, &error);
   ASSERT_EQ(error, "");
-  const Bytes m = bytes_of(one(db.get(), "SELECT motion FROM lib WHERE name = 'c'", {}, c.label));
+  const Bytes m = bytes_of(one(db.get(), "SELECT motion FROM lib WHERE name = 'c'", {}, c.name));
   // `motion` is what motion_encode gives for the same BVH and options.
-  EXPECT_TRUE(m == bytes_of(one(db.get(), "SELECT motion_encode(?1, ?2)", {bvh, std::string(c.options)}, c.label)));
-  check_every_column(db.get(), "lib", "c", m, c.label);
+  EXPECT_TRUE(m == bytes_of(one(db.get(), "SELECT motion_encode(?1, ?2)", {bvh, std::string(c.options)}, c.name)));
+  check_every_column(db.get(), "lib", "c", m, c.name);
 }
 
 INSTANTIATE_TEST_SUITE_P(Codecs, LibraryMatrix, testing::ValuesIn(kConfigs),
-                         [](const testing::TestParamInfo<Config>& i) { return std::string(i.param.label); });
+                         [](const testing::TestParamInfo<Config>& i) { return std::string(i.param.name); });
 
 // Every codec and mode is in the matrix with a stream of that mode (a
 // max-error encode may keep the lossless stream, which would leave its mode out).
@@ -307,11 +258,11 @@ TEST(LibraryMatrixCoverage, EveryCodecAndModeHasAStream) {
   std::set<std::string> seen;
   for (const Config& c : kConfigs) {
     Db db(":memory:");
-    const std::string bvh = motion::format_bvh(motion::synth_clip(c.style, c.action, c.frames));
+    const std::string bvh = c.bvh();
     seen.insert(one(db.get(),
                     "SELECT motion_codec(m) || ' ' || json_extract(motion_info(m), '$.mode') FROM "
                     "(SELECT motion_encode(?1, ?2) AS m)",
-                    {bvh, std::string(c.options)}, c.label));
+                    {bvh, std::string(c.options)}, c.name));
   }
   for (const char* codec : {"spblf", "ikbp", "ibkf", "fkbc", "dwt"}) {
     for (const char* mode : {"lossless", "step", "max_error"}) {

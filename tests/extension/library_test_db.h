@@ -1,5 +1,6 @@
 // Shared by the motion_library tests (tests/extension/library_*_test.cc): a
-// connection with the extension loaded, scratch database paths and the builtin clips' BVH.
+// connection with the extension loaded, queries with any parameters, scratch
+// database paths and the builtin clips' BVH.
 #pragma once
 
 #include <gtest/gtest.h>
@@ -8,7 +9,9 @@
 
 #include <cstdint>
 #include <filesystem>
+#include <ostream>
 #include <string>
+#include <variant>
 #include <vector>
 
 #include "motion/bvh.h"
@@ -88,6 +91,52 @@ class Db {
   sqlite3* db_ = nullptr;
 };
 
+using Bytes = std::vector<std::uint8_t>;
+// A statement parameter: an integer, text or a BLOB.
+using Param = std::variant<std::int64_t, std::string, Bytes>;
+
+// Each row of `sql` (parameters ?1.. bound from `params`), each column's text or bytes; `error` set on failure.
+inline std::vector<std::vector<std::string>> select(sqlite3* db, const std::string& sql,
+                                                    const std::vector<Param>& params, std::string* error) {
+  std::vector<std::vector<std::string>> out;
+  sqlite3_stmt* s = nullptr;
+  if (sqlite3_prepare_v2(db, sql.c_str(), -1, &s, nullptr) != SQLITE_OK) {
+    *error = sqlite3_errmsg(db);
+    return out;
+  }
+  for (std::size_t i = 0; i < params.size(); ++i) {
+    const int at = static_cast<int>(i + 1);
+    if (const auto* n = std::get_if<std::int64_t>(&params[i])) sqlite3_bind_int64(s, at, *n);
+    if (const auto* t = std::get_if<std::string>(&params[i]))
+      sqlite3_bind_text(s, at, t->data(), static_cast<int>(t->size()), SQLITE_TRANSIENT);
+    if (const auto* b = std::get_if<Bytes>(&params[i]))
+      sqlite3_bind_blob(s, at, b->data(), static_cast<int>(b->size()), SQLITE_TRANSIENT);
+  }
+  int rc;
+  while ((rc = sqlite3_step(s)) == SQLITE_ROW) {
+    std::vector<std::string> row;
+    for (int i = 0; i < sqlite3_column_count(s); ++i) {
+      const void* p = sqlite3_column_type(s, i) == SQLITE_BLOB ? sqlite3_column_blob(s, i) : sqlite3_column_text(s, i);
+      row.emplace_back(static_cast<const char*>(p), static_cast<std::size_t>(sqlite3_column_bytes(s, i)));
+    }
+    out.push_back(std::move(row));
+  }
+  if (rc != SQLITE_DONE) *error = sqlite3_errmsg(db);
+  sqlite3_finalize(s);
+  return out;
+}
+
+// The first column of the one row of `sql`; a failure (or no row) is reported under `what`.
+inline std::string one(sqlite3* db, const std::string& sql, const std::vector<Param>& params, const std::string& what) {
+  std::string error;
+  std::vector<std::vector<std::string>> rows = select(db, sql, params, &error);
+  EXPECT_EQ(error, "") << what << ": " << sql;
+  EXPECT_EQ(rows.size(), 1u) << what << ": " << sql;
+  return rows.empty() || rows[0].empty() ? std::string() : rows[0][0];
+}
+
+inline Bytes bytes_of(const std::string& s) { return Bytes(s.begin(), s.end()); }
+
 // The scratch databases of this process, removed when it ends.
 struct TempFiles {
   std::vector<std::string> paths;
@@ -111,6 +160,18 @@ inline std::string temp_db(const std::string& name) {
   files.paths.push_back(p.string());
   return p.string();
 }
+
+// A clip of the tests' libraries: synthetic motion and the options of motion_encode.
+struct SynthRecipe {
+  const char* name;
+  motion::SynthStyle style;
+  motion::SynthAction action;
+  int frames;
+  const char* options;  // JSON; nullptr where a test gives none (the table's options)
+  std::string bvh() const { return motion::format_bvh(motion::synth_clip(style, action, frames)); }
+};
+// GoogleTest prints a recipe parameter by its name.
+inline void PrintTo(const SynthRecipe& r, std::ostream* os) { *os << r.name; }
 
 inline std::string builtin_bvh(const std::string& name) {
   for (const motion::SynthClip& c : motion::builtin_clips()) {

@@ -150,6 +150,14 @@ StatusOr<std::vector<std::size_t>> chunk_head_sizes(const std::uint8_t* data, st
 // absent (any content) in the buffer passed to it.
 std::vector<int> needed_chunks(const StreamInfo& info, int level, int from, int to);
 
+// Checks chunks `chunks` (indices into the chunk index) of a stream against
+// the header's index: each present in full and matching its CRC. `data` need
+// hold only the header and those chunks. For readers that hand out stored
+// bytes without decoding them. Fails as decode_stream does for a bad chunk
+// ("stream offset N: chunk 3 (frames 48..63) checksum mismatch"), and with
+// kInvalidArgument for an index outside the chunk index.
+Status check_chunks(const std::uint8_t* data, std::size_t size, const std::vector<int>& chunks);
+
 // Decodes at wavelet level `level` (0 = full rate): the frames f = k x 2^level
 // of [from, to] (0-based, inclusive, in the clip's own frame numbers), as a
 // clip with frame time x 2^level. Progressive codecs (FKBC, DWT) read their

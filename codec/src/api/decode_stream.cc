@@ -213,6 +213,18 @@ StatusOr<StreamInfo> read_stream_info(const std::uint8_t* data, std::size_t size
   return info;
 }
 
+Status check_chunks(const std::uint8_t* data, std::size_t size, const std::vector<int>& chunks) {
+  MOTION_ASSIGN_OR_RETURN(stream::StreamHeader h, stream::parse_stream_header(data, size));
+  for (int i : chunks) {
+    if (i < 0 || static_cast<std::size_t>(i) >= h.chunks.size()) {
+      return Status(ErrorCode::kInvalidArgument,
+                    "no chunk " + std::to_string(i) + " in a stream of " + std::to_string(h.chunks.size()));
+    }
+    MOTION_RETURN_IF_ERROR(checked_chunk(h, data, size, static_cast<std::size_t>(i)).status());
+  }
+  return Status();
+}
+
 std::vector<int> needed_chunks(const StreamInfo& info, int level, int from, int to) {
   const int lowest = std::min(std::max(level, 0), info.levels);
   std::vector<int> out;
