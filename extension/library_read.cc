@@ -18,11 +18,14 @@ namespace motion::sql::library {
 namespace {
 
 // Columns of the cursor's SELECT on <table>_clip.
-enum ClipColumn { kId = 0, kName, kHash, kFrames, kFrameTime, kCodec, kMode, kLevels, kBytes, kFirstUser };
+enum ClipColumn { kId = 0, kName, kHash, kFrames, kFrameTime, kCodec, kMode, kLevels, kBytes, kDigest, kFirstUser };
 
-// The columns of the cursor's SELECT on <table>_clip (kId, kName, ...).
-std::string clip_columns(const LibraryTable* t) {
-  std::string cols = "id, name, hash, frames, frame_time, codec, mode, levels, bytes";
+// The columns of the cursor's SELECT on <table>_clip (kId, kName, ...): the
+// digest as NULL in tables made before it.
+StatusOr<std::string> clip_columns(LibraryTable* t) {
+  MOTION_ASSIGN_OR_RETURN(const bool digest, t->has_digest());
+  std::string cols =
+      std::string("id, name, hash, frames, frame_time, codec, mode, levels, bytes, ") + (digest ? "digest" : "NULL");
   for (int i = 0; i < t->user_columns(); ++i) cols += ", c" + std::to_string(i);
   return cols;
 }
@@ -53,7 +56,8 @@ struct LibraryCursor {
     if (details_id == clip_id()) return details;
     LibraryTable* t = table();
     if (!details) {
-      const std::string sql = "SELECT " + clip_columns(t) + " FROM " + t->clip_table() + " WHERE id = ?1";
+      MOTION_ASSIGN_OR_RETURN(const std::string columns, clip_columns(t));
+      const std::string sql = "SELECT " + columns + " FROM " + t->clip_table() + " WHERE id = ?1";
       if (sqlite3_prepare_v2(t->db, sql.c_str(), -1, &details, nullptr) != SQLITE_OK) {
         return Status(ErrorCode::kIo, sqlite3_errmsg(t->db));
       }
@@ -63,6 +67,12 @@ struct LibraryCursor {
     if (sqlite3_step(details) != SQLITE_ROW) return Status(ErrorCode::kIo, what() + ": " + sqlite3_errmsg(t->db));
     details_id = clip_id();
     return details;
+  }
+  // What this clip's row says of its stream: every read checks its rows against it.
+  StatusOr<ClipBinding> binding() {
+    MOTION_ASSIGN_OR_RETURN(sqlite3_stmt * r, facts());
+    MOTION_ASSIGN_OR_RETURN(const bool digest, table()->has_digest());
+    return read_binding(r, kFrames, digest, what());
   }
   void reset() {
     sqlite3_finalize(rows);
@@ -119,8 +129,9 @@ int x_filter(sqlite3_vtab_cursor* cur, int idx_num, const char*, int argc, sqlit
     LibraryTable* t = c->table();
     c->reset();
     c->id_and_name_only = (idx_num & kByName) != 0;
-    std::string sql =
-        "SELECT " + (c->id_and_name_only ? std::string("id, name") : clip_columns(t)) + " FROM " + t->clip_table();
+    StatusOr<std::string> columns = c->id_and_name_only ? StatusOr<std::string>("id, name") : clip_columns(t);
+    if (!columns.ok()) return fail(cur->pVtab, t->db, columns.status());
+    std::string sql = "SELECT " + *columns + " FROM " + t->clip_table();
     if (idx_num & kByRowid) sql += " WHERE id = ?1";
     if (idx_num & kByName) sql += " WHERE name = ?1";
     if (idx_num & kByHash) sql += " WHERE hash = ?1";
@@ -175,13 +186,17 @@ std::pair<int, int> frame_range(const LibraryCursor* c, const StreamInfo& info) 
   return {c->from.value_or(0), c->to.value_or(info.frames - 1)};
 }
 
+// The clip's header row, checked against its clip row (library_binding.h).
+StatusOr<PartialStream> read_header(LibraryCursor* c) {
+  MOTION_ASSIGN_OR_RETURN(ClipBinding binding, c->binding());
+  return c->table()->store.read_header(c->clip_id(), std::move(binding));
+}
+
 // The header and the chunks a decode at the cursor's level of its frames needs.
 StatusOr<PartialStream> read_for(LibraryCursor* c) {
-  ClipStore& store = c->table()->store;
-  const std::string what = c->what();
-  MOTION_ASSIGN_OR_RETURN(PartialStream s, store.read_header(c->clip_id(), what));
+  MOTION_ASSIGN_OR_RETURN(PartialStream s, read_header(c));
   const auto [from, to] = frame_range(c, s.info);
-  MOTION_RETURN_IF_ERROR(store.read_chunks(c->clip_id(), needed_chunks(s.info, c->level, from, to), &s, what));
+  MOTION_RETURN_IF_ERROR(c->table()->store.read_chunks(c->clip_id(), needed_chunks(s.info, c->level, from, to), &s));
   return s;
 }
 
@@ -213,7 +228,7 @@ Status column_trajectory(LibraryCursor* c, sqlite3_context* ctx) {
     return Status();
   }
   ClipStore& store = c->table()->store;
-  MOTION_ASSIGN_OR_RETURN(PartialStream s, store.read_header(c->clip_id(), c->what()));
+  MOTION_ASSIGN_OR_RETURN(PartialStream s, read_header(c));
   int node = -1;
   if (sqlite3_value_type(c->joint) == SQLITE_INTEGER) {
     const sqlite3_int64 n = sqlite3_value_int64(c->joint);
@@ -230,8 +245,8 @@ Status column_trajectory(LibraryCursor* c, sqlite3_context* ctx) {
   const auto [from, to] = frame_range(c, s.info);
   StatusOr<TrajectoryReads> reads = trajectory_reads(s.bytes.data(), s.info.header_bytes, node, from, to);
   if (!reads.ok()) return at_clip(c, reads.status());
-  MOTION_RETURN_IF_ERROR(reads->heads_only ? store.read_heads(c->clip_id(), reads->chunks, &s, c->what())
-                                           : store.read_chunks(c->clip_id(), reads->chunks, &s, c->what()));
+  MOTION_RETURN_IF_ERROR(reads->heads_only ? store.read_heads(c->clip_id(), reads->chunks, &s)
+                                           : store.read_chunks(c->clip_id(), reads->chunks, &s));
   StatusOr<std::vector<Eigen::Vector3d>> points = decode_trajectory(s.bytes.data(), s.bytes.size(), node, from, to);
   if (!points.ok()) return at_clip(c, points.status());
   JsonWriter j;
@@ -258,7 +273,8 @@ ClipColumn fact_column(Hidden h) {
 Status column_hidden(LibraryCursor* c, sqlite3_context* ctx, Hidden h) {
   switch (h) {
     case Hidden::kMotion: {
-      MOTION_ASSIGN_OR_RETURN(PartialStream s, c->table()->store.read_all(c->clip_id(), c->what()));
+      MOTION_ASSIGN_OR_RETURN(PartialStream s, read_header(c));
+      MOTION_RETURN_IF_ERROR(c->table()->store.read_chunks(c->clip_id(), all_chunks(s.info), &s));
       result_blob(ctx, s.bytes);
       return Status();
     }

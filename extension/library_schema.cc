@@ -162,7 +162,7 @@ std::string create_shadow_tables_sql(const std::string& schema, const std::strin
       "CREATE TABLE " + shadow_table(schema, table, "clip") +
       "(id INTEGER PRIMARY KEY, name TEXT NOT NULL UNIQUE, hash INTEGER NOT NULL, frames INTEGER NOT NULL, "
       "frame_time REAL NOT NULL, codec TEXT NOT NULL, mode TEXT NOT NULL, levels INTEGER NOT NULL, "
-      "bytes INTEGER NOT NULL";
+      "bytes INTEGER NOT NULL, digest BLOB NOT NULL";
   for (std::size_t i = 0; i < spec.columns.size(); ++i) {
     sql += ", c" + std::to_string(i) + (spec.columns[i].type.empty() ? "" : " " + spec.columns[i].type);
   }

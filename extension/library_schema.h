@@ -52,7 +52,8 @@ const char* hidden_column_name(Hidden h);
 
 // The statement for sqlite3_declare_vtab.
 std::string declare_vtab_sql(const TableSpec& spec);
-// CREATE TABLE statements of the shadow tables <table>_clip and <table>_chunk.
+// CREATE TABLE statements of the shadow tables <table>_clip (with the digest
+// column, library_binding.h) and <table>_chunk.
 std::string create_shadow_tables_sql(const std::string& schema, const std::string& table, const TableSpec& spec);
 // True for the suffixes of the shadow tables ("clip", "chunk").
 bool is_shadow_suffix(const char* suffix);

@@ -57,7 +57,8 @@ StatusOr<sqlite3_stmt*> ClipStore::statement(int which, const char* sql_format) 
   return s;
 }
 
-StatusOr<PartialStream> ClipStore::read_header(std::int64_t clip, const std::string& what) {
+StatusOr<PartialStream> ClipStore::read_header(std::int64_t clip, ClipBinding binding) {
+  const std::string& what = binding.what;
   MOTION_ASSIGN_OR_RETURN(sqlite3_stmt * s, statement(kRead, "SELECT data FROM %T WHERE id = ?1"));
   sqlite3_bind_int64(s, 1, header_key(clip));
   const int rc = sqlite3_step(s);
@@ -78,11 +79,13 @@ StatusOr<PartialStream> ClipStore::read_header(std::int64_t clip, const std::str
                                            " bytes, its header " + std::to_string(info->header_bytes) + " (stream " +
                                            std::to_string(info->bytes) + ")");
   }
+  MOTION_RETURN_IF_ERROR(check_header(binding, *info, data, size));
   PartialStream out;
   out.bytes.assign(info->bytes, 0);
   std::memcpy(out.bytes.data(), data, size);
   out.bytes_read = size;
   out.info = std::move(info).value();
+  out.binding = std::move(binding);
   sqlite3_reset(s);
   return out;
 }
@@ -109,8 +112,8 @@ StatusOr<std::size_t> ClipStore::fetch(std::int64_t key, std::size_t offset, std
   return size;
 }
 
-Status ClipStore::read_chunks(std::int64_t clip, const std::vector<int>& chunks, PartialStream* out,
-                              const std::string& what) {
+Status ClipStore::read_chunks(std::int64_t clip, const std::vector<int>& chunks, PartialStream* out) {
+  const std::string& what = out->binding.what;
   for (int i : chunks) {
     const ChunkInfo& c = out->info.chunks[static_cast<std::size_t>(i)];
     const std::string chunk = what + ": chunk " + std::to_string(i) + " (level " + std::to_string(c.level) + ")";
@@ -118,6 +121,9 @@ Status ClipStore::read_chunks(std::int64_t clip, const std::vector<int>& chunks,
     std::size_t head = 0;
     if (has_chunk_heads(out->info.codec, out->info.mode)) {
       MOTION_ASSIGN_OR_RETURN(head, fetch(head_key(clip, i), c.offset, 1, c.size, out, chunk + " head"));
+      if (head > 0)
+        MOTION_RETURN_IF_ERROR(
+            check_head(out->binding, static_cast<std::size_t>(i), c.offset, out->bytes.data() + c.offset, head));
     }
     MOTION_ASSIGN_OR_RETURN(std::size_t body, fetch(chunk_key(clip, c.level, i), c.offset + head, c.size - head,
                                                     c.size - head, out, chunk));
@@ -130,24 +136,20 @@ Status ClipStore::read_chunks(std::int64_t clip, const std::vector<int>& chunks,
   return Status();
 }
 
-Status ClipStore::read_heads(std::int64_t clip, const std::vector<int>& chunks, PartialStream* out,
-                             const std::string& what) {
+Status ClipStore::read_heads(std::int64_t clip, const std::vector<int>& chunks, PartialStream* out) {
   for (int i : chunks) {
     const ChunkInfo& c = out->info.chunks[static_cast<std::size_t>(i)];
-    const std::string chunk = what + ": chunk " + std::to_string(i) + " head";
+    const std::string chunk = out->binding.what + ": chunk " + std::to_string(i) + " head";
     MOTION_ASSIGN_OR_RETURN(std::size_t head, fetch(head_key(clip, i), c.offset, 1, c.size, out, chunk));
     if (head == 0) return Status(ErrorCode::kCorrupt, chunk + ": its row is missing");
+    MOTION_RETURN_IF_ERROR(
+        check_head(out->binding, static_cast<std::size_t>(i), c.offset, out->bytes.data() + c.offset, head));
   }
   return Status();
 }
 
-StatusOr<PartialStream> ClipStore::read_all(std::int64_t clip, const std::string& what) {
-  MOTION_ASSIGN_OR_RETURN(PartialStream s, read_header(clip, what));
-  MOTION_RETURN_IF_ERROR(read_chunks(clip, all_chunks(s.info), &s, what));
-  return s;
-}
-
-Status ClipStore::write_stream(std::int64_t clip, const std::vector<std::uint8_t>& stream, const StreamInfo& info) {
+Status ClipStore::write_stream(std::int64_t clip, const std::vector<std::uint8_t>& stream, const StreamInfo& info,
+                               const std::vector<std::size_t>& heads) {
   if (clip < 1 || clip > kMaxClipId) {
     return Status(ErrorCode::kLimit,
                   "clip rowid " + std::to_string(clip) + " is outside 1.." + std::to_string(kMaxClipId));
@@ -165,8 +167,6 @@ Status ClipStore::write_stream(std::int64_t clip, const std::vector<std::uint8_t
     if (sqlite3_step(s) != SQLITE_DONE) return sqlite_error("storing a chunk");
     return Status();
   };
-  StatusOr<std::vector<std::size_t>> heads = chunk_head_sizes(stream.data(), stream.size());
-  if (!heads.ok()) return heads.status();
   MOTION_RETURN_IF_ERROR(put(header_key(clip), 0, info.header_bytes));
   for (std::size_t i = 0; i < info.chunks.size(); ++i) {
     const ChunkInfo& c = info.chunks[i];
@@ -174,7 +174,7 @@ Status ClipStore::write_stream(std::int64_t clip, const std::vector<std::uint8_t
       return Status(ErrorCode::kLimit,
                     "chunk level " + std::to_string(c.level) + " is above " + std::to_string(kMaxChunkLevel));
     }
-    const std::size_t head = (*heads)[i];
+    const std::size_t head = heads[i];
     const auto index = static_cast<std::int64_t>(i);
     if (head > 0) MOTION_RETURN_IF_ERROR(put(head_key(clip, index), c.offset, head));
     MOTION_RETURN_IF_ERROR(put(chunk_key(clip, c.level, index), c.offset + head, c.size - head));

@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "library_binding.h"
 #include "motion/codec.h"
 #include "sql_support.h"
 
@@ -19,6 +20,7 @@ struct PartialStream {
   std::vector<std::uint8_t> bytes;
   StreamInfo info;
   std::size_t bytes_read = 0;  // header + chunk bytes fetched from the table
+  ClipBinding binding;         // the clip row the rows were checked against (library_binding.h)
 };
 
 // Every chunk of a stream: 0 .. info.chunks.size() - 1.
@@ -36,17 +38,18 @@ class ClipStore {
   void close();
   void rename(std::string table);
 
-  // The header row of `clip`, parsed. `what` names the clip in errors.
-  StatusOr<PartialStream> read_header(std::int64_t clip, const std::string& what);
+  // The header row of `clip`, parsed and checked against its clip row's `binding` (check_header).
+  StatusOr<PartialStream> read_header(std::int64_t clip, ClipBinding binding);
   // Fetches the chunks `chunks` (indices into info.chunks) into `s`, each checked against its CRC.
-  Status read_chunks(std::int64_t clip, const std::vector<int>& chunks, PartialStream* s, const std::string& what);
-  // Fetches only the heads of the chunks `chunks` (chunk_head_sizes), as trajectory_reads asks.
-  Status read_heads(std::int64_t clip, const std::vector<int>& chunks, PartialStream* s, const std::string& what);
-  // Header and every chunk: the whole stream.
-  StatusOr<PartialStream> read_all(std::int64_t clip, const std::string& what);
+  Status read_chunks(std::int64_t clip, const std::vector<int>& chunks, PartialStream* s);
+  // Fetches only the heads of the chunks `chunks` (chunk_head_sizes), as trajectory_reads asks,
+  // each checked against the clip row's digest (check_head).
+  Status read_heads(std::int64_t clip, const std::vector<int>& chunks, PartialStream* s);
 
-  // Stores `stream` (already checked by read_stream_info) as the rows of `clip`.
-  Status write_stream(std::int64_t clip, const std::vector<std::uint8_t>& stream, const StreamInfo& info);
+  // Stores `stream` (already checked by read_stream_info, its chunk heads
+  // `heads`: chunk_head_sizes) as the rows of `clip`.
+  Status write_stream(std::int64_t clip, const std::vector<std::uint8_t>& stream, const StreamInfo& info,
+                      const std::vector<std::size_t>& heads);
   // Removes every row of `clip`.
   Status delete_stream(std::int64_t clip);
   // Moves the rows of clip `from` to clip `to` (a rowid change).

@@ -24,9 +24,11 @@
 // This header holds what they share: the table and the idxNum bits.
 #pragma once
 
+#include <optional>
 #include <string>
 #include <utility>
 
+#include "library_binding.h"
 #include "library_schema.h"
 #include "library_store.h"
 #include "sql_support.h"
@@ -52,9 +54,20 @@ struct LibraryTable {
   std::string name;
   TableSpec spec;
   ClipStore store;
+  std::optional<bool> digest_column;
 
   LibraryTable(sqlite3* d, std::string s, std::string n, TableSpec sp)
       : base(), db(d), schema(std::move(s)), name(std::move(n)), spec(std::move(sp)), store(db, schema, name) {}
+
+  // Whether <table>_clip has the digest column (library_binding.h: tables made
+  // before it have not, and are read checking the facts alone); asked once.
+  StatusOr<bool> has_digest() {
+    if (!digest_column) {
+      MOTION_ASSIGN_OR_RETURN(const bool has, has_digest_column(db, schema, name));
+      digest_column = has;
+    }
+    return *digest_column;
+  }
 
   int user_columns() const { return static_cast<int>(spec.columns.size()); }
   int hidden_index(Hidden h) const { return 1 + user_columns() + static_cast<int>(h); }

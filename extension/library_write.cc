@@ -28,7 +28,9 @@ std::string value_text(sqlite3_value* v) {
 struct NewStream {
   std::vector<std::uint8_t> bytes;
   StreamInfo info;
-  std::int64_t hash = 0;  // of the value's bytes
+  std::vector<std::size_t> heads;    // chunk_head_sizes
+  std::vector<std::uint8_t> digest;  // of its rows (library_binding.h)
+  std::int64_t hash = 0;             // of the value's bytes
 };
 
 StatusOr<NewStream> stream_from_value(const LibraryTable* t, sqlite3_value* v, const std::string& what) {
@@ -65,19 +67,28 @@ StatusOr<NewStream> stream_from_value(const LibraryTable* t, sqlite3_value* v, c
     if (!check.ok()) return Status(check.status().code(), what + ": " + check.status().message());
   }
   out.info = std::move(info).value();
+  StatusOr<std::vector<std::size_t>> heads = chunk_head_sizes(out.bytes.data(), out.bytes.size());
+  if (!heads.ok()) return Status(heads.status().code(), what + ": " + heads.status().message());
+  out.heads = std::move(heads).value();
+  out.digest = stream_digest(out.bytes, out.info, out.heads);
   return out;
 }
 
-// Binds the stream facts of the <table>_clip columns hash..bytes at `first` (7 parameters).
-void bind_stream_facts(sqlite3_stmt* s, int first, const NewStream& n, std::int64_t hash) {
-  sqlite3_bind_int64(s, first, hash);
-  sqlite3_bind_int(s, first + 1, n.info.frames);
-  sqlite3_bind_double(s, first + 2, n.info.frame_time);
-  sqlite3_bind_text(s, first + 3, codec_name(n.info.codec), -1, SQLITE_STATIC);
-  sqlite3_bind_text(s, first + 4, mode_name(n.info.mode), -1, SQLITE_STATIC);
-  sqlite3_bind_int(s, first + 5, n.info.levels);
-  sqlite3_bind_int64(s, first + 6, static_cast<sqlite3_int64>(n.info.bytes));
+// Binds the stream facts of the <table>_clip columns hash..bytes at ?3..?9,
+// and the digest at ?10 (the statement names it only in tables that have the column).
+void bind_stream_facts(sqlite3_stmt* s, const NewStream& n, std::int64_t hash) {
+  sqlite3_bind_int64(s, 3, hash);
+  sqlite3_bind_int(s, 4, n.info.frames);
+  sqlite3_bind_double(s, 5, n.info.frame_time);
+  sqlite3_bind_text(s, 6, codec_name(n.info.codec), -1, SQLITE_STATIC);
+  sqlite3_bind_text(s, 7, mode_name(n.info.mode), -1, SQLITE_STATIC);
+  sqlite3_bind_int(s, 8, n.info.levels);
+  sqlite3_bind_int64(s, 9, static_cast<sqlite3_int64>(n.info.bytes));
+  sqlite3_bind_blob64(s, 10, n.digest.data(), n.digest.size(), SQLITE_STATIC);
 }
+
+// The first parameter of the user columns in the statements of <table>_clip (after id, name, the facts, the digest).
+constexpr int kFirstUserParameter = 11;
 
 // Runs a prepared write on <table>_clip, turning a clash of names into a clear message.
 Status step_clip_write(LibraryTable* t, sqlite3_stmt* s, const std::string& name) {
@@ -136,24 +147,25 @@ Status insert_clip(LibraryTable* t, sqlite3_value* rowid, sqlite3_value** cols, 
   MOTION_ASSIGN_OR_RETURN(NewStream n, stream_from_value(t, motion, "clip '" + name + "'"));
   sqlite3_value* given_hash = cols[t->hidden_index(Hidden::kHash)];
   const std::int64_t hash = sqlite3_value_type(given_hash) == SQLITE_NULL ? n.hash : sqlite3_value_int64(given_hash);
-  std::string sql =
-      "INSERT INTO " + t->clip_table() + "(id, name, hash, frames, frame_time, codec, mode, levels, bytes";
-  std::string values = "?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9";
+  MOTION_ASSIGN_OR_RETURN(const bool digest, t->has_digest());
+  std::string sql = "INSERT INTO " + t->clip_table() +
+                    "(id, name, hash, frames, frame_time, codec, mode, levels, bytes" + (digest ? ", digest" : "");
+  std::string values = std::string("?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9") + (digest ? ", ?10" : "");
   for (int i = 0; i < t->user_columns(); ++i) {
     sql += ", c" + std::to_string(i);
-    values += ", ?" + std::to_string(10 + i);
+    values += ", ?" + std::to_string(kFirstUserParameter + i);
   }
   sql += ") VALUES(" + values + ")";
   Statement s;
   MOTION_RETURN_IF_ERROR(prepare(t, sql, &s));
   sqlite3_bind_value(s.s, 1, rowid);
   sqlite3_bind_value(s.s, 2, cols[0]);
-  bind_stream_facts(s.s, 3, n, hash);
-  for (int i = 0; i < t->user_columns(); ++i) sqlite3_bind_value(s.s, 10 + i, cols[1 + i]);
+  bind_stream_facts(s.s, n, hash);
+  for (int i = 0; i < t->user_columns(); ++i) sqlite3_bind_value(s.s, kFirstUserParameter + i, cols[1 + i]);
   MOTION_RETURN_IF_ERROR(step_clip_write(t, s.s, name));
   const sqlite3_int64 id = sqlite3_last_insert_rowid(t->db);
   // Any failure from here on is undone by SQLite's statement rollback.
-  MOTION_RETURN_IF_ERROR(t->store.write_stream(id, n.bytes, n.info));
+  MOTION_RETURN_IF_ERROR(t->store.write_stream(id, n.bytes, n.info, n.heads));
   *out_rowid = id;
   return Status();
 }
@@ -197,27 +209,32 @@ Status update_clip(LibraryTable* t, sqlite3_int64 old_id, sqlite3_value* new_row
   // A new stream gets the hash of its value, unless the UPDATE sets a hash other than the old one.
   const bool hash_given = !sqlite3_value_nochange(hash) && sqlite3_value_type(hash) != SQLITE_NULL &&
                           (!n || sqlite3_value_int64(hash) != old_hash);
+  MOTION_ASSIGN_OR_RETURN(const bool digest, t->has_digest());
   std::string sql = "UPDATE " + t->clip_table() + " SET id = ?1, name = ?2";
-  for (int i = 0; i < t->user_columns(); ++i) sql += ", c" + std::to_string(i) + " = ?" + std::to_string(10 + i);
+  for (int i = 0; i < t->user_columns(); ++i) {
+    sql += ", c" + std::to_string(i) + " = ?" + std::to_string(kFirstUserParameter + i);
+  }
   if (n) {
     sql += ", hash = ?3, frames = ?4, frame_time = ?5, codec = ?6, mode = ?7, levels = ?8, bytes = ?9";
+    if (digest) sql += ", digest = ?10";
   } else if (hash_given) {
     sql += ", hash = ?3";
   }
-  sql += " WHERE id = ?" + std::to_string(10 + t->user_columns());
+  const int old_id_parameter = kFirstUserParameter + t->user_columns();
+  sql += " WHERE id = ?" + std::to_string(old_id_parameter);
   Statement s;
   MOTION_RETURN_IF_ERROR(prepare(t, sql, &s));
   sqlite3_bind_int64(s.s, 1, new_id);
   sqlite3_bind_value(s.s, 2, cols[0]);
-  if (n) bind_stream_facts(s.s, 3, *n, n->hash);
+  if (n) bind_stream_facts(s.s, *n, n->hash);
   if (hash_given) sqlite3_bind_int64(s.s, 3, sqlite3_value_int64(hash));
-  for (int i = 0; i < t->user_columns(); ++i) sqlite3_bind_value(s.s, 10 + i, cols[1 + i]);
-  sqlite3_bind_int64(s.s, 10 + t->user_columns(), old_id);
+  for (int i = 0; i < t->user_columns(); ++i) sqlite3_bind_value(s.s, kFirstUserParameter + i, cols[1 + i]);
+  sqlite3_bind_int64(s.s, old_id_parameter, old_id);
   MOTION_RETURN_IF_ERROR(step_clip_write(t, s.s, name));
   if (new_id != old_id) MOTION_RETURN_IF_ERROR(t->store.move_stream(old_id, new_id));
   if (n) {
     MOTION_RETURN_IF_ERROR(t->store.delete_stream(new_id));
-    MOTION_RETURN_IF_ERROR(t->store.write_stream(new_id, n->bytes, n->info));
+    MOTION_RETURN_IF_ERROR(t->store.write_stream(new_id, n->bytes, n->info, n->heads));
   }
   return Status();
 }

@@ -18,6 +18,7 @@
 #include <map>
 #include <sstream>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "library_test_db.h"
@@ -192,6 +193,63 @@ TEST(LibraryGolden, OldLibraryAnswersEveryQueryAsItDid) {
   // Every line of the manifest is a query of this test: none is dropped silently.
   for (const auto& [q, hash] : expected) ADD_FAILURE() << "MANIFEST line without its query: " << q;
   EXPECT_GT(checked + added, 100);
+}
+
+// Each MANIFEST answer from `db` (the golden file or a copy of its clips).
+void expect_manifest_answers(sqlite3* db, const std::string& what) {
+  for (const auto& [q, hash] : manifest()) {
+    std::string error;
+    EXPECT_EQ(answer_hash(db, q, &error), hash) << what << ": " << q;
+    EXPECT_EQ(error, "") << what << ": " << q;
+  }
+}
+
+// A library written before the digest column (issue 19, finding 3) reads
+// checking the facts of its clip rows: an edited fact, or rows swapped between
+// clips of other facts, fail every stream read of those clips. Clips inserted
+// into it later are stored and read the same way, and nothing is added to its schema.
+TEST(LibraryGolden, OldLibraryChecksTheFactsOfEveryRead) {
+  Db db(golden_copy("golden-facts"));
+  ASSERT_EQ(db.one("SELECT count(*) FROM pragma_table_info('lib_clip') WHERE name = 'digest'"), "0");
+  const std::string read = "SELECT length(bvh) FROM lib WHERE name = ";
+  EXPECT_EQ(db.exec("UPDATE lib_clip SET frames = frames + 1 WHERE name = 'spblf_step'"), "");
+  EXPECT_NE(
+      db.exec(read + "'spblf_step'").find("clip 'spblf_step': the clip row's frames is 41, its stream header's 40"),
+      std::string::npos)
+      << db.exec(read + "'spblf_step'");
+  EXPECT_EQ(db.exec("UPDATE lib_clip SET frames = frames - 1 WHERE name = 'spblf_step'"), "");
+  EXPECT_EQ(db.exec(read + "'spblf_step'"), "");
+  // The headers of two clips swapped (their facts differ): both fail.
+  const std::string a = db.one("SELECT rowid FROM lib WHERE name = 'fkbc_step'");
+  const std::string b = db.one("SELECT rowid FROM lib WHERE name = 'dwt_step'");
+  for (const auto& [from, to] : {std::pair(a, std::string("99")), std::pair(b, a), std::pair(std::string("99"), b)}) {
+    ASSERT_EQ(db.exec("UPDATE lib_chunk SET id = " + to + " << 26 WHERE id = " + from + " << 26"), "");
+  }
+  EXPECT_NE(db.exec(read + "'fkbc_step'").find("clip 'fkbc_step': the clip row's"), std::string::npos);
+  EXPECT_NE(db.exec(read + "'dwt_step'").find("clip 'dwt_step': the clip row's"), std::string::npos);
+  // A new clip in the old table.
+  const std::string bvh = motion_test::builtin_bvh("kick_bandai");
+  std::string error;
+  db.rows("INSERT INTO lib(name, motion) VALUES('new', ?1)", {bvh}, nullptr, &error);
+  ASSERT_EQ(error, "");
+  EXPECT_EQ(db.one("SELECT bvh = motion_decode(motion) FROM lib WHERE name = 'new'"), "1");
+  EXPECT_EQ(db.one("SELECT count(*) FROM pragma_table_info('lib_clip') WHERE name = 'digest'"), "0");
+}
+
+// The upgrade of docs/library.md ("What a read guarantees"): the clips copied
+// into a new table, which binds each with a digest, answer every query as the
+// old table did.
+TEST(LibraryGolden, UpgradeByCopyAnswersEveryQueryAsBefore) {
+  Db db(golden_copy("golden-upgrade"));
+  ASSERT_EQ(
+      db.exec(R"(CREATE VIRTUAL TABLE lib_new USING motion_library(name TEXT, style TEXT, options='{"segment":16}');
+                       INSERT INTO lib_new(rowid, name, style, hash, motion)
+                         SELECT rowid, name, style, hash, motion FROM lib;
+                       DROP TABLE lib;
+                       ALTER TABLE lib_new RENAME TO lib;)"),
+      "");
+  EXPECT_EQ(db.one("SELECT count(*) FROM lib_clip WHERE length(digest) >= 8"), "8");
+  expect_manifest_answers(db.get(), "upgraded");
 }
 
 }  // namespace

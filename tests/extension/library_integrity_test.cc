@@ -10,6 +10,7 @@
 #include <filesystem>
 #include <map>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "library_test_db.h"
@@ -17,6 +18,7 @@
 #include "motion/codec.h"
 #include "motion/synth.h"
 #include "stream/stream_header.h"
+#include "test_support.h"
 
 namespace {
 
@@ -35,7 +37,43 @@ const motion_test::SynthRecipe kClips[] = {
     {"fkbc", motion::SynthStyle::kBandai, motion::SynthAction::kKick, 40,
      R"({"codec":"fkbc","step":0.5,"levels":2,"segment":16})"},
     {"dwt", motion::SynthStyle::kBandai, motion::SynthAction::kDance, 40, R"({"codec":"dwt","step":0.5,"segment":16})"},
+    // A second clip with chunk heads: head rows can be swapped between the two.
+    {"ikbp2", motion::SynthStyle::kCmu, motion::SynthAction::kWalk, 44,
+     R"({"codec":"ikbp","max_error":0.05,"segment":16})"},
 };
+
+// Two streams with the same facts (frames, frame time, codec, mode, levels,
+// bytes) but other motion: the walk, and the walk with one value changed (the
+// first change that keeps the stream's size). Segments of 20: not the clip
+// "spblf" (the same walk, in segments of 16).
+const std::pair<Bytes, Bytes>& twin_streams() {
+  static const std::pair<Bytes, Bytes> twins = [] {
+    motion::EncodeOptions o;
+    o.codec = motion::CodecId::kSpblf;
+    o.mode = motion::CodingMode::kLossless;
+    o.segment = 20;
+    const motion::Clip walk = motion::synth_clip(motion::SynthStyle::kCmu, motion::SynthAction::kWalk, 40);
+    const Bytes a = motion_test::encode_ok(walk, o);
+    for (std::size_t k = 0; k < walk.values.size(); ++k) {
+      motion::Clip other = walk;
+      other.values[k] += 1e-6;
+      const Bytes b = motion_test::encode_ok(other, o);
+      if (b.size() == a.size() && b != a) return std::pair<Bytes, Bytes>(a, b);
+    }
+    ADD_FAILURE() << "no twin of the same size";
+    return std::pair<Bytes, Bytes>();
+  }();
+  return twins;
+}
+
+// Every clip of the test library: kClips, then the twins.
+std::vector<std::string> clip_names() {
+  std::vector<std::string> out;
+  for (const motion_test::SynthRecipe& c : kClips) out.push_back(c.name);
+  out.push_back("twin_a");
+  out.push_back("twin_b");
+  return out;
+}
 
 // A library file of kClips (made once per process), inserted as stream BLOBs.
 const std::string& library_file() {
@@ -48,6 +86,13 @@ const std::string& library_file() {
       db.rows("INSERT INTO lib(name, style, motion) VALUES(?1, 'x', motion_encode(?2, ?3))",
               {c.name, c.bvh(), c.options}, nullptr, &error);
       EXPECT_EQ(error, "") << c.name;
+    }
+    const std::pair<const char*, const Bytes*> twins[] = {{"twin_a", &twin_streams().first},
+                                                          {"twin_b", &twin_streams().second}};
+    for (const auto& [name, stream] : twins) {
+      std::string error;
+      db.rows("INSERT INTO lib(name, style, motion) VALUES(?1, 'x', ?2)", {name}, stream, &error);
+      EXPECT_EQ(error, "") << name;
     }
     return p;
   }();
@@ -92,8 +137,8 @@ const std::map<std::string, std::string>& intact_answers() {
   static const std::map<std::string, std::string> answers = [] {
     std::map<std::string, std::string> out;
     Db db(library_file());
-    for (const motion_test::SynthRecipe& c : kClips) {
-      for (const std::string& q : reads(c.name)) {
+    for (const std::string& name : clip_names()) {
+      for (const std::string& q : reads(name)) {
         out[q] = answer(db.get(), q);
         EXPECT_EQ(out[q].rfind("error: ", 0), std::string::npos) << q << ": " << out[q];
       }
@@ -107,14 +152,13 @@ const std::map<std::string, std::string>& intact_answers() {
 // its clip; the reads in `must_fail` fail. Returns how many reads failed.
 int check_reads(sqlite3* db, const std::vector<std::string>& must_fail, const std::string& what) {
   int failed = 0;
-  for (const motion_test::SynthRecipe& c : kClips) {
-    for (const std::string& q : reads(c.name)) {
+  for (const std::string& name : clip_names()) {
+    for (const std::string& q : reads(name)) {
       const std::string got = answer(db, q);
       const bool error = got.rfind("error: ", 0) == 0;
       failed += error ? 1 : 0;
       if (error) {
-        EXPECT_NE(got.find(std::string("clip '") + c.name + "'"), std::string::npos)
-            << what << ": " << q << ": " << got;
+        EXPECT_NE(got.find("clip '" + name + "'"), std::string::npos) << what << ": " << q << ": " << got;
       } else {
         EXPECT_TRUE(got == intact_answers().at(q)) << what << ": " << q << " gave another answer, and no error";
       }
@@ -135,13 +179,16 @@ std::vector<std::int64_t> chunk_keys(Db& db, const std::string& where = "") {
 
 std::int64_t clip_of_key(std::int64_t key) { return (key >> 26) & 0xFFFFFFFF; }
 
+// A clip id no clip of the test library has.
+constexpr std::int64_t kSpareClip = 4000000000;
+
 // Issue 19, finding 4: a damaged chunk row (same size, other bytes) fails
 // every read that returns its bytes, `motion` and a whole `clip` included.
 TEST(LibraryIntegrity, DamagedRowsFailEveryReadThatReturnsThem) {
   (void)intact_answers();
   Db keys_db(library_file());
   const std::vector<std::int64_t> keys = chunk_keys(keys_db);
-  ASSERT_EQ(keys.size(), 37u);  // headers and chunks: 4 + 7 (3 heads) + 10 + 16
+  ASSERT_EQ(keys.size(), 50u);  // headers and chunks: 4 + 7 (3 heads) + 10 + 16, 7, 2 x 3
   for (std::int64_t key : keys) {
     const std::string name = keys_db.one("SELECT name FROM lib WHERE rowid = " + std::to_string(clip_of_key(key)));
     Db db(copy_of_library("damaged"));
@@ -200,6 +247,121 @@ TEST(LibraryIntegrity, InsertChecksEveryChunk) {
             std::string::npos)
       << error;
   EXPECT_EQ(db.one("SELECT count(*) FROM lib"), "1");
+}
+
+// Moves the rows of clip `from` that `slots` selects (an SQL condition on the key `id`) to clip `to`.
+void move_rows(Db& db, std::int64_t from, std::int64_t to, const std::string& slots) {
+  std::string error;
+  motion_test::select(
+      db.get(),
+      "UPDATE lib_chunk SET id = id + ((?2 - ?1) << 26) WHERE ((id >> 26) & 4294967295) = ?1 AND (" + slots + ")",
+      {from, to}, &error);
+  EXPECT_EQ(error, "");
+}
+
+std::int64_t clip_id(Db& db, const std::string& name) {
+  return std::stoll(db.one("SELECT rowid FROM lib WHERE name = ?1", {name}));
+}
+
+// Issue 19, finding 3: rows swapped between two clips (all of them, the
+// header rows, the chunk heads, the other chunk rows) never make a clip give
+// the other's data: each read fails naming its clip, or gives its own intact
+// answer. The twins have the same facts: only the digest tells their rows apart.
+TEST(LibraryBinding, RowsSwappedBetweenClipsNeverGiveTheOtherClipsData) {
+  (void)intact_answers();
+  const std::pair<const char*, const char*> pairs[] = {
+      {"spblf", "ikbp"}, {"ikbp", "ikbp2"}, {"fkbc", "dwt"}, {"twin_a", "twin_b"}, {"spblf", "twin_a"}};
+  const struct {
+    const char* what;
+    const char* slots;
+    bool every_read_fails;  // every read of both clips reads what was swapped
+  } kSwaps[] = {{"all rows", "1", true},
+                {"header rows", "(id >> 58) = 0", true},
+                {"chunk heads", "(id >> 58) = 1", false},
+                {"chunk rows", "(id >> 58) >= 2", false}};
+  for (const auto& [a, b] : pairs) {
+    for (const auto& swap : kSwaps) {
+      Db db(copy_of_library("swapped"));
+      const std::int64_t ia = clip_id(db, a);
+      const std::int64_t ib = clip_id(db, b);
+      const std::string moved =
+          db.one(std::string("SELECT count(*) FROM lib_chunk WHERE ((id >> 26) & 4294967295) IN (") +
+                 std::to_string(ia) + ", " + std::to_string(ib) + ") AND (" + swap.slots + ")");
+      move_rows(db, ia, kSpareClip, swap.slots);
+      move_rows(db, ib, ia, swap.slots);
+      move_rows(db, kSpareClip, ib, swap.slots);
+      std::vector<std::string> must_fail;
+      if (swap.every_read_fails) {
+        for (const std::string& q : reads(a)) must_fail.push_back(q);
+        for (const std::string& q : reads(b)) must_fail.push_back(q);
+      }
+      const std::string what = std::string(a) + " and " + b + ": " + swap.what + " swapped";
+      const int failed = check_reads(db.get(), must_fail, what);
+      if (moved != "0") {
+        EXPECT_GT(failed, 0) << what;
+      }
+    }
+  }
+}
+
+// Clip rows swapped (each clip row given the other's id, so the other's
+// stream rows): the same as all rows swapped, the twins included.
+TEST(LibraryBinding, ClipRowsSwappedFail) {
+  for (const auto& [a, b] : {std::pair("twin_a", "twin_b"), std::pair("spblf", "fkbc")}) {
+    Db db(copy_of_library("clip-rows"));
+    const std::int64_t ia = clip_id(db, a);
+    const std::int64_t ib = clip_id(db, b);
+    for (const auto& [from, to] : {std::pair(ia, kSpareClip), std::pair(ib, ia), std::pair(kSpareClip, ib)}) {
+      ASSERT_EQ(db.exec("UPDATE lib_clip SET id = " + std::to_string(to) + " WHERE id = " + std::to_string(from)), "");
+    }
+    std::vector<std::string> must_fail = reads(a);
+    for (const std::string& q : reads(b)) must_fail.push_back(q);
+    check_reads(db.get(), must_fail, std::string(a) + " and " + b + ": clip rows swapped");
+  }
+}
+
+// A fact of a clip row edited by hand: every stream read of that clip fails
+// (the `frames` column itself shows the edit: it reads the clip row alone).
+TEST(LibraryBinding, EditedFactsFailEveryStreamRead) {
+  (void)intact_answers();
+  const char* const kEdits[] = {
+      "frames = frames + 1",
+      "frames = frames + 0.5",
+      "frames = 'forty'",
+      "frame_time = frame_time * 2",
+      "frame_time = CAST(frame_time AS TEXT)",
+      "codec = CASE codec WHEN 'ibkf' THEN 'spblf' ELSE 'ibkf' END",
+      "mode = CASE mode WHEN 'step' THEN 'lossless' ELSE 'step' END",
+      "levels = levels + 1",
+      "bytes = bytes - 1",
+  };
+  for (const char* name : {"spblf", "ikbp", "fkbc"}) {
+    for (const char* edit : kEdits) {
+      Db db(copy_of_library("facts"));
+      ASSERT_EQ(db.exec(std::string("UPDATE lib_clip SET ") + edit + " WHERE name = '" + name + "'"), "");
+      check_reads(db.get(), reads(name), std::string(name) + ": " + edit);
+    }
+  }
+}
+
+// The digest itself edited: every stream read of the clip fails; NULL is refused.
+TEST(LibraryBinding, EditedDigestFailsEveryStreamRead) {
+  (void)intact_answers();
+  for (const char* name : {"spblf", "ikbp"}) {
+    for (const char* edit : {"digest = zeroblob(length(digest))", "digest = substr(digest, 1, 8)",
+                             "digest = digest || x'00'", "digest = CAST(digest AS TEXT)"}) {
+      Db db(copy_of_library("digest"));
+      ASSERT_EQ(db.exec(std::string("UPDATE lib_clip SET ") + edit + " WHERE name = '" + name + "'"), "");
+      const std::string what = std::string(name) + ": " + edit;
+      if (std::string(name) == "spblf" && std::string(edit).find("substr") != std::string::npos) {
+        check_reads(db.get(), {}, what);  // the same 8 bytes: nothing changed
+      } else {
+        check_reads(db.get(), reads(name), what);
+      }
+    }
+  }
+  Db db(copy_of_library("digest-null"));
+  EXPECT_NE(db.exec("UPDATE lib_clip SET digest = NULL").find("NOT NULL constraint failed"), std::string::npos);
 }
 
 }  // namespace
