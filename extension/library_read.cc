@@ -245,8 +245,11 @@ Status column_trajectory(LibraryCursor* c, sqlite3_context* ctx) {
   const auto [from, to] = frame_range(c, s.info);
   StatusOr<TrajectoryReads> reads = trajectory_reads(s.bytes.data(), s.info.header_bytes, node, from, to);
   if (!reads.ok()) return at_clip(c, reads.status());
-  MOTION_RETURN_IF_ERROR(reads->heads_only ? store.read_heads(c->clip_id(), reads->chunks, &s)
-                                           : store.read_chunks(c->clip_id(), reads->chunks, &s));
+  // The heads alone when the clip row's digest binds each to this clip; in a
+  // table made before the digest, whole chunks, which their CRCs in the header bind.
+  const bool heads_alone = reads->heads_only && s.binding.digest;
+  MOTION_RETURN_IF_ERROR(heads_alone ? store.read_heads(c->clip_id(), reads->chunks, &s)
+                                     : store.read_chunks(c->clip_id(), reads->chunks, &s));
   StatusOr<std::vector<Eigen::Vector3d>> points = decode_trajectory(s.bytes.data(), s.bytes.size(), node, from, to);
   if (!points.ok()) return at_clip(c, points.status());
   JsonWriter j;

@@ -263,14 +263,12 @@ std::int64_t clip_id(Db& db, const std::string& name) {
   return std::stoll(db.one("SELECT rowid FROM lib WHERE name = ?1", {name}));
 }
 
-// Issue 19, finding 3: rows swapped between two clips (all of them, the
-// header rows, the chunk heads, the other chunk rows) never make a clip give
-// the other's data: each read fails naming its clip, or gives its own intact
-// answer. The twins have the same facts: only the digest tells their rows apart.
-TEST(LibraryBinding, RowsSwappedBetweenClipsNeverGiveTheOtherClipsData) {
+// Swaps rows between each pair of clips in every way (all of them, the header
+// rows, the chunk heads, the other chunk rows), each on a fresh copy of the
+// library, and checks every read; `without_digest`: on a copy whose clip table
+// has lost its digest column, as a table made before it.
+void check_swaps(const std::vector<std::pair<const char*, const char*>>& pairs, bool without_digest) {
   (void)intact_answers();
-  const std::pair<const char*, const char*> pairs[] = {
-      {"spblf", "ikbp"}, {"ikbp", "ikbp2"}, {"fkbc", "dwt"}, {"twin_a", "twin_b"}, {"spblf", "twin_a"}};
   const struct {
     const char* what;
     const char* slots;
@@ -281,7 +279,12 @@ TEST(LibraryBinding, RowsSwappedBetweenClipsNeverGiveTheOtherClipsData) {
                 {"chunk rows", "(id >> 58) >= 2", false}};
   for (const auto& [a, b] : pairs) {
     for (const auto& swap : kSwaps) {
-      Db db(copy_of_library("swapped"));
+      const std::string path = copy_of_library("swapped");
+      if (without_digest) {
+        Db old(path);
+        ASSERT_EQ(old.exec("ALTER TABLE lib_clip DROP COLUMN digest"), "");
+      }
+      Db db(path);
       const std::int64_t ia = clip_id(db, a);
       const std::int64_t ib = clip_id(db, b);
       const std::string moved =
@@ -295,13 +298,29 @@ TEST(LibraryBinding, RowsSwappedBetweenClipsNeverGiveTheOtherClipsData) {
         for (const std::string& q : reads(a)) must_fail.push_back(q);
         for (const std::string& q : reads(b)) must_fail.push_back(q);
       }
-      const std::string what = std::string(a) + " and " + b + ": " + swap.what + " swapped";
+      const std::string what =
+          std::string(a) + " and " + b + ": " + swap.what + " swapped" + (without_digest ? " (no digest column)" : "");
       const int failed = check_reads(db.get(), must_fail, what);
       if (moved != "0") {
         EXPECT_GT(failed, 0) << what;
       }
     }
   }
+}
+
+// Issue 19, finding 3: rows swapped between two clips never make a clip give
+// the other's data: each read fails naming its clip, or gives its own intact
+// answer. The twins have the same facts: only the digest tells their rows apart.
+TEST(LibraryBinding, RowsSwappedBetweenClipsNeverGiveTheOtherClipsData) {
+  check_swaps({{"spblf", "ikbp"}, {"ikbp", "ikbp2"}, {"fkbc", "dwt"}, {"twin_a", "twin_b"}, {"spblf", "twin_a"}},
+              false);
+}
+
+// A table without the digest column (made before it) checks the facts and
+// the CRCs: every swap but one of whole clips with the same facts (the twins,
+// docs/library.md) fails; chunk heads are read with their chunks, whose CRCs bind them.
+TEST(LibraryBinding, TablesWithoutTheDigestCatchEverySwapButOfTwins) {
+  check_swaps({{"spblf", "ikbp"}, {"ikbp", "ikbp2"}, {"fkbc", "dwt"}, {"spblf", "twin_a"}}, true);
 }
 
 // Clip rows swapped (each clip row given the other's id, so the other's
