@@ -267,7 +267,7 @@ StatusOr<Clip> decode_range(const stream::StreamHeader& h, const std::uint8_t* d
   clip.frames = to - from + 1;
   const std::size_t channels = static_cast<std::size_t>(clip.channel_count());
   std::uint64_t widest = 0;  // frames of the longest chunk read
-  for (std::size_t i : level0_chunks(h, from, to)) widest = std::max<std::uint64_t>(widest, h.chunks[i].frames);
+  for (std::size_t i : full_rate_chunks(h, from, to)) widest = std::max<std::uint64_t>(widest, h.chunks[i].frames);
   MOTION_RETURN_IF_ERROR(core::check_decoded_values(std::uint64_t{channels} * (std::uint64_t(clip.frames) + widest),
                                                     decoding_what(from, to, 0)));
   clip.values.assign(static_cast<std::size_t>(clip.frames) * channels, 0.0);
