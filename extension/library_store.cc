@@ -121,9 +121,10 @@ Status ClipStore::read_chunks(std::int64_t clip, const std::vector<int>& chunks,
     std::size_t head = 0;
     if (has_chunk_heads(out->info.codec, out->info.mode)) {
       MOTION_ASSIGN_OR_RETURN(head, fetch(head_key(clip, i), c.offset, 1, c.size, out, chunk + " head"));
-      if (head > 0)
+      if (head > 0) {
         MOTION_RETURN_IF_ERROR(
             check_head(out->binding, static_cast<std::size_t>(i), c.offset, out->bytes.data() + c.offset, head));
+      }
     }
     MOTION_ASSIGN_OR_RETURN(std::size_t body, fetch(chunk_key(clip, c.level, i), c.offset + head, c.size - head,
                                                     c.size - head, out, chunk));

@@ -4,7 +4,8 @@
 // a few clips (small synthetic streams of every codec, made once at start-up),
 // then runs the input as a list of operations:
 //
-//   byte 0: the table's options (modulo 4: lossless SPBLF, IKBP default, FKBC step, DWT step)
+//   byte 0: the table's options (modulo 4: lossless SPBLF, IKBP default, FKBC step, DWT step);
+//           bit 2: the table as made before the digest column (dropped, the connection reopened)
 //   then, repeatedly, a clip byte (the clip an operation is about), an opcode byte and its argument bytes:
 //     0  corrupt a <t>_chunk row's data: row, kind, position, value
 //        (change a byte, truncate, append, overwrite, set NULL / an integer / text / fuzz
@@ -75,6 +76,9 @@ struct Reader {
   }
 };
 
+// The index of the start-up clip with the same facts as the first.
+constexpr std::size_t kTwin = 7;
+
 // The clips every input starts from: small streams of every codec.
 const std::vector<std::vector<std::uint8_t>>& seed_streams() {
   static const std::vector<std::vector<std::uint8_t>> streams = [] {
@@ -101,8 +105,8 @@ const std::vector<std::vector<std::uint8_t>>& seed_streams() {
         motion::CodingMode::kStep, 3, -1);
     add(motion::synth_clip(motion::SynthStyle::kBandai, motion::SynthAction::kWalk, 6), motion::CodecId::kIkbp,
         motion::CodingMode::kStep, 2, -1);
-    // Twins: the walk with one value changed, the same facts (frames .. bytes) as the first clip.
-    for (std::size_t k = 0; k < walk.values.size() && out.size() == 7; ++k) {
+    // The twin (kTwin): the walk with one value changed, the same facts (frames .. bytes) as the first clip.
+    for (std::size_t k = 0; k < walk.values.size() && out.size() == kTwin; ++k) {
       motion::Clip other = walk;
       other.values[k] += 1e-6;
       motion::EncodeOptions o;
@@ -112,7 +116,7 @@ const std::vector<std::vector<std::uint8_t>>& seed_streams() {
       motion::StatusOr<std::vector<std::uint8_t>> s = motion::encode_clip(other, o);
       if (s.ok() && s->size() == out[0].size() && *s != out[0]) out.push_back(std::move(s).value());
     }
-    MOTION_FUZZ_CHECK(out.size() == 8, "the start-up clips did not encode");
+    MOTION_FUZZ_CHECK(out.size() == kTwin + 1, "the start-up clips did not encode");
     return out;
   }();
   return streams;
@@ -315,7 +319,11 @@ void swap_rows(Session& db, Reader& in, std::int64_t a, std::int64_t b) {
 }
 
 // Opcode 9: clip rows a and b swap ids, or swap their facts and digest, or a gets one fact of b.
-void swap_clip_rows(sqlite3* c, Session& db, Reader& in, std::int64_t a, std::int64_t b) {
+// A clip row's facts and digest say which stream it holds, so its token moves with them
+// (the read must then give the other clip's data), and a row given one of another row's
+// facts loses its token where that fact alone could make it claim the other's stream
+// (the digest; any fact in a table without the digest, which checks the facts alone).
+void swap_clip_rows(sqlite3* c, Session& db, Reader& in, std::int64_t a, std::int64_t b, bool old_format) {
   const std::uint8_t how = in.u8() % 3;
   if (how == 0) {
     for (const auto& [from, to] : {std::pair(a, kSpareClip), std::pair(b, a), std::pair(kSpareClip, b)}) {
@@ -326,32 +334,48 @@ void swap_clip_rows(sqlite3* c, Session& db, Reader& in, std::int64_t a, std::in
     }
     return;
   }
-  // The facts of clip rows a and b (columns 0 .. 6 of kClipColumns), copied out before either changes.
-  const std::string facts = "frames, frame_time, codec, mode, levels, bytes, digest";
+  // The claiming columns of clip rows a and b (kClipColumns 0 .. 5, the digest, the token), read before either changes.
+  std::vector<std::string> columns(kClipColumns, kClipColumns + 6);
+  if (!old_format) columns.emplace_back("digest");
+  const std::size_t facts = columns.size();
+  columns.emplace_back("c0");
+  std::string list;
+  for (const std::string& col : columns) list += (list.empty() ? "" : ", ") + col;
   std::vector<sqlite3_value*> values[2];
   for (int k = 0; k < 2; ++k) {
     sqlite3_stmt* s = nullptr;
-    if (sqlite3_prepare_v2(c, ("SELECT " + facts + " FROM lib_clip WHERE id = ?1").c_str(), -1, &s, nullptr) !=
+    if (sqlite3_prepare_v2(c, ("SELECT " + list + " FROM lib_clip WHERE id = ?1").c_str(), -1, &s, nullptr) !=
         SQLITE_OK) {
       return;  // a table renamed away
     }
     sqlite3_bind_int64(s, 1, k == 0 ? a : b);
     if (sqlite3_step(s) == SQLITE_ROW) {
-      for (int i = 0; i < 7; ++i) values[k].push_back(sqlite3_value_dup(sqlite3_column_value(s, i)));
+      for (std::size_t i = 0; i < columns.size(); ++i) {
+        values[k].push_back(sqlite3_value_dup(sqlite3_column_value(s, static_cast<int>(i))));
+      }
     }
     sqlite3_finalize(s);
   }
-  const int only = how == 2 ? in.u8() % 7 : -1;  // -1: every fact, both ways
-  if (values[0].size() == 7 && values[1].size() == 7) {
-    for (int k = 0; k < (only < 0 ? 2 : 1); ++k) {
-      for (int i = 0; i < 7; ++i) {
-        if (only >= 0 && i != only) continue;
-        const std::string sql = std::string("UPDATE lib_clip SET ") + kClipColumns[i] + " = ?2 WHERE id = ?1";
-        db.run(sql.c_str(), [&](sqlite3_stmt* s) {
-          sqlite3_bind_int64(s, 1, k == 0 ? a : b);
-          sqlite3_bind_value(s, 2, values[1 - k][static_cast<std::size_t>(i)]);
-        });
+  const auto set = [&](std::int64_t id, const std::string& column, sqlite3_value* v) {
+    db.run(("UPDATE lib_clip SET " + column + " = ?2 WHERE id = ?1").c_str(), [&](sqlite3_stmt* s) {
+      sqlite3_bind_int64(s, 1, id);
+      if (v) {
+        sqlite3_bind_value(s, 2, v);
+      } else {
+        sqlite3_bind_null(s, 2);
       }
+    });
+  };
+  if (values[0].size() == columns.size() && values[1].size() == columns.size()) {
+    if (how == 1) {
+      for (std::size_t i = 0; i < columns.size(); ++i) {
+        set(a, columns[i], values[1][i]);
+        set(b, columns[i], values[0][i]);
+      }
+    } else {
+      const std::size_t i = in.u8() % facts;
+      set(a, columns[i], values[1][i]);
+      if (old_format || columns[i] == "digest") set(a, "c0", nullptr);
     }
   }
   for (auto& v : values) {
@@ -440,19 +464,44 @@ void corrupt_chunk(sqlite3* c, Session& db, Reader& in, const std::vector<std::i
   });
 }
 
-void one_input(sqlite3* c, Reader& in) {
+// A new in-memory connection holding the database of `c`, which is closed: the
+// library is connected afresh (and finds its clip table's columns again).
+sqlite3* reopen(sqlite3* c) {
+  sqlite3_int64 size = 0;
+  unsigned char* image = sqlite3_serialize(c, "main", &size, 0);
+  MOTION_FUZZ_CHECK(image != nullptr, "sqlite3_serialize");
+  MOTION_FUZZ_CHECK(sqlite3_close(c) == SQLITE_OK, "a statement left open");
+  sqlite3* fresh = motion_fuzz::open_motion_db();
+  sqlite3_limit(fresh, SQLITE_LIMIT_LENGTH, 1 << 20);
+  MOTION_FUZZ_CHECK(sqlite3_deserialize(fresh, "main", image, size, size,
+                                        SQLITE_DESERIALIZE_FREEONCLOSE | SQLITE_DESERIALIZE_RESIZEABLE) == SQLITE_OK,
+                    sqlite3_errmsg(fresh));
+  return fresh;
+}
+
+void one_input(sqlite3*& c, Reader& in) {
+  const std::uint8_t table = in.u8();
+  // Bit 2: a table as made before the digest column (docs/library.md), which checks the
+  // facts alone: without the twin, whose facts are those of clip 0.
+  const bool old_format = (table & 4) != 0;
   Session db(c);
   const std::string create =
       std::string("CREATE VIRTUAL TABLE lib USING motion_library(name TEXT, style TEXT, options=") +
-      kTableOptions[in.u8() % 4] + ")";
+      kTableOptions[table % 4] + ")";
   db.run(create.c_str());
   for (std::size_t i = 0; i < seed_streams().size(); ++i) {
+    if (old_format && i == kTwin) continue;
     const std::vector<std::uint8_t>& s = seed_streams()[i];
     const std::string t = token(i);
     db.run("INSERT INTO lib(name, style, motion) VALUES ('c' || ?2, ?2, ?1)", [&](sqlite3_stmt* st) {
       sqlite3_bind_blob(st, 1, s.data(), static_cast<int>(s.size()), SQLITE_STATIC);
       sqlite3_bind_text(st, 2, t.c_str(), -1, SQLITE_TRANSIENT);
     });
+  }
+  if (old_format) {
+    db.run("ALTER TABLE lib_clip DROP COLUMN digest");
+    c = reopen(c);
+    db = Session(c);
   }
   for (int ops = 0; !in.empty() && ops < 16; ++ops) {
     const std::vector<std::int64_t> rows = db.ids("SELECT id FROM lib_chunk ORDER BY id");
@@ -553,7 +602,7 @@ void one_input(sqlite3* c, Reader& in) {
       }
       case 9: {
         const std::int64_t other = clips.empty() ? 2 : clips[in.u8() % clips.size()];
-        if (other != clip) swap_clip_rows(c, db, in, clip, other);
+        if (other != clip) swap_clip_rows(c, db, in, clip, other, old_format);
         break;
       }
       default: {

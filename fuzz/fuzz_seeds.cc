@@ -300,32 +300,36 @@ int main(int argc, char** argv) {
   // library: rows swapped between two clips (op 8: all, headers, heads, chunk rows, a slot,
   // an index) or clip rows swapped (op 9: ids, facts, one fact), then checked reads (op 10)
   // of every column of both clips. Clips 0 and 7 are the twins (the same facts), 5 and 6
-  // have chunk heads.
+  // have chunk heads. Tables 4..7: the same without the digest column (no twin there). One
+  // table per pair and way, in turn (each seed takes a while: 36 of them).
   const std::pair<std::uint8_t, std::uint8_t> pairs[] = {{0, 7}, {5, 6}, {1, 5}, {2, 3}};
-  for (std::uint8_t table = 0; table < 4; ++table) {
-    for (const auto& [a, b] : pairs) {
-      for (std::uint8_t how = 0; how < 9; ++how) {
-        Bytes seed = {table, a};
-        if (how < 6) {
-          seed.insert(seed.end(), {8, b, how, static_cast<std::uint8_t>(how == 4 ? 31 : 0)});
-        } else {
-          seed.insert(seed.end(), {9, b, static_cast<std::uint8_t>(how - 6), 0});
-        }
-        for (std::uint8_t column = 0; column < 4; ++column) {
-          for (std::uint8_t clip : {a, b}) {
-            // a checked read of one clip (params bit 4); clip and trajectory at level 1 from frame 2
-            // (bits 0, 1); the trajectory of 'Head_end'
-            seed.insert(seed.end(), {clip, 10, column, static_cast<std::uint8_t>(16 | (column & 1 ? 3 : 0))});
-            if (column & 1) seed.insert(seed.end(), {1, 2});
-            if (column == 3) seed.push_back(3);
-          }
-        }
-        write_file(out / "library" /
-                       ("swap_" + std::to_string(table) + "_" + std::to_string(a) + "_" + std::to_string(b) + "_" +
-                        std::to_string(how)),
-                   seed);
-        ++counts[4];
+  for (std::uint8_t p = 0; p < 4; ++p) {
+    const auto [a, b] = pairs[p];
+    for (std::uint8_t how = 0; how < 9; ++how) {
+      const auto table = static_cast<std::uint8_t>((p + how) % 8);
+      Bytes seed = {table, a};
+      // op 8 takes a slot (how 4) or an index (how 5) more; op 9 a column (its how 2).
+      if (how < 6) {
+        seed.insert(seed.end(), {8, b, how});
+        if (how >= 4) seed.push_back(how == 4 ? 31 : 0);
+      } else {
+        seed.insert(seed.end(), {9, b, static_cast<std::uint8_t>(how - 6)});
+        if (how == 8) seed.push_back(6);  // the digest (a fact in tables without it)
       }
+      for (std::uint8_t column = 0; column < 4; ++column) {
+        for (std::uint8_t clip : {a, b}) {
+          // a checked read of one clip (params bit 4); clip and trajectory at level 1 from frame 2
+          // (bits 0, 1); the trajectory of 'Head_end'
+          seed.insert(seed.end(), {clip, 10, column, static_cast<std::uint8_t>(16 | (column & 1 ? 3 : 0))});
+          if (column & 1) seed.insert(seed.end(), {1, 2});
+          if (column == 3) seed.push_back(3);
+        }
+      }
+      write_file(out / "library" /
+                     ("swap_" + std::to_string(table) + "_" + std::to_string(a) + "_" + std::to_string(b) + "_" +
+                      std::to_string(how)),
+                 seed);
+      ++counts[4];
     }
   }
   std::cout << "fuzz_seeds: " << src.size() << " clips; seeds: bvh " << counts[0] << ", stream " << counts[1]
