@@ -68,3 +68,18 @@ add_subdirectory(architecture)
 add_test(NAME reference_decoder_golden COMMAND sh ${PROJECT_SOURCE_DIR}/tools/reference/run_golden.sh
          ${CMAKE_CURRENT_SOURCE_DIR}/data/golden)
 set_tests_properties(reference_decoder_golden PROPERTIES LABELS unit)
+
+# Release builds only: under the sanitizers time and memory are not what the bounds are about.
+if(NOT MOTION_SANITIZE)
+  # The hostile-input suite (tests/hostile/, docs/reliability.md "The hostile-input suite"):
+  # every entry point on crafted inputs, time and peak RSS per (input + output) byte against
+  # the documented bounds. measured_run forks the measured processes.
+  add_executable(hostile_measured_run ${CMAKE_CURRENT_SOURCE_DIR}/hostile/measured_run.cc)
+  target_link_libraries(hostile_measured_run PRIVATE motion_warnings)
+  set_target_properties(hostile_measured_run PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
+  find_program(SQLITE3_SHELL sqlite3 REQUIRED)
+  add_test(NAME cli_hostile COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/hostile/run_hostile.py
+           $<TARGET_FILE:motion> $<TARGET_FILE:motion_extension> ${SQLITE3_SHELL} $<TARGET_FILE:hostile_measured_run>)
+  set_tests_properties(cli_hostile PROPERTIES LABELS cli TIMEOUT 600)
+
+endif()
