@@ -69,7 +69,8 @@ add_test(NAME reference_decoder_golden COMMAND sh ${PROJECT_SOURCE_DIR}/tools/re
          ${CMAKE_CURRENT_SOURCE_DIR}/data/golden)
 set_tests_properties(reference_decoder_golden PROPERTIES LABELS unit)
 
-# Release builds only: under the sanitizers time and memory are not what the bounds are about.
+# Release builds only: under the sanitizers time and memory are not what the bounds are
+# about, and the long clip the interrupt tests make takes minutes.
 if(NOT MOTION_SANITIZE)
   # The hostile-input suite (tests/hostile/, docs/reliability.md "The hostile-input suite"):
   # every entry point on crafted inputs, time and peak RSS per (input + output) byte against
@@ -82,4 +83,12 @@ if(NOT MOTION_SANITIZE)
            $<TARGET_FILE:motion> $<TARGET_FILE:motion_extension> ${SQLITE3_SHELL} $<TARGET_FILE:hostile_measured_run>)
   set_tests_properties(cli_hostile PROPERTIES LABELS cli TIMEOUT 600)
 
+  # Interrupts (docs/reliability.md, "What interrupts what"): Connection.interrupt() from a
+  # timer thread, and SIGINT, stop long calls within seconds.
+  add_test(NAME sql_interrupt COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/sql/interrupt_test.py
+           $<TARGET_FILE:motion_extension> $<TARGET_FILE:motion>)
+  set_tests_properties(sql_interrupt PROPERTIES LABELS sql TIMEOUT 300)
+  add_test(NAME cli_interrupt COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/cli/interrupt_tests.py
+           $<TARGET_FILE:motion> ${MOTION_CORPUS_DIR})
+  set_tests_properties(cli_interrupt PROPERTIES LABELS cli TIMEOUT 300)
 endif()
