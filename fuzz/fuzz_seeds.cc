@@ -8,6 +8,11 @@
 // streams the encoder makes of those clips in every codec and mode, behind
 // the target's 8-byte prefix; for sql and library: inputs of their formats
 // around the same streams and BVH; for roundtrip: deterministic random bytes.
+// The hostile classes of issue 19 (docs/reliability.md, "Resource bounds") are
+// seeded too: wide skeletons (a root with 32 or 33 children, each with an End
+// Site: IKBP's most end effectors and one over) as BVH and in every stream
+// mode, and static clips (every value 0: 100 to 200 decoded values per stream
+// byte) as BVH, as streams of every codec and as the sql target's payloads.
 // Written at test time into the build directory, never into the source tree:
 // the corpus's clips must not be copied into the repository.
 //
@@ -128,6 +133,57 @@ std::vector<Source> sources(const std::string& corpus_dir, CorpusUse* use) {
   return out;
 }
 
+// A root with `tips` children, each with an End Site, and a few frames of motion.
+std::string wide_bvh(int tips, int frames) {
+  std::string out =
+      "HIERARCHY\nROOT root\n{\n  OFFSET 0 0 0\n  CHANNELS 6 Xposition Yposition Zposition Zrotation Xrotation "
+      "Yrotation\n";
+  for (int t = 0; t < tips; ++t) {
+    out += "  JOINT j" + std::to_string(t) + "\n  {\n    OFFSET " + std::to_string(t % 7 - 3) + " 2 " +
+           std::to_string(t % 5 - 2) + "\n    CHANNELS 3 Zrotation Xrotation Yrotation\n" +
+           "    End Site\n    {\n      OFFSET 0 1 0\n    }\n  }\n";
+  }
+  out += "}\nMOTION\nFrames: " + std::to_string(frames) + "\nFrame Time: 0.033333\n";
+  for (int f = 0; f < frames; ++f) {
+    out += std::to_string(f) + " 90 0 0 0 0";
+    for (int c = 0; c < 3 * tips; ++c) out += " " + std::to_string((f * 7 + c * 3) % 41 - 20);
+    out += "\n";
+  }
+  return out;
+}
+
+// A chain of `joints` joints whose every channel is 0 in every frame.
+std::string static_bvh(int joints, int frames) {
+  std::string out =
+      "HIERARCHY\nROOT j0\n{\nOFFSET 0 0 0\nCHANNELS 6 Xposition Yposition Zposition Zrotation "
+      "Xrotation Yrotation\n";
+  for (int j = 1; j < joints; ++j)
+    out += "JOINT j" + std::to_string(j) + "\n{\nOFFSET 0 1 0\nCHANNELS 3 Zrotation Xrotation Yrotation\n";
+  out += "End Site\n{\nOFFSET 0 1 0\n}\n";
+  for (int j = 0; j < joints; ++j) out += "}\n";
+  out += "MOTION\nFrames: " + std::to_string(frames) + "\nFrame Time: 0.033333\n";
+  std::string row = "0";
+  for (int c = 1; c < 3 + 3 * joints; ++c) row += " 0";
+  for (int f = 0; f < frames; ++f) out += row + "\n";
+  return out;
+}
+
+// The hostile sources: text, then its clip (at most kStreamFrames frames).
+std::vector<Source> hostile_sources() {
+  std::vector<Source> out;
+  for (int tips : {32, 33}) {
+    const std::string name = "wide" + std::to_string(tips);
+    motion::StatusOr<motion::Clip> clip = motion::parse_bvh(wide_bvh(tips, kStreamFrames), name);
+    if (clip.ok()) out.push_back({name, std::move(clip).value(), wide_bvh(tips, kBvhFrames)});
+  }
+  return out;
+}
+
+// A static clip of a few thousand frames in every codec, lossless and in step mode, at the
+// default segment length: the streams decode to 100 to 200 values per byte.
+constexpr int kStaticFrames = 3000;
+constexpr int kStaticJoints = 10;
+
 struct Mode {
   const char* name;
   motion::CodecId codec;
@@ -191,7 +247,9 @@ int main(int argc, char** argv) {
     fs::create_directories(out / t);
   }
   CorpusUse use;
-  const std::vector<Source> src = sources(corpus, &use);
+  std::vector<Source> src = sources(corpus, &use);
+  const std::vector<Source> wide = hostile_sources();
+  src.insert(src.end(), wide.begin(), wide.end());
   const char* ci = std::getenv("CI");
   const bool in_ci = ci != nullptr && ci[0] != '\0';
   bool corpus_ok = true;
@@ -210,6 +268,8 @@ int main(int argc, char** argv) {
     write_file(out / "bvh" / (s.name + ".bvh"), s.bvh);
     ++counts[0];
   }
+  write_file(out / "bvh" / "static.bvh", static_bvh(3, 600));  // under the target's 16 KB
+  ++counts[0];
 
   // stream: 8-byte prefix (fuzz_stream.cc) + every codec and mode of every source.
   std::vector<Bytes> streams;
@@ -233,6 +293,25 @@ int main(int argc, char** argv) {
       ++counts[1];
       streams.push_back(std::move(b));
     }
+  }
+
+  // stream and sql: the static clip in every codec, lossless and step mode.
+  std::vector<Bytes> statics;
+  motion::StatusOr<motion::Clip> still = motion::parse_bvh(static_bvh(kStaticJoints, kStaticFrames), "static");
+  for (const Mode& m : kModes) {  // no next_random() here: the other seeds stay as they were
+    if (!still.ok() || m.mode == motion::CodingMode::kMaxError) continue;
+    motion::EncodeOptions o;
+    o.codec = m.codec;
+    o.mode = m.mode;
+    o.step = 0.5;
+    motion::StatusOr<Bytes> b = motion::encode_clip(*still, o);
+    if (!b.ok()) continue;
+    const auto k = static_cast<std::uint8_t>(statics.size());
+    Bytes seed = {0xFF, 0x01, k, 0x01, 0x00, 0x0B, static_cast<std::uint8_t>(k % 4), k};  // frames 255 + k .. 2815
+    seed.insert(seed.end(), b->begin(), b->end());
+    write_file(out / "stream" / (std::string("static_") + m.name), seed);
+    ++counts[1];
+    statics.push_back(std::move(b).value());
   }
 
   // roundtrip: FuzzedDataProvider input, random bytes of several lengths.
@@ -269,6 +348,19 @@ int main(int argc, char** argv) {
       write_file(out / "sql" / ("statement" + std::to_string(statement) + "_" + std::to_string(k)), seed);
       ++counts[3];
     }
+    // The static streams (every statement that decodes one) and the wide BVH (those that encode).
+    const Bytes* payload = nullptr;
+    std::string text;
+    if (bvh && !wide.empty()) {
+      text = wide[static_cast<std::size_t>(statement) % wide.size()].bvh;
+    } else if (!bvh && !statics.empty()) {
+      payload = &statics[static_cast<std::size_t>(statement) % statics.size()];
+    }
+    Bytes seed = {static_cast<std::uint8_t>(statement), 0x10, 0, 0, 0, 0, 3, 0, 0};  // to NULL, level 3
+    if (payload) seed.insert(seed.end(), payload->begin(), payload->end());
+    seed.insert(seed.end(), text.begin(), text.end());
+    write_file(out / "sql" / ("statement" + std::to_string(statement) + "_hostile"), seed);
+    ++counts[3];
   }
 
   // library: op lists (fuzz_library.cc), random and a few read-heavy ones.
