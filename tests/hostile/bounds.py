@@ -21,7 +21,7 @@ MEMORY_CONSTANT = 8 << 20
 
 # IKBP at 32 tips, claiming the most frames its bytes allow: the inverse kinematics cost per
 # value ((3T)^2 / 2 operations at T = 32) times 728 values per byte. Within the documented
-# rule, but a third of the time bound, not a tenth: its time is reported, not asserted.
+# rule, but a fifth to a half of the time bound, not a tenth: its time is reported, not asserted.
 TIME_TODO = {"claim_most_frames-wide32-ikbp-step"}
 
 

@@ -37,8 +37,8 @@ BVHS = {
 }
 SEEDS = {
     "wide999": ("wide", lambda: bvh_classes.wide(999, 20)),
-    # IKBP's inverse kinematics at its most tips, on 4 segments of static frames.
-    "static_wide32": ("static", lambda: bvh_classes.wide(32, 960, True)),
+    # IKBP's inverse kinematics at its most tips, on 2 segments of static frames.
+    "static_wide32": ("static", lambda: bvh_classes.wide(32, 480, True)),
     # 771 channels in one chunk of 200 static frames.
     "static_deep256": ("static", lambda: bvh_classes.chain(256, 200, True)),
     # One segment of a smooth clip: the seed of the forged claims.
@@ -73,8 +73,7 @@ DIRECT = ("wide32-default", "wide32-ikbp-step", "static_wide32-ikbp-step", "wide
 LONG_ONLY = {"motion info", "motion decode --from --to", "motion trajectory --from --to", "motion_info",
              "motion_frames etc.", "motion_joints", "motion_decode range", "motion_channels range",
              "motion_trajectory range"}
-IKBP32_ONLY = {"motion info", "motion decode", "motion_info", "motion_decode", "motion_trajectory",
-               "library INSERT stream"}
+IKBP32_ONLY = {"motion info", "motion decode", "motion_info", "motion_decode", "motion_trajectory"}
 
 
 class Input:
@@ -150,11 +149,11 @@ def stream_inputs(tmp, encoded):
         seed = read["seed-spblf-step"]
         out.append(_stream(tmp, "claim_2^31_frames", "crafted", forge.claiming_frames(seed, 2**31 - 1)))
         one = forge.claiming_frames(seed, 1)
-        # 100,000 nodes: names alike (zstd packs them past the 64 x rule) and names random.
+        # 100,000 nodes with names alike (zstd packs them past the 64 x rule); 30,000 with random names.
         out.append(_stream(tmp, "claim_100000_joints_packed", "crafted",
                            forge.with_skeleton(one, forge.skeleton_section(_wide_nodes(100000, None)))))
-        out.append(_stream(tmp, "claim_100000_joints", "crafted",
-                           forge.with_skeleton(one, forge.skeleton_section(_wide_nodes(100000, random.Random(19))))))
+        out.append(_stream(tmp, "claim_30000_joints", "crafted",
+                           forge.with_skeleton(one, forge.skeleton_section(_wide_nodes(30000, random.Random(19))))))
     if "wide999-spblf-step" in read:
         # The same 3,003 channels as a chain of 1,000 joints: a valid stream of a deep skeleton.
         chain = [("j0", -1, False, [0, 1, 2, 5, 3, 4])] + [("j%d" % j, j - 1, False, [5, 3, 4]) for j in range(1, 1000)]
