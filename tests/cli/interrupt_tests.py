@@ -41,7 +41,7 @@ SLOW_STOP = 5.0
 # segment of cmu/01_01 (1024 frames) takes about 10 s in the max-error search: that stop is
 # printed, not asserted.
 UNPOLLED = None
-IMPORT_FILES = 6  # bandai1 clips of the median size (about 2 s each with FKBC)
+IMPORT_FILES = 6  # bandai1 clips from two thirds up the sizes (250 KB, 2 to 3 s each with FKBC)
 
 checks = Checks(echo=True)
 check = checks.check
@@ -89,7 +89,7 @@ def import_cases(folder, corpus_dir):
         f.write(wide_skeleton(5, 10))
     clips = sorted((os.path.join(corpus_dir, n) for n in os.listdir(corpus_dir) if n.endswith(".bvh")),
                    key=os.path.getsize)
-    clips = clips[len(clips) // 2:][:IMPORT_FILES]
+    clips = clips[2 * len(clips) // 3:][:IMPORT_FILES]
     files = [tiny] + clips
     db = os.path.join(folder, "lib.db")
     argv = [MOTION, "import", db] + files + ["--codec", "fkbc", "--jobs", "2"]
