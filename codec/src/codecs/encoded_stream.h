@@ -20,6 +20,18 @@ struct EncodedStream {
   SymbolLog log;
 };
 
+// Pads a chunk with zero bytes (which its decoder never reads) to the size the
+// reader's limit wants for its frames (docs/format.md 4: frames x max(1,
+// channels) <= 728 x size + 65536): a chunk of static motion codes more values
+// per byte than the limit allows.
+inline void pad_for_reader(std::vector<std::uint8_t>* chunk, int frames, int channels) {
+  const std::uint64_t need =
+      static_cast<std::uint64_t>(frames) * static_cast<std::uint64_t>(channels > 1 ? channels : 1);
+  if (need <= 65536) return;
+  const std::size_t min_size = static_cast<std::size_t>((need - 65536 + 727) / 728);
+  if (chunk->size() < min_size) chunk->resize(min_size, 0);
+}
+
 // Splits the clip into header.segment_frames-frame segments: for each, adds
 // its chunk entry and the bytes `code(first_frame, frames)` returns.
 template <typename Code>

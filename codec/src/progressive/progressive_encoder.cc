@@ -30,6 +30,7 @@ Status encode_progressive(int total_frames, const ProgressiveSetup& setup, strea
     std::vector<std::vector<std::int64_t>> q(setup.tracks.size());
     std::vector<std::vector<std::vector<double>>> recon(setup.tracks.size());
     for (std::size_t t = 0; t < setup.tracks.size(); ++t) {
+      MOTION_RETURN_IF_ERROR(core::poll_interrupt(static_cast<std::uint64_t>(frames)));
       MOTION_ASSIGN_OR_RETURN(
           q[t], quantize_track(ws, setup.tracks[t], roi, setup.shift, source.signal(static_cast<int>(t))));
       recon[t] = reconstruct_track(ws, setup.tracks[t], roi, setup.shift, q[t], 0);
@@ -40,6 +41,7 @@ Status encode_progressive(int total_frames, const ProgressiveSetup& setup, strea
       std::vector<const std::vector<double>*> signals;
       for (const auto& r : recon) signals.push_back(&r[at(l)]);
       chunks[at(l)][at(s)] = encode_wavelet_chunk(ws, l, setup.tracks, q, signals);
+      pad_for_reader(&chunks[at(l)][at(s)], frames, header.skeleton.channel_count());
     }
   }
   for (int l = levels; l >= 0; --l) {

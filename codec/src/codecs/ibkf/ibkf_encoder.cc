@@ -59,15 +59,6 @@ std::vector<int> select_keys(const ChannelSetup& setup, const std::vector<double
   return keys;
 }
 
-// Pads a chunk with zero bytes to the size the reader's limit wants for its
-// frames (docs/format.md 7: frames x channels <= 728 x size + 65536).
-void pad_for_reader(std::vector<std::uint8_t>* chunk, int frames, int channels) {
-  const std::uint64_t need = static_cast<std::uint64_t>(frames) * static_cast<std::uint64_t>(std::max(channels, 1));
-  if (need <= 65536) return;
-  const std::size_t min_size = static_cast<std::size_t>((need - 65536 + 727) / 728);
-  if (chunk->size() < min_size) chunk->resize(min_size, 0);
-}
-
 StatusOr<std::vector<std::uint8_t>> encode_segment(const ChannelSetup& setup, const double* rows, int frames,
                                                    int stride, SymbolLog* log) {
   const int channels = setup.channels();
