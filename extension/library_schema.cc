@@ -113,13 +113,17 @@ StatusOr<TableSpec> parse_table_arguments(const std::vector<std::string>& args) 
   std::set<std::string> seen = {"name", "rowid", "oid", "_rowid_"};
   for (const char* h : kHiddenNames) seen.insert(h);
   bool name_declared = false;
+  bool options_given = false;
   for (const std::string& raw : args) {
     const std::string arg = trim(raw);
     if (arg.empty()) return bad_argument(raw, "empty argument");
     const std::size_t eq = arg.find('=');
     if (eq != std::string::npos && std::all_of(arg.begin(), arg.begin() + static_cast<std::ptrdiff_t>(eq),
                                                [](char c) { return is_identifier_char(c) || c == ' '; })) {
-      MOTION_RETURN_IF_ERROR(apply_option(arg, lower(trim(arg.substr(0, eq))), trim(arg.substr(eq + 1)), &spec));
+      const std::string key = lower(trim(arg.substr(0, eq)));
+      if (key == "options" && options_given) return bad_argument(arg, "options= is given twice");
+      MOTION_RETURN_IF_ERROR(apply_option(arg, key, trim(arg.substr(eq + 1)), &spec));
+      options_given = true;
       continue;
     }
     UserColumn col;
@@ -127,6 +131,12 @@ StatusOr<TableSpec> parse_table_arguments(const std::vector<std::string>& args) 
     MOTION_RETURN_IF_ERROR(check_type(arg, col.type));
     const std::string key = lower(col.name);
     if (key == "name" && !name_declared) {
+      // The clip's name, which every table has: TEXT, whatever type is written.
+      if (!col.type.empty() && lower(col.type) != "text") {
+        return bad_argument(arg,
+                            "the column 'name' is the clip's name, always TEXT (declare it as 'name' or "
+                            "'name TEXT'; a column of another type needs another name)");
+      }
       name_declared = true;
       continue;
     }

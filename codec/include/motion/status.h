@@ -35,6 +35,7 @@ enum class ErrorCode : int {
   kTruncated = 17,         // a stream ends before what it declares
   kChecksum = 18,          // a header or segment checksum does not match
   kCorrupt = 19,           // a stream field is out of range or inconsistent
+  kStepTooFine = 20,       // a value is too many quantisation steps to code (the step is too fine)
 };
 
 // Short stable name of an error code ("syntax", "frame_count", ...).

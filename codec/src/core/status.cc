@@ -24,6 +24,7 @@ const char* error_code_name(ErrorCode code) {
     case ErrorCode::kTruncated: return "truncated";
     case ErrorCode::kChecksum: return "checksum";
     case ErrorCode::kCorrupt: return "corrupt";
+    case ErrorCode::kStepTooFine: return "step_too_fine";
   }
   return "unknown";
 }
