@@ -64,6 +64,14 @@ Status split_column(const std::string& arg, std::string* name, std::string* rest
   return Status();
 }
 
+// The character that starts at s[i], whole: a multi-byte UTF-8 character with
+// its continuation bytes (one byte of it would make the message invalid UTF-8).
+std::string character_at(const std::string& s, std::size_t i) {
+  std::size_t n = 1;
+  while (n < 4 && i + n < s.size() && (static_cast<unsigned char>(s[i + n]) & 0xC0) == 0x80) ++n;
+  return s.substr(i, n);
+}
+
 // A type is words and an optional (n) or (n, m): no constraints.
 Status check_type(const std::string& arg, const std::string& type) {
   static const std::set<std::string> kConstraintWords = {"not",        "null",       "default", "primary",   "unique",
@@ -82,7 +90,7 @@ Status check_type(const std::string& arg, const std::string& type) {
     word.clear();
     if (!std::isspace(static_cast<unsigned char>(c)) && c != '(' && c != ')' && c != ',' && c != '+' && c != '-' &&
         c != '.') {
-      return bad_argument(arg, std::string("unexpected character '") + c + "' in the column type");
+      return bad_argument(arg, "unexpected character '" + character_at(type, i) + "' in the column type");
     }
   }
   return Status();

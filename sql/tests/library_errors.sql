@@ -51,3 +51,5 @@ INSERT INTO lib(name, motion, hash) SELECT 'h3', motion, x'01' FROM lib WHERE na
 UPDATE lib SET hash = '12' WHERE name = 'one';
 SELECT name, typeof(hash) FROM lib;
 SELECT count(*) FROM sqlite_schema WHERE name LIKE 'bad%';
+-- A character of a type quoted whole.
+CREATE VIRTUAL TABLE bad_type USING motion_library(take INT€);
