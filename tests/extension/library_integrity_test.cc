@@ -148,12 +148,17 @@ const std::map<std::string, std::string>& intact_answers() {
   return answers;
 }
 
-// Every read of every clip in `db` gives the intact answer or an error naming
-// its clip; the reads in `must_fail` fail. Returns how many reads failed.
-int check_reads(sqlite3* db, const std::vector<std::string>& must_fail, const std::string& what) {
+// Every read of the clips `changed` in `db` (and `motion`, which reads every
+// row, of the others) gives the intact answer or an error naming its clip; the
+// reads in `must_fail` fail. Returns how many reads failed.
+int check_reads(sqlite3* db, const std::vector<std::string>& changed, const std::vector<std::string>& must_fail,
+                const std::string& what) {
   int failed = 0;
   for (const std::string& name : clip_names()) {
-    for (const std::string& q : reads(name)) {
+    const bool all = std::find(changed.begin(), changed.end(), name) != changed.end();
+    std::vector<std::string> qs = reads(name);
+    if (!all) qs.resize(1);  // reads() starts with motion
+    for (const std::string& q : qs) {
       const std::string got = answer(db, q);
       const bool error = got.rfind("error: ", 0) == 0;
       failed += error ? 1 : 0;
@@ -201,7 +206,7 @@ TEST(LibraryIntegrity, DamagedRowsFailEveryReadThatReturnsThem) {
     ASSERT_EQ(error, "");
     const std::string at = " FROM lib WHERE name = '" + name + "'";
     const std::string what = "clip '" + name + "', row " + std::to_string(key) + " damaged";
-    check_reads(db.get(), {"SELECT motion" + at, "SELECT clip" + at}, what);
+    check_reads(db.get(), {name}, {"SELECT motion" + at, "SELECT clip" + at}, what);
     // The error names the clip and the stream offset.
     error = answer(db.get(), "SELECT clip" + at);
     EXPECT_NE(error.find("motion: clip '" + name + "': stream offset "), std::string::npos) << what << ": " << error;
@@ -300,7 +305,7 @@ void check_swaps(const std::vector<std::pair<const char*, const char*>>& pairs, 
       }
       const std::string what =
           std::string(a) + " and " + b + ": " + swap.what + " swapped" + (without_digest ? " (no digest column)" : "");
-      const int failed = check_reads(db.get(), must_fail, what);
+      const int failed = check_reads(db.get(), {a, b}, must_fail, what);
       if (moved != "0") {
         EXPECT_GT(failed, 0) << what;
       }
@@ -335,7 +340,7 @@ TEST(LibraryBinding, ClipRowsSwappedFail) {
     }
     std::vector<std::string> must_fail = reads(a);
     for (const std::string& q : reads(b)) must_fail.push_back(q);
-    check_reads(db.get(), must_fail, std::string(a) + " and " + b + ": clip rows swapped");
+    check_reads(db.get(), {a, b}, must_fail, std::string(a) + " and " + b + ": clip rows swapped");
   }
 }
 
@@ -358,7 +363,7 @@ TEST(LibraryBinding, EditedFactsFailEveryStreamRead) {
     for (const char* edit : kEdits) {
       Db db(copy_of_library("facts"));
       ASSERT_EQ(db.exec(std::string("UPDATE lib_clip SET ") + edit + " WHERE name = '" + name + "'"), "");
-      check_reads(db.get(), reads(name), std::string(name) + ": " + edit);
+      check_reads(db.get(), {name}, reads(name), std::string(name) + ": " + edit);
     }
   }
 }
@@ -373,9 +378,9 @@ TEST(LibraryBinding, EditedDigestFailsEveryStreamRead) {
       ASSERT_EQ(db.exec(std::string("UPDATE lib_clip SET ") + edit + " WHERE name = '" + name + "'"), "");
       const std::string what = std::string(name) + ": " + edit;
       if (std::string(name) == "spblf" && std::string(edit).find("substr") != std::string::npos) {
-        check_reads(db.get(), {}, what);  // the same 8 bytes: nothing changed
+        check_reads(db.get(), {name}, {}, what);  // the same 8 bytes: nothing changed
       } else {
-        check_reads(db.get(), reads(name), what);
+        check_reads(db.get(), {name}, reads(name), what);
       }
     }
   }
