@@ -11,7 +11,7 @@
 // The hostile classes of issue 19 (docs/reliability.md, "Resource bounds") are
 // seeded too: wide skeletons (a root with 32 or 33 children, each with an End
 // Site: IKBP's most end effectors and one over) as BVH and in every stream
-// mode, and static clips (every value 0: 100 to 200 decoded values per stream
+// mode, and static clips (every value 0: 50 to 120 decoded values per stream
 // byte) as BVH, as streams of every codec and as the sql target's payloads.
 // Written at test time into the build directory, never into the source tree:
 // the corpus's clips must not be copied into the repository.
@@ -168,21 +168,25 @@ std::string static_bvh(int joints, int frames) {
   return out;
 }
 
-// The hostile sources: text, then its clip (at most kStreamFrames frames).
+// The hostile sources: text, then its clip. 6 frames: IKBP's inverse kinematics at 32 tips
+// makes each frame cost as much as a few hundred of a corpus clip's under ASan.
+constexpr int kWideFrames = 6;
 std::vector<Source> hostile_sources() {
   std::vector<Source> out;
   for (int tips : {32, 33}) {
     const std::string name = "wide" + std::to_string(tips);
-    motion::StatusOr<motion::Clip> clip = motion::parse_bvh(wide_bvh(tips, kStreamFrames), name);
+    motion::StatusOr<motion::Clip> clip = motion::parse_bvh(wide_bvh(tips, kWideFrames), name);
     if (clip.ok()) out.push_back({name, std::move(clip).value(), wide_bvh(tips, kBvhFrames)});
   }
   return out;
 }
 
-// A static clip of a few thousand frames in every codec, lossless and in step mode, at the
-// default segment length: the streams decode to 100 to 200 values per byte.
-constexpr int kStaticFrames = 3000;
-constexpr int kStaticJoints = 10;
+// A static 30-joint chain of 480 frames (2 segments) in every codec, lossless and in step
+// mode, at the default segment length: the streams decode to 50 to 120 values per byte.
+// (Each seed takes the stream target 0.5 to 2 s under ASan, IKBP the most, against its 10 s
+// limit; longer clips come near it.)
+constexpr int kStaticFrames = 480;
+constexpr int kStaticJoints = 30;
 
 struct Mode {
   const char* name;
@@ -307,7 +311,7 @@ int main(int argc, char** argv) {
     motion::StatusOr<Bytes> b = motion::encode_clip(*still, o);
     if (!b.ok()) continue;
     const auto k = static_cast<std::uint8_t>(statics.size());
-    Bytes seed = {0xFF, 0x01, k, 0x01, 0x00, 0x0B, static_cast<std::uint8_t>(k % 4), k};  // frames 255 + k .. 2815
+    Bytes seed = {0xFF, 0x01, k, 0x01, 0xC0, 0x01, static_cast<std::uint8_t>(k % 4), k};  // frames 255 + k .. 447
     seed.insert(seed.end(), b->begin(), b->end());
     write_file(out / "stream" / (std::string("static_") + m.name), seed);
     ++counts[1];
