@@ -25,7 +25,6 @@ const char* error_code_name(ErrorCode code) {
     case ErrorCode::kChecksum: return "checksum";
     case ErrorCode::kCorrupt: return "corrupt";
     case ErrorCode::kInterrupted: return "interrupted";
-    case ErrorCode::kStepTooFine: return "step_too_fine";
   }
   return "unknown";
 }
