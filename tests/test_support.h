@@ -8,6 +8,8 @@
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
+#include <fstream>
+#include <iterator>
 #include <string>
 #include <vector>
 
@@ -55,6 +57,12 @@ inline int add_end_site(motion::Skeleton* sk, int parent, double x, double y, do
   n.offset = Eigen::Vector3d(x, y, z);
   sk->nodes.push_back(n);
   return sk->node_count() - 1;
+}
+
+// The bytes of file `p` (none when it cannot be read).
+inline std::vector<std::uint8_t> read_file(const std::filesystem::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  return std::vector<std::uint8_t>((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
 }
 
 // encode_clip's bytes; a failure is reported (and gives no bytes).

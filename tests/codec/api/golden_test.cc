@@ -23,6 +23,7 @@
 #include "motion/kinematics.h"
 #include "motion/synth.h"
 #include "motion/version.h"
+#include "test_support.h"
 
 namespace motion {
 namespace {
@@ -118,10 +119,7 @@ std::map<std::string, std::string> read_manifest() {
   return out;
 }
 
-std::vector<std::uint8_t> read_file(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  return std::vector<std::uint8_t>((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-}
+using motion_test::read_file;
 
 StatusOr<std::vector<std::uint8_t>> encode_recipe(const Recipe& r) {
   EncodeOptions o;

@@ -177,8 +177,7 @@ TEST(WorkLimits, IkbpRefusesMoreEndEffectorsThanItsLimitAndEncodesUpToIt) {
 TEST(WorkLimits, IkbpRefusesAStoredStreamBeyondTheLimitNamingTheOffset) {
   const std::filesystem::path p =
       std::filesystem::path(MOTION_SOURCE_DIR) / "tests" / "data" / "hostile" / "ikbp_step_33_tips.mot";
-  std::ifstream in(p, std::ios::binary);
-  const std::vector<std::uint8_t> s((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const std::vector<std::uint8_t> s = motion_test::read_file(p);
   ASSERT_FALSE(s.empty()) << p;
   ASSERT_TRUE(read_stream_info(s.data(), s.size()).ok());
   StatusOr<Clip> d = decode_stream(s.data(), s.size());
