@@ -64,6 +64,14 @@ Status split_column(const std::string& arg, std::string* name, std::string* rest
   return Status();
 }
 
+// The character that starts at s[i], whole: a multi-byte UTF-8 character with
+// its continuation bytes (one byte of it would make the message invalid UTF-8).
+std::string character_at(const std::string& s, std::size_t i) {
+  std::size_t n = 1;
+  while (n < 4 && i + n < s.size() && (static_cast<unsigned char>(s[i + n]) & 0xC0) == 0x80) ++n;
+  return s.substr(i, n);
+}
+
 // A type is words and an optional (n) or (n, m): no constraints.
 Status check_type(const std::string& arg, const std::string& type) {
   static const std::set<std::string> kConstraintWords = {"not",        "null",       "default", "primary",   "unique",
@@ -82,7 +90,7 @@ Status check_type(const std::string& arg, const std::string& type) {
     word.clear();
     if (!std::isspace(static_cast<unsigned char>(c)) && c != '(' && c != ')' && c != ',' && c != '+' && c != '-' &&
         c != '.') {
-      return bad_argument(arg, std::string("unexpected character '") + c + "' in the column type");
+      return bad_argument(arg, "unexpected character '" + character_at(type, i) + "' in the column type");
     }
   }
   return Status();
@@ -113,13 +121,17 @@ StatusOr<TableSpec> parse_table_arguments(const std::vector<std::string>& args) 
   std::set<std::string> seen = {"name", "rowid", "oid", "_rowid_"};
   for (const char* h : kHiddenNames) seen.insert(h);
   bool name_declared = false;
+  bool options_given = false;
   for (const std::string& raw : args) {
     const std::string arg = trim(raw);
     if (arg.empty()) return bad_argument(raw, "empty argument");
     const std::size_t eq = arg.find('=');
     if (eq != std::string::npos && std::all_of(arg.begin(), arg.begin() + static_cast<std::ptrdiff_t>(eq),
                                                [](char c) { return is_identifier_char(c) || c == ' '; })) {
-      MOTION_RETURN_IF_ERROR(apply_option(arg, lower(trim(arg.substr(0, eq))), trim(arg.substr(eq + 1)), &spec));
+      const std::string key = lower(trim(arg.substr(0, eq)));
+      if (key == "options" && options_given) return bad_argument(arg, "options= is given twice");
+      MOTION_RETURN_IF_ERROR(apply_option(arg, key, trim(arg.substr(eq + 1)), &spec));
+      options_given = true;
       continue;
     }
     UserColumn col;
@@ -127,6 +139,12 @@ StatusOr<TableSpec> parse_table_arguments(const std::vector<std::string>& args) 
     MOTION_RETURN_IF_ERROR(check_type(arg, col.type));
     const std::string key = lower(col.name);
     if (key == "name" && !name_declared) {
+      // The clip's name, which every table has: TEXT, whatever type is written.
+      if (!col.type.empty() && lower(col.type) != "text") {
+        return bad_argument(arg,
+                            "the column 'name' is the clip's name, always TEXT (declare it as 'name' or "
+                            "'name TEXT'; a column of another type needs another name)");
+      }
       name_declared = true;
       continue;
     }

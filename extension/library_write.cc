@@ -134,6 +134,36 @@ Status check_rowid(sqlite3_int64 id) {
   return Status();
 }
 
+// The rowid of a clip inserted without one: one more than the largest, as
+// SQLite picks; past kMaxClipId (the chunk keys hold 32 bits) the smallest
+// free one; an error only when every rowid 1..kMaxClipId is taken.
+StatusOr<sqlite3_int64> free_rowid(LibraryTable* t) {
+  const std::string table = t->clip_table();
+  Statement s;
+  MOTION_RETURN_IF_ERROR(prepare(t,
+                                 "SELECT CASE WHEN coalesce(max(id), 0) < ?1 THEN coalesce(max(id), 0) + 1 "
+                                 "WHEN NOT EXISTS (SELECT 1 FROM " +
+                                     table + " WHERE id = 1) THEN 1 ELSE (SELECT min(id) + 1 FROM " + table +
+                                     " c WHERE id < ?1 AND NOT EXISTS (SELECT 1 FROM " + table +
+                                     " d WHERE d.id = c.id + 1)) END FROM " + table,
+                                 &s));
+  sqlite3_bind_int64(s.s, 1, kMaxClipId);
+  if (sqlite3_step(s.s) != SQLITE_ROW) return Status(ErrorCode::kIo, sqlite3_errmsg(t->db));
+  if (sqlite3_column_type(s.s, 0) == SQLITE_NULL) {
+    return Status(ErrorCode::kLimit, t->name + " is full: every rowid 1.." + std::to_string(kMaxClipId) + " is taken");
+  }
+  return static_cast<sqlite3_int64>(sqlite3_column_int64(s.s, 0));
+}
+
+// A hash given by an INSERT or UPDATE: an INTEGER (the 64-bit content hash),
+// never coerced from another type.
+StatusOr<std::int64_t> given_hash(sqlite3_value* v, const std::string& name) {
+  if (sqlite3_value_type(v) == SQLITE_INTEGER) return static_cast<std::int64_t>(sqlite3_value_int64(v));
+  return Status(ErrorCode::kInvalidArgument, "clip '" + name +
+                                                 "': hash must be an INTEGER (a 64-bit content hash), not " +
+                                                 sql_type_name(sqlite3_value_type(v)));
+}
+
 Status insert_clip(LibraryTable* t, sqlite3_value* rowid, sqlite3_value** cols, sqlite3_int64* out_rowid) {
   if (sqlite3_value_type(cols[0]) == SQLITE_NULL) return Status(ErrorCode::kInvalidArgument, "a clip needs a name");
   const std::string name = value_text(cols[0]);
@@ -143,10 +173,19 @@ Status insert_clip(LibraryTable* t, sqlite3_value* rowid, sqlite3_value** cols, 
     return Status(ErrorCode::kInvalidArgument,
                   "clip '" + name + "': motion is NULL; give BVH text or a motion stream BLOB");
   }
-  if (sqlite3_value_type(rowid) != SQLITE_NULL) MOTION_RETURN_IF_ERROR(check_rowid(sqlite3_value_int64(rowid)));
+  sqlite3_int64 id = 0;
+  if (sqlite3_value_type(rowid) != SQLITE_NULL) {
+    id = sqlite3_value_int64(rowid);
+    MOTION_RETURN_IF_ERROR(check_rowid(id));
+  } else {
+    MOTION_ASSIGN_OR_RETURN(id, free_rowid(t));
+  }
+  sqlite3_value* hash_value = cols[t->hidden_index(Hidden::kHash)];
+  std::optional<std::int64_t> hash;
+  if (sqlite3_value_type(hash_value) != SQLITE_NULL) {
+    MOTION_ASSIGN_OR_RETURN(hash, given_hash(hash_value, name));
+  }
   MOTION_ASSIGN_OR_RETURN(NewStream n, stream_from_value(t, motion, "clip '" + name + "'"));
-  sqlite3_value* given_hash = cols[t->hidden_index(Hidden::kHash)];
-  const std::int64_t hash = sqlite3_value_type(given_hash) == SQLITE_NULL ? n.hash : sqlite3_value_int64(given_hash);
   MOTION_ASSIGN_OR_RETURN(const bool digest, t->has_digest());
   std::string sql = "INSERT INTO " + t->clip_table() +
                     "(id, name, hash, frames, frame_time, codec, mode, levels, bytes" + (digest ? ", digest" : "");
@@ -158,12 +197,11 @@ Status insert_clip(LibraryTable* t, sqlite3_value* rowid, sqlite3_value** cols, 
   sql += ") VALUES(" + values + ")";
   Statement s;
   MOTION_RETURN_IF_ERROR(prepare(t, sql, &s));
-  sqlite3_bind_value(s.s, 1, rowid);
+  sqlite3_bind_int64(s.s, 1, id);
   sqlite3_bind_value(s.s, 2, cols[0]);
-  bind_stream_facts(s.s, n, hash);
+  bind_stream_facts(s.s, n, hash.value_or(n.hash));
   for (int i = 0; i < t->user_columns(); ++i) sqlite3_bind_value(s.s, kFirstUserParameter + i, cols[1 + i]);
   MOTION_RETURN_IF_ERROR(step_clip_write(t, s.s, name));
-  const sqlite3_int64 id = sqlite3_last_insert_rowid(t->db);
   // Any failure from here on is undone by SQLite's statement rollback.
   MOTION_RETURN_IF_ERROR(t->store.write_stream(id, n.bytes, n.info, n.heads));
   *out_rowid = id;
@@ -205,10 +243,13 @@ Status update_clip(LibraryTable* t, sqlite3_int64 old_id, sqlite3_value* new_row
     MOTION_ASSIGN_OR_RETURN(NewStream fresh, stream_from_value(t, motion, "clip '" + name + "'"));
     n = std::move(fresh);
   }
-  sqlite3_value* hash = cols[t->hidden_index(Hidden::kHash)];
+  sqlite3_value* hash_value = cols[t->hidden_index(Hidden::kHash)];
+  std::optional<std::int64_t> hash;
+  if (!sqlite3_value_nochange(hash_value) && sqlite3_value_type(hash_value) != SQLITE_NULL) {
+    MOTION_ASSIGN_OR_RETURN(hash, given_hash(hash_value, name));
+  }
   // A new stream gets the hash of its value, unless the UPDATE sets a hash other than the old one.
-  const bool hash_given = !sqlite3_value_nochange(hash) && sqlite3_value_type(hash) != SQLITE_NULL &&
-                          (!n || sqlite3_value_int64(hash) != old_hash);
+  const bool hash_given = hash && (!n || *hash != old_hash);
   MOTION_ASSIGN_OR_RETURN(const bool digest, t->has_digest());
   std::string sql = "UPDATE " + t->clip_table() + " SET id = ?1, name = ?2";
   for (int i = 0; i < t->user_columns(); ++i) {
@@ -227,7 +268,7 @@ Status update_clip(LibraryTable* t, sqlite3_int64 old_id, sqlite3_value* new_row
   sqlite3_bind_int64(s.s, 1, new_id);
   sqlite3_bind_value(s.s, 2, cols[0]);
   if (n) bind_stream_facts(s.s, *n, n->hash);
-  if (hash_given) sqlite3_bind_int64(s.s, 3, sqlite3_value_int64(hash));
+  if (hash_given) sqlite3_bind_int64(s.s, 3, *hash);
   for (int i = 0; i < t->user_columns(); ++i) sqlite3_bind_value(s.s, kFirstUserParameter + i, cols[1 + i]);
   sqlite3_bind_int64(s.s, old_id_parameter, old_id);
   MOTION_RETURN_IF_ERROR(step_clip_write(t, s.s, name));

@@ -22,7 +22,9 @@ std::string shortest(double d) {
   return std::string(buf, r.ptr);
 }
 
-const char* type_name(int type) {
+}  // namespace
+
+const char* sql_type_name(int type) {
   switch (type) {
     case SQLITE_INTEGER: return "an INTEGER";
     case SQLITE_FLOAT: return "a REAL";
@@ -32,14 +34,13 @@ const char* type_name(int type) {
   }
 }
 
-}  // namespace
-
 namespace {
 
 StatusOr<Bytes> bytes_arg(sqlite3_value* v, const char* what, const char* wanted) {
   const int type = sqlite3_value_type(v);
   if (type != SQLITE_BLOB && type != SQLITE_TEXT) {
-    return Status(ErrorCode::kInvalidArgument, std::string(what) + " must be " + wanted + ", not " + type_name(type));
+    return Status(ErrorCode::kInvalidArgument,
+                  std::string(what) + " must be " + wanted + ", not " + sql_type_name(type));
   }
   Bytes b;
   // sqlite3_value_blob before sqlite3_value_bytes, as the SQLite documentation advises.
@@ -71,7 +72,7 @@ StatusOr<int> int_arg(sqlite3_value* v, const char* name) {
     }
     return static_cast<int>(d);
   }
-  return Status(ErrorCode::kInvalidArgument, std::string(name) + " must be an INTEGER, not " + type_name(type));
+  return Status(ErrorCode::kInvalidArgument, std::string(name) + " must be an INTEGER, not " + sql_type_name(type));
 }
 
 std::size_t length_limit(sqlite3* db) {

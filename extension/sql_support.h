@@ -44,6 +44,9 @@ StatusOr<Bytes> stream_arg(sqlite3_value* v, const char* what);
 StatusOr<Bytes> text_arg(sqlite3_value* v, const char* what);
 inline std::string_view as_text(const Bytes& b) { return {reinterpret_cast<const char*>(b.data), b.size}; }
 
+// How messages name an SQLite type: "an INTEGER", "a REAL", "TEXT", "a BLOB", "NULL".
+const char* sql_type_name(int type);
+
 // A frame number or level argument: INTEGER (or a REAL with an integral value)
 // within int; `name` ("from", "level") goes into the message. Fails with
 // kInvalidArgument.

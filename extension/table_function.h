@@ -11,9 +11,13 @@
 // bit set of the arguments present (bit i = argument i). A plan that leaves a
 // required argument (or any argument constrained with `=`) unusable is
 // refused with SQLITE_CONSTRAINT so that SQLite picks a join order that binds
-// it; a query that never gives a required argument fails with "missing
-// argument". xFilter decodes the stream once (the function's `fill`) and the
-// rows are then read from memory; rowid is the row's index. Rows come in
+// it. A call with no constraint at all on a required argument is refused the
+// same way when the query reads that column somewhere (colUsed): SQLite plans
+// each branch of an OR over output columns (`name = 'a' OR name = 'b'`) with
+// that branch's terms alone; a query that never names a required argument
+// fails with "missing argument". xFilter decodes the stream once (the function's `fill`) and the
+// rows are then read from memory; a row's rowid names it in the whole clip
+// (TableRows::rowid: the frame, frame x nodes + node, ...). Rows come in
 // non-decreasing order of the first column, so ORDER BY of that column alone
 // costs nothing. A NULL first argument (the motion) gives no rows.
 //
@@ -55,6 +59,10 @@ class TableRows {
   // Sets output column `col` of row `row` (0 <= row < count()); the extra
   // hidden columns follow the visible ones in this numbering.
   virtual void column(sqlite3_context* ctx, std::int64_t row, int col) const = 0;
+  // The rowid of row `row`: the same for a row of the clip whatever range the
+  // arguments and the constraints on `frame` leave (SQLite's OR plans merge
+  // the rows of several xFilter calls by rowid).
+  virtual std::int64_t rowid(std::int64_t row) const { return row; }
 };
 
 struct TableFunction {

@@ -62,6 +62,10 @@ void narrow_frames(int op, sqlite3_value* v, TableArgs* args) {
   }
 }
 
+// Whether the query reads column `col` anywhere (sqlite3_index_info.colUsed:
+// bit 63 stands for every column from 63 on).
+bool column_used(const sqlite3_index_info* info, int col) { return (info->colUsed >> std::min(col, 63) & 1u) != 0; }
+
 int table_connect(sqlite3* db, void* aux, int /*argc*/, const char* const* /*argv*/, sqlite3_vtab** out, char** err) {
   try {
     const auto* tf = static_cast<const TableFunction*>(aux);
@@ -108,14 +112,13 @@ int table_best_index(sqlite3_vtab* vtab, sqlite3_index_info* info) {
     given |= 1u << arg;
   }
   const unsigned required = (1u << tf->required_args) - 1;
-  // SQLite plans each branch of `frame > a OR frame < b` with that branch's
-  // constraints alone: no arguments there, and another plan gives them.
-  bool frame_constrained = false;
-  for (int i = 0; i < info->nConstraint; ++i)
-    frame_constrained |= tf->frame_from_arg >= 0 && info->aConstraint[i].iColumn == 0;
   for (int a = 0; a < tf->required_args; ++a) {
     if (((given | unusable) >> a & 1u) != 0) continue;
-    if (frame_constrained && given == 0 && unusable == 0) return SQLITE_CONSTRAINT;
+    // No constraint on a required argument in this call. SQLite plans each
+    // branch of an OR (`name = 'Head' OR name = 'Hips'`) with that branch's
+    // terms alone (SQLite 3.40; later versions add the others): when the query
+    // names the argument's column anywhere (colUsed), another call has it.
+    if (column_used(info, tf->column_count + a)) return SQLITE_CONSTRAINT;
     sqlite3_free(vtab->zErrMsg);
     vtab->zErrMsg =
         sqlite3_mprintf("motion: %s: missing argument %s (call it as %s)", tf->name, tf->args[a], tf->usage);
@@ -223,7 +226,8 @@ int table_column(sqlite3_vtab_cursor* base, sqlite3_context* ctx, int col) {
 }
 
 int table_rowid(sqlite3_vtab_cursor* base, sqlite3_int64* rowid) {
-  *rowid = static_cast<Cursor*>(base)->row;
+  const auto* cursor = static_cast<Cursor*>(base);
+  *rowid = cursor->rows->rowid(cursor->row);
   return SQLITE_OK;
 }
 

@@ -23,6 +23,9 @@ class ChannelRows : public TableRows {
     }
   }
   std::int64_t count() const override { return static_cast<std::int64_t>(clip_.values.size()); }
+  std::int64_t rowid(std::int64_t row) const override {  // frame x channels + channel
+    return from_ * static_cast<std::int64_t>(layout_.size()) + row;
+  }
   void column(sqlite3_context* ctx, std::int64_t row, int col) const override {
     const std::int64_t channels = clip_.channel_count();
     const auto& [node, channel] = layout_[static_cast<std::size_t>(row % channels)];

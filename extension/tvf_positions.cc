@@ -22,10 +22,14 @@ class PositionRows : public TableRows {
   PositionRows(Skeleton sk, std::vector<Eigen::Vector3d> p, int first, int stride)
       : sk_(std::move(sk)), p_(std::move(p)), first_(first), stride_(stride) {}
   std::int64_t count() const override { return static_cast<std::int64_t>(p_.size()); }
+  std::int64_t rowid(std::int64_t row) const override {  // frame x nodes + node
+    const std::int64_t nodes = sk_.node_count();
+    return frame(row) * nodes + row % nodes;
+  }
   void column(sqlite3_context* ctx, std::int64_t row, int col) const override {
     const std::int64_t nodes = sk_.node_count();
     switch (col) {
-      case 0: sqlite3_result_int64(ctx, first_ + row / nodes * stride_); break;
+      case 0: sqlite3_result_int64(ctx, frame(row)); break;
       case 1: {
         const std::string& name = sk_.nodes[static_cast<std::size_t>(row % nodes)].name;
         sqlite3_result_text(ctx, name.c_str(), static_cast<int>(name.size()), SQLITE_TRANSIENT);
@@ -36,6 +40,8 @@ class PositionRows : public TableRows {
   }
 
  private:
+  std::int64_t frame(std::int64_t row) const { return first_ + row / sk_.node_count() * stride_; }
+
   Skeleton sk_;
   std::vector<Eigen::Vector3d> p_;  // frame-major
   int first_;

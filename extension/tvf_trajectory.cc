@@ -21,6 +21,7 @@ class TrajectoryRows : public TableRows {
   TrajectoryRows(std::vector<Eigen::Vector3d> p, int from, double frame_time)
       : p_(std::move(p)), from_(from), frame_time_(frame_time) {}
   std::int64_t count() const override { return static_cast<std::int64_t>(p_.size()); }
+  std::int64_t rowid(std::int64_t row) const override { return from_ + row; }  // the frame
   void column(sqlite3_context* ctx, std::int64_t row, int col) const override {
     const sqlite3_int64 frame = from_ + row;
     switch (col) {

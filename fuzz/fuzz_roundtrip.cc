@@ -5,7 +5,8 @@
 // Sites), 1-300 frames of bounded values (smooth, noisy, constant, rounded to a
 // few decimals or not), a codec, a mode and its options. Promises checked:
 //   - encode_clip either refuses with an option error (kInvalidArgument,
-//     kUnsupported) or returns a stream that decodes;
+//     kUnsupported), a step too fine for the values (kStepTooFine, step mode),
+//     or returns a stream that decodes;
 //   - determinism: encoding the same clip twice gives the same bytes;
 //   - the decode has the clip's skeleton, frame count and frame time;
 //   - lossless (and any stream whose header says lossless): values bit exact;
@@ -198,7 +199,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   motion::StatusOr<std::vector<std::uint8_t>> stream = motion::encode_clip(clip, options);
   if (!stream.ok()) {
     const motion::ErrorCode code = stream.status().code();
-    MOTION_FUZZ_CHECK(code == motion::ErrorCode::kInvalidArgument || code == motion::ErrorCode::kUnsupported,
+    MOTION_FUZZ_CHECK(code == motion::ErrorCode::kInvalidArgument || code == motion::ErrorCode::kUnsupported ||
+                          (code == motion::ErrorCode::kStepTooFine && options.mode == motion::CodingMode::kStep),
                       stream.status().message().c_str());
     return 0;
   }

@@ -58,4 +58,9 @@ SELECT motion_encode(bvh, '{"codec":"fkbc","roi_joints":["Nope"]}') FROM clip WH
 .limit length 900
 SELECT length(motion_decode(m)) FROM tiny;
 SELECT motion_frames(m) FROM tiny;
+.print a level-0 preview (the stream itself) checks every chunk
+SELECT motion_preview(substr(m, 1, length(m) - 1) || CASE WHEN substr(m, -1) = x'00' THEN x'01' ELSE x'00' END, 0)
+FROM tiny;
+SELECT motion_preview(substr(m, 1, length(m) - 1), 0) FROM tiny;
+SELECT length(motion_preview(m || x'00', 0)) = length(m) FROM tiny;
 .print done

@@ -41,3 +41,15 @@ SELECT bvh FROM lib WHERE from_frame = 1 AND to_frame = 2;
 SELECT trajectory FROM lib WHERE joint = 'b';
 SELECT name, frames FROM lib;
 PRAGMA integrity_check;
+-- One options= only; `name` is the clip's name, always TEXT; a hash is an INTEGER, never coerced.
+CREATE VIRTUAL TABLE bad USING motion_library(name, options='{"codec":"spblf"}', options='{"codec":"ikbp"}');
+CREATE VIRTUAL TABLE bad USING motion_library(name INTEGER);
+CREATE VIRTUAL TABLE bad USING motion_library(take INTEGER, name REAL);
+INSERT INTO lib(name, motion, hash) SELECT 'h1', motion, 'notanint' FROM lib WHERE name = 'one';
+INSERT INTO lib(name, motion, hash) SELECT 'h2', motion, 1.5 FROM lib WHERE name = 'one';
+INSERT INTO lib(name, motion, hash) SELECT 'h3', motion, x'01' FROM lib WHERE name = 'one';
+UPDATE lib SET hash = '12' WHERE name = 'one';
+SELECT name, typeof(hash) FROM lib;
+SELECT count(*) FROM sqlite_schema WHERE name LIKE 'bad%';
+-- A character of a type quoted whole.
+CREATE VIRTUAL TABLE bad_type USING motion_library(take INT€);

@@ -221,6 +221,13 @@ TEST(EncodeOptionTable, ErrorsNameTheOptionInEachReadersVocabulary) {
   EXPECT_NE(run_encode({"--codec", "fkbc", "--roi-joints", "Nope"}).err.find(": --roi-joints: no joint named 'Nope'"),
             std::string::npos);
 
+  // Frame ranges as each reader writes them: [0, 99] in JSON, 0-99 on the command line.
+  const auto frames = sql.run(R"(SELECT motion_encode(?1, '{"codec":"fkbc","roi_frames":[[0,99]]}'))", bvh);
+  EXPECT_EQ(frames.second, "motion: options: \"roi_frames\": [0, 99] is not within the clip's frames 0..39");
+  EXPECT_NE(run_encode({"--codec", "fkbc", "--roi-frames", "0-99"})
+                .err.find(": --roi-frames: 0-99 is not within the clip's frames 0..39"),
+            std::string::npos);
+
   // A table refuses bad options when it is created.
   const auto table = sql.run(R"(CREATE VIRTUAL TABLE t USING motion_library(name TEXT, options='{"levels":-1}'))");
   EXPECT_NE(table.second.find("\"levels\" must be an integer 0..8, not -1"), std::string::npos) << table.second;
@@ -262,6 +269,31 @@ TEST(EncodeOptionTable, UnknownKeysAndWrongTypesAreRefused) {
   EXPECT_EQ(run_encode({"--codec", "fkbc", "--roi-frames", "5-1"}).err,
             "motion: --roi-frames must be frame ranges A-B,C-D (0-based, inclusive, A <= B; C alone is C-C), "
             "not '5-1'\n");
+}
+
+// Messages are valid UTF-8 (Python's sqlite3 decodes them) and keep every
+// character of what they quote: a multi-byte character is quoted whole, a byte
+// that is no part of one as \xNN, a control character (NUL too) as \u00XX.
+TEST(EncodeOptionTable, MessagesQuoteWholeCharactersAndEveryCharacter) {
+  Sql sql;
+  const std::string bvh = motion::format_bvh(test_clip());
+  for (const auto& [json, want] : std::vector<std::pair<std::string, std::string>>{
+           {"\xC3\xA9", "offset 0: syntax error while parsing value - invalid literal; last read: '\xC3\xA9'"},
+           {"{\xE2\x82\xAC}",
+            "offset 1: syntax error while parsing object key - invalid literal; last read: '{\xE2\x82\xAC'; "
+            "expected string literal"},
+           {"\xF0\x9F\x98\x80", "last read: '\xF0\x9F\x98\x80'"},
+           {"\xC3", "last read: '\\xC3'"},
+           {"{\xC3x", "last read: '{\\xC3'; expected string literal"},
+           {"\xE2\x82", "last read: '\\xE2\\x82'"},
+           {R"({"a\u0000b":1})", "unknown key \"a\\u0000b\" (known: codec,"},
+           {R"({"codec":"a\u0000b"})", "not 'a\\u0000b'"},
+           {R"({"codec":"fkbc","roi_joints":["a\u0001b"]})", "\"roi_joints\": no joint named 'a\\u0001b'"},
+       }) {
+    const auto r = sql.run("SELECT motion_encode(?1, CAST(" + sql_quote(json) + " AS TEXT))", bvh);
+    EXPECT_FALSE(r.first) << json;
+    EXPECT_NE(r.second.find(want), std::string::npos) << json << ": " << r.second;
+  }
 }
 
 // What `motion import` writes as the table's options, parse_encode_options_json reads back.

@@ -179,6 +179,15 @@ def check_errors(db, m):
     check(e is not None and e.startswith("motion: bvh:2:"), f"bad BVH names the line: {e}")
     e = error_of(db, "SELECT motion_encode('x', '{\"codec\":1}')")
     check(e is not None and "options" in e, f"bad options: {e}")
+    # Option messages quote whole characters (Python decodes them: a cut one raised
+    # UnicodeDecodeError) and show a key's every character (a NUL cut the message).
+    for options, want in (("é", "last read: 'é'"), ('{"é":1}', 'unknown key "é" (known: codec,'),
+                          ('{"a\\u0000b":1}', 'unknown key "a\\u0000b" (known: codec,')):
+        try:
+            e = error_of(db, "SELECT motion_encode('x', ?)", (options,))
+        except UnicodeDecodeError as u:
+            e = f"not UTF-8: {u}"
+        check(e is not None and want in e, f"options {options!r}: {e}")
     # SQLITE_LIMIT_LENGTH: a result over it fails with SQLITE_TOOBIG, not a larger value.
     limited = connect()
     limited.setlimit(sqlite3.SQLITE_LIMIT_LENGTH, len(m) + 100)

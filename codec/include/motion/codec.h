@@ -171,9 +171,12 @@ StatusOr<Clip> decode_stream_level(const std::uint8_t* data, std::size_t size, i
 int max_preview_level(const StreamInfo& info);
 
 // A stream of the clip at 1/2^level of the frame rate (frames 0, 2^level, ...).
+// Level 0: the stream itself, byte for byte (every chunk's CRC checked).
 // Progressive codecs: the header rewritten and the chunks above `level`
 // copied (no decoding). Others: decoded, subsampled and encoded again with the
-// same codec (lossless streams losslessly, others at the stream's step).
+// same codec (lossless streams losslessly, max-error streams at the stream's
+// bound and shell, so within the bound of decode_stream_level's frames; step
+// streams at the stream's step).
 StatusOr<std::vector<std::uint8_t>> preview_stream(const std::uint8_t* data, std::size_t size, int level);
 
 // "spblf", "ikbp", ... and back.

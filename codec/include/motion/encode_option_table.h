@@ -72,7 +72,8 @@ std::string option_display_name(const EncodeOption& option, OptionSyntax syntax)
 std::string option_values_text(const EncodeOption& option, OptionSyntax syntax);
 
 // A refused value or combination of options. `message` names options as
-// "{name}" (a literal brace is doubled); render() spells the names.
+// "{name}" and frame ranges as "{range:A:B}" (a literal brace is doubled);
+// render() spells them in the caller's syntax ("levels" / --levels, [A, B] / A-B).
 struct OptionError {
   std::string message;
   std::string render(OptionSyntax syntax) const;

@@ -36,6 +36,7 @@ enum class ErrorCode : int {
   kChecksum = 18,          // a header or segment checksum does not match
   kCorrupt = 19,           // a stream field is out of range or inconsistent
   kInterrupted = 20,       // the caller's interrupt hook stopped the work (motion/work_limits.h)
+  kStepTooFine = 21,       // a value is too many quantisation steps to code (the step is too fine)
 };
 
 // Short stable name of an error code ("syntax", "frame_count", ...).

@@ -14,8 +14,10 @@ namespace motion {
 
 // A stream of the frames f = k x 2^level of [from, to] (0-based, inclusive),
 // as decode_stream_level gives them, with the source's codec, segment
-// length and wavelet levels (progressive sources); lossless sources stay
-// lossless, the others are coded at the source's step (IKBP at its lambda). When [from, to] is the whole clip: the
+// length and wavelet levels (progressive sources); lossless sources stay lossless, max-error sources are coded in
+// max-error mode at the source's bound and shell (so the part decodes within
+// the bound of decode_stream_level's frames), step sources at the source's
+// step (IKBP at its lambda). When [from, to] is the whole clip: the
 // source's own bytes at level 0, preview_stream at other levels. `stream`
 // needs the header and the chunks needed_chunks(info, level, from, to) only.
 // Fails as read_stream_info, decode_stream_level (range, level), preview_stream

@@ -362,13 +362,21 @@ StatusOr<Clip> decode_stream_level(const std::uint8_t* data, std::size_t size, i
 StatusOr<std::vector<std::uint8_t>> preview_stream(const std::uint8_t* data, std::size_t size, int level) {
   MOTION_ASSIGN_OR_RETURN(stream::StreamHeader h, stream::parse_stream_header(data, size));
   MOTION_RETURN_IF_ERROR(check_level(h, level));
+  if (level == 0) {
+    // The stream itself, byte for byte (its declared bytes, every chunk checked).
+    std::size_t bytes = h.header_size;
+    for (std::size_t i = 0; i < h.chunks.size(); ++i) {
+      MOTION_RETURN_IF_ERROR(checked_chunk(h, data, size, i).status());
+      bytes += h.chunks[i].size;
+    }
+    return std::vector<std::uint8_t>(data, data + bytes);
+  }
   if (codecs::is_progressive(h)) {
     MOTION_RETURN_IF_ERROR(codecs::check_progressive_index(h));
     return codecs::progressive_preview(h, data, size, level);
   }
   MOTION_ASSIGN_OR_RETURN(Clip clip, decode_stream_level(data, size, level, 0, static_cast<int>(h.frames) - 1));
-  return encode_clip(
-      clip, codecs::reencode_options(h.codec, h.mode, h.step, static_cast<int>(h.segment_frames), h.levels, h.lambda));
+  return encode_clip(clip, codecs::reencode_options(h));
 }
 
 StatusOr<std::vector<Eigen::Vector3d>> decode_trajectory(const std::uint8_t* data, std::size_t size, int node, int from,

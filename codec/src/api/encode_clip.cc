@@ -114,7 +114,11 @@ StatusOr<std::optional<Trial>> search_max_error(const Clip& clip, stream::Stream
   int since_best = 0;
   for (*attempts = 1; *attempts <= kMaxErrorRounds; ++*attempts) {
     header.step = step;
-    MOTION_ASSIGN_OR_RETURN(Trial t, encode_once(clip, header, extras, &plan.exponents));
+    StatusOr<Trial> round = encode_once(clip, header, extras, &plan.exponents);
+    // The codec cannot go this fine (a bound far below what the clip's values
+    // allow, a huge shell): what the search has, else the lossless stream.
+    if (round.status().code() == ErrorCode::kStepTooFine) break;
+    MOTION_ASSIGN_OR_RETURN(Trial t, std::move(round));
     MOTION_ASSIGN_OR_RETURN(Clip back, decode_stream(t.bytes.data(), t.bytes.size()));
     MOTION_ASSIGN_OR_RETURN(ErrorReport err, compare_clips(clip, back, header.shell));
     if (has_chunk_heads(header.codec, header.mode)) MOTION_RETURN_IF_ERROR(fold_tip_errors(clip, t.bytes, &err));

@@ -7,6 +7,7 @@
 #include "entropy/range_encoder.h"
 #include "entropy/residual_encoder.h"
 #include "quant/decimal.h"
+#include "quant/step_too_fine.h"
 
 namespace motion::codecs {
 namespace {
@@ -227,8 +228,8 @@ StatusOr<std::vector<std::uint8_t>> encode_quantised(const ChannelSetup& setup, 
       const std::size_t cu = static_cast<std::size_t>(c);
       const double x = rows[static_cast<std::size_t>(f) * stride + cu] / setup.steps[cu];
       if (!(std::fabs(x) < 2.0e15)) {  // |Q| < 2^51, so |Q - Q_prev| < 2^52 (the decoder's limit)
-        return Status(ErrorCode::kInvalidArgument, "channel " + std::to_string(c) + " frame " + std::to_string(f) +
-                                                       ": value too large for step " + std::to_string(setup.steps[cu]));
+        return step_too_fine("channel " + std::to_string(c) + " frame " + std::to_string(f) + ": the value", "2e15",
+                             setup.steps[cu]);
       }
       const std::int64_t q = std::llround(x);
       const std::int64_t r = q - prev[cu];

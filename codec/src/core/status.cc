@@ -25,6 +25,7 @@ const char* error_code_name(ErrorCode code) {
     case ErrorCode::kChecksum: return "checksum";
     case ErrorCode::kCorrupt: return "corrupt";
     case ErrorCode::kInterrupted: return "interrupted";
+    case ErrorCode::kStepTooFine: return "step_too_fine";
   }
   return "unknown";
 }

@@ -61,6 +61,25 @@ std::string escaped(std::string_view text) {
 
 std::string placeholder(const EncodeOption& o) { return std::string("{") + o.name + "}"; }
 
+// A caller's text in quotes, in a message: 'Nope'. Control characters are
+// shown as \u00XX (a NUL would end the message where SQLite reads it).
+std::string quoted(std::string_view text) {
+  std::string out = "'";
+  for (char c : text) {
+    const auto b = static_cast<unsigned char>(c);
+    if (b >= 0x20 && b != 0x7F) {
+      out += c;
+      continue;
+    }
+    static const char* hex = "0123456789abcdef";
+    out += std::string("\\u00") + hex[b >> 4] + hex[b & 15];
+  }
+  return out + "'";
+}
+
+// The frame range a..b as each reader writes it (render: [a, b] in JSON, a-b on the command line).
+std::string range_placeholder(int a, int b) { return "{range:" + std::to_string(a) + ":" + std::to_string(b) + "}"; }
+
 std::string number_text(double x) {
   char buf[32];
   const auto r = std::to_chars(buf, buf + sizeof buf, x);
@@ -234,6 +253,14 @@ std::string OptionError::render(OptionSyntax syntax) const {
       continue;
     }
     std::string_view name(message.data() + i + 1, close - i - 1);
+    if (name.rfind("range:", 0) == 0) {
+      const std::string_view a = name.substr(6, name.find(':', 6) - 6);
+      const std::string_view b = name.substr(name.find(':', 6) + 1);
+      out += syntax == OptionSyntax::kJson ? "[" + std::string(a) + ", " + std::string(b) + "]"
+                                           : std::string(a) + "-" + std::string(b);
+      i = close;
+      continue;
+    }
     const bool values = name.rfind("values:", 0) == 0;
     if (values) name.remove_prefix(7);
     const EncodeOption* o = find_encode_option(name);
@@ -253,7 +280,7 @@ std::optional<OptionError> EncodeOptionSetter::set(const EncodeOption& o, const 
     case OptionKind::kCodec: {
       CodecId c;
       const std::string& name = std::get<std::string>(value);
-      if (!parse_codec_name(name, &c)) return must_be(o, "'" + name + "'");
+      if (!parse_codec_name(name, &c)) return must_be(o, quoted(name));
       break;
     }
     case OptionKind::kNumber:
@@ -273,7 +300,7 @@ std::optional<OptionError> EncodeOptionSetter::set(const EncodeOption& o, const 
 }
 
 std::optional<OptionError> EncodeOptionSetter::set_text(const EncodeOption& o, std::string_view text) {
-  const std::string shown = "'" + std::string(text) + "'";
+  const std::string shown = quoted(text);
   switch (o.kind) {
     case OptionKind::kCodec: return set(o, std::string(text));
     case OptionKind::kSwitch: {
@@ -294,7 +321,7 @@ std::optional<OptionError> EncodeOptionSetter::set_text(const EncodeOption& o, s
         const std::optional<double> a = parse_number(std::string_view(item).substr(0, dash));
         const std::optional<double> b =
             dash == std::string::npos ? a : parse_number(std::string_view(item).substr(dash + 1));
-        if (!a || !b) return must_be(o, "'" + item + "'");
+        if (!a || !b) return must_be(o, quoted(item));
         ranges.emplace_back(*a, *b);
       }
       if (!ranges_ok(o, ranges)) return must_be(o, shown);
@@ -340,12 +367,12 @@ std::optional<OptionError> check_encode_options(const EncodeOptions& options, co
   }
   if (!clip) return std::nullopt;
   for (const std::string& name : options.roi_joints) {
-    if (clip->skeleton.find(name) < 0) return OptionError{"{roi_joints}: no joint named '" + escaped(name) + "'"};
+    if (clip->skeleton.find(name) < 0) return OptionError{"{roi_joints}: no joint named " + escaped(quoted(name))};
   }
   for (const auto& [a, b] : options.roi_frames) {
     if (b >= clip->frames) {
-      return OptionError{"{roi_frames}: " + std::to_string(a) + "-" + std::to_string(b) +
-                         " is not within the clip's frames 0.." + std::to_string(clip->frames - 1)};
+      return OptionError{"{roi_frames}: " + range_placeholder(a, b) + " is not within the clip's frames 0.." +
+                         std::to_string(clip->frames - 1)};
     }
   }
   return std::nullopt;

@@ -8,28 +8,31 @@ namespace motion {
 
 StatusOr<std::vector<std::uint8_t>> encode_part(const std::uint8_t* stream, std::size_t size, int level, int from,
                                                 int to) {
-  MOTION_ASSIGN_OR_RETURN(const StreamInfo info, read_stream_info(stream, size));
-  if (from == 0 && to == info.frames - 1) {
+  MOTION_ASSIGN_OR_RETURN(const stream::StreamHeader h, stream::parse_stream_header(stream, size));
+  if (from == 0 && to == static_cast<int>(h.frames) - 1) {
     if (level == 0) return std::vector<std::uint8_t>(stream, stream + size);
     return preview_stream(stream, size, level);
   }
   MOTION_ASSIGN_OR_RETURN(const Clip part, decode_stream_level(stream, size, level, from, to));
-  return encode_clip(
-      part, codecs::reencode_options(info.codec, info.mode, info.step, info.segment_frames, info.levels, info.lambda));
+  return encode_clip(part, codecs::reencode_options(h));
 }
 
 }  // namespace motion
 
 namespace motion::codecs {
 
-EncodeOptions reencode_options(CodecId codec, CodingMode mode, double step, int segment, int levels, double lambda) {
+EncodeOptions reencode_options(const stream::StreamHeader& h) {
   EncodeOptions o;
-  o.codec = codec;
-  o.mode = mode == CodingMode::kLossless ? CodingMode::kLossless : CodingMode::kStep;
-  o.step = step;
-  o.segment = segment;
-  if (find_codec(codec)->wavelet && o.mode != CodingMode::kLossless) o.levels = levels;
-  if (find_codec(codec)->lambda) o.lambda = lambda;
+  o.codec = h.codec;
+  o.mode = h.mode;
+  if (h.mode == CodingMode::kStep) o.step = h.step;
+  if (h.mode == CodingMode::kMaxError) {
+    o.max_error = h.max_error;
+    o.shell = h.shell;
+  }
+  o.segment = static_cast<int>(h.segment_frames);
+  if (find_codec(h.codec)->wavelet && h.mode != CodingMode::kLossless) o.levels = h.levels;
+  if (find_codec(h.codec)->lambda) o.lambda = h.lambda;
   return o;
 }
 

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "quant/step_too_fine.h"
 #include "stream/chunk_framing.h"
 #include "wavelet/cdf97.h"
 
@@ -115,10 +116,7 @@ StatusOr<std::vector<std::int64_t>> quantize_track(const WaveletSegment& ws, con
   std::vector<std::int64_t> q(at(ws.frames));
   for (int i = 0; i < ws.frames; ++i) {
     const double x = signal[at(i)] / steps[at(i)];
-    if (!(std::fabs(x) < 0x1p48)) {
-      return Status(ErrorCode::kInvalidArgument,
-                    "a wavelet coefficient is too large for the step " + std::to_string(track.step));
-    }
+    if (!(std::fabs(x) < 0x1p48)) return step_too_fine("a wavelet coefficient", "2^48", steps[at(i)]);
     q[at(i)] = std::llround(x);
   }
   return q;

@@ -106,6 +106,45 @@ TEST(MaxError, CorpusSampleHoldsTheBound) {
   }
 }
 
+// A bound that quantising cannot reach (a huge shell, a tiny bound) gives the
+// lossless stream, which holds any bound, with every codec: the search ends
+// where the codec cannot code the clip at its step (FKBC failed there instead).
+TEST(MaxError, BeyondWhatQuantisingReachesEveryCodecKeepsTheLosslessStream) {
+  const Clip clip = synth_clip(SynthStyle::kBandai, SynthAction::kKick, 64);
+  for (CodecId codec : {CodecId::kIkbp, CodecId::kFkbc, CodecId::kSpblf, CodecId::kIbkf, CodecId::kDwt}) {
+    for (const auto& [max_error, shell] : {std::pair{0.0, 1e300}, std::pair{1e-300, -1.0}}) {
+      EncodeOptions o;
+      o.codec = codec;
+      o.max_error = max_error;
+      o.shell = shell;
+      SCOPED_TRACE(std::string(codec_name(codec)) + " max_error " + std::to_string(max_error));
+      const std::vector<std::uint8_t> bytes = encode_or_die(clip, o);
+      StatusOr<StreamInfo> info = read_stream_info(bytes.data(), bytes.size());
+      ASSERT_TRUE(info.ok()) << info.status().message();
+      EXPECT_EQ(info->mode, CodingMode::kLossless);
+      StatusOr<Clip> back = decode_stream(bytes.data(), bytes.size());
+      ASSERT_TRUE(back.ok());
+      EXPECT_TRUE(bit_identical(back->values, clip.values));
+    }
+  }
+}
+
+// In step mode a step too fine for the clip's values is refused, with its own code, by every codec.
+TEST(Step, AStepTooFineForTheValuesIsRefused) {
+  const Clip clip = synth_clip(SynthStyle::kBandai, SynthAction::kKick, 64);
+  for (CodecId codec : {CodecId::kIkbp, CodecId::kFkbc, CodecId::kSpblf, CodecId::kIbkf, CodecId::kDwt}) {
+    EncodeOptions o;
+    o.codec = codec;
+    o.mode = CodingMode::kStep;
+    o.step = 1e-20;
+    StatusOr<std::vector<std::uint8_t>> s = encode_clip(clip, o);
+    ASSERT_FALSE(s.ok()) << codec_name(codec);
+    EXPECT_EQ(s.status().code(), ErrorCode::kStepTooFine) << codec_name(codec) << ": " << s.status().message();
+    EXPECT_NE(s.status().message().find("the step is too fine for this clip"), std::string::npos)
+        << s.status().message();
+  }
+}
+
 // Every channel within half its step, each channel's step from the documented
 // lever-arm rule (bound_checks.h), not from the planner; and each channel
 // uses its half step (a finer step than documented would not).

@@ -78,7 +78,7 @@ TEST(Limits, ValuesTooLargeForTheStepFailToEncodeRatherThanDecode) {
   o.step = 0.1;
   StatusOr<std::vector<std::uint8_t>> s = encode_clip(clip, o);
   if (!s.ok()) {
-    EXPECT_EQ(s.status().code(), ErrorCode::kInvalidArgument);
+    EXPECT_EQ(s.status().code(), ErrorCode::kStepTooFine) << s.status().message();
     return;
   }
   // A stream it did write must decode to the values, each within half its

@@ -10,6 +10,7 @@
 #include "codecs/spblf/spblf_encoder.h"
 #include "entropy/range_encoder.h"
 #include "entropy/residual_encoder.h"
+#include "quant/step_too_fine.h"
 
 namespace motion::codecs {
 namespace {
@@ -74,9 +75,8 @@ StatusOr<std::vector<std::uint8_t>> encode_segment(const ChannelSetup& setup, co
       target[k] = v;
       const double x = v / setup.steps[at(c)];
       if (!(std::fabs(x) < 2.0e15)) {  // |Q| < 2^51, as SPBLF
-        return Status(ErrorCode::kInvalidArgument, "channel " + std::to_string(c) + " frame " + std::to_string(f) +
-                                                       ": value too large for step " +
-                                                       std::to_string(setup.steps[at(c)]));
+        return step_too_fine("channel " + std::to_string(c) + " frame " + std::to_string(f) + ": the value", "2e15",
+                             setup.steps[at(c)]);
       }
       q[k] = std::llround(x);
       y[k] = static_cast<double>(q[k]) * setup.steps[at(c)];

@@ -10,6 +10,7 @@
 #include "entropy/range_encoder.h"
 #include "entropy/residual_encoder.h"
 #include "motion/kinematics.h"
+#include "quant/step_too_fine.h"
 #include "stream/byte_writer.h"
 #include "stream/chunk_framing.h"
 #include "stream/crc32c.h"
@@ -162,9 +163,7 @@ StatusOr<EncodedStream> encode_ikbp(const Clip& clip, stream::StreamHeader heade
         ConvertedClip decoded;
         EncoderIO io(model, target, tips, world, first, &decoded, &out.log);
         MOTION_RETURN_IF_ERROR(run_ikbp_segment(model, steps, frames, io, &decoded));
-        if (io.overflow())
-          return Status(ErrorCode::kInvalidArgument,
-                        "a value is too large for the step " + std::to_string(header.step));
+        if (io.overflow()) return step_too_fine("an IKBP residual", "4e15", header.step);
         return with_checksum(converted_checksum(decoded), io.finish());
       });
   MOTION_RETURN_IF_ERROR(coded);
