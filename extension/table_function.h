@@ -17,7 +17,8 @@
 // that branch's terms alone; a query that never names a required argument
 // fails with "missing argument". xFilter decodes the stream once (the function's `fill`) and the
 // rows are then read from memory; a row's rowid names it in the whole clip
-// (TableRows::rowid: the frame, frame x nodes + node, ...). Rows come in
+// (TableRows::rowid: node x 2^31 + frame, ...; above bit 53, an ordinal of
+// the motion among those the cursor was given lately). Rows come in
 // non-decreasing order of the first column, so ORDER BY of that column alone
 // costs nothing. A NULL first argument (the motion) gives no rows.
 //
@@ -59,9 +60,11 @@ class TableRows {
   // Sets output column `col` of row `row` (0 <= row < count()); the extra
   // hidden columns follow the visible ones in this numbering.
   virtual void column(sqlite3_context* ctx, std::int64_t row, int col) const = 0;
-  // The rowid of row `row`: the same for a row of the clip whatever range the
-  // arguments and the constraints on `frame` leave (SQLite's OR plans merge
-  // the rows of several xFilter calls by rowid).
+  // The identity of row `row` among the rows of its motion, below 2^53: the
+  // same whatever range the arguments and the constraints on `frame` leave,
+  // different for other values of the arguments that change a row (joint,
+  // level). SQLite's OR plans merge the rows of several xFilter calls by rowid,
+  // which is this and the motion's ordinal (table_functions.cc).
   virtual std::int64_t rowid(std::int64_t row) const { return row; }
 };
 

@@ -2,15 +2,84 @@
 // registration of the four table-valued functions.
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <string>
+#include <vector>
 
 #include "table_function.h"
 
 namespace motion::sql {
 namespace {
 
+// Whether two values are the same: type and value (the bytes of TEXT and BLOBs).
+bool same_value(sqlite3_value* a, sqlite3_value* b) {
+  const int type = sqlite3_value_type(a);
+  if (type != sqlite3_value_type(b)) return false;
+  if (type == SQLITE_INTEGER) return sqlite3_value_int64(a) == sqlite3_value_int64(b);
+  if (type == SQLITE_FLOAT) return sqlite3_value_double(a) == sqlite3_value_double(b);
+  const void* pa = sqlite3_value_blob(a);
+  const void* pb = sqlite3_value_blob(b);
+  const int n = sqlite3_value_bytes(a);
+  return n == sqlite3_value_bytes(b) && (pa == pb || n == 0 || std::memcmp(pa, pb, static_cast<std::size_t>(n)) == 0);
+}
+
+// SQLite runs the branches of an OR of argument sets, `(motion = a AND ...) OR
+// (motion = b AND ...)`, one after the other and keeps one row per rowid
+// across them: the rows of two motions must differ in rowid, one motion's must
+// not. Each motion the table function was given lately (the last kKept,
+// compared by value) keeps its ordinal, which goes into the rowid's bits
+// 53..61 (TableRows::rowid is below 2^53).
+class MotionOrdinals {
+ public:
+  MotionOrdinals() { seen_.reserve(kKept); }  // so that adding one never allocates
+  MotionOrdinals(const MotionOrdinals&) = delete;
+  MotionOrdinals& operator=(const MotionOrdinals&) = delete;
+  ~MotionOrdinals() { clear(); }
+
+  // Forgets every motion (when no statement reads the table function: the
+  // copies go, and the next statement's first motion is 0 again).
+  void clear() {
+    for (const Seen& s : seen_) sqlite3_value_free(s.value);
+    seen_.clear();
+    next_ = 0;
+  }
+
+  // The ordinal of motion `v` (modulo 512); -1 when out of memory.
+  int ordinal_of(sqlite3_value* v) {
+    for (std::size_t i = 0; i < seen_.size(); ++i) {
+      if (!same_value(seen_[i].value, v)) continue;
+      const Seen s = seen_[i];
+      seen_.erase(seen_.begin() + static_cast<std::ptrdiff_t>(i));
+      seen_.push_back(s);  // the latest last
+      return s.ordinal;
+    }
+    sqlite3_value* copy = sqlite3_value_dup(v);
+    if (copy == nullptr) return -1;
+    if (seen_.size() == kKept) {
+      sqlite3_value_free(seen_.front().value);
+      seen_.erase(seen_.begin());
+    }
+    seen_.push_back({copy, next_});
+    next_ = (next_ + 1) % 512;
+    return seen_.back().ordinal;
+  }
+
+ private:
+  static constexpr std::size_t kKept = 8;
+  struct Seen {
+    sqlite3_value* value;
+    int ordinal;
+  };
+  std::vector<Seen> seen_;
+  int next_ = 0;
+};
+
 struct Table : sqlite3_vtab {
   const TableFunction* tf = nullptr;
+  // Shared by its cursors (each branch of an OR plan opens its own), kept
+  // while any is open.
+  MotionOrdinals motions;
+  int open_cursors = 0;
 };
 
 struct Cursor : sqlite3_vtab_cursor {
@@ -18,6 +87,7 @@ struct Cursor : sqlite3_vtab_cursor {
   std::int64_t row = 0;
   std::int64_t count = 0;
   sqlite3_value* args[kMaxTableArgs] = {};  // copies, for reads of the argument columns
+  int ordinal = 0;                          // of the motion of the current rows (MotionOrdinals)
 
   void clear_args() {
     for (sqlite3_value*& v : args) {
@@ -151,9 +221,10 @@ int table_best_index(sqlite3_vtab* vtab, sqlite3_index_info* info) {
   return SQLITE_OK;
 }
 
-int table_open(sqlite3_vtab* /*vtab*/, sqlite3_vtab_cursor** out) {
+int table_open(sqlite3_vtab* vtab, sqlite3_vtab_cursor** out) {
   try {
     *out = new Cursor();
+    ++static_cast<Table*>(vtab)->open_cursors;
     return SQLITE_OK;
   } catch (const std::bad_alloc&) {
     return SQLITE_NOMEM;
@@ -162,6 +233,8 @@ int table_open(sqlite3_vtab* /*vtab*/, sqlite3_vtab_cursor** out) {
 
 int table_close(sqlite3_vtab_cursor* base) {
   auto* cursor = static_cast<Cursor*>(base);
+  auto* table = static_cast<Table*>(cursor->pVtab);
+  if (--table->open_cursors == 0) table->motions.clear();
   cursor->clear_args();
   delete cursor;
   return SQLITE_OK;
@@ -187,6 +260,8 @@ int table_filter(sqlite3_vtab_cursor* base, int idx_num, const char* /*idx_str*/
       if ((static_cast<unsigned>(idx_num) >> (kFrameOpShift + op) & 1u) != 0) narrow_frames(op, argv[k++], &args);
     }
     if (!args.has(0)) return SQLITE_OK;
+    cursor->ordinal = static_cast<Table*>(cursor->pVtab)->motions.ordinal_of(args[0]);
+    if (cursor->ordinal < 0) return SQLITE_NOMEM;
     StatusOr<std::unique_ptr<TableRows>> rows = tf->fill(args);
     if (!rows.ok()) return vtab_status(cursor->pVtab, rows.status());
     cursor->rows = std::move(rows).value();
@@ -225,7 +300,7 @@ int table_column(sqlite3_vtab_cursor* base, sqlite3_context* ctx, int col) {
 
 int table_rowid(sqlite3_vtab_cursor* base, sqlite3_int64* rowid) {
   const auto* cursor = static_cast<Cursor*>(base);
-  *rowid = cursor->rows->rowid(cursor->row);
+  *rowid = (std::int64_t{cursor->ordinal} << 53) | cursor->rows->rowid(cursor->row);
   return SQLITE_OK;
 }
 

@@ -19,12 +19,14 @@ constexpr const char* kName = "motion_positions";
 
 class PositionRows : public TableRows {
  public:
-  PositionRows(Skeleton sk, std::vector<Eigen::Vector3d> p, int first, int stride)
-      : sk_(std::move(sk)), p_(std::move(p)), first_(first), stride_(stride) {}
+  PositionRows(Skeleton sk, std::vector<Eigen::Vector3d> p, int first, int level)
+      : sk_(std::move(sk)), p_(std::move(p)), first_(first), level_(level) {}
   std::int64_t count() const override { return static_cast<std::int64_t>(p_.size()); }
-  std::int64_t rowid(std::int64_t row) const override {  // frame x nodes + node
+  // level x 2^48 + frame x nodes + node: the rows of two levels differ (frames
+  // < 2^31, nodes < 2^17).
+  std::int64_t rowid(std::int64_t row) const override {
     const std::int64_t nodes = sk_.node_count();
-    return frame(row) * nodes + row % nodes;
+    return (std::int64_t{level_} << 48) + frame(row) * nodes + row % nodes;
   }
   void column(sqlite3_context* ctx, std::int64_t row, int col) const override {
     const std::int64_t nodes = sk_.node_count();
@@ -40,12 +42,12 @@ class PositionRows : public TableRows {
   }
 
  private:
-  std::int64_t frame(std::int64_t row) const { return first_ + row / sk_.node_count() * stride_; }
+  std::int64_t frame(std::int64_t row) const { return first_ + (row / sk_.node_count() << level_); }
 
   Skeleton sk_;
   std::vector<Eigen::Vector3d> p_;  // frame-major
   int first_;
-  int stride_;
+  int level_;
 };
 
 StatusOr<std::unique_ptr<TableRows>> fill(const TableArgs& args) {
@@ -63,13 +65,13 @@ StatusOr<std::unique_ptr<TableRows>> fill(const TableArgs& args) {
   const bool valid_level = level >= 0 && level <= 30;
   const std::int64_t step = std::int64_t{1} << (valid_level ? level : 0);
   if (empty || (args.narrowed() && valid_level && (from + step - 1) / step * step > to)) {
-    return std::unique_ptr<TableRows>(new PositionRows(s.info.skeleton, {}, from, 1));
+    return std::unique_ptr<TableRows>(new PositionRows(s.info.skeleton, {}, from, 0));
   }
   MOTION_ASSIGN_OR_RETURN(Clip clip, decode_stream_level(s.bytes.data, s.bytes.size, level, from, to));
   MOTION_ASSIGN_OR_RETURN(std::vector<Eigen::Vector3d> p, world_positions(clip, 0, clip.frames - 1));
   const int stride = 1 << level;
   const int first = (from + stride - 1) / stride * stride;
-  return std::unique_ptr<TableRows>(new PositionRows(std::move(clip.skeleton), std::move(p), first, stride));
+  return std::unique_ptr<TableRows>(new PositionRows(std::move(clip.skeleton), std::move(p), first, level));
 }
 
 const char* const kArgs[] = {"motion", "from_frame", "to_frame", "level"};

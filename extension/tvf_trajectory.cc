@@ -18,10 +18,11 @@ constexpr const char* kName = "motion_trajectory";
 
 class TrajectoryRows : public TableRows {
  public:
-  TrajectoryRows(std::vector<Eigen::Vector3d> p, int from, double frame_time)
-      : p_(std::move(p)), from_(from), frame_time_(frame_time) {}
+  TrajectoryRows(std::vector<Eigen::Vector3d> p, int node, int from, double frame_time)
+      : p_(std::move(p)), node_(node), from_(from), frame_time_(frame_time) {}
   std::int64_t count() const override { return static_cast<std::int64_t>(p_.size()); }
-  std::int64_t rowid(std::int64_t row) const override { return from_ + row; }  // the frame
+  // node x 2^31 + frame: the rows of two joints differ.
+  std::int64_t rowid(std::int64_t row) const override { return (std::int64_t{node_} << 31) + from_ + row; }
   void column(sqlite3_context* ctx, std::int64_t row, int col) const override {
     const sqlite3_int64 frame = from_ + row;
     switch (col) {
@@ -33,6 +34,7 @@ class TrajectoryRows : public TableRows {
 
  private:
   std::vector<Eigen::Vector3d> p_;
+  int node_;
   int from_;
   double frame_time_;
 };
@@ -45,10 +47,10 @@ StatusOr<std::unique_ptr<TableRows>> fill(const TableArgs& args) {
   int to = 0;
   bool empty = false;
   MOTION_RETURN_IF_ERROR(table_frame_range(args, 2, s.info.frames, kName, &from, &to, &empty));
-  if (empty) return std::unique_ptr<TableRows>(new TrajectoryRows({}, from, s.info.frame_time));
+  if (empty) return std::unique_ptr<TableRows>(new TrajectoryRows({}, node, from, s.info.frame_time));
   MOTION_ASSIGN_OR_RETURN(std::vector<Eigen::Vector3d> p,
                           decode_trajectory(s.bytes.data, s.bytes.size, node, from, to));
-  return std::unique_ptr<TableRows>(new TrajectoryRows(std::move(p), from, s.info.frame_time));
+  return std::unique_ptr<TableRows>(new TrajectoryRows(std::move(p), node, from, s.info.frame_time));
 }
 
 const char* const kArgs[] = {"motion", "joint", "from_frame", "to_frame"};

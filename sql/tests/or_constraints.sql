@@ -76,6 +76,34 @@ INSERT INTO got SELECT 'trajectory: joint OR joint', 'same', 'Head ' || frame
 FROM motion_trajectory((SELECT m FROM exact), 'Head')
 UNION ALL SELECT 'trajectory: joint OR joint', 'same', 'Hips ' || frame
 FROM motion_trajectory((SELECT m FROM exact), 'Hips');
+-- ORs of argument sets: SQLite runs each branch and drops rows an earlier branch gave,
+-- by rowid, which the motion, the joint (trajectory) and the level (positions) are part of.
+INSERT INTO got SELECT 'trajectory: (motion AND joint) OR (motion AND joint)', 'or', joint || ' ' || frame
+FROM motion_trajectory WHERE (motion = (SELECT m FROM exact) AND joint = 'Head' AND frame < 300)
+                          OR (motion = (SELECT m FROM exact) AND joint = 'Hips' AND frame >= 200);
+INSERT INTO got SELECT 'trajectory: (motion AND joint) OR (motion AND joint)', 'same', 'Head ' || frame
+FROM motion_trajectory((SELECT m FROM exact), 'Head') WHERE frame < 300
+UNION ALL SELECT 'trajectory: (motion AND joint) OR (motion AND joint)', 'same', 'Hips ' || frame
+FROM motion_trajectory((SELECT m FROM exact), 'Hips') WHERE frame >= 200;
+INSERT INTO got SELECT 'positions: (motion AND level) OR (motion AND level)', 'or', level || ' ' || frame || ' ' || joint
+FROM motion_positions WHERE (motion = (SELECT m FROM exact) AND level = 1) OR (motion = (SELECT m FROM exact) AND level = 2);
+INSERT INTO got SELECT 'positions: (motion AND level) OR (motion AND level)', 'same', '1 ' || frame || ' ' || joint
+FROM motion_positions((SELECT m FROM exact), NULL, NULL, 1)
+UNION ALL SELECT 'positions: (motion AND level) OR (motion AND level)', 'same', '2 ' || frame || ' ' || joint
+FROM motion_positions((SELECT m FROM exact), NULL, NULL, 2);
+INSERT INTO got SELECT 'trajectory: (motion AND joint) OR (other motion AND joint)', 'or', length(motion) || ' ' || frame
+FROM motion_trajectory WHERE (motion = (SELECT m FROM exact) AND joint = 'Head')
+                          OR (motion = (SELECT m FROM lossy) AND joint = 'Head');
+INSERT INTO got SELECT 'trajectory: (motion AND joint) OR (other motion AND joint)', 'same', length(m) || ' ' || frame
+FROM exact, motion_trajectory(exact.m, 'Head')
+UNION ALL SELECT 'trajectory: (motion AND joint) OR (other motion AND joint)', 'same', length(m) || ' ' || frame
+FROM lossy, motion_trajectory(lossy.m, 'Head');
+-- The same rows from two branches come once.
+INSERT INTO got SELECT 'trajectory: overlapping branches', 'or', frame
+FROM motion_trajectory WHERE (motion = (SELECT m FROM exact) AND joint = 'Head' AND from_frame = 0 AND to_frame = 99)
+                          OR (motion = (SELECT m FROM exact) AND joint = 'Head' AND from_frame = 50 AND to_frame = 149);
+INSERT INTO got SELECT 'trajectory: overlapping branches', 'same', frame
+FROM motion_trajectory((SELECT m FROM exact), 'Head', 0, 149);
 SELECT name, count(*) FILTER (WHERE form = 'or'),
        (SELECT count(*) FROM (SELECT key FROM got g WHERE g.name = c.name AND form = 'or'
                               EXCEPT SELECT key FROM got g WHERE g.name = c.name AND form = 'same')),
@@ -88,7 +116,8 @@ SELECT group_concat(rowid || ':' || frame, ' ') FROM motion_trajectory((SELECT m
 SELECT count(*) FROM motion_positions((SELECT m FROM exact), 10, 19) a
 JOIN motion_positions((SELECT m FROM exact)) b ON a.rowid = b.rowid WHERE a.frame = b.frame AND a.joint = b.joint;
 SELECT count(*) FROM motion_positions((SELECT m FROM exact), 8, 40, 3) a
-JOIN motion_positions((SELECT m FROM exact)) b ON a.rowid = b.rowid WHERE a.frame = b.frame AND a.joint = b.joint;
+JOIN motion_positions((SELECT m FROM exact), NULL, NULL, 3) b ON a.rowid = b.rowid
+WHERE a.frame = b.frame AND a.joint = b.joint;
 SELECT count(*) FROM motion_channels((SELECT m FROM exact), 10, 19) a
 JOIN motion_channels((SELECT m FROM exact)) b ON a.rowid = b.rowid
 WHERE a.frame = b.frame AND a.joint = b.joint AND a.channel = b.channel;
