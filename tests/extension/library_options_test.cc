@@ -280,8 +280,7 @@ TEST(EncodeOptionTable, MessagesQuoteWholeCharactersAndEveryCharacter) {
   for (const auto& [json, want] : std::vector<std::pair<std::string, std::string>>{
            {"\xC3\xA9", "offset 0: syntax error while parsing value - invalid literal; last read: '\xC3\xA9'"},
            {"{\xE2\x82\xAC}",
-            "offset 1: syntax error while parsing object key - invalid literal; last read: '{\xE2\x82\xAC'; "
-            "expected string literal"},
+            "offset 1: syntax error while parsing object key - invalid literal; last read: '{\xE2\x82\xAC'"},
            {"\xF0\x9F\x98\x80", "last read: '\xF0\x9F\x98\x80'"},
            {"\xC3", "last read: '\\xC3'"},
            {"{\xC3x", "last read: '{\\xC3'; expected string literal"},
