@@ -23,6 +23,8 @@
 
 #include "library_test_db.h"
 #include "motion/bvh.h"
+#include "motion/codec.h"
+#include "motion/metrics.h"
 #include "motion/synth.h"
 #include "shared/library_hash.h"
 
@@ -63,7 +65,7 @@ std::vector<std::string> queries() {
   std::vector<std::string> out = {
       "SELECT rowid, name, style, frames, frame_time, codec, mode, levels, bytes, hash FROM lib",
       "SELECT * FROM lib ORDER BY rowid DESC",
-      "SELECT name, length(clip) FROM lib WHERE level = 1",
+      "SELECT name, length(clip) FROM lib WHERE level = 1 AND mode <> 'max_error'",
   };
   for (const motion_test::SynthRecipe& r : kRecipes) {
     const std::string at = std::string(" FROM lib WHERE name = '") + r.name + "'";
@@ -115,6 +117,56 @@ std::string answer_hash(sqlite3* db, const std::string& sql, std::string* error)
   std::ostringstream out;
   out << std::hex << h;
   return out.str();
+}
+
+// Whether query `q` reads the clip column of a max-error stream at a level or
+// over frames that the stream does not store as such (docs/library.md): its
+// answer is an encode of the part at the stream's bound, made by the reading
+// version's encoder, so a later encoder (a faster bound search, say) may give
+// other bytes. Such answers have no MANIFEST line: they are checked by what
+// they guarantee (reencode_holds_the_bound).
+bool is_bound_reencode(sqlite3* db, const std::string& q) {
+  const std::string prefix = "SELECT clip FROM lib WHERE name = '";
+  if (q.rfind(prefix, 0) != 0) return false;
+  const std::string name = q.substr(prefix.size(), q.find('\'', prefix.size()) - prefix.size());
+  const bool range = q.find("from_frame") != std::string::npos;
+  const bool level = q.find("level = ") != std::string::npos;
+  if (!range && !level) return false;
+  std::string error;
+  const auto facts = motion_test::select(db, "SELECT mode, levels FROM lib WHERE name = ?1", {name}, &error);
+  EXPECT_EQ(error, "") << q;
+  if (facts.size() != 1 || facts[0][0] != "max_error") return false;
+  return range || facts[0][1] == "0";  // a level of a progressive stream is its stored preview
+}
+
+// The answer of such a query is a stream of the source's codec, segment
+// length, levels and damping, at the source's bound and shell, whose decode is
+// within the bound of the `bvh` of the same part (which MANIFEST checks exactly).
+void reencode_holds_the_bound(sqlite3* db, const std::string& q, const std::string& what) {
+  const std::string name = q.substr(q.find('\'') + 1, q.find('\'', q.find('\'') + 1) - q.find('\'') - 1);
+  const std::string where = q.substr(std::string("SELECT clip").size());
+  const motion_test::Bytes clip = motion_test::bytes_of(motion_test::one(db, q, {}, what));
+  const motion_test::Bytes source =
+      motion_test::bytes_of(motion_test::one(db, "SELECT motion FROM lib WHERE name = ?1", {name}, what));
+  motion::StatusOr<motion::StreamInfo> got = motion::read_stream_info(clip.data(), clip.size());
+  motion::StatusOr<motion::StreamInfo> src = motion::read_stream_info(source.data(), source.size());
+  ASSERT_TRUE(got.ok() && src.ok()) << what << ": " << q;
+  EXPECT_EQ(got->codec, src->codec) << what << ": " << q;
+  EXPECT_EQ(got->mode, motion::CodingMode::kMaxError) << what << ": " << q;
+  EXPECT_EQ(got->max_error, src->max_error) << what << ": " << q;
+  EXPECT_EQ(got->shell, src->shell) << what << ": " << q;
+  EXPECT_EQ(got->segment_frames, src->segment_frames) << what << ": " << q;
+  EXPECT_EQ(got->levels, src->levels) << what << ": " << q;
+  EXPECT_EQ(got->lambda, src->lambda) << what << ": " << q;
+  motion::StatusOr<motion::Clip> part = motion::parse_bvh(motion_test::one(db, "SELECT bvh" + where, {}, what), what);
+  motion::StatusOr<motion::Clip> back = motion::decode_stream(clip.data(), clip.size());
+  ASSERT_TRUE(part.ok() && back.ok()) << what << ": " << q;
+  EXPECT_EQ(back->frames, part->frames) << what << ": " << q;
+  EXPECT_EQ(back->frame_time, part->frame_time) << what << ": " << q;
+  motion::StatusOr<motion::ErrorReport> e = motion::compare_clips(*part, *back, src->shell);
+  ASSERT_TRUE(e.ok()) << what << ": " << q << ": " << e.status().message();
+  EXPECT_LE(e->max_position_error, src->max_error) << what << ": " << q;
+  EXPECT_LE(e->max_shell_error, src->max_error) << what << ": " << q;
 }
 
 // query -> hash, from MANIFEST's lines "library_v1.db HASH QUERY".
@@ -173,6 +225,11 @@ TEST(LibraryGolden, OldLibraryAnswersEveryQueryAsItDid) {
   int checked = 0;
   int added = 0;
   for (const std::string& q : queries()) {
+    if (is_bound_reencode(db.get(), q)) {
+      reencode_holds_the_bound(db.get(), q, "golden");
+      ++checked;
+      continue;
+    }
     std::string error;
     const std::string hash = answer_hash(db.get(), q, &error);
     EXPECT_EQ(error, "") << q;
@@ -197,6 +254,9 @@ TEST(LibraryGolden, OldLibraryAnswersEveryQueryAsItDid) {
 
 // Each MANIFEST answer from `db` (the golden file or a copy of its clips).
 void expect_manifest_answers(sqlite3* db, const std::string& what) {
+  for (const std::string& q : queries()) {
+    if (is_bound_reencode(db, q)) reencode_holds_the_bound(db, q, what);
+  }
   for (const auto& [q, hash] : manifest()) {
     std::string error;
     EXPECT_EQ(answer_hash(db, q, &error), hash) << what << ": " << q;

@@ -85,7 +85,8 @@ std::string expected_bvh(sqlite3* db, const Bytes& m, const motion::StreamInfo& 
 }
 
 // The options that encode a part again as the library's `clip` does (docs/library.md): the
-// stream's codec, segment length, wavelet levels and IK damping, lossless or at its step.
+// stream's codec, segment length, wavelet levels and IK damping, lossless, at its step, or
+// (a max-error stream) at its bound and shell.
 std::string reencode_json(const motion::StreamInfo& info) {
   nlohmann::json o;
   o["codec"] = motion::codec_name(info.codec);
@@ -95,7 +96,12 @@ std::string reencode_json(const motion::StreamInfo& info) {
     o["lossless"] = true;
     return o.dump();
   }
-  o["step"] = info.step;
+  if (info.mode == motion::CodingMode::kMaxError) {
+    o["max_error"] = info.max_error;
+    o["shell"] = info.shell;
+  } else {
+    o["step"] = info.step;
+  }
   if (info.levels > 0) o["levels"] = info.levels;
   return o.dump();
 }

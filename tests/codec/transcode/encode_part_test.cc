@@ -1,6 +1,6 @@
 // encode_part (motion/transcode.h): a part of a stream encoded as a stream of
-// its own keeps the source's coding parameters (codec, mode, step, segment
-// length, wavelet levels, IK damping), whatever they are.
+// its own keeps the source's coding parameters (codec, mode, step or bound,
+// segment length, wavelet levels, IK damping), whatever they are.
 #include <gtest/gtest.h>
 
 #include <string>
@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "motion/codec.h"
+#include "motion/metrics.h"
 #include "motion/synth.h"
 #include "motion/transcode.h"
 #include "test_support.h"
@@ -64,10 +65,23 @@ TEST(EncodePart, KeepsTheSourcesCodingParameters) {
       EXPECT_EQ(got->frames, expected->frames) << what;
       EXPECT_EQ(got->frame_time, expected->frame_time) << what;
       EXPECT_EQ(got->codec, info->codec) << what;
-      // Lossless stays lossless; the others are coded at the source's step.
-      EXPECT_EQ(got->mode, info->mode == CodingMode::kLossless ? CodingMode::kLossless : CodingMode::kStep) << what;
-      if (info->mode != CodingMode::kLossless) {
+      // Lossless stays lossless, a step stream keeps its step, a max-error
+      // stream its bound and shell (issue 19, finding 8), and then holds the
+      // bound against the part it was made from.
+      EXPECT_EQ(got->mode, info->mode) << what;
+      if (info->mode == CodingMode::kStep) {
         EXPECT_EQ(got->step, info->step) << what;
+      }
+      if (info->mode == CodingMode::kMaxError) {
+        EXPECT_EQ(got->max_error, info->max_error) << what;
+        EXPECT_EQ(got->shell, info->shell) << what;
+        StatusOr<Clip> back = decode_stream(part->data(), part->size());
+        ASSERT_TRUE(back.ok()) << what;
+        StatusOr<ErrorReport> e = compare_clips(*expected, *back, info->shell);
+        ASSERT_TRUE(e.ok()) << what << ": " << e.status().message();
+        EXPECT_LE(e->max_position_error, info->max_error) << what;
+        EXPECT_LE(e->max_shell_error, info->max_error) << what;
+        EXPECT_GT(e->max_position_error, 0.0) << what << ": a lossy re-encode that is exact is suspicious";
       }
       EXPECT_EQ(got->segment_frames, info->segment_frames) << what;
       EXPECT_EQ(got->levels, info->levels) << what;
