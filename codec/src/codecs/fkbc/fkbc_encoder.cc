@@ -40,6 +40,9 @@ class FkbcSource {
     const Track& t = m_.tracks[at(track)];
     std::vector<double> x(at(frames_));
     const std::size_t pc = m_.position_channels.size();
+    // (theta, phi) are aimed once per segment, at the joint's first track.
+    const bool aimed = t.kind != kTrackPosition && t.kind != kTrackEuler && t.kind != kTrackPsi;
+    if (aimed && t.component == 0) aim_segment(t.joint);
     for (int f = 0; f < frames_; ++f) {
       const int g = first_ + f;
       switch (t.kind) {
@@ -50,10 +53,7 @@ class FkbcSource {
           break;
         }
         case kTrackPsi: x[at(f)] = twist(f, t.joint, f == 0 ? target_.at(g, t.joint)[2] : x[at(f - 1)]); break;
-        default:
-          if (t.component == 0) aim_segment(t.joint);
-          x[at(f)] = aimed_[at(f)][t.component];
-          break;
+        default: x[at(f)] = aimed_[at(f)][t.component]; break;
       }
     }
     return x;
