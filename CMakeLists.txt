@@ -61,10 +61,17 @@ pkg_check_modules(ZSTD REQUIRED IMPORTED_TARGET libzstd)
 find_package(Threads REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)  # nlohmann-json3-dev: motion_report (report/)
 
+# Install directories (cmake/install.cmake), known before the targets that name them.
+set(CMAKE_INSTALL_DOCDIR share/doc/sqlite-motion CACHE PATH "Documentation (DATAROOTDIR/doc/sqlite-motion)")
+include(GNUInstallDirs)
+
 add_subdirectory(codec)
 add_subdirectory(report)
 add_subdirectory(extension)
 add_subdirectory(tools)
+# cmake --install and cpack -G DEB (docs/install.md).
+include(cmake/install.cmake)
+include(cmake/package.cmake)
 if(MOTION_FUZZ)
   enable_testing()
   add_subdirectory(fuzz)

@@ -74,3 +74,22 @@ motion_codec_layer(motion_codec ENCODER_SIDE USES motion_encoders motion_decoder
   src/transcode/transcode.cc
   src/options/encode_option_table.cc
 )
+
+# What is installed (cmake/install.cmake, docs/install.md): the four layers' objects as
+# one shared library, libmotion_codec.so (exporting what the public headers declare:
+# motion/export.h), and as one static archive, build/dist/libmotion_codec.a. Neither is
+# compiled again: both take the layers' position-independent objects.
+set(MOTION_CODEC_OBJECTS $<TARGET_OBJECTS:motion_codec_base> $<TARGET_OBJECTS:motion_decoders>
+    $<TARGET_OBJECTS:motion_encoders> $<TARGET_OBJECTS:motion_codec>)
+foreach(kind SHARED STATIC)
+  string(TOLOWER ${kind} suffix)
+  add_library(motion_codec_${suffix} ${kind} ${MOTION_CODEC_OBJECTS})
+  target_include_directories(motion_codec_${suffix} PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+                                                           $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+  target_link_libraries(motion_codec_${suffix} PUBLIC Eigen3::Eigen PRIVATE PkgConfig::ZSTD)
+  target_compile_features(motion_codec_${suffix} PUBLIC cxx_std_20)
+  set_target_properties(motion_codec_${suffix} PROPERTIES OUTPUT_NAME motion_codec EXPORT_NAME codec_${suffix})
+endforeach()
+set_target_properties(motion_codec_shared PROPERTIES EXPORT_NAME codec VERSION ${PROJECT_VERSION}
+                      SOVERSION ${PROJECT_VERSION_MAJOR}.${PROJECT_VERSION_MINOR})
+set_target_properties(motion_codec_static PROPERTIES ARCHIVE_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/dist)

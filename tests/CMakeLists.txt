@@ -62,6 +62,7 @@ add_test(NAME cli_concurrency COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DI
 set_tests_properties(cli_concurrency PROPERTIES LABELS cli TIMEOUT 300 SKIP_RETURN_CODE 77)
 
 add_subdirectory(architecture)
+add_subdirectory(install)
 
 # The second decoder, written from docs/format.md alone (tools/reference/):
 # every golden stream decodes to MANIFEST's hashes.

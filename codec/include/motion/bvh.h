@@ -14,9 +14,11 @@
 #include <string>
 #include <string_view>
 
+#include "motion/export.h"
 #include "motion/skeleton.h"
 #include "motion/status.h"
 
+MOTION_API_BEGIN
 namespace motion {
 
 struct BvhReadOptions {
@@ -52,3 +54,4 @@ Status write_bvh_file(const Clip& clip, const std::string& path);
 StatusOr<std::string> read_file(const std::string& path);
 
 }  // namespace motion
+MOTION_API_END

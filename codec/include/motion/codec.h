@@ -16,10 +16,12 @@
 
 #include <Eigen/Core>
 
+#include "motion/export.h"
 #include "motion/skeleton.h"
 #include "motion/status.h"
 #include "motion/wire_ids.h"
 
+MOTION_API_BEGIN
 namespace motion {
 
 // Default bound of kMaxError when none is given: this fraction of the skeleton height.
@@ -186,3 +188,4 @@ bool parse_codec_name(const std::string& name, CodecId* out);
 const char* mode_name(CodingMode mode);
 
 }  // namespace motion
+MOTION_API_END

@@ -25,10 +25,12 @@
 
 #include <Eigen/Core>
 
+#include "motion/export.h"
 #include "motion/skeleton.h"
 #include "motion/status.h"
 #include "motion/wire_ids.h"
 
+MOTION_API_BEGIN
 namespace motion {
 
 struct JointAngleSpec {
@@ -104,3 +106,4 @@ Eigen::Matrix3d rebuild_joint_rotation(const Node& node, const JointAngleSpec& s
 Eigen::Vector3d euler_from_matrix(const Eigen::Matrix3d& r, const int axes[3], const double* near = nullptr);
 
 }  // namespace motion
+MOTION_API_END

@@ -28,8 +28,10 @@
 #include <vector>
 
 #include "motion/codec.h"
+#include "motion/export.h"
 #include "motion/skeleton.h"
 
+MOTION_API_BEGIN
 namespace motion {
 
 // What an option's value is.
@@ -117,3 +119,4 @@ std::optional<OptionError> check_encode_options(const EncodeOptions& options, co
 std::optional<OptionValue> encode_option_value(const EncodeOption& option, const EncodeOptions& options);
 
 }  // namespace motion
+MOTION_API_END

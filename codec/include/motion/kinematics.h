@@ -10,9 +10,11 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 
+#include "motion/export.h"
 #include "motion/skeleton.h"
 #include "motion/status.h"
 
+MOTION_API_BEGIN
 namespace motion {
 
 struct Transform {
@@ -43,3 +45,4 @@ StatusOr<std::vector<Eigen::Vector3d>> world_positions(const Clip& clip, int fro
 double skeleton_height(const Clip& clip);
 
 }  // namespace motion
+MOTION_API_END

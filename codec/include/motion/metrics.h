@@ -8,9 +8,11 @@
 
 #include <vector>
 
+#include "motion/export.h"
 #include "motion/skeleton.h"
 #include "motion/status.h"
 
+MOTION_API_BEGIN
 namespace motion {
 
 struct NodeError {
@@ -40,3 +42,4 @@ struct ErrorReport {
 StatusOr<ErrorReport> compare_clips(const Clip& original, const Clip& decoded, double shell = 0.0);
 
 }  // namespace motion
+MOTION_API_END

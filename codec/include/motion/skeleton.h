@@ -12,8 +12,10 @@
 
 #include <Eigen/Core>
 
+#include "motion/export.h"
 #include "motion/wire_ids.h"
 
+MOTION_API_BEGIN
 namespace motion {
 
 // "Xposition", ...
@@ -84,3 +86,4 @@ struct Clip {
 };
 
 }  // namespace motion
+MOTION_API_END

@@ -11,6 +11,9 @@
 #include <string>
 #include <utility>
 
+#include "motion/export.h"
+
+MOTION_API_BEGIN
 namespace motion {
 
 // Error codes. Never renumber: tests and must-fail data pin these numbers.
@@ -82,6 +85,7 @@ class StatusOr {
 };
 
 }  // namespace motion
+MOTION_API_END
 
 #define MOTION_CONCAT_INNER(a, b) a##b
 #define MOTION_CONCAT(a, b) MOTION_CONCAT_INNER(a, b)

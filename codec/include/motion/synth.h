@@ -9,8 +9,10 @@
 #include <string>
 #include <vector>
 
+#include "motion/export.h"
 #include "motion/skeleton.h"
 
+MOTION_API_BEGIN
 namespace motion {
 
 // Skeleton dialects the generator imitates.
@@ -38,3 +40,4 @@ Clip synth_clip(SynthStyle style, SynthAction action, int frames);
 std::vector<SynthClip> builtin_clips();
 
 }  // namespace motion
+MOTION_API_END

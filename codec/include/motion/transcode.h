@@ -8,8 +8,10 @@
 #include <cstdint>
 #include <vector>
 
+#include "motion/export.h"
 #include "motion/status.h"
 
+MOTION_API_BEGIN
 namespace motion {
 
 // A stream of the frames f = k x 2^level of [from, to] (0-based, inclusive),
@@ -26,3 +28,4 @@ StatusOr<std::vector<std::uint8_t>> encode_part(const std::uint8_t* stream, std:
                                                 int to);
 
 }  // namespace motion
+MOTION_API_END

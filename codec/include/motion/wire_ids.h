@@ -4,6 +4,9 @@
 
 #include <cstdint>
 
+#include "motion/export.h"
+
+MOTION_API_BEGIN
 namespace motion {
 
 // The stream format version this build writes (and the newest it reads).
@@ -56,3 +59,4 @@ enum class DecimalMode : std::uint8_t {
 };
 
 }  // namespace motion
+MOTION_API_END

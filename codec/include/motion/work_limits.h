@@ -17,6 +17,9 @@
 
 #include <cstdint>
 
+#include "motion/export.h"
+
+MOTION_API_BEGIN
 namespace motion {
 
 struct WorkLimits {
@@ -43,3 +46,4 @@ class WorkScope {
 };
 
 }  // namespace motion
+MOTION_API_END
