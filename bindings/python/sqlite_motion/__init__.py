@@ -41,8 +41,10 @@ def load(conn):
     Raises TypeError for anything else, and RuntimeError, saying what to use
     instead, on a Python whose sqlite3 module cannot load extensions.
     """
-    enable = getattr(conn, "enable_load_extension", None)
-    load_extension = getattr(conn, "load_extension", None)
+    # sqlite3 and APSW 3.42 and later: enable_load_extension; APSW before (Debian 12's
+    # 3.40): enableloadextension and loadextension.
+    enable = getattr(conn, "enable_load_extension", None) or getattr(conn, "enableloadextension", None)
+    load_extension = getattr(conn, "load_extension", None) or getattr(conn, "loadextension", None)
     if _is_sqlite3_connection(conn) and (enable is None or load_extension is None):
         raise RuntimeError(
             "sqlite_motion.load: this Python's sqlite3 module was built without extension loading "
