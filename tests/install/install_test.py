@@ -34,7 +34,8 @@ checks, check, run = checked_runner()
 def dynamic_symbols(lib):
     """(kind, demangled name) of the symbols lib defines and exports."""
     out = run(["nm", "-D", "--defined-only", "-C", lib]).stdout
-    return [(parts[1], parts[2]) for parts in (line.split(None, 2) for line in out.splitlines()) if len(parts) == 3]
+    rows = (line.split(None, 2) for line in out.splitlines())
+    return [(parts[1], parts[2].replace("[abi:cxx11]", "")) for parts in rows if len(parts) == 3]
 
 
 p = install_tree(BUILD, PREFIX)
@@ -94,7 +95,8 @@ for exe in ["consumer_shared", "consumer_static"]:
 # The same program with pkg-config motion (shared: the -l finds the .so).
 env = dict(os.environ, PKG_CONFIG_PATH=f"{PREFIX}/{libdir}/pkgconfig")
 flags = run(["pkg-config", "--cflags", "--libs", "motion"], env=env).stdout.split()
-check(f"-I{PREFIX}/include" in flags, f"pkg-config --cflags: {flags}")
+# The .pc file's paths are relative to it (${pcfiledir}): the prefix can move.
+check(f"-I{PREFIX}/include" in [f[:2] + os.path.normpath(f[2:]) for f in flags], f"pkg-config --cflags: {flags}")
 check(run(["pkg-config", "--modversion", "motion"], env=env).stdout.strip() == VERSION, "pkg-config --modversion")
 pc_exe = os.path.join(WORK, "consumer_pkgconfig")
 run(["c++", "-O1", os.path.join(consumer, "consumer.cc"), "-o", pc_exe, *flags, f"-Wl,-rpath,{PREFIX}/{libdir}"])
