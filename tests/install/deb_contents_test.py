@@ -8,7 +8,7 @@ it holds the command line, the extension, the codec library (shared and static),
 headers, the CMake and pkg-config files and the docs under /usr; its Depends names, for
 every library an ELF file in it needs (readelf NEEDED) and it does not carry itself, the
 package that provides that library here (dpkg -S); and it has the shlibs file and
-ldconfig trigger of a shared library package. The install in a Debian 12 root is
+the ldconfig calls (postinst, postrm) of a shared library package. The install in a Debian 12 root is
 tests/install/deb_chroot_test.py (scripts/test stage deb).
 """
 import os
@@ -46,7 +46,8 @@ arch = out(["dpkg", "--print-architecture"]).strip()
 check(deb_field(deb, "Architecture") == arch, f"Architecture: {deb_field(deb, 'Architecture')}")
 check(os.path.basename(deb) == f"sqlite-motion_{version}_{arch}.deb", f"file name {os.path.basename(deb)}")
 
-files = {line.split()[-1].lstrip(".") for line in out(["dpkg-deb", "-c", deb]).splitlines()}
+# "-rw-r--r-- root/root 123 2026-01-01 00:00 ./usr/lib/x.so.1 -> x.so.1.0": the path.
+files = {line.split(" -> ")[0].split()[-1].lstrip(".") for line in out(["dpkg-deb", "-c", deb]).splitlines()}
 soname = f"libmotion_codec.so.{'.'.join(version.split('.')[:2])}"
 want = ["/usr/bin/motion", "/usr/lib/motion.so", f"/usr/lib/{soname}", f"/usr/lib/libmotion_codec.so.{version}",
         "/usr/lib/libmotion_codec.so", "/usr/lib/libmotion_codec.a", "/usr/include/motion/codec.h",
@@ -81,11 +82,17 @@ with tempfile.TemporaryDirectory() as tree:
     check({"libsqlite3.so.0", "libzstd.so.1", "libstdc++.so.6", "libc.so.6"} <= needed,
           f"NEEDED: {sorted(needed)}")
 
-control = out(["dpkg-deb", "-I", deb])
-check("shlibs" in control and "triggers" in control, f"no shlibs or triggers file:\n{control}")
+# A shared library package: a shlibs file, and ldconfig after install and removal.
 with tempfile.TemporaryDirectory() as ctl:
     subprocess.run(["dpkg-deb", "-e", deb, ctl], check=True)
-    shlibs = open(os.path.join(ctl, "shlibs")).read() if os.path.exists(os.path.join(ctl, "shlibs")) else ""
+
+    def control_file(name):
+        path = os.path.join(ctl, name)
+        return open(path).read() if os.path.exists(path) else ""
+
+    shlibs = control_file("shlibs")
     check(f"libmotion_codec {'.'.join(version.split('.')[:2])} sqlite-motion" in shlibs, f"shlibs: {shlibs!r}")
+    for script in ("postinst", "postrm"):
+        check("ldconfig" in control_file(script), f"{script} does not run ldconfig: {control_file(script)!r}")
 print(f"{os.path.basename(deb)}: {os.path.getsize(deb)} bytes; Depends: {deb_field(deb, 'Depends')}")
 sys.exit(checks.summary())
