@@ -1,6 +1,7 @@
 # cpack -G DEB in build/: sqlite-motion_<version>_<arch>.deb, with everything the install
 # rules put under /usr (cmake/install.cmake, docs/install.md). Its Depends come from
-# dpkg-shlibdeps on the binaries (libc6, libstdc++6, libgcc-s1, libsqlite3-0, libzstd1).
+# dpkg-shlibdeps on the binaries (libc6, libstdc++6, libgcc-s1, libsqlite3-0, libzstd1),
+# and xz-utils below.
 set(CPACK_PACKAGE_NAME sqlite-motion)
 set(CPACK_PACKAGE_VENDOR "sqlite-motion")
 set(CPACK_PACKAGE_VERSION ${PROJECT_VERSION})
@@ -16,6 +17,10 @@ set(CPACK_DEBIAN_FILE_NAME DEB-DEFAULT)
 set(CPACK_DEBIAN_PACKAGE_MAINTAINER "sqlite-motion developers <sqlite-motion@localhost>")
 set(CPACK_DEBIAN_PACKAGE_SECTION database)
 set(CPACK_DEBIAN_PACKAGE_SHLIBDEPS ON)
+# And the programs motion runs, which dpkg-shlibdeps cannot see: xz for `motion demo`
+# (the library's size against xz -9e) and `motion bench archive`, zstd for the latter.
+set(CPACK_DEBIAN_PACKAGE_DEPENDS "xz-utils")
+set(CPACK_DEBIAN_PACKAGE_RECOMMENDS "zstd")
 # A shlibs file for libmotion_codec.so.0.1, and the ldconfig trigger that goes with it.
 set(CPACK_DEBIAN_PACKAGE_GENERATE_SHLIBS ON)
 set(CPACK_DEBIAN_PACKAGE_GENERATE_SHLIBS_POLICY ">=")

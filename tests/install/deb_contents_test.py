@@ -7,7 +7,8 @@ cpack -G DEB, then with dpkg-deb: the package is sqlite-motion at the project's 
 it holds the command line, the extension, the codec library (shared and static), the
 headers, the CMake and pkg-config files and the docs under /usr; its Depends names, for
 every library an ELF file in it needs (readelf NEEDED) and it does not carry itself, the
-package that provides that library here (dpkg -S); and it has the shlibs file and
+package that provides that library here (dpkg -S), and xz-utils, which motion demo
+runs; and it has the shlibs file and
 the ldconfig calls (postinst, postrm) of a shared library package. The install in a Debian 12 root is
 tests/install/deb_chroot_test.py (scripts/test stage deb).
 """
@@ -81,6 +82,8 @@ with tempfile.TemporaryDirectory() as tree:
         check(owners & depends, f"{lib} (from {sorted(owners)}) is needed but Depends is {sorted(depends)}")
     check({"libsqlite3.so.0", "libzstd.so.1", "libstdc++.so.6", "libc.so.6"} <= needed,
           f"NEEDED: {sorted(needed)}")
+# What no ELF file says: motion demo runs xz (found missing in the Debian 12 root).
+check("xz-utils" in depends, f"Depends {sorted(depends)} has no xz-utils (motion demo runs xz)")
 
 # A shared library package: a shlibs file, and ldconfig after install and removal.
 with tempfile.TemporaryDirectory() as ctl:
