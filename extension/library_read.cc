@@ -11,6 +11,7 @@
 
 #include "library_vtab.h"
 #include "motion/bvh.h"
+#include "motion/bvh_precision.h"
 #include "motion/json_writer.h"
 #include "motion/transcode.h"
 
@@ -218,7 +219,7 @@ Status column_bvh(LibraryCursor* c, sqlite3_context* ctx) {
   const auto [from, to] = frame_range(c, s.info);
   StatusOr<Clip> part = decode_stream_level(s.bytes.data(), s.bytes.size(), c->level, from, to);
   if (!part.ok()) return at_clip(c, part.status());
-  result_text(ctx, format_bvh(*part));
+  result_text(ctx, format_bvh(*part, stream_precision(s.info, *part)));
   return Status();
 }
 

@@ -14,6 +14,7 @@
 #include <string>
 
 #include "motion/bvh.h"
+#include "motion/bvh_precision.h"
 #include "motion/codec.h"
 #include "motion/encode_options_json.h"
 #include "motion/info_json.h"
@@ -85,7 +86,9 @@ std::size_t least_bvh_bytes(int frames, int channels) {
   return static_cast<std::size_t>(frames) * static_cast<std::size_t>(channels) * 2;
 }
 
-// motion_decode(m [, from [, to]]) -> BVH TEXT of frames from..to (0-based, inclusive).
+// motion_decode(m [, from [, to [, precision]]]) -> BVH TEXT of frames
+// from..to (0-based, inclusive); precision: decimals 0..15 for every value,
+// NULL or absent: the stream's own (motion/bvh_precision.h).
 void motion_decode_func(sqlite3_context* ctx, int argc, sqlite3_value** argv) {
   guarded(ctx, [&] {
     if (is_null(argv[0])) return;
@@ -94,9 +97,17 @@ void motion_decode_func(sqlite3_context* ctx, int argc, sqlite3_value** argv) {
     if (!read_info(ctx, argv[0], "motion_decode: m", &m, &info)) return;
     int from = 0;
     int to = 0;
+    int precision = kExactDecimals;
     if (!optional_frame(ctx, argc, argv, 1, "motion_decode: from", 0, &from) ||
-        !optional_frame(ctx, argc, argv, 2, "motion_decode: to", info.frames - 1, &to)) {
+        !optional_frame(ctx, argc, argv, 2, "motion_decode: to", info.frames - 1, &to) ||
+        !optional_frame(ctx, argc, argv, 3, "motion_decode: precision", kExactDecimals, &precision)) {
       return;
+    }
+    const bool fixed = argc > 3 && !is_null(argv[3]);
+    if (fixed && (precision < 0 || precision > kMaxPrintDecimals)) {
+      return result_status(ctx, Status(ErrorCode::kInvalidArgument,
+                                       "motion_decode: precision must be 0.." + std::to_string(kMaxPrintDecimals) +
+                                           " decimals or NULL, not " + std::to_string(precision)));
     }
     if (from >= 0 && to >= from && to < info.frames) {
       Status fits = check_length(sqlite3_context_db_handle(ctx),
@@ -105,7 +116,7 @@ void motion_decode_func(sqlite3_context* ctx, int argc, sqlite3_value** argv) {
     }
     StatusOr<Clip> clip = decode_stream_range(m.data, m.size, from, to);
     if (!clip.ok()) return result_status(ctx, clip.status());
-    result_text(ctx, format_bvh(*clip));
+    result_text(ctx, format_bvh(*clip, fixed ? fixed_precision(precision) : stream_precision(info, *clip)));
   });
 }
 
@@ -191,7 +202,7 @@ int create(sqlite3* db, const char* name, int min_args, int max_args, ScalarFunc
 
 int register_scalar_functions(sqlite3* db) {
   int rc = create(db, "motion_encode", 1, 2, motion_encode_func);
-  if (rc == SQLITE_OK) rc = create(db, "motion_decode", 1, 3, motion_decode_func);
+  if (rc == SQLITE_OK) rc = create(db, "motion_decode", 1, 4, motion_decode_func);
   if (rc == SQLITE_OK) rc = create(db, "motion_preview", 2, 2, motion_preview_func);
   if (rc == SQLITE_OK) rc = create(db, "motion_info", 1, 1, motion_info_func);
   for (const HeaderField& f : kHeaderFields) {

@@ -33,6 +33,16 @@ add_test(NAME cli COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/cli/run_c
          $<TARGET_FILE:motion> ${MOTION_CORPUS_DIR})
 set_tests_properties(cli PROPERTIES LABELS cli)
 
+# The command line's manners: --help, '-', -f, -q/-v, progress on a pty, exit statuses;
+# the man page against the --help texts; the precision of BVH output (tests/cli/).
+add_test(NAME cli_manners COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/cli/manners_tests.py $<TARGET_FILE:motion>)
+set_tests_properties(cli_manners PROPERTIES LABELS cli TIMEOUT 300)
+add_test(NAME cli_man_page COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/cli/man_page_test.py $<TARGET_FILE:motion>)
+set_tests_properties(cli_man_page PROPERTIES LABELS cli)
+add_test(NAME cli_precision COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/cli/precision_tests.py
+         $<TARGET_FILE:motion> ${MOTION_CORPUS_DIR})
+set_tests_properties(cli_precision PROPERTIES LABELS cli TIMEOUT 600)
+
 # The README's main job on the bundled default clips.
 add_test(NAME main_job COMMAND motion demo ${CMAKE_BINARY_DIR}/demo-test)
 set_tests_properties(main_job PROPERTIES LABELS cli)

@@ -2,6 +2,9 @@
 add_executable(motion
   motion/main.cc
   motion/cli.cc
+  motion/cli_help.cc
+  motion/cli_io.cc
+  motion/cli_progress.cc
   motion/cli_interrupt.cc
   motion/cmd_info.cc
   motion/cmd_convert.cc

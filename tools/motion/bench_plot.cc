@@ -25,7 +25,7 @@ std::string plot_script() {
 
 int bench_plot(const Args& args) {
   if (args.positional.size() != 3) {
-    return fail(Status(ErrorCode::kInvalidArgument, "bench plot takes a CSV file and an output PNG"));
+    return usage_fail("bench", "bench plot takes a CSV file and an output PNG");
   }
   const std::string script = plot_script();
   const pid_t pid = fork();

@@ -7,11 +7,20 @@
 #include <iostream>
 #include <sstream>
 
+#include "cli_io.h"
+
 namespace motion::cli {
 
 bool parse_args(const Command& cmd, int argc, char** argv, int first, Args* out) {
   for (int i = first; i < argc; ++i) {
     std::string a = argv[i];
+    for (const auto& [short_flag, long_flag] : kShortFlags) {
+      if (a == short_flag) a = long_flag;
+    }
+    if (a.size() > 1 && a[0] == '-' && a[1] != '-') {
+      usage_error(cmd, "unknown option " + a);
+      return false;
+    }
     if (a.size() > 2 && a.rfind("--", 0) == 0) {
       std::string name = a;
       std::string value;
@@ -30,7 +39,7 @@ bool parse_args(const Command& cmd, int argc, char** argv, int first, Args* out)
           value = argv[++i];
         }
         out->options[name] = value;
-      } else if (cmd.flag_options.count(name) && !inline_value) {
+      } else if ((cmd.flag_options.count(name) || name == "--quiet" || name == "--verbose") && !inline_value) {
         out->options[name] = "";
       } else {
         usage_error(cmd, "unknown option " + name);
@@ -57,6 +66,21 @@ int usage_error(const Command& cmd, const std::string& what) {
   return kExitUsage;
 }
 
+int usage_fail(const std::string& command, const std::string& what) {
+  std::cerr << "motion: " << what << "\n(motion " << command << " --help lists the options)\n";
+  return kExitUsage;
+}
+
+namespace {
+Verbosity g_verbosity = Verbosity::kNormal;
+}  // namespace
+
+void set_verbosity(Verbosity v) { g_verbosity = v; }
+Verbosity verbosity() { return g_verbosity; }
+void note(const std::string& line) {
+  if (g_verbosity == Verbosity::kVerbose) std::cerr << "motion: " << line << "\n";
+}
+
 namespace {
 
 StatusOr<BvhReadOptions> read_options(const Args& args) {
@@ -78,7 +102,9 @@ StatusOr<BvhReadOptions> read_options(const Args& args) {
 
 StatusOr<Clip> load_bvh(const Args& args, const std::string& path) {
   MOTION_ASSIGN_OR_RETURN(BvhReadOptions opt, read_options(args));
-  return read_bvh_file(path, opt);
+  if (!is_stdio(path)) return read_bvh_file(path, opt);
+  MOTION_ASSIGN_OR_RETURN(std::string text, read_input(path));
+  return parse_bvh(text, input_name(path), opt);
 }
 
 StatusOr<Clip> parse_bvh_text(const Args& args, const std::string& path, const std::string& text) {
@@ -202,6 +228,112 @@ std::string encode_options_help() {
   return out;
 }
 
+bool parse_precision_option(const Args& args, int* out, std::string* error) {
+  *out = kExactDecimals;
+  if (!args.has("--precision")) return true;
+  if (!parse_frame_option(args, "--precision", 0, out, error) || *out > kMaxPrintDecimals) {
+    *error = "--precision takes decimals 0.." + std::to_string(kMaxPrintDecimals) + ", not '" +
+             args.get("--precision") + "'";
+    return false;
+  }
+  return true;
+}
+
+BvhPrecision output_precision(const Args& args, const StreamInfo& info, const Clip& clip) {
+  int decimals = kExactDecimals;
+  std::string error;
+  if (parse_precision_option(args, &decimals, &error) && decimals != kExactDecimals) return fixed_precision(decimals);
+  return stream_precision(info, clip);
+}
+
+std::string precision_text(const BvhPrecision& p) {
+  if (p.exact()) return "exact values";
+  auto text = [](int d) { return d < 0 ? std::string("exact") : std::to_string(d); };
+  return text(p.position_decimals) + " decimals for positions, " + text(p.rotation_decimals) + " for rotations";
+}
+
+namespace {
+
+// The check of one option's value; false with a message.
+using OptionCheck = bool (*)(const Args& args, const std::string& name, std::string* error);
+
+bool check_frame(const Args& args, const std::string& name, std::string* error) {
+  int x = 0;
+  return parse_frame_option(args, name, 0, &x, error);
+}
+bool check_jobs(const Args& args, const std::string& name, std::string* error) {
+  int x = 0;
+  if (parse_frame_option(args, name, 1, &x, error) && x >= 1) return true;
+  *error = name + " takes a number of threads (1 or more), not '" + args.get(name) + "'";
+  return false;
+}
+bool check_number(const Args& args, const std::string& name, std::string* error) {
+  double x = 0;
+  return parse_number_option(args, name, &x, error);
+}
+bool check_numbers(const Args& args, const std::string& name, std::string* error) {
+  std::vector<double> x;
+  return parse_number_list(args, name, "", &x, error);
+}
+bool check_precision(const Args& args, const std::string&, std::string* error) {
+  int x = 0;
+  return parse_precision_option(args, &x, error);
+}
+bool check_position_rule(const Args& args, const std::string&, std::string* error) {
+  StatusOr<BvhReadOptions> o = read_options(args);
+  if (!o.ok()) *error = o.status().message();
+  return o.ok();
+}
+bool check_codec_list(const Args& args, const std::string& name, std::string* error) {
+  for (const std::string& item : split_list(args.get(name))) {
+    CodecId c;
+    if (!parse_codec_name(item, &c)) {
+      *error = name + ": unknown codec '" + item + "'";
+      return false;
+    }
+  }
+  return true;
+}
+bool check_name(const Args& args, const std::string& name, std::string* error) {
+  if (!args.get(name).empty()) return true;
+  *error = name + " takes a name, not ''";
+  return false;
+}
+
+const std::map<std::string, OptionCheck>& option_checks() {
+  static const std::map<std::string, OptionCheck> checks = {
+      {"--from", check_frame},          {"--to", check_frame},
+      {"--level", check_frame},         {"--jobs", check_jobs},
+      {"--shell", check_number},        {"--step", check_number},
+      {"--steps", check_numbers},       {"--max-errors", check_numbers},
+      {"--precision", check_precision}, {"--position-rule", check_position_rule},
+      {"--codec", check_codec_list},    {"--table", check_name},
+  };
+  return checks;
+}
+
+}  // namespace
+
+Status check_option_values(const Command& cmd, const Args& args) {
+  if (cmd.encode_options) {
+    EncodeOptions o;
+    MOTION_RETURN_IF_ERROR(parse_encode_options(args, &o));
+  }
+  std::set<std::string> encode_flags;
+  if (cmd.encode_options) {
+    for (const EncodeOption& o : encode_option_table()) encode_flags.insert(o.flag);
+  }
+  for (const auto& [name, value] : args.options) {
+    if (encode_flags.count(name)) continue;
+    auto it = option_checks().find(name);
+    std::string error;
+    if (it != option_checks().end() && !it->second(args, name, &error)) {
+      return Status(ErrorCode::kInvalidArgument, error);
+    }
+  }
+  return Status();
+}
+
 Status parse_range(const Args& args, int frames, int* from, int* to) {
   std::string error;
   if (!parse_frame_option(args, "--from", 0, from, &error) ||
@@ -217,19 +349,11 @@ Status at_path(const std::string& path, const Status& status) {
 
 StatusOr<LoadedStream> load_stream(const std::string& path) {
   LoadedStream s;
-  MOTION_ASSIGN_OR_RETURN(s.bytes, read_file(path));
+  MOTION_ASSIGN_OR_RETURN(s.bytes, read_input(path));
   StatusOr<StreamInfo> info = read_stream_info(s.data(), s.size());
-  if (!info.ok()) return at_path(path, info.status());
+  if (!info.ok()) return at_path(input_name(path), info.status());
   s.info = std::move(info).value();
   return s;
-}
-
-Status write_binary_file(const std::string& path, const std::vector<std::uint8_t>& bytes) {
-  std::FILE* f = std::fopen(path.c_str(), "wb");
-  if (!f) return Status(ErrorCode::kIo, path + ": cannot open for writing");
-  bool ok = std::fwrite(bytes.data(), 1, bytes.size(), f) == bytes.size();
-  ok = (std::fclose(f) == 0) && ok;
-  return ok ? Status() : Status(ErrorCode::kIo, path + ": write error");
 }
 
 Status write_stdout(const std::string& text) {

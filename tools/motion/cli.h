@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "motion/bvh.h"
+#include "motion/bvh_precision.h"
 #include "motion/codec.h"
 #include "motion/encode_option_table.h"
 #include "motion/status.h"
@@ -29,6 +30,7 @@ struct Args {
 };
 
 // A command's usage line, e.g. "motion info FILE [--position-rule replace|add]".
+// Every command also takes -q/--quiet, -v/--verbose and -h/--help.
 struct Command {
   const char* name;
   std::string usage;
@@ -38,17 +40,41 @@ struct Command {
   std::size_t max_positional;
   int (*run)(const Args&);
   bool encode_options = false;  // takes the encode options (--help lists them)
+  const char* summary = "";     // one line for `motion --help`
+  const char* example = "";     // one example command line
+  int output_arg = -1;          // the positional argument written (-f overwrites it); -1: none
+  bool binary_output = false;   // the output is binary (refused on a terminal)
 };
 
+// The short forms of the flags every command knows.
+inline constexpr const char* kShortFlags[][2] = {
+    {"-f", "--force"}, {"-q", "--quiet"}, {"-v", "--verbose"}, {"-h", "--help"}};
+
 // Parses argv[first..] for `cmd`; on a usage error prints it and returns false.
+// A lone "-" is a positional argument (stdin or stdout).
 bool parse_args(const Command& cmd, int argc, char** argv, int first, Args* out);
+
+// Checks the values of the options `args` gives (numbers, names, the encode
+// options together): kInvalidArgument naming the option when one is wrong.
+// Commands parse the same options again with the same functions.
+Status check_option_values(const Command& cmd, const Args& args);
+
+// How much a command says on stderr besides errors: -q nothing (no progress),
+// -v what it read, chose and wrote.
+enum class Verbosity { kQuiet, kNormal, kVerbose };
+void set_verbosity(Verbosity v);
+Verbosity verbosity();
+// Prints "motion: <line>" to stderr under -v.
+void note(const std::string& line);
 
 // Prints "motion: <message>" to stderr and returns kExitFailure.
 int fail(const Status& status);
 // Prints "motion: <what>" and the usage line to stderr and returns kExitUsage.
 int usage_error(const Command& cmd, const std::string& what);
+// Prints "motion: <what>" and a pointer to `motion <command> --help`; returns kExitUsage.
+int usage_fail(const std::string& command, const std::string& what);
 
-// Reads a BVH file honouring --position-rule.
+// Reads a BVH file ("-": stdin) honouring --position-rule.
 StatusOr<Clip> load_bvh(const Args& args, const std::string& path);
 // Parses BVH text already read from `path`, honouring --position-rule.
 StatusOr<Clip> parse_bvh_text(const Args& args, const std::string& path, const std::string& text);
@@ -77,6 +103,15 @@ std::string encode_options_usage();
 // One line per encode option: flag, what it does, its values and default.
 std::string encode_options_help();
 
+// --precision N (decimals 0..kMaxPrintDecimals) in `out`; absent: kExactDecimals.
+bool parse_precision_option(const Args& args, int* out, std::string* error);
+// The BVH precision for `clip` decoded from `info`: --precision when given,
+// else the stream's own (motion/bvh_precision.h).
+BvhPrecision output_precision(const Args& args, const StreamInfo& info, const Clip& clip);
+
+// "exact values" or "3 decimals for positions, 4 for rotations", for -v.
+std::string precision_text(const BvhPrecision& p);
+
 // --from/--to as an inclusive frame range, defaulting to the whole clip.
 Status parse_range(const Args& args, int frames, int* from, int* to);
 
@@ -87,13 +122,10 @@ struct LoadedStream {
   const std::uint8_t* data() const { return reinterpret_cast<const std::uint8_t*>(bytes.data()); }
   std::size_t size() const { return bytes.size(); }
 };
-// Reads `path` and its header; errors are prefixed with the path.
+// Reads `path` ("-": stdin) and its header; errors are prefixed with the path.
 StatusOr<LoadedStream> load_stream(const std::string& path);
 // `status` with its message prefixed by "path: ".
 Status at_path(const std::string& path, const Status& status);
-
-// Writes bytes to a file (kIo on failure).
-Status write_binary_file(const std::string& path, const std::vector<std::uint8_t>& bytes);
 
 // Writes text to stdout in one call (fails with kIo on a short write).
 Status write_stdout(const std::string& text);

@@ -241,13 +241,15 @@ int run_bench(const Args& args) {
   const std::string& kind = args.positional[0];
   if (kind == "plot") return bench_plot(args);
   std::vector<std::string> paths(args.positional.begin() + 1, args.positional.end());
-  if (paths.empty()) return fail(Status(ErrorCode::kInvalidArgument, "bench " + kind + " needs at least one PATH"));
+  if (kind != "rd" && kind != "archive" && kind != "library") {
+    return usage_fail("bench", "unknown bench '" + kind + "' (rd, archive, library or plot)");
+  }
+  if (paths.empty()) return usage_fail("bench", "bench " + kind + " needs at least one PATH");
   StatusOr<std::vector<std::string>> files = collect(paths);
   if (!files.ok()) return fail(files.status());
   if (kind == "rd") return bench_rd(args, *files);
   if (kind == "archive") return bench_archive(args, *files);
-  if (kind == "library") return bench_library(args, *files);
-  return fail(Status(ErrorCode::kInvalidArgument, "unknown bench '" + kind + "' (rd, archive, library or plot)"));
+  return bench_library(args, *files);
 }
 
 }  // namespace motion::cli

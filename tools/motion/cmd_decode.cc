@@ -1,5 +1,6 @@
-// motion decode IN.mot OUT.bvh [--from A] [--to B] [--level L]
+// motion decode IN.mot OUT.bvh [--from A] [--to B] [--level L] [--precision N]
 #include "cli.h"
+#include "cli_io.h"
 
 namespace motion::cli {
 
@@ -15,7 +16,9 @@ int run_decode(const Args& args) {
   if (!parse_frame_option(args, "--level", 0, &level, &error)) return fail(Status(ErrorCode::kInvalidArgument, error));
   StatusOr<Clip> clip = decode_stream_level(s->data(), s->size(), level, from, to);
   if (!clip.ok()) return fail(at_path(path, clip.status()));
-  MOTION_RETURN_IF_ERROR_CLI(write_bvh_file(*clip, args.positional[1]));
+  const BvhPrecision precision = output_precision(args, s->info, *clip);
+  note(input_name(path) + ": " + mode_name(s->info.mode) + " stream; values printed with " + precision_text(precision));
+  MOTION_RETURN_IF_ERROR_CLI(write_output(args.positional[1], format_bvh(*clip, precision)));
   return 0;
 }
 

@@ -1,5 +1,6 @@
 // motion info FILE: one JSON object describing a clip.
 #include "cli.h"
+#include "cli_io.h"
 #include "motion/codec.h"
 #include "motion/info_json.h"
 
@@ -18,10 +19,11 @@ int stream_info(const std::string& path, const std::string& data) {
 }  // namespace
 
 int run_info(const Args& args) {
-  StatusOr<std::string> data = read_file(args.positional[0]);
+  StatusOr<std::string> data = read_input(args.positional[0]);
   if (!data.ok()) return fail(data.status());
-  if (data->size() >= 4 && data->compare(0, 4, "MOTN") == 0) return stream_info(args.positional[0], *data);
-  StatusOr<Clip> clip = parse_bvh_text(args, args.positional[0], *data);
+  const std::string name = input_name(args.positional[0]);
+  if (data->size() >= 4 && data->compare(0, 4, "MOTN") == 0) return stream_info(name, *data);
+  StatusOr<Clip> clip = parse_bvh_text(args, name, *data);
   if (!clip.ok()) return fail(clip.status());
   Status s = write_stdout(clip_info_json(*clip) + "\n");
   return s.ok() ? 0 : fail(s);

@@ -1,7 +1,5 @@
 #include "library_import.h"
 
-#include <unistd.h>
-
 #include <algorithm>
 #include <atomic>
 #include <cctype>
@@ -14,6 +12,7 @@
 #include <unordered_set>
 
 #include "cli_interrupt.h"
+#include "cli_progress.h"
 #include "library_progress.h"
 #include "motion/encode_options_json.h"
 #include "shared/library_hash.h"
@@ -255,7 +254,7 @@ StatusOr<ImportSummary> import_into(LibraryDb& db, const std::vector<ImportFile>
 
   ImportSummary sum;
   sum.files = files.size();
-  ImportProgress progress(files.size(), isatty(fileno(stderr)) != 0);
+  ImportProgress progress(files.size(), show_progress());
   Writer writer(db, std::move(insert), with_source);
   Status fatal_error = writer.begin();
   std::size_t bvh_read = 0;

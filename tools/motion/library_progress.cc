@@ -2,12 +2,13 @@
 
 #include <cstdio>
 
+#include "cli_progress.h"
+
 namespace motion::cli {
 namespace {
 
 constexpr int kBarWidth = 20;
 constexpr double kTerminalPeriod = 0.1;  // seconds between redraws of the bar
-constexpr double kPlainPeriod = 5.0;     // seconds between plain lines
 
 }  // namespace
 
@@ -19,23 +20,24 @@ std::string ImportProgress::line() const {
   const double mbs = s > 0 ? static_cast<double>(bvh_read_) / 1e6 / s : 0.0;
   const double ratio = stream_stored_ ? static_cast<double>(bvh_stored_) / static_cast<double>(stream_stored_) : 0.0;
   char buf[160];
-  std::snprintf(buf, sizeof buf, "%zu/%zu clips  %.1f clips/s  %.1f MB/s  ratio %.2f", done_, total_, rate, mbs, ratio);
-  if (!terminal_) return std::string("import: ") + buf;
+  std::snprintf(buf, sizeof buf, "%zu/%zu clips  %.1f clips/s  %.1f MB/s  ratio %.2f  ", done_, total_, rate, mbs,
+                ratio);
+  // The clips left at the rate so far.
+  const std::string left = done_ >= total_ ? std::string("done")
+                           : rate > 0      ? time_left_text(static_cast<double>(total_ - done_) / rate)
+                                           : "";
   const int filled =
       total_
           ? static_cast<int>(static_cast<double>(kBarWidth) * static_cast<double>(done_) / static_cast<double>(total_))
           : kBarWidth;
   return "[" + std::string(static_cast<std::size_t>(filled), '#') +
-         std::string(static_cast<std::size_t>(kBarWidth - filled), '-') + "]  " + buf;
+         std::string(static_cast<std::size_t>(kBarWidth - filled), '-') + "]  " + buf + left;
 }
 
 void ImportProgress::draw() {
-  if (terminal_) {
-    std::fprintf(stderr, "\r\033[K%s", line().c_str());
-    drawn_ = true;
-  } else {
-    std::fprintf(stderr, "%s\n", line().c_str());
-  }
+  if (!terminal_) return;
+  std::fprintf(stderr, "\r\033[K%s", line().c_str());
+  drawn_ = true;
   std::fflush(stderr);
   last_ = Clock::now();
 }
@@ -46,7 +48,7 @@ void ImportProgress::update(std::size_t done, std::size_t bvh_read, std::size_t 
   bvh_stored_ = bvh_stored;
   stream_stored_ = stream_stored;
   const double since = std::chrono::duration<double>(Clock::now() - last_).count();
-  if (since >= (terminal_ ? kTerminalPeriod : kPlainPeriod) || (terminal_ && done == total_)) draw();
+  if (since >= kTerminalPeriod || done == total_) draw();
 }
 
 void ImportProgress::message(const std::string& text) {

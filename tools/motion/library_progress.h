@@ -1,7 +1,7 @@
 // The progress report of `motion import` on stderr: a bar redrawn in place on
-// a terminal, plain lines every few seconds otherwise.
+// a terminal, with an estimate of the time left; nothing otherwise (or under -q).
 //
-//   [##########----------]  87/174 clips  21.3 clips/s  4.9 MB/s  ratio 8.41
+//   [##########----------]  87/174 clips  21.3 clips/s  4.9 MB/s  ratio 8.41  ~4 s left
 #pragma once
 
 #include <chrono>
@@ -12,7 +12,7 @@ namespace motion::cli {
 
 class ImportProgress {
  public:
-  // `total` files; `terminal`: stderr is a tty (isatty).
+  // `total` files; `terminal`: draw the bar (show_progress(): stderr is a tty, no -q).
   ImportProgress(std::size_t total, bool terminal);
 
   // After each file: files done, BVH bytes read, BVH and stream bytes of the clips stored.

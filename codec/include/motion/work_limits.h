@@ -12,12 +12,23 @@
 // values at once than max_decoded_values fails with kLimit before it
 // allocates them; long work (decoding, encoding, the max-error search, BVH
 // parsing) polls `interrupted` every few thousand values and fails with
-// kInterrupted when it returns true. Scopes nest; the innermost one applies.
+// kInterrupted when it returns true. The max-error search also calls
+// `progress` after each of its rounds (a progress bar's ETA rides on it and on
+// the polls). Scopes nest; the innermost one applies.
 #pragma once
 
 #include <cstdint>
 
 namespace motion {
+
+// Where the max-error search stands after a round.
+struct SearchProgress {
+  int round = 0;        // rounds done (1-based)
+  int rounds_left = 0;  // an estimate of the rounds still to run (the search stops 4
+                        // rounds after its best stream, or at its last round)
+  double worst = 0.0;   // the round's worst position or shell error
+  double bound = 0.0;   // the bound searched for
+};
 
 struct WorkLimits {
   // Decoded values (doubles) a decode may hold at once; 0: no limit.
@@ -27,6 +38,8 @@ struct WorkLimits {
   // Polled during long work; true stops it with kInterrupted. May be null.
   bool (*interrupted)(void* context) = nullptr;
   void* context = nullptr;
+  // Called after each round of the max-error search (same context). May be null.
+  void (*progress)(void* context, const SearchProgress& p) = nullptr;
 };
 
 // Installs `limits` for the calling thread until destroyed (then the enclosing

@@ -7,6 +7,7 @@
 
 #include "api/codec_table.h"
 #include "codecs/ikbp/ikbp_model.h"
+#include "core/work_budget.h"
 #include "entropy/symbol_entropy.h"
 #include "motion/codec.h"
 #include "motion/encode_option_table.h"
@@ -129,6 +130,12 @@ StatusOr<std::optional<Trial>> search_max_error(const Clip& clip, stream::Stream
     } else if (best && ++since_best >= 4) {
       break;  // four rounds without a smaller stream that holds the bound
     }
+    SearchProgress progress;
+    progress.round = *attempts;
+    progress.rounds_left = std::min(kMaxErrorRounds - *attempts, best ? 4 - since_best : kMaxErrorRounds);
+    progress.worst = worst;
+    progress.bound = bound;
+    core::report_search_round(progress);
     if (!(worst > 0)) {
       step *= 2.0;
       continue;

@@ -33,5 +33,9 @@ Status poll_interrupt(std::uint64_t work) {
   return Status();
 }
 
+void report_search_round(const SearchProgress& p) {
+  if (g_limits && g_limits->progress) g_limits->progress(g_limits->context, p);
+}
+
 }  // namespace core
 }  // namespace motion

@@ -6,6 +6,7 @@
 #include <string>
 
 #include "motion/status.h"
+#include "motion/work_limits.h"
 
 namespace motion::core {
 
@@ -17,5 +18,8 @@ Status check_decoded_values(std::uint64_t values, const std::string& what);
 // asked once per kPollEvery units of `work` reported since the last ask.
 inline constexpr std::uint64_t kPollEvery = 4096;
 Status poll_interrupt(std::uint64_t work = 1);
+
+// Hands a finished round of the max-error search to the thread's progress hook.
+void report_search_round(const SearchProgress& p);
 
 }  // namespace motion::core

@@ -1,0 +1,71 @@
+#include "cli_help.h"
+
+#include <map>
+#include <string>
+
+namespace motion::cli {
+namespace {
+
+struct OptionDoc {
+  const char* synopsis;  // "--from A"
+  const char* help;      // what it does; ends with its default
+};
+
+// Every option outside the encode table (those print from
+// motion/encode_option_table.h). bench's --codec and --step are its own.
+const std::map<std::string, OptionDoc>& option_docs() {
+  static const std::map<std::string, OptionDoc> docs = {
+      {"--from", {"--from A", "First frame (0-based). Default: 0."}},
+      {"--to", {"--to B", "Last frame (0-based, inclusive). Default: the last frame."}},
+      {"--level", {"--level L", "Decode at 1/2^L of the frame rate (frames 0, 2^L, ...). Default: 0 (every frame)."}},
+      {"--position-rule",
+       {"--position-rule replace|add",
+        "How non-root position channels combine with OFFSET (docs/bvh.md). Default: detected from frame 0."}},
+      {"--precision",
+       {"--precision N",
+        "Print every value with N decimals (0..15). Default: exact for lossless streams, else the fewest "
+        "decimals that keep rounding within 1/10 of the stream's bound (docs/bvh.md)."}},
+      {"--shell",
+       {"--shell D", "Also measure points at distance D from each joint (max_shell_error). Default: not measured."}},
+      {"--table", {"--table T", "The motion_library table. Default: library."}},
+      {"--jobs", {"--jobs N", "Encoding threads. Default: the number of cores."}},
+      {"--codec", {"--codec C,...", "Codecs to measure (ikbp, fkbc, spblf, ibkf, dwt). Default: ikbp,spblf."}},
+      {"--steps",
+       {"--steps S,...", "Step-mode settings to measure. Default: 0.05,0.1,0.2,0.5,1,2 (none with --max-errors)."}},
+      {"--max-errors", {"--max-errors E,...", "Max-error settings to measure. Default: none."}},
+      {"--step", {"--step S", "archive: the step of the step-mode encode times. Default: 0.2."}},
+      {"--force", {"-f, --force", "Overwrite an existing output file. Default: refuse to."}},
+  };
+  return docs;
+}
+
+const OptionDoc kCommonDocs[] = {
+    {"-q, --quiet", "Print nothing on stderr but errors (no progress). Default: off."},
+    {"-v, --verbose", "Also say on stderr what was read, chosen and written. Default: off."},
+    {"-h, --help", "Print this help and exit 0."},
+};
+
+void print_doc(const OptionDoc& d, std::ostream& os) { os << "  " << d.synopsis << "\n      " << d.help << "\n"; }
+
+}  // namespace
+
+void print_command_help(const Command& cmd, std::ostream& os) {
+  os << "usage: " << cmd.usage << "\n\n" << cmd.summary << "\n\noptions:\n";
+  if (cmd.encode_options) os << encode_options_help();
+  std::set<std::string> all = cmd.value_options;
+  all.insert(cmd.flag_options.begin(), cmd.flag_options.end());
+  std::set<std::string> encode_flags;
+  if (cmd.encode_options) {
+    for (const EncodeOption& o : encode_option_table()) encode_flags.insert(o.flag);
+  }
+  for (const std::string& name : all) {
+    if (encode_flags.count(name)) continue;
+    auto it = option_docs().find(name);
+    if (it != option_docs().end()) print_doc(it->second, os);
+  }
+  for (const OptionDoc& d : kCommonDocs) print_doc(d, os);
+  os << "\nexit status: 0 done, 1 bad data or a failed read or write, 2 wrong usage, 130 interrupted.\n";
+  os << "\nexample:\n  " << cmd.example << "\n";
+}
+
+}  // namespace motion::cli
