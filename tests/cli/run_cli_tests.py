@@ -136,7 +136,7 @@ def codec_cases(tmp):
     for k in ("format", "codec", "frames", "frame_time", "joints", "segments", "bytes", "mode"):
         check(k in info, f"info .mot: no key {k}")
     check(info["format"] == "motion" and info["frames"] == 480 and info["mode"] == "lossless", f"info .mot: {info}")
-    p = run("decode", mot, out, "--from", "100", "--to", "109")
+    p = run("decode", mot, out, "--from", "100", "--to", "109", "-f")
     check(p.returncode == 0 and json.loads(run("info", out).stdout)["frames"] == 10, "decode --from/--to: " + p.stderr)
     t = run("trajectory", mot, "LeftToeBase", "--from", "3", "--to", "5").stdout.splitlines()
     check(t[0] == "frame,x,y,z" and len(t) == 4 and t[1].startswith("3,"), f"trajectory: {t}")
@@ -148,19 +148,19 @@ def codec_cases(tmp):
     rep = json.loads(p.stdout) if p.returncode == 0 else {}
     check(rep.get("max_position_error", 1) <= 0.05 and rep.get("max_shell_error", 1) <= 0.05, f"max-error: {rep} {p.stderr}")
     p = run("encode", walk, os.path.join(tmp, "e.mot"), "--codec", "nosuch")
-    check(p.returncode == 1 and "--codec must be one of" in p.stderr, "unknown codec: " + p.stderr)
+    check(p.returncode == 2 and "--codec must be one of" in p.stderr, "unknown codec: " + p.stderr)
     p = run("encode", walk, os.path.join(tmp, "e.mot"), "--lossless", "--step", "1")
-    check(p.returncode == 1, "two modes accepted")
+    check(p.returncode == 2, "two modes accepted")
     data = bytearray(open(mot, "rb").read())
     cut = os.path.join(tmp, "cut.mot")
     open(cut, "wb").write(data[: len(data) // 2])
-    p = run("decode", cut, out)
+    p = run("decode", cut, out, "-f")
     check(p.returncode == 1 and "stream offset" in p.stderr, "truncated stream: " + p.stderr)
     data[len(data) // 2] ^= 0x10
     open(cut, "wb").write(data)
-    p = run("decode", cut, out)
+    p = run("decode", cut, out, "-f")
     check(p.returncode == 1 and "checksum" in p.stderr, "corrupted stream: " + p.stderr)
-    p = run("decode", walk, out)
+    p = run("decode", walk, out, "-f")
     check(p.returncode == 1 and "bad magic" in p.stderr, "BVH given to decode: " + p.stderr)
 
 
@@ -198,7 +198,7 @@ def bench_cases(tmp):
                        (("rd", clip, "--steps", "0.5,abc"), "--steps takes a number"),
                        (("rd", clip, "--max-errors", "-1"), "--max-errors takes a number")):
         p = run("bench", *args)
-        check(p.returncode == 1 and what in p.stderr, f"bench {' '.join(args[2:])}: rc {p.returncode}: {p.stderr}")
+        check(p.returncode == 2 and what in p.stderr, f"bench {' '.join(args[2:])}: rc {p.returncode}: {p.stderr}")
 
 
 def corpus_cases(tmp):
