@@ -107,15 +107,23 @@ def export_cases(tmp, db, demo):
     p = run("export", db, "walk_cmu", out)
     check(p.returncode == 0, f"export: {p.stderr}")
     check(open(out).read() == open(os.path.join(demo, "walk_cmu.bvh")).read(), "lossless export differs from the source")
-    p = run("export", db, "sub/Kick", out, "--from", "10", "--to", "19")
+    p = run("export", db, "walk_cmu", "-")
+    check(p.returncode == 0 and p.stdout == open(out).read(), f"export to '-': {p.stderr}")
+    p = run("export", db, "walk_cmu", out)
+    check(p.returncode == 1 and "already exists; -f overwrites it" in p.stderr, f"export over a file: {p.stderr!r}")
+    p = run("export", db, "walk_cmu", "-", "--precision", "2", "--from", "5", "--to", "9")
+    rows = p.stdout.split("Frame Time:", 1)[-1].split("\n")[1:-1]
+    check(p.returncode == 0 and len(rows) == 5 and all(len(t.split(".")[1]) <= 2 for r in rows for t in r.split() if "." in t)
+          and any("." in t and len(t.split(".")[1]) == 2 for r in rows for t in r.split()), f"export --precision 2: {p.stderr}")
+    p = run("export", db, "sub/Kick", out, "--from", "10", "--to", "19", "-f")
     info = json.loads(run("info", out).stdout) if p.returncode == 0 else {}
     check(info.get("frames") == 10, f"export --from/--to: {p.stderr} {info}")
-    p = run("export", db, "walk_cmu", out, "--level", "2")
+    p = run("export", db, "walk_cmu", out, "--level", "2", "-f")
     info = json.loads(run("info", out).stdout) if p.returncode == 0 else {}
     check(info.get("frames") == 120, f"export --level 2: {p.stderr} {info}")
-    p = run("export", db, "nope", out)
+    p = run("export", db, "nope", out, "-f")
     check(p.returncode == 1 and p.stderr == f"motion: {db}: no clip named 'nope' in library\n", f"export unknown: {p.stderr!r}")
-    p = run("export", db, "walk_cmu", out, "--from", "400", "--to", "480")
+    p = run("export", db, "walk_cmu", out, "--from", "400", "--to", "480", "-f")
     check(p.returncode == 1 and "outside the clip's frames 0..479" in p.stderr and not p.stderr.startswith("motion: motion:"),
           f"export bad range: {p.stderr!r}")
     p = run("ls", os.path.join(tmp, "none.db"))
@@ -133,9 +141,9 @@ def export_cases(tmp, db, demo):
         p = run(*args)
         check(p.returncode == 2 and "usage: motion" in p.stderr, f"motion {' '.join(args)}: exit {p.returncode}")
     p = run("import", db, demo, "--jobs", "0")
-    check(p.returncode == 1 and "--jobs" in p.stderr, f"--jobs 0: {p.returncode} {p.stderr}")
+    check(p.returncode == 2 and "--jobs" in p.stderr, f"--jobs 0: {p.returncode} {p.stderr}")
     p = run("import", db, demo, "--lossless", "--step", "1")
-    check(p.returncode == 1 and "at most one" in p.stderr, f"two modes: {p.returncode} {p.stderr}")
+    check(p.returncode == 2 and "at most one" in p.stderr, f"two modes: {p.returncode} {p.stderr}")
 
 
 def table_name_cases(tmp, demo):
