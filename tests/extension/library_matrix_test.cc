@@ -159,8 +159,12 @@ void check_every_column(sqlite3* db, const std::string& table, const std::string
     if (!p.from && !p.to) {
       expected = p.level == 0 ? m : bytes_of(one(db, "SELECT motion_preview(?1, ?2)", {m, p.level}, what));
     } else {
-      expected = bytes_of(one(db, "SELECT motion_encode(?1, ?2)",
-                              {expected_bvh(db, m, *info, p, what), reencode_json(*info)}, what + ", re-encode"));
+      // The part's exact values (the bvh column prints a lossy stream's to its precision).
+      motion::StatusOr<motion::Clip> part =
+          motion::decode_stream_level(m.data(), m.size(), p.level, p.from.value_or(0), p.to.value_or(info->frames - 1));
+      ASSERT_TRUE(part.ok()) << what << ": " << part.status().message();
+      expected = bytes_of(one(db, "SELECT motion_encode(?1, ?2)", {motion::format_bvh(*part), reencode_json(*info)},
+                              what + ", re-encode"));
     }
     if (clip != expected) {
       std::size_t at_byte = 0;

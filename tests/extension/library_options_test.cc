@@ -68,7 +68,8 @@ std::string read_all(const std::string& path) {
 struct CliRun {
   int status = -1;
   std::string err;
-  std::string stream;  // the OUT.mot it wrote
+  std::string message;  // err's first line (a usage error's usage line follows it)
+  std::string stream;   // the OUT.mot it wrote
 };
 
 // `motion encode clip.bvh out.mot ARGS...`
@@ -83,6 +84,7 @@ CliRun run_encode(const std::vector<std::string>& args) {
   const int rc = std::system(cmd.c_str());
   r.status = WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
   r.err = read_all(err.string());
+  r.message = r.err.substr(0, r.err.find('\n') + 1);
   if (fs::exists(out)) r.stream = read_all(out.string());
   return r;
 }
@@ -203,16 +205,16 @@ TEST(EncodeOptionTable, ErrorsNameTheOptionInEachReadersVocabulary) {
   const auto range = sql.run(R"(SELECT motion_encode(?1, '{"codec":"fkbc","levels":9}'))", bvh);
   EXPECT_EQ(range.second, "motion: options: \"levels\" must be an integer 0..8, not 9");
   const CliRun cli = run_encode({"--codec", "fkbc", "--levels", "9"});
-  EXPECT_EQ(cli.status, 1);
-  EXPECT_EQ(cli.err, "motion: --levels must be an integer 0..8, not 9\n");
+  EXPECT_EQ(cli.status, 2);  // a usage error
+  EXPECT_EQ(cli.message, "motion: --levels must be an integer 0..8, not 9\n");
 
   const auto codec = sql.run(R"(SELECT motion_encode(?1, '{"levels":3}'))", bvh);
   EXPECT_EQ(codec.second, "motion: options: \"levels\" applies to the fkbc and dwt codecs");
-  EXPECT_EQ(run_encode({"--levels", "3"}).err, "motion: --levels applies to the fkbc and dwt codecs\n");
+  EXPECT_EQ(run_encode({"--levels", "3"}).message, "motion: --levels applies to the fkbc and dwt codecs\n");
 
   const auto modes = sql.run(R"(SELECT motion_encode(?1, '{"step":1,"lossless":true}'))", bvh);
   EXPECT_EQ(modes.second, "motion: options: give at most one of \"lossless\", \"max_error\", \"step\"");
-  EXPECT_EQ(run_encode({"--step", "1", "--lossless"}).err,
+  EXPECT_EQ(run_encode({"--step", "1", "--lossless"}).message,
             "motion: give at most one of --lossless, --max-error, --step\n");
 
   // What depends on the clip: checked once it is parsed, in the same vocabulary.
@@ -265,8 +267,8 @@ TEST(EncodeOptionTable, UnknownKeysAndWrongTypesAreRefused) {
     EXPECT_FALSE(r.first) << json;
     EXPECT_NE(r.second.find("motion: options: " + want), std::string::npos) << json << ": " << r.second;
   }
-  EXPECT_EQ(run_encode({"--levels", "x"}).err, "motion: --levels must be an integer 0..8, not 'x'\n");
-  EXPECT_EQ(run_encode({"--codec", "fkbc", "--roi-frames", "5-1"}).err,
+  EXPECT_EQ(run_encode({"--levels", "x"}).message, "motion: --levels must be an integer 0..8, not 'x'\n");
+  EXPECT_EQ(run_encode({"--codec", "fkbc", "--roi-frames", "5-1"}).message,
             "motion: --roi-frames must be frame ranges A-B,C-D (0-based, inclusive, A <= B; C alone is C-C), "
             "not '5-1'\n");
 }
