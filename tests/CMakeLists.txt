@@ -54,6 +54,16 @@ add_test(NAME cli_library COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/c
          $<TARGET_FILE:motion> ${MOTION_CORPUS_DIR})
 set_tests_properties(cli_library PROPERTIES LABELS cli)
 
+# motion thumbnail and motion serve (docs/viewer.md): PNGs kept in build/viewer-artifacts/.
+add_test(NAME cli_viewer COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/cli/viewer_tests.py
+         $<TARGET_FILE:motion> $<TARGET_FILE:motion_extension> ${CMAKE_BINARY_DIR}/viewer-artifacts)
+set_tests_properties(cli_viewer PROPERTIES LABELS cli)
+# The page in headless Chromium (puppeteer-core from tests/browser/): the screenshot is
+# build/viewer-artifacts/viewer.png. Skipped (77) without Chromium, failed so under CI.
+add_test(NAME browser_viewer COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/cli/viewer_browser_tests.py
+         $<TARGET_FILE:motion> $<TARGET_FILE:motion_extension> ${CMAKE_BINARY_DIR}/viewer-artifacts)
+set_tests_properties(browser_viewer PROPERTIES LABELS cli SKIP_RETURN_CODE 77)
+
 # Concurrency and crash safety of the library (docs/reliability.md, "Concurrency"): one
 # `motion import` writer and four reader processes for 60 s, then SIGKILLs mid-import and
 # resumes. Skipped (77) without the corpus, failed without it under CI (CI set to anything).

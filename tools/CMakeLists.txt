@@ -23,8 +23,19 @@ add_executable(motion
   motion/library_progress.cc
   motion/library_counting_vfs.cc
   motion/bench_library.cc
+  # Looking at motion (docs/viewer.md): filmstrip thumbnails (cairo).
+  motion/cmd_thumbnail.cc
+  motion/filmstrip.cc
+  # motion serve (cpp-httplib): the library in a web browser, the page in motion/web/.
+  motion/cmd_serve.cc
+  motion/serve_api.cc
+  motion/serve_static.cc
 )
-target_link_libraries(motion PRIVATE motion_codec motion_report motion_warnings Threads::Threads PkgConfig::SQLITE3)
+pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo)  # libcairo2-dev: motion thumbnail
+pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)  # libcpp-httplib-dev: motion serve
+target_link_libraries(motion PRIVATE motion_codec motion_report motion_warnings Threads::Threads PkgConfig::SQLITE3
+                                     PkgConfig::CAIRO PkgConfig::HTTPLIB nlohmann_json::nlohmann_json)
+target_compile_definitions(motion PRIVATE MOTION_WEB_DIR="${CMAKE_CURRENT_SOURCE_DIR}/motion/web")
 # extension/shared/: what the CLI shares with the extension (the content hash).
 target_include_directories(motion PRIVATE ${PROJECT_SOURCE_DIR}/extension)
 # import and export load build/lib/motion.so.

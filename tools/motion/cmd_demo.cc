@@ -70,7 +70,9 @@ int run_demo(const Args& args) {
   }
   std::printf("wrote %s/*.bvh\n", dir.c_str());
   if (failures != 0) return kExitFailure;
-  return demo_library(dir, written);
+  const int rc = demo_library(dir, written);
+  if (rc == 0) std::printf("\nbrowse the demo library: motion serve %s/library.db\n", dir.c_str());
+  return rc;
 }
 
 }  // namespace motion::cli

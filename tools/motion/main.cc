@@ -7,6 +7,7 @@
 #include "cli_interrupt.h"
 #include "library_db.h"
 #include "motion/version.h"
+#include "viewer_commands.h"
 
 namespace {
 
@@ -72,6 +73,21 @@ const Command kCommands[] = {
      100000,
      motion::cli::run_bench},
     {"demo", "motion demo [DIR]", {}, {}, 0, 1, motion::cli::run_demo},
+    {"thumbnail",
+     "motion thumbnail IN OUT.png [--poses N] [--view front|side|top] [--width W] [--height H] [--level L] "
+     "[--joints] [--position-rule replace|add]",
+     {"--poses", "--view", "--width", "--height", "--level", "--position-rule"},
+     {"--joints"},
+     2,
+     2,
+     motion::cli::run_thumbnail},
+    {"serve",
+     "motion serve DB [--host H] [--port P] [--table T]",
+     {"--host", "--port", "--table"},
+     {},
+     1,
+     1,
+     motion::cli::run_serve},
 };
 
 int print_usage(std::ostream& os) {

@@ -1,0 +1,44 @@
+// Drives the page of `motion serve` in Debian's headless Chromium (puppeteer-core) and
+// prints what it saw as one JSON object; tests/cli/viewer_browser_tests.py judges it.
+// usage: node viewer_page.mjs URL CLIP FRAMES(comma-separated) SCREENSHOT.png
+import puppeteer from 'puppeteer-core';
+
+const [url, clip, framesArg, screenshot] = process.argv.slice(2);
+const frames = framesArg.split(',').map(Number);
+const out = { consoleErrors: [], requests: {} };
+const browser = await puppeteer.launch({
+  executablePath: process.env.CHROMIUM || '/usr/bin/chromium',
+  headless: true,
+  args: ['--no-sandbox', '--use-angle=swiftshader', '--enable-unsafe-swiftshader', '--window-size=1200,800'],
+});
+try {
+  const page = await browser.newPage();
+  await page.setViewport({ width: 1200, height: 800 });
+  page.on('console', (m) => { if (m.type() === 'error') out.consoleErrors.push(m.text()); });
+  page.on('pageerror', (e) => out.consoleErrors.push(String(e)));
+  page.on('requestfailed', (r) => out.consoleErrors.push(`request failed: ${r.url()}`));
+  page.on('response', async (r) => {
+    const u = new URL(r.url());
+    if (u.pathname === '/api/positions') out.requests[u.searchParams.get('level')] = Number(r.headers()['content-length']);
+  });
+  await page.goto(url, { waitUntil: 'networkidle0', timeout: 60000 });
+  out.listed = await page.$$eval('#clips li', (lis) => lis.map((li) => li.dataset.name));
+  await page.waitForFunction(() => [...document.querySelectorAll('#clips img')].every((i) => i.complete), { timeout: 60000 });
+  const t0 = Date.now();
+  await page.click(`#clips li[data-name="${clip}"]`);
+  await page.waitForFunction(() => window.viewerState.firstFrameMs !== null, { timeout: 60000 });
+  out.clickToFirstFrameMs = Date.now() - t0;
+  await page.waitForFunction(() => window.viewerState.playing === 'full', { timeout: 120000 });
+  out.clickToFullMs = Date.now() - t0;
+  out.state = await page.evaluate(() => {
+    const s = window.viewerState;
+    return { firstFrameMs: s.firstFrameMs, fullMs: s.fullMs, bytes: s.bytes, playing: s.playing, status: document.getElementById('status').textContent };
+  });
+  out.drawn = {};
+  for (const f of frames) out.drawn[f] = await page.evaluate((g) => window.viewerState.showFrame(g), f);
+  await page.evaluate(() => window.viewerState.showFrame(Math.floor(window.viewerState.clip.frames / 2)));
+  await page.screenshot({ path: screenshot });
+} finally {
+  await browser.close();
+}
+console.log(JSON.stringify(out));

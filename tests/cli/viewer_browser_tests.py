@@ -1,0 +1,92 @@
+#!/usr/bin/env python3
+"""The page of motion serve in headless Chromium (tests/browser/viewer_page.mjs, puppeteer-core).
+
+usage: viewer_browser_tests.py MOTION EXTENSION ARTIFACT_DIR
+
+On the demo library: the page loads with no console error; the list shows every clip;
+after a click the page plays the preview, then the full clip, and the joint positions it
+draws at frames f equal motion_positions at f within 1e-4 of the height; the preview's
+positions request carries fewer bytes than the full one; the screenshot (kept as
+ARTIFACT_DIR/viewer.png) is not blank. Prints the time from the click to the first frame.
+Skips (77) without Chromium or puppeteer-core (bash scripts/setup installs both); fails
+instead under CI.
+"""
+import json
+import os
+import shutil
+import subprocess
+import sys
+import tempfile
+
+MOTION, EXTENSION, ARTIFACTS = sys.argv[1], sys.argv[2], sys.argv[3]
+HERE = os.path.dirname(os.path.abspath(__file__))
+BROWSER_DIR = os.path.join(HERE, "..", "browser")
+
+sys.path.insert(0, os.path.join(HERE, "..", "support"))
+from checks import Checks, in_ci  # noqa: E402
+from motion_server import MotionServer  # noqa: E402
+from motion_sql import connect  # noqa: E402
+from png_read import read_png, stats  # noqa: E402
+
+checks = Checks()
+check = checks.check
+
+
+def main():
+    missing = [p for p in ("/usr/bin/chromium", os.path.join(BROWSER_DIR, "node_modules", "puppeteer-core"))
+               if not os.path.exists(p)]
+    if missing:
+        print(f"missing {missing} (bash scripts/setup installs them)")
+        sys.exit(1 if in_ci() else 77)
+    os.makedirs(ARTIFACTS, exist_ok=True)
+    tmp = tempfile.mkdtemp(prefix="viewer-browser-")
+    try:
+        demo = os.path.join(tmp, "demo")
+        check(checks.run(MOTION, "demo", demo, timeout=300).returncode == 0, "motion demo")
+        db = os.path.join(demo, "library.db")
+        sql = connect(EXTENSION, db)
+        clips = [r[0] for r in sql.execute("SELECT name FROM library ORDER BY name")]
+        clip = clips[0]
+        frames_total = sql.execute("SELECT frames FROM library WHERE name = ?", (clip,)).fetchone()[0]
+        frames = sorted({0, 1, 7, frames_total // 2, frames_total - 1})
+        server = MotionServer(MOTION, db)
+        shot = os.path.join(ARTIFACTS, "viewer.png")
+        try:
+            p = subprocess.run(["node", os.path.join(BROWSER_DIR, "viewer_page.mjs"), server.url + "/", clip,
+                                ",".join(map(str, frames)), shot], capture_output=True, text=True, timeout=300)
+        finally:
+            server.stop()
+        check(p.returncode == 0, f"viewer_page.mjs: exit {p.returncode}: {p.stderr[-2000:]}")
+        if p.returncode != 0:
+            return
+        seen = json.loads(p.stdout.strip().splitlines()[-1])
+        check(not seen["consoleErrors"], f"console errors: {seen['consoleErrors']}")
+        check(sorted(seen["listed"]) == sorted(clips), f"listed {seen['listed']}, want {clips}")
+        check(seen["state"]["playing"] == "full", f"plays {seen['state']['playing']} at the end, want full")
+        want = sql.execute("SELECT frame, x, y, z FROM motion_positions((SELECT motion FROM library WHERE name = ?))",
+                           (clip,)).fetchall()
+        ys = [w[2] for w in want]
+        height = max(ys) - min(ys)
+        by_frame = {}
+        for f, x, y, z in want:
+            by_frame.setdefault(f, []).extend((x, y, z))
+        for f in frames:
+            drawn = seen["drawn"][str(f)]
+            ref = by_frame[f]
+            worst = max(abs(a - b) for a, b in zip(drawn, ref)) if len(drawn) == len(ref) else float("inf")
+            check(worst <= 1e-4 * height, f"frame {f}: drawn joints off motion_positions by {worst} (height {height})")
+        req = seen["requests"]
+        levels = sorted(req, key=int)
+        check(len(levels) == 2 and req[levels[-1]] < req["0"],
+              f"positions request bytes by level {req}: the preview should carry fewer than the full clip")
+        img = read_png(shot)
+        s = stats(img)
+        check(s["stddev"] > 5 and s["non_background"] > 0.05, f"screenshot blank: {s}")
+        print(f"click to first frame {seen['clickToFirstFrameMs']} ms (page: {seen['state']['firstFrameMs']:.0f} ms), "
+              f"click to full clip {seen['clickToFullMs']} ms; positions bytes {req}; {seen['state']['status']}")
+    finally:
+        shutil.rmtree(tmp, ignore_errors=True)
+
+
+main()
+sys.exit(checks.summary())

@@ -1,0 +1,195 @@
+#!/usr/bin/env python3
+"""Tests of motion thumbnail and motion serve (docs/viewer.md) on the demo clips.
+
+usage: viewer_tests.py MOTION EXTENSION ARTIFACT_DIR
+
+Thumbnails: the PNG has the asked size, is not blank by pixel statistics, and every
+joint the command reports drawing lies on a non-background pixel; bad options are
+errors. Server: the clip list holds every clip of the demo library; positions equal
+motion_positions of the stored stream; the preview carries fewer bytes than the full
+clip; 1,000 malformed requests each get a 4xx (a JSON error from the API) and the
+server keeps serving. The thumbnails are kept in ARTIFACT_DIR.
+"""
+import json
+import os
+import random
+import shutil
+import struct
+import sys
+import tempfile
+
+MOTION, EXTENSION, ARTIFACTS = sys.argv[1], sys.argv[2], sys.argv[3]
+
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "support"))
+from checks import Checks  # noqa: E402
+from motion_sql import connect  # noqa: E402
+from motion_server import MotionServer  # noqa: E402
+from png_read import pixel, read_png, stats  # noqa: E402
+
+checks = Checks()
+check = checks.check
+
+
+def run(*args, timeout=300):
+    return checks.run(MOTION, *args, timeout=timeout)
+
+
+def thumbnail_cases(demo, clips):
+    stream = os.path.join(demo, "walk_cmu.mot")
+    check(run("encode", os.path.join(demo, "walk_cmu.bvh"), stream, "--codec", "fkbc").returncode == 0, "encode")
+    inputs = [os.path.join(demo, c + ".bvh") for c in clips] + [stream]
+    for i, path in enumerate(inputs):
+        out = os.path.join(ARTIFACTS, "thumbnail_" + os.path.basename(path).replace(".", "_") + ".png")
+        view = ("front", "side", "top")[i % 3]
+        p = run("thumbnail", path, out, "--poses", "5", "--width", "500", "--height", "120", "--view", view, "--joints")
+        check(p.returncode == 0, f"thumbnail {path}: exit {p.returncode}: {p.stderr}")
+        if p.returncode != 0:
+            continue
+        img = read_png(out)
+        check(img[:2] == (500, 120), f"thumbnail {path}: size {img[:2]}, want 500 x 120")
+        s = stats(img)
+        check(s["stddev"] > 5 and 0.005 < s["non_background"] < 0.6, f"thumbnail {path}: blank or full: {s}")
+        rows = [line.split(",") for line in p.stdout.splitlines()[1:]]
+        check(len({r[0] for r in rows}) == 5, f"thumbnail {path}: poses drawn {len({r[0] for r in rows})}, want 5")
+        off = [r for r in rows if pixel(img, min(int(float(r[3])), 499), min(int(float(r[4])), 119)) == (255, 255, 255)]
+        check(rows and not off, f"thumbnail {path}: joints on background: {off[:3]}")
+    # The level-2 preview of a stream draws too.
+    out = os.path.join(ARTIFACTS, "thumbnail_level2.png")
+    check(run("thumbnail", stream, out, "--level", "2").returncode == 0, "thumbnail --level 2")
+    for bad, what in ((["--poses", "0"], "poses must be"), (["--view", "up"], "--view must be"),
+                      (["--width", "8"], "width and height")):
+        p = run("thumbnail", stream, os.path.join(ARTIFACTS, "bad.png"), *bad)
+        check(p.returncode == 1 and what in p.stderr, f"thumbnail {bad}: exit {p.returncode}, {p.stderr!r}")
+    p = run("thumbnail", os.path.join(demo, "missing.bvh"), os.path.join(ARTIFACTS, "bad.png"))
+    check(p.returncode == 1 and "missing.bvh" in p.stderr, f"thumbnail of a missing file: {p.stderr!r}")
+
+
+def api_cases(server, db, clips):
+    st, _, body = server.get("/api/clips")
+    listed = sorted(c["name"] for c in json.loads(body)["clips"])
+    check(st == 200 and listed == sorted(clips), f"clip list {listed}, want {sorted(clips)}")
+    st, _, body = server.get("/api/clips?q=BANDAI")
+    found = [c["name"] for c in json.loads(body)["clips"]]
+    check(st == 200 and found and all("bandai" in n for n in found), f"search bandai: {found}")
+    sql = connect(EXTENSION, db)
+    for name in clips[:2]:
+        st, _, body = server.get(f"/api/clip?name={name}")
+        clip = json.loads(body)
+        check(st == 200 and clip["name"] == name and clip["joints"], f"clip {name}: {st}")
+        st, h, full = server.get(f"/api/positions?name={name}&level=0")
+        nodes = int(h["X-Motion-Nodes"])
+        want = sql.execute("SELECT x, y, z FROM motion_positions((SELECT motion FROM library WHERE name = ?))",
+                           (name,)).fetchall()
+        got = struct.unpack(f"<{len(full) // 4}f", full)
+        check(st == 200 and len(got) == 3 * len(want) and nodes == len(clip["joints"]), f"positions {name}: sizes")
+        height = max(w[1] for w in want) - min(w[1] for w in want)
+        worst = max(abs(got[3 * i + a] - want[i][a]) for i in range(len(want)) for a in range(3))
+        check(worst <= 1e-4 * height, f"positions {name}: off by {worst} (height {height})")
+        lv = clip["preview_level"]
+        st, hp, prev = server.get(f"/api/positions?name={name}&level={lv}&from=1&to=40")
+        step = 1 << lv
+        check(st == 200 and int(hp["X-Motion-First-Frame"]) == step and int(hp["X-Motion-Frame-Step"]) == step,
+              f"preview range {name}: {st} {hp}")
+        check(int(hp["X-Motion-Stream-Bytes"]) < int(h["X-Motion-Stream-Bytes"]),
+              f"preview {name}: {hp['X-Motion-Stream-Bytes']} bytes, full {h['X-Motion-Stream-Bytes']}")
+        want_prev = sql.execute("SELECT x, y, z FROM motion_positions((SELECT motion FROM library WHERE name = ?),"
+                                " 1, 40, ?)", (name, lv)).fetchall()
+        gotp = struct.unpack(f"<{len(prev) // 4}f", prev)
+        worst = max(abs(gotp[3 * i + a] - want_prev[i][a]) for i in range(len(want_prev)) for a in range(3))
+        check(len(gotp) == 3 * len(want_prev) and worst <= 1e-4 * height, f"preview positions {name}: off {worst}")
+        st, h, png = server.get(f"/api/thumbnail?name={name}&width=300&height=60")
+        img = read_png(png)
+        check(st == 200 and h["Content-Type"] == "image/png" and img[:2] == (300, 60) and stats(img)["stddev"] > 5,
+              f"thumbnail {name}: {st}")
+    st, h, page = server.get("/")
+    check(st == 200 and b"viewer.js" in page, f"page: {st}")
+    st, h, three = server.get("/three.module.js")
+    check(st == 200 and b"WebGLRenderer" in three, f"three.module.js: {st} (scripts/setup installs it)")
+
+
+def malformed(rng, name):
+    """One malformed request: (raw bytes, True when it is an API call whose 4xx must carry JSON,
+    True when it is not HTTP at all: sent and half-closed, it may be closed without an answer)."""
+    long = "x" * rng.choice((1025, 5000))
+    api = [
+        "/api/positions", f"/api/positions?name={name}&level=-1", f"/api/positions?name={name}&level=abc",
+        f"/api/positions?name={name}&from=50&to=10", f"/api/positions?name={name}&to=99999999",
+        f"/api/positions?name={name}&level=31", f"/api/positions?name=../../etc/passwd",
+        f"/api/positions?name={long}", f"/api/thumbnail?name={name}&width=100000", f"/api/thumbnail?name={name}&poses=0",
+        f"/api/thumbnail?name={name}&view=%00", "/api/clip?name=", "/api/clip?name=%27%3B%20DROP%20TABLE%20library",
+        f"/api/clips?limit=0", "/api/clips?limit=1e9", f"/api/clip?name={name}%00x",
+        f"/api/positions?name={name}&from=%ff%fe",
+    ]
+    other = ["/../../etc/passwd", "/%2e%2e/%2e%2e/etc/passwd", "/node_modules/three/package.json", "/viewer.js/..",
+             "/index.html%00.js", "/" + long]
+    k = rng.randrange(6)
+    if k < 3:
+        return f"GET {rng.choice(api)} HTTP/1.1\r\nHost: x\r\nConnection: close\r\n\r\n".encode(), True, False
+    if k == 3:
+        return f"GET {rng.choice(other)} HTTP/1.1\r\nHost: x\r\nConnection: close\r\n\r\n".encode(), False, False
+    if k == 4:
+        method = rng.choice(("POST", "PUT", "DELETE", "PATCH"))
+        return (f"{method} /api/clips HTTP/1.1\r\nHost: x\r\nContent-Length: 5\r\nConnection: close\r\n\r\nhello"
+                .encode(), True, False)
+    junk = [b"\x00\xff" * rng.randrange(1, 200), b"GET\r\n\r\n", b"GET / HTTP/9.9\r\n\r\n",
+            b"GET /" + b"a" * 10000 + b" HTTP/1.1\r\n\r\n", b"GET / HTTP/1.1\r\nHost: x\r\nX: " + b"y" * 9000 + b"\r\n\r\n",
+            b"POST /api/clips HTTP/1.1\r\nContent-Length: 99999999999\r\n\r\nabc", b"\r\n\r\n"]
+    return rng.choice(junk), False, True
+
+
+def safety_cases(server, clips):
+    rng = random.Random(16)
+    bad_status, no_json = [], []
+    unanswered = []
+    for i in range(1000):
+        data, api, junk = malformed(rng, clips[0])
+        st, got = server.raw(data, half_close=junk)
+        if st is None:
+            if not junk:
+                unanswered.append(data[:80])
+            continue
+        if not 400 <= st < 500:
+            bad_status.append((data[:80], st))
+        body = got.split(b"\r\n\r\n", 1)[-1]
+        if api:
+            try:
+                ok = "error" in json.loads(body)
+            except ValueError:
+                ok = False
+            if not ok:
+                no_json.append((data[:80], body[:80]))
+    check(not unanswered, f"malformed HTTP requests without an answer: {len(unanswered)}: {unanswered[:5]}")
+    check(not bad_status, f"malformed requests without a 4xx: {bad_status[:5]}")
+    check(not no_json, f"API errors without a JSON body: {no_json[:5]}")
+    check(server.p.poll() is None, "the server died")
+    st, _, body = server.get("/api/clips")
+    check(st == 200 and len(json.loads(body)["clips"]) == len(clips), "the server serves after 1,000 bad requests")
+
+
+def main():
+    os.makedirs(ARTIFACTS, exist_ok=True)
+    tmp = tempfile.mkdtemp(prefix="viewer-test-")
+    try:
+        demo = os.path.join(tmp, "demo")
+        p = run("demo", demo)
+        check(p.returncode == 0, f"demo: {p.returncode} {p.stderr}")
+        check(f"motion serve {demo}/library.db" in p.stdout, "demo prints the command that browses its library")
+        ls = run("ls", os.path.join(demo, "library.db")).stdout.splitlines()[1:]
+        clips = [line.split(",")[0] for line in ls]
+        check(len(clips) >= 3, f"demo library clips: {clips}")
+        thumbnail_cases(demo, clips)
+        server = MotionServer(MOTION, os.path.join(demo, "library.db"))
+        check(server.first_line == f"motion serve: {server.url}/", f"serve's first line: {server.first_line!r}")
+        try:
+            api_cases(server, os.path.join(demo, "library.db"), clips)
+            safety_cases(server, clips)
+        finally:
+            server.stop()
+        p = run("serve", os.path.join(demo, "missing.db"))
+        check(p.returncode == 1 and "missing.db" in p.stderr, f"serve of a missing database: {p.stderr!r}")
+    finally:
+        shutil.rmtree(tmp, ignore_errors=True)
+    sys.exit(checks.summary())
+
+
+main()

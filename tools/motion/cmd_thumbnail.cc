@@ -1,0 +1,60 @@
+// motion thumbnail IN OUT.png [--poses N] [--view front|side|top] [--width W] [--height H] [--level L]
+// [--joints]: a filmstrip of N evenly spaced poses (filmstrip.h) from a BVH file or a stream.
+#include <charconv>
+
+#include "filmstrip.h"
+#include "viewer_commands.h"
+
+namespace motion::cli {
+namespace {
+
+// A clip from a BVH file, or from a stream at wavelet level --level.
+StatusOr<Clip> load_clip(const Args& args, const std::string& path) {
+  StatusOr<LoadedStream> s = load_stream(path);
+  if (!s.ok()) return load_bvh(args, path);  // not a stream: BVH text (errors as BVH)
+  int level = 0;
+  std::string error;
+  if (!parse_frame_option(args, "--level", 0, &level, &error)) return Status(ErrorCode::kInvalidArgument, error);
+  StatusOr<Clip> clip = decode_stream_level(s->data(), s->size(), level, 0, s->info.frames - 1);
+  if (!clip.ok()) return at_path(path, clip.status());
+  return clip;
+}
+
+std::string joints_csv(const Clip& clip, const std::vector<DrawnJoint>& drawn) {
+  std::string out = "pose,frame,joint,x,y\n";
+  for (const DrawnJoint& d : drawn) {
+    char buf[64];
+    out += std::to_string(d.pose) + "," + std::to_string(d.frame) + "," +
+           clip.skeleton.nodes[static_cast<std::size_t>(d.node)].name;
+    for (double v : {d.x, d.y}) {
+      auto r = std::to_chars(buf, buf + sizeof buf, v);
+      out += ",";
+      out.append(buf, r.ptr);
+    }
+    out += "\n";
+  }
+  return out;
+}
+
+}  // namespace
+
+int run_thumbnail(const Args& args) {
+  FilmstripOptions o;
+  std::string error;
+  if (!parse_frame_option(args, "--poses", o.poses, &o.poses, &error) ||
+      !parse_frame_option(args, "--width", o.width, &o.width, &error) ||
+      !parse_frame_option(args, "--height", o.height, &o.height, &error))
+    return fail(Status(ErrorCode::kInvalidArgument, error));
+  if (!parse_filmstrip_view(args.get("--view", "front"), &o.view))
+    return fail(Status(ErrorCode::kInvalidArgument, "--view must be front, side or top"));
+  StatusOr<Clip> clip = load_clip(args, args.positional[0]);
+  if (!clip.ok()) return fail(clip.status());
+  std::vector<DrawnJoint> drawn;
+  StatusOr<std::vector<std::uint8_t>> png = draw_filmstrip(*clip, o, &drawn);
+  if (!png.ok()) return fail(png.status());
+  MOTION_RETURN_IF_ERROR_CLI(write_binary_file(args.positional[1], *png));
+  if (args.has("--joints")) MOTION_RETURN_IF_ERROR_CLI(write_stdout(joints_csv(*clip, drawn)));
+  return 0;
+}
+
+}  // namespace motion::cli

@@ -1,0 +1,295 @@
+// The API of `motion serve` (serve_api.h).
+#include "serve_api.h"
+
+#include <charconv>
+#include <cstring>
+#include <nlohmann/json.hpp>
+
+#include "filmstrip.h"
+#include "motion/codec.h"
+
+namespace motion::cli {
+
+using nlohmann::json;
+
+// Header facts of one clip row.
+struct LibraryApi::Facts {
+  json row;  // name, frames, frame_time, codec, mode, levels, bytes and the user columns
+  int frames = 0;
+  int max_level = 0;
+};
+
+namespace {
+
+const char* const kFactColumns[] = {"frames", "frame_time", "codec", "mode", "levels", "bytes"};
+
+// Parameter `key` as an integer in lo..hi (`fallback` when absent); false with `error` set otherwise.
+bool int_param(const ApiParams& p, const std::string& key, long lo, long hi, long fallback, long* out,
+               ApiResponse* error) {
+  auto it = p.find(key);
+  if (it == p.end()) {
+    *out = fallback;
+    return true;
+  }
+  const std::string& s = it->second;
+  long v = 0;
+  auto r = std::from_chars(s.data(), s.data() + s.size(), v);
+  if (s.empty() || r.ec != std::errc() || r.ptr != s.data() + s.size() || v < lo || v > hi) {
+    *error = api_error(400, key + " must be an integer " + std::to_string(lo) + ".." + std::to_string(hi));
+    return false;
+  }
+  *out = v;
+  return true;
+}
+
+bool name_param(const ApiParams& p, std::string* out, ApiResponse* error) {
+  auto it = p.find("name");
+  if (it == p.end() || it->second.empty()) {
+    *error = api_error(400, "name is required");
+    return false;
+  }
+  *out = it->second;
+  return true;
+}
+
+json column_json(sqlite3_stmt* s, int c) {
+  switch (sqlite3_column_type(s, c)) {
+    case SQLITE_INTEGER: return sqlite3_column_int64(s, c);
+    case SQLITE_FLOAT: return sqlite3_column_double(s, c);
+    case SQLITE_NULL: return nullptr;
+    case SQLITE_BLOB: return "(" + std::to_string(sqlite3_column_bytes(s, c)) + " bytes)";
+    default: return column_text(s, c);
+  }
+}
+
+// The highest wavelet level a clip can be read at, and the coarse preview level the page starts with.
+int max_level(const std::string& codec, int levels, int frames) {
+  if (codec == "fkbc" || codec == "dwt") return levels;
+  int l = 0;
+  while (l < 30 && (2 << l) <= frames) ++l;
+  return l;
+}
+
+ApiResponse json_response(const json& j) {
+  ApiResponse r;
+  r.body = j.dump(-1, ' ', false, json::error_handler_t::replace);
+  return r;
+}
+
+// The level the page starts from and the thumbnails are drawn from: 1/8 of the rate.
+int preview_level(int max_level_value) { return max_level_value < 3 ? max_level_value : 3; }
+
+}  // namespace
+
+ApiResponse api_error(int status, const std::string& message) {
+  ApiResponse r;
+  r.status = status;
+  r.body = json{{"error", message}}.dump(-1, ' ', false, json::error_handler_t::replace);
+  return r;
+}
+
+StatusOr<std::unique_ptr<LibraryApi>> LibraryApi::open(const std::string& db_path, const std::string& table) {
+  StatusOr<std::unique_ptr<LibraryDb>> db = LibraryDb::open(db_path, false, true);
+  if (!db.ok()) return db.status();
+  Status s = (*db)->require_table(table);
+  if (!s.ok()) return s;
+  StatusOr<std::vector<std::string>> cols = (*db)->columns(table);
+  if (!cols.ok()) return cols.status();
+  std::vector<std::string> user;  // between name and the hidden motion column
+  for (std::size_t i = 1; i < cols->size() && (*cols)[i] != "motion"; ++i) user.push_back((*cols)[i]);
+  return std::unique_ptr<LibraryApi>(new LibraryApi(std::move(*db), table, std::move(user)));
+}
+
+ApiResponse LibraryApi::clips(const ApiParams& p) {
+  long limit = 0;
+  ApiResponse error;
+  if (!int_param(p, "limit", 1, kMaxClipList, kMaxClipList, &limit, &error)) return error;
+  auto q = p.find("q");
+  const std::string needle = q == p.end() ? "" : q->second;
+  std::string sql = "SELECT name";
+  for (const char* c : kFactColumns) sql += std::string(", ") + c;
+  for (const std::string& c : user_columns_) sql += ", " + sql_identifier(c);
+  sql += " FROM " + sql_identifier(table_);
+  if (!needle.empty()) {
+    sql += " WHERE instr(lower(name), lower(?1)) > 0";
+    for (const std::string& c : user_columns_)
+      sql += " OR instr(lower(CAST(" + sql_identifier(c) + " AS TEXT)), lower(?1)) > 0";
+  }
+  sql += " ORDER BY name LIMIT ?2";
+  std::lock_guard<std::mutex> lock(mutex_);
+  StatusOr<Statement> s = db_->prepare(sql);
+  if (!s.ok()) return api_error(500, s.status().message());
+  if (!needle.empty()) sqlite3_bind_text(s->get(), 1, needle.data(), static_cast<int>(needle.size()), SQLITE_TRANSIENT);
+  sqlite3_bind_int64(s->get(), 2, limit);
+  json list = json::array();
+  int rc;
+  while ((rc = sqlite3_step(s->get())) == SQLITE_ROW) {
+    json row;
+    row["name"] = column_text(s->get(), 0);
+    for (int c = 0; c < 6; ++c) row[kFactColumns[c]] = column_json(s->get(), c + 1);
+    json user = json::object();
+    for (std::size_t c = 0; c < user_columns_.size(); ++c)
+      user[user_columns_[c]] = column_json(s->get(), static_cast<int>(c) + 7);
+    row["user"] = user;
+    list.push_back(row);
+  }
+  if (rc != SQLITE_DONE) return api_error(500, db_message(db_->handle()));
+  return json_response(json{{"table", table_}, {"user_columns", user_columns_}, {"clips", list}});
+}
+
+bool LibraryApi::find(const std::string& name, Facts* out, ApiResponse* error) {
+  std::string sql = "SELECT name";
+  for (const char* c : kFactColumns) sql += std::string(", ") + c;
+  for (const std::string& c : user_columns_) sql += ", " + sql_identifier(c);
+  sql += " FROM " + sql_identifier(table_) + " WHERE name = ?1";
+  StatusOr<Statement> s = db_->prepare(sql);
+  if (!s.ok()) {
+    *error = api_error(500, s.status().message());
+    return false;
+  }
+  sqlite3_bind_text(s->get(), 1, name.data(), static_cast<int>(name.size()), SQLITE_TRANSIENT);
+  const int rc = sqlite3_step(s->get());
+  if (rc != SQLITE_ROW) {
+    *error = rc == SQLITE_DONE ? api_error(404, "no clip named that") : api_error(500, db_message(db_->handle()));
+    return false;
+  }
+  out->row["name"] = column_text(s->get(), 0);
+  for (int c = 0; c < 6; ++c) out->row[kFactColumns[c]] = column_json(s->get(), c + 1);
+  json user = json::object();
+  for (std::size_t c = 0; c < user_columns_.size(); ++c)
+    user[user_columns_[c]] = column_json(s->get(), static_cast<int>(c) + 7);
+  out->row["user"] = user;
+  out->frames = sqlite3_column_int(s->get(), 1);
+  out->max_level = max_level(column_text(s->get(), 3), sqlite3_column_int(s->get(), 5), out->frames);
+  out->row["max_level"] = out->max_level;
+  out->row["preview_level"] = preview_level(out->max_level);
+  return true;
+}
+
+bool LibraryApi::read_clip(const std::string& name, int level, std::string* stream, ApiResponse* error) {
+  StatusOr<Statement> s =
+      db_->prepare("SELECT clip FROM " + sql_identifier(table_) + " WHERE name = ?1 AND level = ?2");
+  if (!s.ok()) {
+    *error = api_error(500, s.status().message());
+    return false;
+  }
+  sqlite3_bind_text(s->get(), 1, name.data(), static_cast<int>(name.size()), SQLITE_TRANSIENT);
+  sqlite3_bind_int(s->get(), 2, level);
+  const int rc = sqlite3_step(s->get());
+  if (rc != SQLITE_ROW) {
+    *error = rc == SQLITE_DONE ? api_error(404, "no clip named that") : api_error(500, db_message(db_->handle()));
+    return false;
+  }
+  const void* blob = sqlite3_column_blob(s->get(), 0);
+  stream->assign(static_cast<const char*>(blob), static_cast<std::size_t>(sqlite3_column_bytes(s->get(), 0)));
+  return true;
+}
+
+ApiResponse LibraryApi::clip(const ApiParams& p) {
+  std::string name;
+  ApiResponse error;
+  if (!name_param(p, &name, &error)) return error;
+  std::lock_guard<std::mutex> lock(mutex_);
+  Facts facts;
+  if (!find(name, &facts, &error)) return error;
+  // The skeleton from the smallest stream: the coarsest preview.
+  std::string stream;
+  if (!read_clip(name, facts.max_level, &stream, &error)) return error;
+  StatusOr<StreamInfo> info = read_stream_info(reinterpret_cast<const std::uint8_t*>(stream.data()), stream.size());
+  if (!info.ok()) return api_error(500, info.status().message());
+  json joints = json::array();
+  for (const Node& n : info->skeleton.nodes)
+    joints.push_back(json{{"name", n.name}, {"parent", n.parent}, {"end_site", n.is_end_site}});
+  facts.row["joints"] = joints;
+  return json_response(facts.row);
+}
+
+ApiResponse LibraryApi::positions(const ApiParams& p) {
+  std::string name;
+  ApiResponse error;
+  if (!name_param(p, &name, &error)) return error;
+  long level = 0;
+  if (!int_param(p, "level", 0, 30, 0, &level, &error)) return error;
+  std::lock_guard<std::mutex> lock(mutex_);
+  Facts facts;
+  if (!find(name, &facts, &error)) return error;
+  if (level > facts.max_level) return api_error(400, "level must be 0.." + std::to_string(facts.max_level));
+  long from = 0;
+  long to = 0;
+  if (!int_param(p, "from", 0, facts.frames - 1, 0, &from, &error) ||
+      !int_param(p, "to", from, facts.frames - 1, facts.frames - 1, &to, &error))
+    return error;
+  // The whole clip at `level` (for progressive codecs only the chunks of that level are
+  // read), then the rows of frames from..to of it through motion_positions.
+  std::string stream;
+  if (!read_clip(name, static_cast<int>(level), &stream, &error)) return error;
+  const long step = 1L << level;
+  const long first = (from + step - 1) / step;
+  const long last = to / step;
+  if (first > last) return api_error(400, "no frame k x 2^level lies in from..to");
+  StatusOr<StreamInfo> info = read_stream_info(reinterpret_cast<const std::uint8_t*>(stream.data()), stream.size());
+  if (!info.ok()) return api_error(500, info.status().message());
+  const std::size_t nodes = static_cast<std::size_t>(info->skeleton.node_count());
+  const std::size_t count = static_cast<std::size_t>(last - first + 1) * nodes * 3;
+  if (count * sizeof(float) > kMaxPositionBytes)
+    return api_error(413, "the range is too long: at most " + std::to_string(kMaxPositionBytes) + " bytes per request");
+  StatusOr<Statement> s = db_->prepare("SELECT x, y, z FROM motion_positions(?1, ?2, ?3)");
+  if (!s.ok()) return api_error(500, s.status().message());
+  sqlite3_bind_blob(s->get(), 1, stream.data(), static_cast<int>(stream.size()), SQLITE_STATIC);
+  sqlite3_bind_int64(s->get(), 2, first);
+  sqlite3_bind_int64(s->get(), 3, last);
+  std::vector<float> out;
+  out.reserve(count);
+  int rc;
+  while ((rc = sqlite3_step(s->get())) == SQLITE_ROW)
+    for (int c = 0; c < 3; ++c) out.push_back(static_cast<float>(sqlite3_column_double(s->get(), c)));
+  if (rc != SQLITE_DONE) return api_error(500, db_message(db_->handle()));
+  if (out.size() != count) return api_error(500, "motion_positions gave an unexpected row count");
+  ApiResponse r;
+  r.content_type = "application/octet-stream";
+  r.body.resize(out.size() * sizeof(float));
+  std::memcpy(r.body.data(), out.data(), r.body.size());  // little-endian hosts (x86-64, arm64)
+  r.headers["X-Motion-Frames"] = std::to_string(last - first + 1);
+  r.headers["X-Motion-Nodes"] = std::to_string(nodes);
+  r.headers["X-Motion-First-Frame"] = std::to_string(first * step);
+  r.headers["X-Motion-Frame-Step"] = std::to_string(step);
+  r.headers["X-Motion-Level"] = std::to_string(level);
+  r.headers["X-Motion-Stream-Bytes"] = std::to_string(stream.size());
+  return r;
+}
+
+ApiResponse LibraryApi::thumbnail(const ApiParams& p) {
+  std::string name;
+  ApiResponse error;
+  if (!name_param(p, &name, &error)) return error;
+  FilmstripOptions o;
+  long poses = 0;
+  long width = 0;
+  long height = 0;
+  if (!int_param(p, "poses", 1, kMaxFilmstripPoses, 6, &poses, &error) ||
+      !int_param(p, "width", 16, 1024, 480, &width, &error) || !int_param(p, "height", 16, 1024, 96, &height, &error))
+    return error;
+  auto v = p.find("view");
+  if (v != p.end() && !parse_filmstrip_view(v->second, &o.view))
+    return api_error(400, "view must be front, side or top");
+  o.poses = static_cast<int>(poses);
+  o.width = static_cast<int>(width);
+  o.height = static_cast<int>(height);
+  std::string stream;
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    Facts facts;
+    if (!find(name, &facts, &error)) return error;
+    if (!read_clip(name, preview_level(facts.max_level), &stream, &error)) return error;
+  }
+  StatusOr<Clip> clip = decode_stream(reinterpret_cast<const std::uint8_t*>(stream.data()), stream.size());
+  if (!clip.ok()) return api_error(500, clip.status().message());
+  StatusOr<std::vector<std::uint8_t>> png = draw_filmstrip(*clip, o);
+  if (!png.ok()) return api_error(400, png.status().message());
+  ApiResponse r;
+  r.content_type = "image/png";
+  r.body.assign(png->begin(), png->end());
+  return r;
+}
+
+}  // namespace motion::cli
