@@ -23,9 +23,13 @@ try {
   });
   await page.goto(url, { waitUntil: 'networkidle0', timeout: 60000 });
   out.listed = await page.$$eval('#clips li', (lis) => lis.map((li) => li.dataset.name));
-  await page.waitForFunction(() => [...document.querySelectorAll('#clips img')].every((i) => i.complete), { timeout: 60000 });
+  // The filmstrips on screen have loaded (the others load lazily, when scrolled to).
+  await page.waitForFunction(() => [...document.querySelectorAll('#clips img')].slice(0, 4).every((i) => i.complete),
+                             { timeout: 60000 });
   const t0 = Date.now();
-  await page.click(`#clips li[data-name="${clip}"]`);
+  // A click on the element itself: the list reflows while filmstrips load, so a click at
+  // coordinates could land on a neighbour.
+  await page.$eval(`#clips li[data-name="${clip}"]`, (li) => li.click());
   await page.waitForFunction(() => window.viewerState.firstFrameMs !== null, { timeout: 60000 });
   out.clickToFirstFrameMs = Date.now() - t0;
   await page.waitForFunction(() => window.viewerState.playing === 'full', { timeout: 120000 });
