@@ -60,6 +60,13 @@ def thumbnail_cases(demo, clips):
                       (["--width", "8"], "width and height")):
         p = run("thumbnail", stream, os.path.join(ARTIFACTS, "bad.png"), *bad)
         check(p.returncode == 1 and what in p.stderr, f"thumbnail {bad}: exit {p.returncode}, {p.stderr!r}")
+    # A damaged stream is reported as a stream, not parsed as BVH.
+    damaged = os.path.join(demo, "damaged.mot")
+    with open(stream, "rb") as f, open(damaged, "wb") as g:
+        g.write(f.read()[:40])
+    p = run("thumbnail", damaged, os.path.join(ARTIFACTS, "bad.png"))
+    check(p.returncode == 1 and "damaged.mot" in p.stderr and "HIERARCHY" not in p.stderr,
+          f"thumbnail of a damaged stream: exit {p.returncode}, {p.stderr!r}")
     p = run("thumbnail", os.path.join(demo, "missing.bvh"), os.path.join(ARTIFACTS, "bad.png"))
     check(p.returncode == 1 and "missing.bvh" in p.stderr, f"thumbnail of a missing file: {p.stderr!r}")
 

@@ -1,6 +1,7 @@
 // motion thumbnail IN OUT.png [--poses N] [--view front|side|top] [--width W] [--height H] [--level L]
 // [--joints]: a filmstrip of N evenly spaced poses (filmstrip.h) from a BVH file or a stream.
 #include <charconv>
+#include <fstream>
 
 #include "filmstrip.h"
 #include "viewer_commands.h"
@@ -10,8 +11,12 @@ namespace {
 
 // A clip from a BVH file, or from a stream at wavelet level --level.
 StatusOr<Clip> load_clip(const Args& args, const std::string& path) {
+  // A stream by its magic (as `motion info` tells them apart), else BVH text with BVH's errors.
+  char magic[4] = {};
+  std::ifstream(path, std::ios::binary).read(magic, sizeof magic);
+  if (std::string(magic, sizeof magic) != "MOTN") return load_bvh(args, path);
   StatusOr<LoadedStream> s = load_stream(path);
-  if (!s.ok()) return load_bvh(args, path);  // not a stream: BVH text (errors as BVH)
+  if (!s.ok()) return s.status();
   int level = 0;
   std::string error;
   if (!parse_frame_option(args, "--level", 0, &level, &error)) return Status(ErrorCode::kInvalidArgument, error);

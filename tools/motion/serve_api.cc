@@ -17,6 +17,7 @@ struct LibraryApi::Facts {
   json row;  // name, frames, frame_time, codec, mode, levels, bytes and the user columns
   int frames = 0;
   int max_level = 0;
+  std::string hash;  // the clip's content hash: a thumbnail cache key
 };
 
 namespace {
@@ -141,7 +142,7 @@ bool LibraryApi::find(const std::string& name, Facts* out, ApiResponse* error) {
   std::string sql = "SELECT name";
   for (const char* c : kFactColumns) sql += std::string(", ") + c;
   for (const std::string& c : user_columns_) sql += ", " + sql_identifier(c);
-  sql += " FROM " + sql_identifier(table_) + " WHERE name = ?1";
+  sql += ", hash FROM " + sql_identifier(table_) + " WHERE name = ?1";
   StatusOr<Statement> s = db_->prepare(sql);
   if (!s.ok()) {
     *error = api_error(500, s.status().message());
@@ -159,6 +160,7 @@ bool LibraryApi::find(const std::string& name, Facts* out, ApiResponse* error) {
   for (std::size_t c = 0; c < user_columns_.size(); ++c)
     user[user_columns_[c]] = column_json(s->get(), static_cast<int>(c) + 7);
   out->row["user"] = user;
+  out->hash = column_text(s->get(), static_cast<int>(user_columns_.size()) + 7);
   out->frames = sqlite3_column_int(s->get(), 1);
   out->max_level = max_level(column_text(s->get(), 3), sqlite3_column_int(s->get(), 5), out->frames);
   out->row["max_level"] = out->max_level;
@@ -276,19 +278,33 @@ ApiResponse LibraryApi::thumbnail(const ApiParams& p) {
   o.width = static_cast<int>(width);
   o.height = static_cast<int>(height);
   std::string stream;
+  std::string key;
+  ApiResponse r;
+  r.content_type = "image/png";
   {
     std::lock_guard<std::mutex> lock(mutex_);
     Facts facts;
     if (!find(name, &facts, &error)) return error;
+    key = name + '\n' + facts.hash + '\n' + std::to_string(poses) + 'x' + std::to_string(width) + 'x' +
+          std::to_string(height) + 'x' + std::to_string(static_cast<int>(o.view));
+    {
+      std::lock_guard<std::mutex> cached(cache_mutex_);
+      auto it = thumbnails_.find(key);
+      if (it != thumbnails_.end()) {
+        r.body = it->second;
+        return r;
+      }
+    }
     if (!read_clip(name, preview_level(facts.max_level), &stream, &error)) return error;
   }
   StatusOr<Clip> clip = decode_stream(reinterpret_cast<const std::uint8_t*>(stream.data()), stream.size());
   if (!clip.ok()) return api_error(500, clip.status().message());
   StatusOr<std::vector<std::uint8_t>> png = draw_filmstrip(*clip, o);
   if (!png.ok()) return api_error(400, png.status().message());
-  ApiResponse r;
-  r.content_type = "image/png";
   r.body.assign(png->begin(), png->end());
+  std::lock_guard<std::mutex> cached(cache_mutex_);
+  if (thumbnails_.size() >= kMaxCachedThumbnails) thumbnails_.clear();
+  thumbnails_[key] = r.body;
   return r;
 }
 

@@ -28,6 +28,7 @@ using ApiParams = std::map<std::string, std::string>;
 inline constexpr std::size_t kMaxPositionBytes = 64u << 20;
 inline constexpr int kMaxClipList = 10000;
 inline constexpr std::size_t kMaxParamLength = 1024;
+inline constexpr std::size_t kMaxCachedThumbnails = 1024;
 
 // A JSON error response.
 ApiResponse api_error(int status, const std::string& message);
@@ -57,6 +58,9 @@ class LibraryApi {
   bool read_clip(const std::string& name, int level, std::string* stream, ApiResponse* error);
 
   std::mutex mutex_;  // one connection, one request at a time
+  // Filmstrips drawn so far, by clip name, content hash and options (at most kMaxCachedThumbnails).
+  std::mutex cache_mutex_;
+  std::map<std::string, std::string> thumbnails_;
   std::unique_ptr<LibraryDb> db_;
   std::string table_;
   std::vector<std::string> user_columns_;
