@@ -300,6 +300,13 @@ bool check_name(const Args& args, const std::string& name, std::string* error) {
   return false;
 }
 
+bool check_view(const Args& args, const std::string& name, std::string* error) {
+  const std::string v = args.get(name);
+  if (v == "front" || v == "side" || v == "top") return true;
+  *error = name + " must be front, side or top, not '" + v + "'";
+  return false;
+}
+
 const std::map<std::string, OptionCheck>& option_checks() {
   static const std::map<std::string, OptionCheck> checks = {
       {"--from", check_frame},          {"--to", check_frame},
@@ -308,6 +315,9 @@ const std::map<std::string, OptionCheck>& option_checks() {
       {"--steps", check_numbers},       {"--max-errors", check_numbers},
       {"--precision", check_precision}, {"--position-rule", check_position_rule},
       {"--codec", check_codec_list},    {"--table", check_name},
+      {"--poses", check_frame},         {"--width", check_frame},
+      {"--height", check_frame},        {"--view", check_view},
+      {"--port", check_frame},          {"--host", check_name},
   };
   return checks;
 }

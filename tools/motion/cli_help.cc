@@ -35,6 +35,13 @@ const std::map<std::string, OptionDoc>& option_docs() {
       {"--max-errors", {"--max-errors E,...", "Max-error settings to measure. Default: none."}},
       {"--step", {"--step S", "archive: the step of the step-mode encode times. Default: 0.2."}},
       {"--force", {"-f, --force", "Overwrite an existing output file. Default: refuse to."}},
+      {"--poses", {"--poses N", "thumbnail: the number of poses (1..64), evenly spaced over the clip. Default: 6."}},
+      {"--view", {"--view front|side|top", "thumbnail: the projection: front (x, y), side (z, y) or top (x, z). Default: front."}},
+      {"--width", {"--width W", "thumbnail: the image width in pixels (16..4096). Default: 960."}},
+      {"--height", {"--height H", "thumbnail: the image height in pixels (16..4096). Default: 160."}},
+      {"--joints", {"--joints", "thumbnail: also print where each joint was drawn, as CSV on stdout. Default: off."}},
+      {"--host", {"--host H", "serve: the address to listen on. Default: 127.0.0.1 (this machine only)."}},
+      {"--port", {"--port P", "serve: the TCP port; 0 takes a free one (printed). Default: 8470."}},
   };
   return docs;
 }

@@ -9,6 +9,7 @@
 #include "cli_io.h"
 #include "library_db.h"
 #include "motion/version.h"
+#include "viewer_commands.h"
 
 namespace {
 
@@ -130,6 +131,29 @@ const Command kCommands[] = {
      false,
      "The main job on the built-in clips: write, read back, encode, import, query (DIR default build/demo).",
      "motion demo /tmp/demo"},
+    {"thumbnail",
+     "motion thumbnail IN OUT.png [--poses N] [--view front|side|top] [--width W] [--height H] [--level L] "
+     "[--joints] [--position-rule replace|add] [-f]",
+     {"--poses", "--view", "--width", "--height", "--level", "--position-rule"},
+     {"--joints", "--force"},
+     2,
+     2,
+     motion::cli::run_thumbnail,
+     false,
+     "A filmstrip PNG of N evenly spaced poses of a BVH file or a stream (OUT '-': stdout).",
+     "motion thumbnail walk.mot walk.png --poses 8 --view side",
+     1,
+     true},
+    {"serve",
+     "motion serve DB [--host H] [--port P] [--table T]",
+     {"--host", "--port", "--table"},
+     {},
+     1,
+     1,
+     motion::cli::run_serve,
+     false,
+     "Browse a motion library in the web browser: a read-only local server (docs/viewer.md).",
+     "motion serve build/demo/library.db --port 8470"},
 };
 
 int print_usage(std::ostream& os) {
