@@ -52,6 +52,8 @@ motion_codec_layer(motion_codec_base USES Eigen3::Eigen SOURCES
   src/progressive/progressive_layout.cc
   src/codecs/ikbp/ikbp_model.cc
   src/codecs/ikbp/ikbp_loop.cc
+  src/codecs/ikbp/ikbp_model_v2.cc
+  src/codecs/ikbp/ikbp_jacobian.cc
   src/codecs/fkbc/fkbc_model.cc
   src/codecs/dwt/dwt_model.cc
   src/codecs/ibkf/ibkf_model.cc

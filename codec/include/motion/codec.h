@@ -35,6 +35,11 @@ struct EncodeOptions {
   double shell = -1.0;     // kMaxError: virtual point distance; < 0: kDefaultShellFraction x height
   int segment = 0;         // frames per segment (intra frame every N); 0: the codec's default
   double lambda = -1.0;    // IKBP damping; < 0: the default
+  // IKBP model revision (docs/format.md): 1 (version-1 streams) or 2 (the paper's
+  // IK variables and tips, a version-2 stream); 0: the default.
+  int ikbp_revision = 0;
+  double ik_velocity = -1.0;      // IKBP revision 2: weight of the velocity term of the tracks (0..1); < 0: the default
+  double ik_tip_velocity = -1.0;  // IKBP revision 2: the same for the tips (0: last frame); < 0: the default
   // FKBC and DWT:
   int levels = -1;                              // wavelet levels K (0..8); < 0: the default (kDefaultWaveletLevels)
   std::vector<std::string> roi_joints;          // FKBC: constraint joints (node names, End Sites as "<joint>_end")

@@ -21,9 +21,9 @@ StatusOr<EncodedStream> spblf_encode(const Clip& c, stream::StreamHeader h, cons
                                      const std::vector<int>* e) {
   return encode_spblf(c, std::move(h), e);
 }
-StatusOr<EncodedStream> ikbp_encode(const Clip& c, stream::StreamHeader h, const EncodeExtras&,
+StatusOr<EncodedStream> ikbp_encode(const Clip& c, stream::StreamHeader h, const EncodeExtras& x,
                                     const std::vector<int>* e) {
-  return encode_ikbp(c, std::move(h), e);
+  return encode_ikbp(c, std::move(h), x.ikbp, e);
 }
 StatusOr<EncodedStream> fkbc_encode(const Clip& c, stream::StreamHeader h, const EncodeExtras& x,
                                     const std::vector<int>* e) {
@@ -39,7 +39,7 @@ StatusOr<EncodedStream> dwt_encode(const Clip& c, stream::StreamHeader h, const 
 }
 
 StepPlan channel_plan(const Clip& c, const stream::StreamHeader& h) { return spblf_step_plan(c.skeleton, h.shell); }
-StepPlan ikbp_plan(const Clip& c, const stream::StreamHeader& h) { return ikbp_step_plan(c, h.shell, h.lambda); }
+StepPlan ikbp_plan(const Clip& c, const stream::StreamHeader& h) { return ikbp_step_plan(c, h); }
 StepPlan fkbc_plan(const Clip& c, const stream::StreamHeader& h) { return fkbc_step_plan(c, h.shell); }
 StepPlan dwt_plan(const Clip& c, const stream::StreamHeader&) { return dwt_step_plan(c); }
 

@@ -17,6 +17,7 @@
 
 #include "codecs/encoded_stream.h"
 #include "codecs/fkbc/fkbc_model.h"
+#include "codecs/ikbp/ikbp_settings.h"
 #include "core/encoder_side.h"
 #include "motion/skeleton.h"
 #include "motion/status.h"
@@ -26,10 +27,11 @@
 
 namespace motion::codecs {
 
-// What an encode needs beyond the header (FKBC's constraints).
+// What an encode needs beyond the header (FKBC's constraints, IKBP's revision-2 choices).
 struct EncodeExtras {
   RoiSpec roi;
   bool fk_compensation = true;
+  IkbpSettings ikbp;
 };
 
 // The tips of the end effectors that a codec codes by position, read from

@@ -54,6 +54,9 @@ Status check_options(const Clip& clip, const EncodeOptions& o) {
 StatusOr<Extras> resolve_extras(const Clip& clip, const EncodeOptions& o) {
   Extras e;
   e.fk_compensation = o.fk_compensation;
+  e.ikbp.revision = o.ikbp_revision == 2 ? 2 : 1;
+  if (o.ik_velocity >= 0) e.ikbp.velocity_weight = o.ik_velocity;
+  if (o.ik_tip_velocity >= 0) e.ikbp.tip_velocity_weight = o.ik_tip_velocity;
   for (const std::string& name : o.roi_joints) {
     const int node = clip.skeleton.find(name);
     if (node < 0) return Status(ErrorCode::kInvalidArgument, "\"roi_joints\": no joint named '" + name + "'");
@@ -187,7 +190,11 @@ StatusOr<std::vector<std::uint8_t>> encode_clip(const Clip& clip, const EncodeOp
                      ? (options.shell >= 0 ? options.shell : kDefaultShellFraction * scale)
                      : 0.0;
   if (codec.lambda) {
-    header.lambda = options.lambda >= 0 ? options.lambda : codecs::kDefaultLambdaFraction * scale;
+    // Revision 2 is a version-2 stream; lossless IKBP streams have no model and stay version 1.
+    const bool revision2 = extras.ikbp.revision == 2 && options.mode != CodingMode::kLossless;
+    if (revision2) header.version = 2;
+    const double fraction = revision2 ? codecs::kDefaultLambdaFractionV2 : codecs::kDefaultLambdaFraction;
+    header.lambda = options.lambda >= 0 ? options.lambda : fraction * scale;
   }
 
   StatusOr<Trial> trial = Status(ErrorCode::kUnsupported, "");
@@ -204,6 +211,7 @@ StatusOr<std::vector<std::uint8_t>> encode_clip(const Clip& clip, const EncodeOp
     // or when it is the smaller (smooth synthetic clips printed to few digits).
     stream::StreamHeader exact = header;
     exact.mode = CodingMode::kLossless;
+    exact.version = 1;
     exact.step = 0;
     exact.levels = 0;
     exact.segment_frames = static_cast<std::uint32_t>(

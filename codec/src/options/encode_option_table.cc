@@ -38,6 +38,12 @@ constexpr EncodeOption kOptions[] = {
      "max-error mode: the distance of the virtual points"},
     {"lambda", "--lambda", OptionKind::kNumber, 0, kHuge, false, false, false, "L", "by measurement",
      "IKBP: the damping of the inverse kinematics"},
+    {"ikbp_revision", "--ikbp-revision", OptionKind::kInteger, 1, 2, false, false, false, "R", "1",
+     "IKBP: the model revision; 2: the paper's IK variables and tips (writes a format version-2 stream)"},
+    {"ik_velocity", "--ik-velocity", OptionKind::kNumber, 0, 1, false, false, false, "W", "1",
+     "IKBP revision 2: the weight of the velocity term in the prediction of the tracks and the IK's start"},
+    {"ik_tip_velocity", "--ik-tip-velocity", OptionKind::kNumber, 0, 1, false, false, false, "W", "1",
+     "IKBP revision 2: the weight of the velocity term in the prediction of the tips (0: the last frame)"},
     {"levels", "--levels", OptionKind::kInteger, 0, kMaxLevels, false, false, false, "K", "4",
      "FKBC, DWT: wavelet levels; a decode at level L <= K reads only level_bytes[L]"},
     {"roi_joints", "--roi-joints", OptionKind::kNames, 0, 0, false, false, false, "a,b,...", "none",
@@ -134,6 +140,9 @@ bool field_ok(const EncodeOption& o, const EncodeOptions& v) {
   if (is(o, "shell")) return std::isfinite(v.shell);    // < 0: the default
   if (is(o, "lambda")) return std::isfinite(v.lambda);  // < 0: the default
   if (is(o, "levels")) return v.levels < 0 || in_range(o, v.levels);
+  if (is(o, "ikbp_revision")) return v.ikbp_revision == 0 || in_range(o, v.ikbp_revision);
+  if (is(o, "ik_velocity")) return v.ik_velocity < 0 || in_range(o, v.ik_velocity);
+  if (is(o, "ik_tip_velocity")) return v.ik_tip_velocity < 0 || in_range(o, v.ik_tip_velocity);
   if (is(o, "roi_frames")) {
     for (const auto& [a, b] : v.roi_frames) {
       if (a < 0 || b < a) return false;
@@ -163,6 +172,9 @@ void store(const EncodeOption& o, const OptionValue& value, EncodeOptions* out) 
   if (is(o, "shell")) out->shell = std::get<double>(value);
   if (is(o, "lambda")) out->lambda = std::get<double>(value);
   if (is(o, "levels")) out->levels = static_cast<int>(std::get<double>(value));
+  if (is(o, "ikbp_revision")) out->ikbp_revision = static_cast<int>(std::get<double>(value));
+  if (is(o, "ik_velocity")) out->ik_velocity = std::get<double>(value);
+  if (is(o, "ik_tip_velocity")) out->ik_tip_velocity = std::get<double>(value);
   if (is(o, "roi_joints")) out->roi_joints = std::get<std::vector<std::string>>(value);
   if (is(o, "roi_frames")) {
     out->roi_frames.clear();
@@ -354,6 +366,14 @@ std::optional<OptionError> check_encode_options(const EncodeOptions& options, co
   if (options.levels >= 0 && !wavelet) {
     return OptionError{"{levels} applies to the " + codecs_with(&codecs::CodecEntry::wavelet) + " codecs"};
   }
+  const bool revision2 = options.ik_velocity >= 0 || options.ik_tip_velocity >= 0;
+  if ((options.ikbp_revision > 0 || revision2) && !codec->lambda) {
+    return OptionError{"{ikbp_revision}, {ik_velocity} and {ik_tip_velocity} apply to the " +
+                       codecs_with(&codecs::CodecEntry::lambda) + " codec"};
+  }
+  if (revision2 && options.ikbp_revision != 2) {
+    return OptionError{"{ik_velocity} and {ik_tip_velocity} apply to {ikbp_revision} 2"};
+  }
   if ((!options.roi_joints.empty() || !options.roi_frames.empty()) && !codec->roi) {
     return OptionError{"{roi_joints} and {roi_frames} apply to the " + codecs_with(&codecs::CodecEntry::roi) +
                        " codec"};
@@ -387,6 +407,9 @@ std::optional<OptionValue> encode_option_value(const EncodeOption& o, const Enco
   if (is(o, "shell") && v.shell >= 0) return v.shell;
   if (is(o, "lambda") && v.lambda >= 0) return v.lambda;
   if (is(o, "levels") && v.levels >= 0) return static_cast<double>(v.levels);
+  if (is(o, "ikbp_revision") && v.ikbp_revision > 0) return static_cast<double>(v.ikbp_revision);
+  if (is(o, "ik_velocity") && v.ik_velocity >= 0) return v.ik_velocity;
+  if (is(o, "ik_tip_velocity") && v.ik_tip_velocity >= 0) return v.ik_tip_velocity;
   if (is(o, "roi_joints") && !v.roi_joints.empty()) return v.roi_joints;
   if (is(o, "roi_frames") && !v.roi_frames.empty()) {
     std::vector<std::pair<double, double>> r;

@@ -54,6 +54,17 @@ struct TrackModel {
   std::vector<int> last_track;                  // per layout joint: its last track, -1 when it has none
   int position_tracks = 0;                      // the first tracks of a frame: the position channels
   double lambda = 0.0;
+  // IKBP revision 2 (codecs/ikbp/ikbp_settings.h): psi of the IK variables is
+  // IK-predicted too (3 values per variable), and the history predictions
+  // weight the velocity term.
+  int revision = 1;
+  double velocity_weight = 1.0;
+  double tip_velocity_weight = 1.0;
+  std::vector<int> subtree_end;  // per node: one past its last descendant (node order is depth first)
+  // Per layout joint: whether its converted values are constant over the clip
+  // (then predicted, every frame, by fixed_values[3 j + slot], exactly), or empty.
+  std::vector<bool> fixed;
+  std::vector<double> fixed_values;
 };
 
 // The part of the model every converted-angle codec shares: joint_of_node,

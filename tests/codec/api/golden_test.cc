@@ -65,6 +65,27 @@ const Recipe kRecipes[] = {
      2},
 };
 
+// Format version 2 (tests/data/golden/v2/): IKBP revision 2 (docs/format.md, 10.7).
+const Recipe kRecipesV2[] = {
+    {"ikbp_step_walk_bandai.mot", SynthStyle::kBandai, SynthAction::kWalk, 96, CodecId::kIkbp, CodingMode::kStep, 0.5,
+     32, -1},
+    {"ikbp_max_error_walk_cmu.mot", SynthStyle::kCmu, SynthAction::kWalk, 120, CodecId::kIkbp, CodingMode::kMaxError,
+     0.2, 64, -1},
+};
+
+// One format version's golden streams: their folder, recipes and IKBP revision.
+struct GoldenSet {
+  fs::path dir;
+  const Recipe* begin;
+  const Recipe* end;
+  int ikbp_revision;
+};
+
+const GoldenSet kSets[] = {
+    {kDir, std::begin(kRecipes), std::end(kRecipes), 0},
+    {kDir / "v2", std::begin(kRecipesV2), std::end(kRecipesV2), 2},
+};
+
 std::uint64_t hash_values(const std::vector<double>& values) {
   std::uint64_t h = library::kFnvOffsetBasis;
   for (double v : values) {
@@ -106,10 +127,10 @@ StatusOr<std::string> fingerprint(const std::vector<std::uint8_t>& bytes) {
          " " + hex(hash_values(xyz));
 }
 
-// file -> fingerprint, from MANIFEST ("# ..." lines are comments).
-std::map<std::string, std::string> read_manifest() {
+// file -> fingerprint, from a set's MANIFEST ("# ..." lines are comments).
+std::map<std::string, std::string> read_manifest(const fs::path& dir) {
   std::map<std::string, std::string> out;
-  std::ifstream in(kDir / "MANIFEST");
+  std::ifstream in(dir / "MANIFEST");
   std::string line;
   while (std::getline(in, line)) {
     if (line.empty() || line[0] == '#') continue;
@@ -121,8 +142,9 @@ std::map<std::string, std::string> read_manifest() {
 
 using motion_test::read_file;
 
-StatusOr<std::vector<std::uint8_t>> encode_recipe(const Recipe& r) {
+StatusOr<std::vector<std::uint8_t>> encode_recipe(const Recipe& r, int ikbp_revision) {
   EncodeOptions o;
+  o.ikbp_revision = ikbp_revision;
   o.codec = r.codec;
   o.mode = r.mode;
   o.step = r.value;
@@ -133,37 +155,50 @@ StatusOr<std::vector<std::uint8_t>> encode_recipe(const Recipe& r) {
 }
 
 TEST(Golden, EveryRecipeHasAStreamAndAManifestLine) {
-  std::map<std::string, std::string> manifest = read_manifest();
-  if (std::getenv("MOTION_GOLDEN_WRITE")) {
-    std::ofstream out(kDir / "MANIFEST", std::ios::app);
-    for (const Recipe& r : kRecipes) {
-      if (manifest.count(r.file) || fs::exists(kDir / r.file)) continue;
-      StatusOr<std::vector<std::uint8_t>> bytes = encode_recipe(r);
-      ASSERT_TRUE(bytes.ok()) << r.file << ": " << bytes.status().message();
-      std::ofstream(kDir / r.file, std::ios::binary)
-          .write(reinterpret_cast<const char*>(bytes->data()), static_cast<std::streamsize>(bytes->size()));
-      StatusOr<std::string> f = fingerprint(*bytes);
-      ASSERT_TRUE(f.ok()) << r.file << ": " << f.status().message();
-      out << r.file << " " << *f << "\n";
-      manifest[r.file] = *f;
+  for (const GoldenSet& set : kSets) {
+    std::map<std::string, std::string> manifest = read_manifest(set.dir);
+    if (std::getenv("MOTION_GOLDEN_WRITE")) {
+      std::ofstream out(set.dir / "MANIFEST", std::ios::app);
+      for (const Recipe* r = set.begin; r != set.end; ++r) {
+        if (manifest.count(r->file) || fs::exists(set.dir / r->file)) continue;
+        StatusOr<std::vector<std::uint8_t>> bytes = encode_recipe(*r, set.ikbp_revision);
+        ASSERT_TRUE(bytes.ok()) << r->file << ": " << bytes.status().message();
+        std::ofstream(set.dir / r->file, std::ios::binary)
+            .write(reinterpret_cast<const char*>(bytes->data()), static_cast<std::streamsize>(bytes->size()));
+        StatusOr<std::string> f = fingerprint(*bytes);
+        ASSERT_TRUE(f.ok()) << r->file << ": " << f.status().message();
+        out << r->file << " " << *f << "\n";
+        manifest[r->file] = *f;
+      }
     }
-  }
-  for (const Recipe& r : kRecipes) {
-    EXPECT_EQ(manifest.count(r.file), 1u) << r.file << " is not in " << (kDir / "MANIFEST");
-    EXPECT_TRUE(fs::exists(kDir / r.file)) << r.file;
+    for (const Recipe* r = set.begin; r != set.end; ++r) {
+      EXPECT_EQ(manifest.count(r->file), 1u) << r->file << " is not in " << (set.dir / "MANIFEST");
+      EXPECT_TRUE(fs::exists(set.dir / r->file)) << r->file;
+    }
   }
 }
 
 // The promise: every golden stream decodes, whole, at level 1 and as a trajectory, to the values it did.
 TEST(Golden, StreamsDecodeToTheirRecordedValues) {
-  const std::map<std::string, std::string> manifest = read_manifest();
-  ASSERT_GE(manifest.size(), std::size(kRecipes));
-  for (const auto& [file, expected] : manifest) {
-    const std::vector<std::uint8_t> bytes = read_file(kDir / file);
-    ASSERT_FALSE(bytes.empty()) << file;
-    StatusOr<std::string> f = fingerprint(bytes);
-    ASSERT_TRUE(f.ok()) << file << ": " << f.status().message();
-    EXPECT_EQ(*f, expected) << file << " decodes to other values than when it was written";
+  for (const GoldenSet& set : kSets) {
+    const std::map<std::string, std::string> manifest = read_manifest(set.dir);
+    ASSERT_GE(manifest.size(), static_cast<std::size_t>(set.end - set.begin)) << set.dir;
+    for (const auto& [file, expected] : manifest) {
+      const std::vector<std::uint8_t> bytes = read_file(set.dir / file);
+      ASSERT_FALSE(bytes.empty()) << file;
+      StatusOr<std::string> f = fingerprint(bytes);
+      ASSERT_TRUE(f.ok()) << file << ": " << f.status().message();
+      EXPECT_EQ(*f, expected) << set.dir / file << " decodes to other values than when it was written";
+    }
+  }
+}
+
+// Version-2 golden streams are version 2 (their IKBP model is revision 2's).
+TEST(Golden, VersionTwoStreamsSayVersionTwo) {
+  for (const Recipe& r : kRecipesV2) {
+    const std::vector<std::uint8_t> bytes = read_file(kDir / "v2" / r.file);
+    ASSERT_GE(bytes.size(), 5u) << r.file;
+    EXPECT_EQ(bytes[4], 2) << r.file;
   }
 }
 

@@ -3,6 +3,7 @@
 
 #include "codecs/ikbp/ikbp_loop.h"
 #include "codecs/ikbp/ikbp_model.h"
+#include "codecs/ikbp/ikbp_model_v2.h"
 #include "entropy/range_decoder.h"
 #include "entropy/residual_decoder.h"
 #include "stream/byte_reader.h"
@@ -51,10 +52,10 @@ struct Decoding {
 };
 
 StatusOr<Decoding> decoding_for(const stream::StreamHeader& h) {
-  AngleLayout layout;
-  std::vector<int> exponents;
-  MOTION_RETURN_IF_ERROR(read_ikbp_params(h, &layout, &exponents));
-  Decoding d{make_ikbp_model(h.skeleton, layout, h.position_rule, h.lambda), {}};
+  IkbpParams p;
+  MOTION_RETURN_IF_ERROR(read_ikbp_params_any(h, &p));
+  const std::vector<int>& exponents = p.exponents;
+  Decoding d{ikbp_model_for(h, p), {}};
   if (Status s = check_ikbp_tips(d.model); !s.ok()) {
     return Status(s.code(), "stream offset " + std::to_string(h.params_offset) + ": " + s.message());
   }

@@ -7,6 +7,7 @@
 
 #include "codecs/ikbp/ikbp_loop.h"
 #include "codecs/ikbp/ikbp_model.h"
+#include "codecs/ikbp/ikbp_model_v2.h"
 #include "entropy/range_encoder.h"
 #include "entropy/residual_encoder.h"
 #include "motion/kinematics.h"
@@ -133,21 +134,54 @@ class EncoderIO : public ResidualIO {
 
 }  // namespace
 
-StepPlan ikbp_step_plan(const Clip& clip, double shell, double lambda) {
-  const TrackModel model = make_ikbp_model(clip.skeleton, choose_angle_layout(clip), clip.position_rule, lambda);
-  return StepPlan{default_track_exponents(model, shell), track_owners(model)};
+namespace {
+
+// The model `clip` is coded with, by the header's version, with its
+// parameters (exponents: revision 2's defaults; the caller may replace them).
+TrackModel encoder_model(const Clip& clip, const stream::StreamHeader& h, const IkbpSettings& settings,
+                         const ConvertedClip& target, IkbpParams* p) {
+  p->layout = target.layout;
+  p->settings = settings;
+  if (h.version < 2) {
+    TrackModel m = make_ikbp_model(clip.skeleton, p->layout, clip.position_rule, h.lambda);
+    p->exponents = default_track_exponents(m, h.shell);
+    return m;
+  }
+  p->settings.revision = 2;
+  find_fixed_joints(target, p);
+  TrackModel m = make_ikbp_model_v2(clip.skeleton, *p, clip.position_rule, h.lambda);
+  p->exponents = ikbp_v2_exponents(m, clip, h.shell);
+  return m;
 }
 
-StatusOr<EncodedStream> encode_ikbp(const Clip& clip, stream::StreamHeader header, const std::vector<int>* given) {
+}  // namespace
+
+StepPlan ikbp_step_plan(const Clip& clip, const stream::StreamHeader& header) {
+  const AngleLayout layout = choose_angle_layout(clip);
+  if (header.version < 2) {
+    const TrackModel model = make_ikbp_model(clip.skeleton, layout, clip.position_rule, header.lambda);
+    return StepPlan{default_track_exponents(model, header.shell), track_owners(model)};
+  }
+  StatusOr<ConvertedClip> target = to_converted(clip, layout);
+  if (!target.ok()) return StepPlan{};  // encode_ikbp reports it
+  IkbpParams p;
+  const TrackModel model = encoder_model(clip, header, IkbpSettings{}, *target, &p);
+  return StepPlan{p.exponents, track_owners(model)};
+}
+
+StatusOr<EncodedStream> encode_ikbp(const Clip& clip, stream::StreamHeader header, const IkbpSettings& settings,
+                                    const std::vector<int>* given) {
   MOTION_RETURN_IF_ERROR(check_rotation_channels(clip.skeleton, "IKBP"));
   const AngleLayout layout = choose_angle_layout(clip);
-  const TrackModel model = make_ikbp_model(clip.skeleton, layout, clip.position_rule, header.lambda);
+  MOTION_ASSIGN_OR_RETURN(ConvertedClip target, to_converted(clip, layout));
+  IkbpParams params;
+  const TrackModel model = encoder_model(clip, header, settings, target, &params);
   if (Status s = check_ikbp_tips(model); !s.ok()) {
     return Status(s.code(), s.message() + "; encode it with the codec spblf, fkbc, ibkf or dwt");
   }
-  const std::vector<int> exponents = given ? *given : default_track_exponents(model, header.shell);
+  if (given) params.exponents = *given;
+  const std::vector<int>& exponents = params.exponents;
   const std::vector<double> steps = track_steps(model, header.step, exponents);
-  MOTION_ASSIGN_OR_RETURN(ConvertedClip target, to_converted(clip, layout));
   std::vector<std::vector<Eigen::Vector3d>> tips(static_cast<std::size_t>(clip.frames));
   std::vector<std::vector<Transform>> world(static_cast<std::size_t>(clip.frames));
   for (int f = 0; f < clip.frames; ++f) {
@@ -156,7 +190,7 @@ StatusOr<EncodedStream> encode_ikbp(const Clip& clip, stream::StreamHeader heade
       tips[static_cast<std::size_t>(f)].push_back(
           world[static_cast<std::size_t>(f)][static_cast<std::size_t>(t)].translation);
   }
-  header.params = write_ikbp_params(model, exponents);
+  header.params = header.version < 2 ? write_ikbp_params(model, exponents) : write_ikbp_params_v2(params);
   EncodedStream out;
   const Status coded =
       encode_segments(clip.frames, header, out, [&](int first, int frames) -> StatusOr<std::vector<std::uint8_t>> {

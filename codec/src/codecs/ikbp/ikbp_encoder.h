@@ -6,20 +6,22 @@
 // codec id.
 //
 // Parameter block (lossy): the angle layout and the per-track step exponents
-// (write_ikbp_params).
+// (write_ikbp_params); version-2 streams: revision 2's (write_ikbp_params_v2).
 #pragma once
 
 #include <vector>
 
 #include "codecs/encoded_stream.h"
+#include "codecs/ikbp/ikbp_settings.h"
 #include "core/encoder_side.h"
 
 namespace motion::codecs {
 
-// One exponent per IKBP track (ikbp_model.h), owners as StepPlan says.
-StepPlan ikbp_step_plan(const Clip& clip, double shell, double lambda);
+// One exponent per IKBP track (ikbp_model.h; version-2 headers: ikbp_model_v2.h), owners as StepPlan says.
+StepPlan ikbp_step_plan(const Clip& clip, const stream::StreamHeader& header);
 
-StatusOr<EncodedStream> encode_ikbp(const Clip& clip, stream::StreamHeader header,
+// A version-2 header codes with revision 2 and `settings`' weights.
+StatusOr<EncodedStream> encode_ikbp(const Clip& clip, stream::StreamHeader header, const IkbpSettings& settings,
                                     const std::vector<int>* exponents = nullptr);
 
 }  // namespace motion::codecs

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <memory>
 
+#include "codecs/ikbp/ikbp_jacobian.h"
 #include "core/work_budget.h"
 #include "motion/kinematics.h"
 #include "predict/ik_predictor.h"
@@ -37,37 +38,36 @@ struct Segment {
   }
 };
 
-// Constant-velocity or last-frame prediction of a track from decoded frames.
+// Revision 2's history prediction: the last value plus w times the last change.
+double weighted_prediction(double x1, double x2, double w) { return x1 + w * (x1 - x2); }
+
+// Constant-velocity (revision 2: weighted) or last-frame prediction of a track from decoded frames.
 double history_prediction(Segment& s, int f, const Track& t, bool velocity) {
   if (f == 0) return 0.0;
   const double x1 = s.slot(f - 1, t);
-  return velocity && f > 1 ? velocity_prediction(x1, s.slot(f - 2, t)) : x1;
+  if (!velocity || f < 2) return x1;
+  const double x2 = s.slot(f - 2, t);
+  return s.m.revision >= 2 ? weighted_prediction(x1, x2, s.m.velocity_weight) : velocity_prediction(x1, x2);
 }
 
-// World positions of frame f's nodes from `angles` (joints x 3, converted
-// values) and the frame's decoded position channels.
-std::vector<Eigen::Vector3d> frame_positions(const Segment& s, int f, const double* angles) {
+// Frame f's channel row with its decoded position channels (other values 0).
+std::vector<double> position_row(const Segment& s, int f) {
   const TrackModel& m = s.m;
-  const Skeleton& sk = m.skeleton;
-  std::vector<double> row(at(sk.channel_count()), 0.0);
+  std::vector<double> row(at(m.skeleton.channel_count()), 0.0);
   for (std::size_t p = 0; p < m.position_channels.size(); ++p) {
     row[at(m.position_channels[p])] = s.conv.positions[at(f) * m.position_channels.size() + p];
   }
-  std::vector<Eigen::Matrix3d> w(at(sk.node_count()), Eigen::Matrix3d::Identity());
-  std::vector<Eigen::Vector3d> pos(at(sk.node_count()), Eigen::Vector3d::Zero());
-  for (int i = 0; i < sk.node_count(); ++i) {
-    const Node& node = sk.nodes[at(i)];
-    const Eigen::Matrix3d wp = node.parent < 0 ? Eigen::Matrix3d::Identity() : w[at(node.parent)];
-    const Eigen::Vector3d t = local_translation(node, row.data(), m.rule);
-    pos[at(i)] = node.parent < 0 ? t : Eigen::Vector3d(pos[at(node.parent)] + wp * t);
-    const int j = m.joint_of_node[at(i)];
-    if (j < 0) {
-      w[at(i)] = wp;
-      continue;
-    }
-    w[at(i)] = rebuild_joint_rotation(node, m.layout.joints[at(j)], wp, angles + 3 * at(j));
-  }
-  return pos;
+  return row;
+}
+
+// World pose of frame f's nodes from `angles` (joints x 3, converted values)
+// and the frame's decoded position channels.
+FramePose frame_pose(const Segment& s, const std::vector<double>& row, const double* angles) {
+  const int nodes = s.m.skeleton.node_count();
+  FramePose pose{std::vector<Eigen::Matrix3d>(at(nodes), Eigen::Matrix3d::Identity()),
+                 std::vector<Eigen::Vector3d>(at(nodes), Eigen::Vector3d::Zero())};
+  pose_nodes(s.m, row.data(), angles, 0, nodes, &pose);
+  return pose;
 }
 
 // d(link direction)/d(theta) and /d(phi), times the link length, at (theta, phi).
@@ -84,6 +84,49 @@ void direction_jacobian(const JointAngleSpec& spec, double r, const double* a, E
   (*dp)[(p + 2) % 3] = r * st * cp;
 }
 
+// The starting angles of frame f's IK: the frame's decoded values, with
+// (theta, phi) of every swing-twist joint extrapolated from the decoded
+// history and psi (decoded after the directions) the last frame's.
+std::vector<double> ik_start(Segment& s, int f) {
+  const TrackModel& m = s.m;
+  const std::size_t joints = m.layout.joints.size();
+  std::vector<double> angles(s.conv.at(f, 0), s.conv.at(f, 0) + 3 * joints);
+  for (std::size_t j = 0; j < joints; ++j) {
+    if (m.layout.joints[j].kind != AngleKind::kSwingTwist) continue;
+    for (int c = 0; c < 2; ++c) {
+      const double x1 = s.conv.at(f - 1, static_cast<int>(j))[c];
+      const double x2 = f >= 2 ? s.conv.at(f - 2, static_cast<int>(j))[c] : x1;
+      angles[3 * j + at(c)] = f < 2            ? x1
+                              : m.revision < 2 ? velocity_prediction(x1, x2)
+                                               : weighted_prediction(x1, x2, m.velocity_weight);
+    }
+    angles[3 * j + 2] = s.conv.at(f - 1, static_cast<int>(j))[2];
+  }
+  return angles;
+}
+
+// Revision 2: the same step over (theta, phi, psi) of every IK variable, with
+// the Jacobian of the frame's forward kinematics (ikbp_jacobian.h). Returns 3
+// predictions per variable.
+std::vector<double> ik_prediction_v2(Segment& s, int f) {
+  const TrackModel& m = s.m;
+  std::vector<double> angles = ik_start(s, f);
+  const std::vector<double> row = position_row(s, f);
+  const FramePose pose = frame_pose(s, row, angles.data());
+  const int n = static_cast<int>(3 * m.chain_vars.size());
+  const int rows = static_cast<int>(3 * m.tips.size());
+  std::vector<double> e(at(rows), 0.0);
+  for (std::size_t k = 0; k < m.tips.size(); ++k) {
+    for (int a = 0; a < 3; ++a) e[3 * k + at(a)] = s.tips[at(f)][k][a] - pose.position[at(m.tips[k])][a];
+  }
+  const std::vector<double> jac = tip_jacobian(m, row.data(), angles, pose);
+  const std::vector<double> da =
+      predict::damped_least_squares_step(jac, rows, n, e, std::vector<double>(at(n), 0.0), m.lambda);
+  std::vector<double> pred(at(n));
+  for (std::size_t k = 0; k < at(n); ++k) pred[k] = angles[3 * at(m.chain_vars[k / 3]) + k % 3] + da[k];
+  return pred;
+}
+
 // IK prediction of every chain variable's (theta, phi) at frame f >= 1: the
 // constant-velocity angles a(t-1) + v, corrected by the damped least-squares
 // step that moves the tips, as forward kinematics of frame f's decoded values
@@ -94,17 +137,9 @@ void direction_jacobian(const JointAngleSpec& spec, double r, const double* a, E
 // root translation, fallback joints and twists are not mistaken for chain motion).
 std::vector<double> ik_prediction(Segment& s, int f) {
   const TrackModel& m = s.m;
-  const std::size_t joints = m.layout.joints.size();
-  std::vector<double> angles(s.conv.at(f, 0), s.conv.at(f, 0) + 3 * joints);
-  for (std::size_t j = 0; j < joints; ++j) {
-    if (m.layout.joints[j].kind != AngleKind::kSwingTwist) continue;
-    for (int c = 0; c < 2; ++c) {
-      const double x1 = s.conv.at(f - 1, static_cast<int>(j))[c];
-      angles[3 * j + at(c)] = f >= 2 ? velocity_prediction(x1, s.conv.at(f - 2, static_cast<int>(j))[c]) : x1;
-    }
-    angles[3 * j + 2] = s.conv.at(f - 1, static_cast<int>(j))[2];  // psi is decoded after the directions
-  }
-  const std::vector<Eigen::Vector3d> pos = frame_positions(s, f, angles.data());
+  if (m.revision >= 2) return ik_prediction_v2(s, f);
+  const std::vector<double> angles = ik_start(s, f);
+  const std::vector<Eigen::Vector3d> pos = frame_pose(s, position_row(s, f), angles.data()).position;
   const int n = static_cast<int>(2 * m.chain_vars.size());
   const int rows = static_cast<int>(3 * m.tips.size());
   std::vector<double> jac(at(rows) * at(n), 0.0);
@@ -161,8 +196,11 @@ std::vector<std::vector<Eigen::Vector3d>> run_ikbp_tips(const TrackModel& m, con
       if (t.kind != kTrackTip) continue;
       double pred = 0.0;
       if (f == 1) pred = tips[at(f - 1)][at(t.tip)][t.component];
-      if (f > 1)
-        pred = velocity_prediction(tips[at(f - 1)][at(t.tip)][t.component], tips[at(f - 2)][at(t.tip)][t.component]);
+      if (f > 1) {
+        const double x1 = tips[at(f - 1)][at(t.tip)][t.component];
+        const double x2 = tips[at(f - 2)][at(t.tip)][t.component];
+        pred = m.revision >= 2 ? weighted_prediction(x1, x2, m.tip_velocity_weight) : velocity_prediction(x1, x2);
+      }
       const std::int64_t r =
           io.residual(f, static_cast<int>(i), pred, steps[i], contexts->value[kTrackTip][prev_bucket[i]][frame_bucket]);
       tips[at(f)][at(t.tip)][t.component] = pred + static_cast<double>(r) * steps[i];
@@ -198,12 +236,22 @@ Status run_ikbp_segment(const TrackModel& m, const std::vector<double>& steps, i
       double pred = 0.0;
       if ((t.kind == kTrackChain || t.kind == kTrackFree) && t.component == 0) io.begin_joint(f, t.joint, *decoded);
       if (t.kind == kTrackPsi && m.derived[at(t.joint)]) derive_direction(s, f, t.joint, tip_of_last[at(t.joint)]);
-      switch (t.kind) {
-        case kTrackPsi: pred = history_prediction(s, f, t, false); break;
+      const bool fixed = !m.fixed.empty() && t.joint >= 0 && m.fixed[at(t.joint)];
+      switch (fixed ? kTrackKinds : t.kind) {
+        case kTrackKinds: pred = m.fixed_values[3 * at(t.joint) + at(t.component)]; break;  // revision 2
+        case kTrackPsi:
+          // Revision 2: the twists of the IK variables are IK-predicted too.
+          if (m.revision >= 2 && f >= 1 && m.var_of_joint[at(t.joint)] >= 0) {
+            if (ik.empty()) ik = ik_prediction(s, f);
+            pred = ik[3 * at(m.var_of_joint[at(t.joint)]) + 2];
+          } else {
+            pred = history_prediction(s, f, t, false);
+          }
+          break;
         case kTrackChain:
           if (f >= 1) {
             if (ik.empty()) ik = ik_prediction(s, f);
-            pred = ik[2 * at(m.var_of_joint[at(t.joint)]) + at(t.component)];
+            pred = ik[(m.revision >= 2 ? 3 : 2) * at(m.var_of_joint[at(t.joint)]) + at(t.component)];
           }
           break;
         default: pred = history_prediction(s, f, t, true); break;

@@ -1,5 +1,10 @@
 #include "codecs/ikbp/ikbp_model.h"
 
+#include <algorithm>
+
+#include "codecs/ikbp/ikbp_model_v2.h"
+#include "quant/step_hierarchy.h"
+
 namespace motion::codecs {
 namespace {
 
@@ -18,7 +23,63 @@ bool linked_to(const AngleLayout& layout, int joint, int child) {
   return s.kind == AngleKind::kSwingTwist && s.primary_child == child;
 }
 
+// Whether no node below `n` has more than one child.
+bool unbranched_below(const Skeleton& sk, int n) {
+  for (int c : sk.nodes[at(n)].children) {
+    if (sk.nodes[at(c)].children.size() > 1 || !unbranched_below(sk, c)) return false;
+  }
+  return true;
+}
+
+// Revision 2: the chain end of end effector e. Its nearest ancestor a with
+// more than one child when a is a hand: not a root, nothing below it branches
+// again, and what hangs below it is shorter than the link that reaches it
+// (CMU's fingers and thumb; not Bandai's chest, whose children are the arms
+// and the neck). Else tip_of(e).
+int chain_end(const Skeleton& sk, const std::vector<double>& reach, int e) {
+  for (int a = sk.nodes[at(e)].parent; a >= 0; a = sk.nodes[at(a)].parent) {
+    const Node& n = sk.nodes[at(a)];
+    if (n.children.size() < 2) continue;
+    const bool hand = n.parent >= 0 && unbranched_below(sk, a) && reach[at(a)] < n.offset.norm();
+    return hand ? a : tip_of(sk, e);
+  }
+  return tip_of(sk, e);
+}
+
+// Per node: one past its last descendant (nodes are in depth-first order).
+std::vector<int> subtree_ends(const Skeleton& sk) {
+  std::vector<int> end(at(sk.node_count()));
+  for (int i = sk.node_count() - 1; i >= 0; --i) {
+    end[at(i)] = i + 1;
+    for (int c : sk.nodes[at(i)].children) end[at(i)] = std::max(end[at(i)], end[at(c)]);
+  }
+  return end;
+}
+
+// Both revisions' model; `v2` null for revision 1.
+TrackModel build_model(const Skeleton& sk, const AngleLayout& layout, PositionRule rule, double lambda,
+                       const IkbpParams* v2);
+
 }  // namespace
+
+TrackModel make_ikbp_model(const Skeleton& sk, const AngleLayout& layout, PositionRule rule, double lambda) {
+  return build_model(sk, layout, rule, lambda, nullptr);
+}
+
+TrackModel make_ikbp_model_v2(const Skeleton& sk, const IkbpParams& p, PositionRule rule, double lambda) {
+  TrackModel m = build_model(sk, p.layout, rule, lambda, &p);
+  m.revision = 2;
+  m.velocity_weight = p.settings.velocity_weight;
+  m.tip_velocity_weight = p.settings.tip_velocity_weight;
+  m.subtree_end = subtree_ends(sk);
+  m.fixed = p.fixed;
+  m.fixed_values.assign(3 * p.fixed.size(), 0.0);
+  std::size_t k = 0;
+  for (std::size_t j = 0; j < p.fixed.size(); ++j) {
+    for (std::size_t c = 0; c < 3 && p.fixed[j]; ++c) m.fixed_values[3 * j + c] = p.values[k++];
+  }
+  return m;
+}
 
 Status check_ikbp_tips(const TrackModel& model) {
   if (model.tips.size() <= kMaxIkbpTips) return Status();
@@ -27,15 +88,19 @@ Status check_ikbp_tips(const TrackModel& model) {
                                        " its inverse kinematics solves for (its cost per frame grows as their cube)");
 }
 
-TrackModel make_ikbp_model(const Skeleton& sk, const AngleLayout& layout, PositionRule rule, double lambda) {
+namespace {
+
+TrackModel build_model(const Skeleton& sk, const AngleLayout& layout, PositionRule rule, double lambda,
+                       const IkbpParams* v2) {
   TrackModel m = make_track_base(sk, layout, rule);
   m.lambda = lambda;
   const std::size_t joints = layout.joints.size();
   // Tips and the joint whose link reaches each.
   std::vector<std::vector<int>> paths;
+  const std::vector<double> reach = node_reaches(sk);
   for (int e : sk.end_effectors()) {
-    const int tip = tip_of(sk, e);
-    const int last = tip == e ? sk.nodes[at(e)].parent : e;
+    const int tip = v2 ? chain_end(sk, reach, e) : tip_of(sk, e);
+    const int last = sk.nodes[at(tip)].parent;
     if (last < 0) continue;
     const int jl = m.joint_of_node[at(last)];
     if (jl < 0 || !linked_to(layout, jl, tip) || m.derived[at(jl)]) continue;
@@ -44,12 +109,16 @@ TrackModel make_ikbp_model(const Skeleton& sk, const AngleLayout& layout, Positi
     m.derived[at(jl)] = true;
     paths.push_back(sk.chain_to(tip));
   }
-  // IK variables: swing-twist joints whose primary link lies on a tip's path.
+  // IK variables: swing-twist joints whose primary link (revision 1) or whose
+  // rotation (revision 2) lies on a tip's path.
   std::vector<bool> is_var(joints, false);
   for (const std::vector<int>& path : paths) {
     for (std::size_t i = 0; i + 1 < path.size(); ++i) {
       const int j = m.joint_of_node[at(path[i])];
-      if (j >= 0 && linked_to(layout, j, path[i + 1])) is_var[at(j)] = true;
+      if (j < 0 || (v2 && v2->fixed[at(j)])) continue;
+      // Revision 2: every swing-twist joint whose rotation moves the tip.
+      if (v2 ? layout.joints[at(j)].kind == AngleKind::kSwingTwist : linked_to(layout, j, path[i + 1]))
+        is_var[at(j)] = true;
     }
   }
   for (std::size_t j = 0; j < joints; ++j) {
@@ -61,7 +130,8 @@ TrackModel make_ikbp_model(const Skeleton& sk, const AngleLayout& layout, Positi
     std::vector<int> vars;
     for (std::size_t i = 0; i + 1 < path.size(); ++i) {
       const int j = m.joint_of_node[at(path[i])];
-      if (j >= 0 && linked_to(layout, j, path[i + 1])) vars.push_back(m.var_of_joint[at(j)]);
+      if (j >= 0 && m.var_of_joint[at(j)] >= 0 && (v2 || linked_to(layout, j, path[i + 1])))
+        vars.push_back(m.var_of_joint[at(j)]);
     }
     m.tip_path_vars.push_back(vars);
   }
@@ -88,6 +158,8 @@ TrackModel make_ikbp_model(const Skeleton& sk, const AngleLayout& layout, Positi
   finish_tracks(&m);
   return m;
 }
+
+}  // namespace
 
 std::vector<std::uint8_t> write_ikbp_params(const TrackModel& m, const std::vector<int>& exponents) {
   stream::ByteWriter w;
