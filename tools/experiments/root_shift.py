@@ -8,7 +8,7 @@ For each clip, writes a copy (under --out, never into the repository) whose root
 position channels are shifted by --shift: the channels of the first joint whose
 Xposition varies over the clip (Bandai: Hips, under the replace rule; CMU: the root).
 Encodes original and copy with each codec in step mode (--step) and in max-error mode
-(--max-error), decodes, and compares each decode with its own input. Prints one CSV row
+(--max-error); the errors are the encoder's report (its decode against its own input). Prints one CSV row
 per clip, codec and mode: bytes and mean / max position error before and after, and the
 relative change of the bytes. Arguments after `--` go to every encode (e.g. --lambda 5).
 """
@@ -58,11 +58,9 @@ def shifted_copy(src, dst, shift):
 
 
 def measure(exe, clip, codec, mode, extra, tmp):
-    stream, back = os.path.join(tmp, "x.mot"), os.path.join(tmp, "x.bvh")
-    rep = json.loads(run([exe, "encode", clip, stream, "--codec", codec] + mode + extra))
-    run([exe, "decode", stream, back])
-    cmp = json.loads(run([exe, "compare", clip, back]))
-    return rep["bytes"], cmp["mean_position_error"], cmp["max_position_error"]
+    """bytes, mean and max position error of the decode against `clip` (as `motion encode` reports them)."""
+    rep = json.loads(run([exe, "encode", clip, os.path.join(tmp, "x.mot"), "--codec", codec] + mode + extra))
+    return rep["bytes"], rep["mean_position_error"], rep["max_position_error"]
 
 
 def main():
