@@ -17,7 +17,8 @@ namespace motion {
 // length and wavelet levels (progressive sources); lossless sources stay lossless, max-error sources are coded in
 // max-error mode at the source's bound and shell (so the part decodes within
 // the bound of decode_stream_level's frames), step sources at the source's
-// step (IKBP at its lambda). When [from, to] is the whole clip: the
+// step (IKBP at its lambda, and a version-2 IKBP source at its revision and
+// weights). When [from, to] is the whole clip: the
 // source's own bytes at level 0, preview_stream at other levels. `stream`
 // needs the header and the chunks needed_chunks(info, level, from, to) only.
 // Fails as read_stream_info, decode_stream_level (range, level), preview_stream

@@ -1,6 +1,7 @@
 #include "motion/transcode.h"
 
 #include "api/codec_table.h"
+#include "codecs/ikbp/ikbp_model_v2.h"
 #include "motion/codec.h"
 #include "transcode/reencode.h"
 
@@ -33,6 +34,14 @@ EncodeOptions reencode_options(const stream::StreamHeader& h) {
   o.segment = static_cast<int>(h.segment_frames);
   if (find_codec(h.codec)->wavelet && h.mode != CodingMode::kLossless) o.levels = h.levels;
   if (find_codec(h.codec)->lambda) o.lambda = h.lambda;
+  // A lossy IKBP stream of version 2 re-encodes with its revision and weights.
+  IkbpParams p;
+  if (h.codec == CodecId::kIkbp && h.version >= 2 && h.mode != CodingMode::kLossless &&
+      read_ikbp_params_any(h, &p).ok()) {
+    o.ikbp_revision = 2;
+    o.ik_velocity = p.settings.velocity_weight;
+    o.ik_tip_velocity = p.settings.tip_velocity_weight;
+  }
   return o;
 }
 

@@ -3,6 +3,7 @@
 // length, wavelet levels, IK damping), whatever they are.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <string>
 #include <tuple>
 #include <vector>
@@ -10,6 +11,7 @@
 #include "motion/codec.h"
 #include "motion/synth.h"
 #include "motion/transcode.h"
+#include "stream/stream_header.h"
 #include "test_support.h"
 
 namespace motion {
@@ -79,6 +81,31 @@ TEST(EncodePart, KeepsTheSourcesCodingParameters) {
       }
     }
   }
+}
+
+// A part of an IKBP revision-2 stream (format version 2) is revision 2 with the
+// source's weights: the same parameter block up to the exponents.
+TEST(EncodePart, KeepsTheIkbpRevisionAndWeights) {
+  EncodeOptions o;
+  o.codec = CodecId::kIkbp;
+  o.mode = CodingMode::kStep;
+  o.step = 0.5;
+  o.ikbp_revision = 2;
+  o.ik_velocity = 0.75;
+  o.ik_tip_velocity = 0.25;
+  const std::vector<std::uint8_t> source =
+      motion_test::encode_ok(synth_clip(SynthStyle::kBandai, SynthAction::kWalk, 60), o);
+  StatusOr<std::vector<std::uint8_t>> part = encode_part(source.data(), source.size(), 0, 10, 40);
+  ASSERT_TRUE(part.ok()) << part.status().message();
+  ASSERT_EQ(source[4], 2);
+  EXPECT_EQ((*part)[4], 2);
+  StatusOr<stream::StreamHeader> a = stream::parse_stream_header(source.data(), source.size());
+  StatusOr<stream::StreamHeader> b = stream::parse_stream_header(part->data(), part->size());
+  ASSERT_TRUE(a.ok() && b.ok());
+  // The block's revision byte and both weights (17 bytes) are the source's.
+  ASSERT_GE(a->params.size(), 17u);
+  ASSERT_GE(b->params.size(), 17u);
+  EXPECT_TRUE(std::equal(a->params.begin(), a->params.begin() + 17, b->params.begin()));
 }
 
 }  // namespace
