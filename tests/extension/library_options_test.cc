@@ -8,6 +8,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
@@ -134,7 +135,7 @@ std::string example_text(const EncodeOption& o) {
     case OptionKind::kCodec: return "fkbc";
     case OptionKind::kSwitch: return "";
     case OptionKind::kNumber: return "0.5";
-    case OptionKind::kInteger: return o.max <= 8 ? "3" : "64";
+    case OptionKind::kInteger: return o.max <= 8 ? std::to_string(std::min(3, static_cast<int>(o.max))) : "64";
     case OptionKind::kNames: return test_clip().skeleton.nodes[1].name;
     case OptionKind::kFrameRanges: return "0-3,10";
   }
@@ -305,7 +306,8 @@ TEST(EncodeOptionTable, OptionsJsonRoundTrips) {
   ASSERT_FALSE(s.finish());
   const std::string json = motion::encode_options_json(s.options());
   EXPECT_EQ(json,
-            "{\"codec\":\"fkbc\",\"step\":0.5,\"segment\":64,\"shell\":0.5,\"lambda\":0.5,\"levels\":3,"
+            "{\"codec\":\"fkbc\",\"step\":0.5,\"segment\":64,\"shell\":0.5,\"lambda\":0.5,\"ikbp_revision\":2,"
+            "\"ik_velocity\":0.5,\"ik_tip_velocity\":0.5,\"levels\":3,"
             "\"roi_joints\":[\"" +
                 test_clip().skeleton.nodes[1].name + "\"],\"roi_frames\":[[0,3],[10,10]],\"fk_compensation\":false}");
   motion::StatusOr<motion::EncodeOptions> back = motion::parse_encode_options_json(json);

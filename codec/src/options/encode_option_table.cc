@@ -366,14 +366,6 @@ std::optional<OptionError> check_encode_options(const EncodeOptions& options, co
   if (options.levels >= 0 && !wavelet) {
     return OptionError{"{levels} applies to the " + codecs_with(&codecs::CodecEntry::wavelet) + " codecs"};
   }
-  const bool revision2 = options.ik_velocity >= 0 || options.ik_tip_velocity >= 0;
-  if ((options.ikbp_revision > 0 || revision2) && !codec->lambda) {
-    return OptionError{"{ikbp_revision}, {ik_velocity} and {ik_tip_velocity} apply to the " +
-                       codecs_with(&codecs::CodecEntry::lambda) + " codec"};
-  }
-  if (revision2 && options.ikbp_revision != 2) {
-    return OptionError{"{ik_velocity} and {ik_tip_velocity} apply to {ikbp_revision} 2"};
-  }
   if ((!options.roi_joints.empty() || !options.roi_frames.empty()) && !codec->roi) {
     return OptionError{"{roi_joints} and {roi_frames} apply to the " + codecs_with(&codecs::CodecEntry::roi) +
                        " codec"};
