@@ -6,8 +6,10 @@
 
 namespace motion {
 
-// The stream format version this build writes (and the newest it reads).
-inline constexpr std::uint8_t kFormatVersion = 1;
+// The newest stream format version this reader reads (it reads 1..kFormatVersion).
+// Writers write version 1 unless a stream uses a version-2 feature
+// (docs/format.md, "Format version 2").
+inline constexpr std::uint8_t kFormatVersion = 2;
 // The first four bytes of every stream.
 inline constexpr std::uint8_t kStreamMagic[4] = {'M', 'O', 'T', 'N'};
 

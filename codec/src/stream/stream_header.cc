@@ -27,7 +27,7 @@ std::vector<std::uint8_t> write_stream(StreamHeader& h, const std::vector<std::v
   }
   ByteWriter w;
   for (std::uint8_t b : kStreamMagic) w.u8(b);
-  w.u8(kFormatVersion);
+  w.u8(h.version);
   w.u8(static_cast<std::uint8_t>(h.codec));
   w.u16(0);  // flags, reserved
   w.u32(0);  // header size, patched below
@@ -99,6 +99,7 @@ StatusOr<StreamHeader> parse_stream_header(const std::uint8_t* data, std::size_t
   if (crc32c(data, crc_at) != stored) return Status(ErrorCode::kChecksum, at(crc_at) + "header checksum mismatch");
 
   StreamHeader h;
+  h.version = data[4];  // read_header_size checked 1..kFormatVersion
   h.codec = static_cast<CodecId>(data[5]);
   if (data[6] != 0 || data[7] != 0) return Status(ErrorCode::kCorrupt, at(6) + "unknown header flags");
   ByteReader r(data + kPrefixSize, crc_at - kPrefixSize, kPrefixSize);

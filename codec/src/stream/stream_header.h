@@ -31,6 +31,7 @@ struct ChunkEntry {
 };
 
 struct StreamHeader {
+  std::uint8_t version = 1;  // the prefix's format version byte, 1..kFormatVersion
   CodecId codec = CodecId::kSpblf;
   CodingMode mode = CodingMode::kLossless;
   PositionRule position_rule = PositionRule::kAdd;

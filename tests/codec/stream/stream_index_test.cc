@@ -39,6 +39,37 @@ std::vector<std::uint8_t> rewrite(const std::vector<std::uint8_t>& bytes, Edit e
   return stream::write_stream(*h, chunks);
 }
 
+TEST(FormatVersion, AnEncodeWithoutVersion2FeaturesWritesVersion1) {
+  const std::vector<std::uint8_t> bytes = lossless_stream(synth_clip(SynthStyle::kCmu, SynthAction::kWalk, 30), 20);
+  ASSERT_GT(bytes.size(), 4u);
+  EXPECT_EQ(bytes[4], 1);
+  StatusOr<stream::StreamHeader> h = stream::parse_stream_header(bytes.data(), bytes.size());
+  ASSERT_TRUE(h.ok()) << h.status().message();
+  EXPECT_EQ(h->version, 1);
+}
+
+TEST(FormatVersion, TheHeaderKeepsItsVersionThroughAWriteAndAParse) {
+  const std::vector<std::uint8_t> bytes = lossless_stream(synth_clip(SynthStyle::kCmu, SynthAction::kWalk, 30), 20);
+  const std::vector<std::uint8_t> v2 = rewrite(bytes, [](stream::StreamHeader& h) { h.version = 2; });
+  ASSERT_GT(v2.size(), 4u);
+  EXPECT_EQ(v2[4], 2);
+  StatusOr<stream::StreamHeader> h = stream::parse_stream_header(v2.data(), v2.size());
+  ASSERT_TRUE(h.ok()) << h.status().message();
+  EXPECT_EQ(h->version, 2);
+}
+
+TEST(FormatVersion, AVersionAboveTheReadersIsRefusedWithItsOffset) {
+  const std::vector<std::uint8_t> bytes = lossless_stream(synth_clip(SynthStyle::kCmu, SynthAction::kWalk, 30), 20);
+  for (std::uint8_t v : {std::uint8_t{0}, std::uint8_t{3}, std::uint8_t{255}}) {
+    const std::vector<std::uint8_t> bad = rewrite(bytes, [v](stream::StreamHeader& h) { h.version = v; });
+    StatusOr<Clip> r = decode_stream(bad.data(), bad.size());
+    ASSERT_FALSE(r.ok());
+    EXPECT_EQ(r.status().code(), ErrorCode::kBadVersion);
+    EXPECT_NE(r.status().message().find("stream offset 4: format version " + std::to_string(v)), std::string::npos)
+        << r.status().message();
+  }
+}
+
 TEST(StreamIndex, OverlappingChunksAreRefused) {
   const std::vector<std::uint8_t> bytes = lossless_stream(synth_clip(SynthStyle::kCmu, SynthAction::kWalk, 60), 20);
   const std::vector<std::uint8_t> bad = rewrite(bytes, [](stream::StreamHeader& h) { h.chunks[1].first_frame = 0; });
