@@ -1,5 +1,7 @@
-// The residual coder's speed: residuals per second decoded and encoded on one
-// core, for Laplacian residuals of a few scales (the shapes the codecs code).
+// The residual coders' speed: residuals per second decoded and encoded on one
+// core, for Laplacian residuals of a few scales (the shapes the codecs code):
+// coder 0, the adaptive binary range coder, and coder 1, static-table rANS
+// (docs/format.md 15.2), each with contexts chosen by the previous residual.
 #include <benchmark/benchmark.h>
 
 #include <cmath>
@@ -8,6 +10,8 @@
 
 #include "entropy/range_decoder.h"
 #include "entropy/range_encoder.h"
+#include "entropy/rans_decoder.h"
+#include "entropy/rans_encoder.h"
 #include "entropy/residual_decoder.h"
 #include "entropy/residual_encoder.h"
 
@@ -63,9 +67,53 @@ void BM_EncodeResiduals(benchmark::State& state) {
   state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations()) * static_cast<std::int64_t>(v.size()));
 }
 
+// Coder 1 with the wavelet chunks' context rule: 3 groups of the previous residual's bucket.
+int rans_context(std::int64_t x) {
+  const int b = residual_bucket(x);
+  return b == 0 ? 0 : (b <= 2 ? 1 : 2);
+}
+
+std::vector<std::uint8_t> rans_encode(const std::vector<std::int64_t>& v) {
+  RansEncoder enc(3);
+  int c = 0;
+  for (std::int64_t x : v) {
+    enc.encode(c, x);
+    c = rans_context(x);
+  }
+  return enc.finish();
+}
+
+void BM_RansDecodeResiduals(benchmark::State& state) {
+  const std::vector<std::int64_t> v = residuals(static_cast<double>(state.range(0)) / 10.0);
+  const std::vector<std::uint8_t> bytes = rans_encode(v);
+  for (auto _ : state) {
+    RansDecoder dec;
+    if (!dec.open(bytes.data(), bytes.size(), 0, 3).ok()) state.SkipWithError("open failed");
+    int c = 0;
+    std::int64_t sum = 0;
+    for (std::size_t i = 0; i < v.size(); ++i) {
+      const std::int64_t x = dec.decode(c);
+      c = rans_context(x);
+      sum += x;
+    }
+    if (!dec.finish().ok()) state.SkipWithError("decode failed");
+    benchmark::DoNotOptimize(sum);
+  }
+  state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations()) * static_cast<std::int64_t>(v.size()));
+  state.counters["bits_per_residual"] = 8.0 * static_cast<double>(bytes.size()) / static_cast<double>(v.size());
+}
+
+void BM_RansEncodeResiduals(benchmark::State& state) {
+  const std::vector<std::int64_t> v = residuals(static_cast<double>(state.range(0)) / 10.0);
+  for (auto _ : state) benchmark::DoNotOptimize(rans_encode(v));
+  state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations()) * static_cast<std::int64_t>(v.size()));
+}
+
 // Scales 0.5, 2, 20 (in tenths).
 BENCHMARK(BM_DecodeResiduals)->Arg(5)->Arg(20)->Arg(200);
 BENCHMARK(BM_EncodeResiduals)->Arg(5)->Arg(20)->Arg(200);
+BENCHMARK(BM_RansDecodeResiduals)->Arg(5)->Arg(20)->Arg(200);
+BENCHMARK(BM_RansEncodeResiduals)->Arg(5)->Arg(20)->Arg(200);
 
 }  // namespace
 

@@ -60,7 +60,7 @@ target_link_libraries(motion_codec_base PRIVATE PkgConfig::ZSTD)
 
 # Every stage and codec with two sides has `<prefix>_decoder.cc` and
 # `<prefix>_encoder.cc`; a new codec adds its prefix here.
-set(MOTION_TWO_SIDED channels/channel wavelet/band progressive/progressive
+set(MOTION_TWO_SIDED entropy/rans channels/channel wavelet/band progressive/progressive
     codecs/spblf/spblf codecs/ikbp/ikbp codecs/fkbc/fkbc codecs/dwt/dwt codecs/ibkf/ibkf)
 list(TRANSFORM MOTION_TWO_SIDED REPLACE "(.+)" "src/\\1_decoder.cc" OUTPUT_VARIABLE MOTION_DECODER_SOURCES)
 list(TRANSFORM MOTION_TWO_SIDED REPLACE "(.+)" "src/\\1_encoder.cc" OUTPUT_VARIABLE MOTION_ENCODER_SOURCES)

@@ -195,6 +195,7 @@ struct Mode {
   motion::CodingMode mode;
   int segment;
   int levels;
+  bool favour_speed = false;  // format version 2: wavelet chunks by coder 1
 };
 
 const Mode kModes[] = {
@@ -210,6 +211,9 @@ const Mode kModes[] = {
     {"dwt_lossless", motion::CodecId::kDwt, motion::CodingMode::kLossless, 8, -1},
     {"dwt_step", motion::CodecId::kDwt, motion::CodingMode::kStep, 8, 1},
     {"dwt_maxerr", motion::CodecId::kDwt, motion::CodingMode::kMaxError, 8, 2},
+    {"fkbc_step_rans", motion::CodecId::kFkbc, motion::CodingMode::kStep, 8, 2, true},
+    {"fkbc_maxerr_rans", motion::CodecId::kFkbc, motion::CodingMode::kMaxError, 16, 3, true},
+    {"dwt_step_rans", motion::CodecId::kDwt, motion::CodingMode::kStep, 8, 1, true},
     {"ibkf_lossless", motion::CodecId::kIbkf, motion::CodingMode::kLossless, 8, -1},
     {"ibkf_step", motion::CodecId::kIbkf, motion::CodingMode::kStep, 12, -1},
     {"ibkf_maxerr", motion::CodecId::kIbkf, motion::CodingMode::kMaxError, 12, -1},
@@ -222,6 +226,7 @@ Bytes encode(const motion::Clip& clip, const Mode& m) {
   o.step = 0.5;
   o.segment = m.segment;
   o.levels = m.levels;
+  o.favour_speed = m.favour_speed;
   motion::StatusOr<Bytes> s = motion::encode_clip(clip, o);
   return s.ok() ? std::move(s).value() : Bytes();
 }
@@ -236,6 +241,7 @@ const char* const kOptions[] = {
     "{\"codec\":\"dwt\",\"max_error\":0.5,\"levels\":1,\"segment\":4}",
     "{\"codec\":\"ibkf\",\"step\":1}",
     "{\"codec\":\"spblf\",\"step\":0.25}",
+    "{\"codec\":\"fkbc\",\"step\":0.5,\"levels\":2,\"segment\":8,\"favour_speed\":true}",
 };
 
 }  // namespace

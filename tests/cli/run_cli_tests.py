@@ -174,7 +174,7 @@ def bench_cases(tmp):
     head = lines[0].split(",") if lines else []
     want = ["file", "bvh_bytes", "motion_bytes", "xz_bytes", "zstd_bytes", "motion_vs_xz", "motion_encode_s",
             "xz_encode_s", "zstd_encode_s", "motion_decode_s", "zstd_decode_s", "ikbp_step_encode_s",
-            "spblf_step_encode_s"]
+            "spblf_step_encode_s", "frames", "fkbc_bytes", "fkbc_decode_s", "fkbc_rans_bytes", "fkbc_rans_decode_s"]
     check(head == want, f"bench archive columns: {head}")
     rows = [dict(zip(head, line.split(","))) for line in lines[1:]]
     check([r["file"] for r in rows] == ["tiny.bvh", "TOTAL"], f"bench archive rows: {lines[1:]}")

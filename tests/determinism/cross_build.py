@@ -33,6 +33,9 @@ CONFIGS = [
     ("fkbc_step_roi", ["--codec", "fkbc", "--step", "0.5", "--roi-frames", "10-30", "--segment", "64"]),
     ("ibkf_step", ["--codec", "ibkf", "--step", "0.5"]),
     ("dwt_step", ["--codec", "dwt", "--step", "0.5", "--levels", "2"]),
+    # Format version 2: every wavelet chunk by coder 1 (static-table rANS).
+    ("fkbc_max_error_rans", ["--codec", "fkbc", "--max-error", "0.2", "--levels", "3", "--favour-speed"]),
+    ("dwt_step_rans", ["--codec", "dwt", "--step", "0.5", "--levels", "2", "--favour-speed"]),
 ]
 PROGRESSIVE = ("fkbc_", "dwt_")
 

@@ -5,7 +5,9 @@
 // rd: one CSV row per clip, codec and setting: rate, entropy, errors and speed.
 // archive: lossless against xz -9e and zstd -19 on the same files, side by
 // side in one run, decode speed against zstd -d, and the encode time of the
-// step modes (IKBP and SPBLF at --step S, default 0.2), from the BVH text as xz.
+// step modes (IKBP and SPBLF at --step S, default 0.2), from the BVH text as xz;
+// then FKBC at its default bound, decoded whole, with each chunk's smaller
+// coder and with every chunk by coder 1 (--favour-speed), bytes and seconds.
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
@@ -177,9 +179,12 @@ int bench_archive(const Args& args, const std::vector<std::string>& files) {
   if (!(step > 0)) return fail(Status(ErrorCode::kInvalidArgument, "--step must be above 0"));
   std::printf(
       "file,bvh_bytes,motion_bytes,xz_bytes,zstd_bytes,motion_vs_xz,motion_encode_s,xz_encode_s,"
-      "zstd_encode_s,motion_decode_s,zstd_decode_s,ikbp_step_encode_s,spblf_step_encode_s\n");
+      "zstd_encode_s,motion_decode_s,zstd_decode_s,ikbp_step_encode_s,spblf_step_encode_s,frames,fkbc_bytes,"
+      "fkbc_decode_s,fkbc_rans_bytes,fkbc_rans_decode_s\n");
   std::size_t total[4] = {0, 0, 0, 0};
   double times[7] = {0, 0, 0, 0, 0, 0, 0};
+  std::size_t fk_total[3] = {0, 0, 0};  // frames, bytes, rANS bytes
+  double fk_times[2] = {0, 0};
   const std::string tmp = (std::filesystem::temp_directory_path() / "motion-bench-archive.zst").string();
   for (const std::string& path : files) {
     StatusOr<std::string> text = read_file(path);
@@ -206,16 +211,32 @@ int bench_archive(const Args& args, const std::vector<std::string>& files) {
       if (!srt.ok()) return fail(srt.status());
       step_s[k] = parse_s + srt->encode_s;
     }
+    std::size_t fk_bytes[2] = {0, 0};
+    double fk_s[2] = {0, 0};
+    for (int k = 0; k < 2; ++k) {
+      EncodeOptions fo;
+      fo.codec = CodecId::kFkbc;
+      fo.favour_speed = k == 1;
+      StatusOr<RoundTrip> frt = timed_round_trip(*clip, fo, path);
+      if (!frt.ok()) return fail(frt.status());
+      fk_bytes[k] = frt->bytes.size();
+      fk_s[k] = frt->decode_s;
+    }
     const auto xz = run_command("xz -9e -c " + shell_quote(path));
     const auto zs = run_command("zstd -19 -q -c " + shell_quote(path));
     run_command("zstd -19 -q -f -o " + shell_quote(tmp) + " " + shell_quote(path));
     const auto zd = run_command("zstd -d -q -c " + shell_quote(tmp));
     if (xz.second < 0 || zs.second < 0 || zd.second < 0)
       return fail(Status(ErrorCode::kIo, "xz or zstd failed on " + path));
-    std::printf("%s,%zu,%zu,%zu,%zu,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f\n",
+    std::printf("%s,%zu,%zu,%zu,%zu,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%d,%zu,%.4f,%zu,%.4f\n",
                 std::filesystem::path(path).filename().c_str(), text->size(), bytes->size(), xz.first, zs.first,
                 static_cast<double>(bytes->size()) / static_cast<double>(xz.first), enc, xz.second, zs.second, dec,
-                zd.second, step_s[0], step_s[1]);
+                zd.second, step_s[0], step_s[1], clip->frames, fk_bytes[0], fk_s[0], fk_bytes[1], fk_s[1]);
+    fk_total[0] += static_cast<std::size_t>(clip->frames);
+    fk_total[1] += fk_bytes[0];
+    fk_total[2] += fk_bytes[1];
+    fk_times[0] += fk_s[0];
+    fk_times[1] += fk_s[1];
     total[0] += text->size();
     total[1] += bytes->size();
     total[2] += xz.first;
@@ -229,9 +250,11 @@ int bench_archive(const Args& args, const std::vector<std::string>& files) {
     times[6] += step_s[1];
   }
   std::filesystem::remove(tmp);
-  std::printf("TOTAL,%zu,%zu,%zu,%zu,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f\n", total[0], total[1], total[2], total[3],
+  std::printf("TOTAL,%zu,%zu,%zu,%zu,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%zu,%zu,%.4f,%zu,%.4f\n", total[0],
+              total[1], total[2], total[3],
               total[2] ? static_cast<double>(total[1]) / static_cast<double>(total[2]) : 0.0, times[0], times[1],
-              times[2], times[3], times[4], times[5], times[6]);
+              times[2], times[3], times[4], times[5], times[6], fk_total[0], fk_total[1], fk_times[0], fk_total[2],
+              fk_times[1]);
   return 0;
 }
 

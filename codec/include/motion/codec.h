@@ -40,6 +40,9 @@ struct EncodeOptions {
   std::vector<std::string> roi_joints;          // FKBC: constraint joints (node names, End Sites as "<joint>_end")
   std::vector<std::pair<int, int>> roi_frames;  // FKBC: constraint frames, inclusive 0-based ranges
   bool fk_compensation = true;                  // FKBC: off only for the ablation
+  // FKBC, DWT (lossy): code every wavelet chunk with coder 1 (static-table
+  // rANS, faster to decode) rather than the smaller of coder 0 and coder 1.
+  bool favour_speed = false;
 };
 
 // Default wavelet levels of FKBC and DWT.
@@ -82,9 +85,11 @@ struct ChunkInfo {
   int level = 0;
   std::size_t offset = 0;  // from the start of the stream
   std::size_t size = 0;
+  int coder = 0;  // 0: the adaptive range coder; 1: static-table rANS (format version 2)
 };
 
 struct StreamInfo {
+  int format_version = 1;  // the stream's format version (docs/format.md)
   CodecId codec = CodecId::kSpblf;
   CodingMode mode = CodingMode::kLossless;
   int frames = 0;

@@ -27,15 +27,15 @@ StatusOr<EncodedStream> ikbp_encode(const Clip& c, stream::StreamHeader h, const
 }
 StatusOr<EncodedStream> fkbc_encode(const Clip& c, stream::StreamHeader h, const EncodeExtras& x,
                                     const std::vector<int>* e) {
-  return encode_fkbc(c, std::move(h), x.roi, x.fk_compensation, e);
+  return encode_fkbc(c, std::move(h), x.roi, x.fk_compensation, e, x.favour_speed);
 }
 StatusOr<EncodedStream> ibkf_encode(const Clip& c, stream::StreamHeader h, const EncodeExtras&,
                                     const std::vector<int>* e) {
   return encode_ibkf(c, std::move(h), e);
 }
-StatusOr<EncodedStream> dwt_encode(const Clip& c, stream::StreamHeader h, const EncodeExtras&,
+StatusOr<EncodedStream> dwt_encode(const Clip& c, stream::StreamHeader h, const EncodeExtras& x,
                                    const std::vector<int>* e) {
-  return encode_dwt(c, std::move(h), e);
+  return encode_dwt(c, std::move(h), e, x.favour_speed);
 }
 
 StepPlan channel_plan(const Clip& c, const stream::StreamHeader& h) { return spblf_step_plan(c.skeleton, h.shell); }

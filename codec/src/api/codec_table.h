@@ -30,6 +30,7 @@ namespace motion::codecs {
 struct EncodeExtras {
   RoiSpec roi;
   bool fk_compensation = true;
+  bool favour_speed = false;  // EncodeOptions::favour_speed
 };
 
 // The tips of the end effectors that a codec codes by position, read from

@@ -190,6 +190,7 @@ const char* mode_name(CodingMode mode) {
 StatusOr<StreamInfo> read_stream_info(const std::uint8_t* data, std::size_t size) {
   MOTION_ASSIGN_OR_RETURN(stream::StreamHeader h, stream::parse_stream_header(data, size));
   StreamInfo info;
+  info.format_version = h.version;
   info.codec = h.codec;
   info.mode = h.mode;
   info.frames = static_cast<int>(h.frames);
@@ -214,6 +215,7 @@ StatusOr<StreamInfo> read_stream_info(const std::uint8_t* data, std::size_t size
     ci.level = c.level;
     ci.offset = static_cast<std::size_t>(c.offset);
     ci.size = c.size;
+    ci.coder = c.coder;
     info.chunks.push_back(ci);
   }
   for (int level = 0; level <= info.levels; ++level) {

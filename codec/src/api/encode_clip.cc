@@ -54,6 +54,7 @@ Status check_options(const Clip& clip, const EncodeOptions& o) {
 StatusOr<Extras> resolve_extras(const Clip& clip, const EncodeOptions& o) {
   Extras e;
   e.fk_compensation = o.fk_compensation;
+  e.favour_speed = o.favour_speed;
   for (const std::string& name : o.roi_joints) {
     const int node = clip.skeleton.find(name);
     if (node < 0) return Status(ErrorCode::kInvalidArgument, "\"roi_joints\": no joint named '" + name + "'");

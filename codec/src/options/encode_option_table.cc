@@ -46,6 +46,9 @@ constexpr EncodeOption kOptions[] = {
      "FKBC: frame ranges coded 4 x finer (0-based, inclusive)"},
     {"fk_compensation", "--no-fk-compensation", OptionKind::kSwitch, 0, 0, false, false, false, "", "true",
      "FKBC: whether the FK-compensated angles are coded (false: the true angles, for the ablation)"},
+    {"favour_speed", "--favour-speed", OptionKind::kSwitch, 0, 0, false, true, false, "", "false",
+     "FKBC, DWT: code every wavelet chunk with the table-driven rANS coder, which decodes faster, instead of the "
+     "smaller of it and the range coder"},
 };
 
 bool is(const EncodeOption& o, const char* name) { return std::string_view(o.name) == name; }
@@ -171,6 +174,7 @@ void store(const EncodeOption& o, const OptionValue& value, EncodeOptions* out) 
     }
   }
   if (is(o, "fk_compensation")) out->fk_compensation = std::get<bool>(value);
+  if (is(o, "favour_speed")) out->favour_speed = std::get<bool>(value);
 }
 
 // The variant alternative each kind takes.
@@ -394,6 +398,7 @@ std::optional<OptionValue> encode_option_value(const EncodeOption& o, const Enco
     return r;
   }
   if (is(o, "fk_compensation") && !v.fk_compensation) return false;
+  if (is(o, "favour_speed") && v.favour_speed) return true;
   return std::nullopt;
 }
 

@@ -29,7 +29,7 @@ StatusOr<std::vector<std::vector<double>>> decode_progressive_segment(
     const auto [data, size] = bytes;
     const stream::ChunkEntry& c = h.chunks[progressive_chunk(h, segment, l)];
     MOTION_ASSIGN_OR_RETURN(std::uint32_t crc,
-                            decode_wavelet_chunk(ws, l + base, setup.tracks, data, size, c.offset, &q));
+                            decode_wavelet_chunk(ws, l + base, setup.tracks, data, size, c.offset, c.coder, &q));
     crcs.push_back(crc);
   }
   std::vector<std::vector<std::vector<double>>> recon(setup.tracks.size());

@@ -13,13 +13,12 @@ std::size_t at(int i) { return static_cast<std::size_t>(i); }
 }  // namespace
 
 Status encode_progressive(int total_frames, const ProgressiveSetup& setup, stream::StreamHeader& header,
-                          ProgressiveSource& source, EncodedStream& out) {
+                          ProgressiveSource& source, EncodedStream& out, bool favour_speed) {
   const int seg = static_cast<int>(header.segment_frames);
   const int levels = header.levels;
   const int segments = (total_frames + seg - 1) / seg;
   // chunks[level][segment]
-  std::vector<std::vector<std::vector<std::uint8_t>>> chunks(at(levels + 1),
-                                                             std::vector<std::vector<std::uint8_t>>(at(segments)));
+  std::vector<std::vector<CodedChunk>> chunks(at(levels + 1), std::vector<CodedChunk>(at(segments)));
   for (int s = 0; s < segments; ++s) {
     MOTION_RETURN_IF_ERROR(core::poll_interrupt(core::kPollEvery));
     const int first = s * seg;
@@ -40,8 +39,8 @@ Status encode_progressive(int total_frames, const ProgressiveSetup& setup, strea
     for (int l = levels; l >= 0; --l) {
       std::vector<const std::vector<double>*> signals;
       for (const auto& r : recon) signals.push_back(&r[at(l)]);
-      chunks[at(l)][at(s)] = encode_wavelet_chunk(ws, l, setup.tracks, q, signals);
-      pad_for_reader(&chunks[at(l)][at(s)], frames, header.skeleton.channel_count());
+      chunks[at(l)][at(s)] = encode_wavelet_chunk(ws, l, setup.tracks, q, signals, favour_speed);
+      pad_for_reader(&chunks[at(l)][at(s)].bytes, frames, header.skeleton.channel_count());
     }
   }
   for (int l = levels; l >= 0; --l) {
@@ -50,8 +49,9 @@ Status encode_progressive(int total_frames, const ProgressiveSetup& setup, strea
       entry.first_frame = static_cast<std::uint32_t>(s * seg);
       entry.frames = static_cast<std::uint32_t>(std::min(seg, total_frames - s * seg));
       entry.level = static_cast<std::uint8_t>(l);
+      entry.coder = chunks[at(l)][at(s)].coder;
       header.chunks.push_back(entry);
-      out.chunks.push_back(std::move(chunks[at(l)][at(s)]));
+      out.chunks.push_back(std::move(chunks[at(l)][at(s)].bytes));
     }
   }
   return Status();

@@ -19,13 +19,10 @@ struct ProgressiveSource {
 };
 
 // Encodes every segment into `out` (chunks and their index entries, in the
-// order above). header.levels and header.segment_frames must be set.
+// order above). header.levels and header.segment_frames must be set. Each
+// chunk is coded by the smaller of coder 0 and coder 1, or by coder 1 when
+// `favour_speed` (wavelet/band_encoder.h).
 Status encode_progressive(int total_frames, const ProgressiveSetup& setup, stream::StreamHeader& header,
-                          ProgressiveSource& source, EncodedStream& out);
-
-// Encodes every segment into `out` (chunks and their index entries, in the
-// order above). header.levels and header.segment_frames must be set.
-Status encode_progressive(int total_frames, const ProgressiveSetup& setup, stream::StreamHeader& header,
-                          ProgressiveSource& source, EncodedStream& out);
+                          ProgressiveSource& source, EncodedStream& out, bool favour_speed = false);
 
 }  // namespace motion::codecs

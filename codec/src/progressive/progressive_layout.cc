@@ -109,6 +109,7 @@ StatusOr<std::vector<std::uint8_t>> progressive_preview(const stream::StreamHead
     e.first_frame = static_cast<std::uint32_t>(c.first_frame / stride);
     e.frames = static_cast<std::uint32_t>((c.frames + stride - 1) / stride);
     e.level = static_cast<std::uint8_t>(c.level - level);
+    e.coder = c.coder;
     p.chunks.push_back(e);
     chunks.emplace_back(data + c.offset, data + c.offset + c.size);
   }

@@ -18,12 +18,21 @@ std::string at(std::size_t offset) { return "stream offset " + std::to_string(of
 
 bool known_codec(std::uint8_t c) { return c >= 1 && c <= 5; }
 
+// The streams whose chunks may be coded by coder 1: the wavelet chunks of
+// lossy FKBC and DWT (docs/format.md 15.2). Other chunks are coder 0.
+bool rans_allowed(const StreamHeader& h) {
+  return (h.codec == CodecId::kFkbc || h.codec == CodecId::kDwt) && h.mode != CodingMode::kLossless;
+}
+
 }  // namespace
 
 std::vector<std::uint8_t> write_stream(StreamHeader& h, const std::vector<std::vector<std::uint8_t>>& chunks) {
   for (std::size_t i = 0; i < chunks.size(); ++i) {
     h.chunks[i].size = static_cast<std::uint32_t>(chunks[i].size());
     h.chunks[i].crc = crc32c(chunks[i].data(), chunks[i].size());
+  }
+  for (const ChunkEntry& c : h.chunks) {
+    if ((c.coder != kCoderRange || c.layer != 0) && h.version < 2) h.version = 2;
   }
   ByteWriter w;
   for (std::uint8_t b : kStreamMagic) w.u8(b);
@@ -51,6 +60,7 @@ std::vector<std::uint8_t> write_stream(StreamHeader& h, const std::vector<std::v
     w.varint(c.first_frame);
     w.varint(c.frames);
     w.u8(c.level);
+    if (h.version >= 2) w.u8(static_cast<std::uint8_t>((c.coder << 4) | (c.layer & 0x0F)));
     w.varint(c.size);
     w.u32(c.crc);
   }
@@ -142,14 +152,30 @@ StatusOr<StreamHeader> parse_stream_header(const std::uint8_t* data, std::size_t
   if (!r.ok()) return r.status();
   h.chunks.resize(static_cast<std::size_t>(chunk_count));
   std::uint64_t offset = header_size;
+  const bool keyed = h.version >= 2;  // version 2's entries carry a key byte after the level
   for (ChunkEntry& c : h.chunks) {
     const std::size_t entry_at = r.offset();
     c.first_frame = static_cast<std::uint32_t>(r.count(kMaxFrames, "chunk first frame"));
     c.frames = static_cast<std::uint32_t>(r.count(kMaxFrames, "chunk frame count"));
     c.level = r.u8();
+    const std::size_t key_at = r.offset();
+    const std::uint8_t key = keyed ? r.u8() : 0;
     c.size = static_cast<std::uint32_t>(r.count(0xFFFFFFFFu, "chunk size"));
     c.crc = r.u32();
     if (!r.ok()) return r.status();
+    c.layer = key & 0x0F;
+    c.coder = static_cast<std::uint8_t>(key >> 4);
+    const std::string index = "chunk " + std::to_string(&c - h.chunks.data());
+    if (c.layer != 0) {
+      return Status(ErrorCode::kCorrupt, at(key_at) + index + ": layer " + std::to_string(c.layer) +
+                                             ": quality layers are not supported by this reader");
+    }
+    if (c.coder > kCoderRans)
+      return Status(ErrorCode::kCorrupt, at(key_at) + index + ": unknown coder id " + std::to_string(c.coder));
+    if (c.coder == kCoderRans && !rans_allowed(h)) {
+      return Status(ErrorCode::kCorrupt,
+                    at(key_at) + index + ": coder 1 (rANS) is used only by the wavelet chunks of lossy FKBC and DWT");
+    }
     if (c.frames == 0 || std::uint64_t{c.first_frame} + c.frames > h.frames) {
       return Status(ErrorCode::kCorrupt, at(entry_at) + "chunk frames " + std::to_string(c.first_frame) + "+" +
                                              std::to_string(c.frames) + " exceed the stream's " +

@@ -21,10 +21,16 @@ namespace motion::stream {
 inline constexpr std::size_t kPrefixSize = 12;  // magic, version, codec, flags, header size
 inline constexpr std::uint32_t kMaxFrames = 0x7FFFFFFF;
 
+// Coder ids of a version-2 chunk key (bits 4-7); version-1 chunks are coder 0.
+inline constexpr std::uint8_t kCoderRange = 0;  // the adaptive binary range coder (docs/format.md 5, 6)
+inline constexpr std::uint8_t kCoderRans = 1;   // static-table interleaved rANS (docs/format.md 15.2)
+
 struct ChunkEntry {
   std::uint32_t first_frame = 0;
   std::uint32_t frames = 0;
   std::uint8_t level = 0;    // 0 for codecs without levels
+  std::uint8_t coder = 0;    // version 2: the key's bits 4-7 (kCoderRange, kCoderRans)
+  std::uint8_t layer = 0;    // version 2: the key's bits 0-3, quality layer (issue 13); this reader reads 0 only
   std::uint32_t size = 0;    // bytes
   std::uint32_t crc = 0;     // CRC-32C of the chunk's bytes
   std::uint64_t offset = 0;  // from the start of the stream (derived, not stored)
@@ -50,7 +56,9 @@ struct StreamHeader {
   std::size_t params_offset = 0;  // derived: where the parameter block starts in the stream
 };
 
-// Serialises header and chunks; fills in sizes, CRCs and offsets.
+// Serialises header and chunks; fills in sizes, CRCs and offsets. A chunk
+// with a coder other than kCoderRange needs version 2: the header's version is
+// raised to 2 then (a stream without one stays at the version it has).
 std::vector<std::uint8_t> write_stream(StreamHeader& header, const std::vector<std::vector<std::uint8_t>>& chunks);
 
 // The whole header's size from its first kPrefixSize bytes (checks magic and version).

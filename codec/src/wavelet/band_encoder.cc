@@ -3,36 +3,76 @@
 #include <memory>
 
 #include "entropy/range_encoder.h"
+#include "entropy/rans_encoder.h"
 #include "entropy/residual_encoder.h"
 #include "stream/chunk_framing.h"
+#include "stream/stream_header.h"
 
 namespace motion::codecs {
 namespace {
 
 std::size_t at(int i) { return static_cast<std::size_t>(i); }
 
-}  // namespace
-
-std::vector<std::uint8_t> encode_wavelet_chunk(const WaveletSegment& ws, int level,
-                                               const std::vector<WaveletTrack>& tracks,
-                                               const std::vector<std::vector<std::int64_t>>& q,
-                                               const std::vector<const std::vector<double>*>& signals) {
-  entropy::RangeEncoder rc;
-  const int b = band_of_chunk(ws, level);
-  if (b >= 0) {
-    auto models = std::make_unique<WaveletModels>();
-    for (std::size_t t = 0; t < tracks.size(); ++t) {
-      int prev = 0;
-      for (int k = 0; k < ws.band_size[at(b)]; ++k) {
-        // The approximation band is a coarse copy of the signal: code its differences.
-        const std::size_t i = at(ws.band_start[at(b)] + k);
-        const std::int64_t r = b == 0 && k > 0 ? q[t][i] - q[t][i - 1] : q[t][i];
-        entropy::encode_residual(rc, models->m[tracks[t].klass][prev][parent_class(ws, b, q[t], k)], r);
-        prev = entropy::residual_bucket(r);
-      }
+// Calls code(track, k, r, prev_bucket) for every residual of band b in coding order.
+template <typename Code>
+void for_each_residual(const WaveletSegment& ws, int b, const std::vector<WaveletTrack>& tracks,
+                       const std::vector<std::vector<std::int64_t>>& q, Code code) {
+  for (std::size_t t = 0; t < tracks.size(); ++t) {
+    int prev = 0;
+    for (int k = 0; k < ws.band_size[at(b)]; ++k) {
+      // The approximation band is a coarse copy of the signal: code its differences.
+      const std::size_t i = at(ws.band_start[at(b)] + k);
+      const std::int64_t r = b == 0 && k > 0 ? q[t][i] - q[t][i - 1] : q[t][i];
+      code(t, k, r, prev);
+      prev = entropy::residual_bucket(r);
     }
   }
-  return with_checksum(signals_checksum(signals), rc.finish());
+}
+
+std::vector<std::uint8_t> range_coded(const WaveletSegment& ws, int b, const std::vector<WaveletTrack>& tracks,
+                                      const std::vector<std::vector<std::int64_t>>& q) {
+  entropy::RangeEncoder rc;
+  if (b >= 0) {
+    auto models = std::make_unique<WaveletModels>();
+    for_each_residual(ws, b, tracks, q, [&](std::size_t t, int k, std::int64_t r, int prev) {
+      entropy::encode_residual(rc, models->m[tracks[t].klass][prev][parent_class(ws, b, q[t], k)], r);
+    });
+  }
+  return rc.finish();
+}
+
+std::vector<std::uint8_t> rans_coded(const WaveletSegment& ws, int b, const std::vector<WaveletTrack>& tracks,
+                                     const std::vector<std::vector<std::int64_t>>& q) {
+  entropy::RansEncoder rans(kWaveletRansContexts);
+  for_each_residual(ws, b, tracks, q, [&](std::size_t t, int, std::int64_t r, int prev) {
+    rans.encode(wavelet_rans_context(tracks[t].klass, prev), r);
+  });
+  return rans.finish();
+}
+
+}  // namespace
+
+CodedChunk encode_wavelet_chunk(const WaveletSegment& ws, int level, const std::vector<WaveletTrack>& tracks,
+                                const std::vector<std::vector<std::int64_t>>& q,
+                                const std::vector<const std::vector<double>*>& signals, bool favour_speed) {
+  const std::uint32_t crc = signals_checksum(signals);
+  const int b = band_of_chunk(ws, level);
+  CodedChunk out;
+  if (b < 0) {
+    out.bytes = with_checksum(crc, range_coded(ws, b, tracks, q));
+    return out;
+  }
+  std::vector<std::uint8_t> rans = rans_coded(ws, b, tracks, q);
+  if (!favour_speed) {
+    std::vector<std::uint8_t> range = range_coded(ws, b, tracks, q);
+    if (range.size() <= rans.size()) {
+      out.bytes = with_checksum(crc, range);
+      return out;
+    }
+  }
+  out.bytes = with_checksum(crc, rans);
+  out.coder = stream::kCoderRans;
+  return out;
 }
 
 }  // namespace motion::codecs

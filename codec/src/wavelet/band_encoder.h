@@ -9,11 +9,18 @@
 
 namespace motion::codecs {
 
+// A chunk's bytes and the coder (stream::kCoderRange, kCoderRans) that wrote them.
+struct CodedChunk {
+  std::vector<std::uint8_t> bytes;
+  std::uint8_t coder = 0;
+};
+
 // The bytes of chunk `level` (checksum included) from the tracks' coefficients
-// and their reconstructions at that level (what reconstruct_track returns for it).
-std::vector<std::uint8_t> encode_wavelet_chunk(const WaveletSegment& ws, int level,
-                                               const std::vector<WaveletTrack>& tracks,
-                                               const std::vector<std::vector<std::int64_t>>& q,
-                                               const std::vector<const std::vector<double>*>& signals);
+// and their reconstructions at that level (what reconstruct_track returns for
+// it): the smaller of coder 0 and coder 1, or coder 1 when `favour_speed`. A
+// chunk that holds no band is coder 0.
+CodedChunk encode_wavelet_chunk(const WaveletSegment& ws, int level, const std::vector<WaveletTrack>& tracks,
+                                const std::vector<std::vector<std::int64_t>>& q,
+                                const std::vector<const std::vector<double>*>& signals, bool favour_speed);
 
 }  // namespace motion::codecs

@@ -81,6 +81,13 @@ struct WaveletModels {
   entropy::ResidualModel m[kWaveletTrackClasses][entropy::kResidualBuckets][kParentClasses];
 };
 
+// Coder 1 (docs/format.md 15.2): one table per (track class, magnitude group
+// of the previous residual in the track: bucket 0, 1..2, 3..5).
+inline constexpr int kWaveletRansContexts = kWaveletTrackClasses * 3;
+inline int wavelet_rans_context(int klass, int prev_bucket) {
+  return klass * 3 + (prev_bucket == 0 ? 0 : (prev_bucket <= 2 ? 1 : 2));
+}
+
 // The magnitude class (0..2) of detail coefficient k's parent: the coefficient
 // at the same time in the next coarser detail band (none for the coarsest).
 int parent_class(const WaveletSegment& ws, int b, const std::vector<std::int64_t>& q, int k);

@@ -5,8 +5,12 @@
 // must decode them to the same values, bit for bit: a failure here means a
 // decoder changed what an old stream means.
 //
-// New recipes are added to kRecipes; `MOTION_GOLDEN_WRITE=1 golden_test`
-// writes the streams and manifest lines that are missing (never replaces one).
+// tests/data/golden/v2/ holds the streams of format version 2 (coder-1
+// chunks, docs/format.md 15), with its own MANIFEST.
+//
+// New recipes are added to kRecipes (kRecipesV2); `MOTION_GOLDEN_WRITE=1
+// golden_test` writes the streams and manifest lines that are missing (never
+// replaces one).
 #include <gtest/gtest.h>
 
 #include <bit>
@@ -14,6 +18,7 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <span>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -31,6 +36,7 @@ namespace {
 namespace fs = std::filesystem;
 
 const fs::path kDir = fs::path(MOTION_SOURCE_DIR) / "tests" / "data" / "golden";
+const fs::path kDirV2 = kDir / "v2";
 
 struct Recipe {
   const char* file;
@@ -42,6 +48,7 @@ struct Recipe {
   double value;  // step or bound
   int segment;
   int levels;  // progressive codecs, -1 default
+  bool favour_speed = false;
 };
 
 const Recipe kRecipes[] = {
@@ -64,6 +71,23 @@ const Recipe kRecipes[] = {
     {"dwt_step_kick_bandai.mot", SynthStyle::kBandai, SynthAction::kKick, 66, CodecId::kDwt, CodingMode::kStep, 0.5, 32,
      2},
 };
+
+// Version 2: every wavelet chunk that holds a band by coder 1 (favour_speed).
+const Recipe kRecipesV2[] = {
+    {"fkbc_step_walk_bandai_rans.mot", SynthStyle::kBandai, SynthAction::kWalk, 96, CodecId::kFkbc, CodingMode::kStep,
+     0.5, 64, 3, true},
+    {"fkbc_max_error_dance_cmu_rans.mot", SynthStyle::kCmu, SynthAction::kDance, 300, CodecId::kFkbc,
+     CodingMode::kMaxError, 0.2, 0, -1, true},
+    {"dwt_step_kick_bandai_rans.mot", SynthStyle::kBandai, SynthAction::kKick, 66, CodecId::kDwt, CodingMode::kStep,
+     0.5, 32, 2, true},
+};
+
+struct GoldenSet {
+  fs::path dir;
+  std::span<const Recipe> recipes;
+  std::uint8_t version;
+};
+const GoldenSet kSets[] = {{kDir, kRecipes, 1}, {kDirV2, kRecipesV2, 2}};
 
 std::uint64_t hash_values(const std::vector<double>& values) {
   std::uint64_t h = library::kFnvOffsetBasis;
@@ -107,9 +131,9 @@ StatusOr<std::string> fingerprint(const std::vector<std::uint8_t>& bytes) {
 }
 
 // file -> fingerprint, from MANIFEST ("# ..." lines are comments).
-std::map<std::string, std::string> read_manifest() {
+std::map<std::string, std::string> read_manifest(const fs::path& dir) {
   std::map<std::string, std::string> out;
-  std::ifstream in(kDir / "MANIFEST");
+  std::ifstream in(dir / "MANIFEST");
   std::string line;
   while (std::getline(in, line)) {
     if (line.empty() || line[0] == '#') continue;
@@ -129,41 +153,59 @@ StatusOr<std::vector<std::uint8_t>> encode_recipe(const Recipe& r) {
   o.max_error = r.value;
   if (r.segment > 0) o.segment = r.segment;
   o.levels = r.levels;
+  o.favour_speed = r.favour_speed;
   return encode_clip(synth_clip(r.style, r.action, r.frames), o);
 }
 
 TEST(Golden, EveryRecipeHasAStreamAndAManifestLine) {
-  std::map<std::string, std::string> manifest = read_manifest();
-  if (std::getenv("MOTION_GOLDEN_WRITE")) {
-    std::ofstream out(kDir / "MANIFEST", std::ios::app);
-    for (const Recipe& r : kRecipes) {
-      if (manifest.count(r.file) || fs::exists(kDir / r.file)) continue;
-      StatusOr<std::vector<std::uint8_t>> bytes = encode_recipe(r);
-      ASSERT_TRUE(bytes.ok()) << r.file << ": " << bytes.status().message();
-      std::ofstream(kDir / r.file, std::ios::binary)
-          .write(reinterpret_cast<const char*>(bytes->data()), static_cast<std::streamsize>(bytes->size()));
-      StatusOr<std::string> f = fingerprint(*bytes);
-      ASSERT_TRUE(f.ok()) << r.file << ": " << f.status().message();
-      out << r.file << " " << *f << "\n";
-      manifest[r.file] = *f;
+  for (const GoldenSet& set : kSets) {
+    std::map<std::string, std::string> manifest = read_manifest(set.dir);
+    if (std::getenv("MOTION_GOLDEN_WRITE")) {
+      std::ofstream out(set.dir / "MANIFEST", std::ios::app);
+      for (const Recipe& r : set.recipes) {
+        if (manifest.count(r.file) || fs::exists(set.dir / r.file)) continue;
+        StatusOr<std::vector<std::uint8_t>> bytes = encode_recipe(r);
+        ASSERT_TRUE(bytes.ok()) << r.file << ": " << bytes.status().message();
+        std::ofstream(set.dir / r.file, std::ios::binary)
+            .write(reinterpret_cast<const char*>(bytes->data()), static_cast<std::streamsize>(bytes->size()));
+        StatusOr<std::string> f = fingerprint(*bytes);
+        ASSERT_TRUE(f.ok()) << r.file << ": " << f.status().message();
+        out << r.file << " " << *f << "\n";
+        manifest[r.file] = *f;
+      }
     }
-  }
-  for (const Recipe& r : kRecipes) {
-    EXPECT_EQ(manifest.count(r.file), 1u) << r.file << " is not in " << (kDir / "MANIFEST");
-    EXPECT_TRUE(fs::exists(kDir / r.file)) << r.file;
+    for (const Recipe& r : set.recipes) {
+      EXPECT_EQ(manifest.count(r.file), 1u) << r.file << " is not in " << (set.dir / "MANIFEST");
+      EXPECT_TRUE(fs::exists(set.dir / r.file)) << r.file;
+    }
   }
 }
 
 // The promise: every golden stream decodes, whole, at level 1 and as a trajectory, to the values it did.
 TEST(Golden, StreamsDecodeToTheirRecordedValues) {
-  const std::map<std::string, std::string> manifest = read_manifest();
-  ASSERT_GE(manifest.size(), std::size(kRecipes));
-  for (const auto& [file, expected] : manifest) {
-    const std::vector<std::uint8_t> bytes = read_file(kDir / file);
-    ASSERT_FALSE(bytes.empty()) << file;
-    StatusOr<std::string> f = fingerprint(bytes);
-    ASSERT_TRUE(f.ok()) << file << ": " << f.status().message();
-    EXPECT_EQ(*f, expected) << file << " decodes to other values than when it was written";
+  for (const GoldenSet& set : kSets) {
+    const std::map<std::string, std::string> manifest = read_manifest(set.dir);
+    ASSERT_GE(manifest.size(), set.recipes.size()) << set.dir;
+    for (const auto& [file, expected] : manifest) {
+      const std::vector<std::uint8_t> bytes = read_file(set.dir / file);
+      ASSERT_GT(bytes.size(), 4u) << file;
+      EXPECT_EQ(bytes[4], set.version) << file << " is not a stream of format version " << int{set.version};
+      StatusOr<std::string> f = fingerprint(bytes);
+      ASSERT_TRUE(f.ok()) << file << ": " << f.status().message();
+      EXPECT_EQ(*f, expected) << file << " decodes to other values than when it was written";
+    }
+  }
+}
+
+// Version 2's streams hold coder-1 chunks (what they are there to pin down).
+TEST(Golden, Version2StreamsHoldRansChunks) {
+  for (const Recipe& r : kRecipesV2) {
+    const std::vector<std::uint8_t> bytes = read_file(kDirV2 / r.file);
+    StatusOr<StreamInfo> info = read_stream_info(bytes.data(), bytes.size());
+    ASSERT_TRUE(info.ok()) << r.file << ": " << info.status().message();
+    int rans = 0;
+    for (const ChunkInfo& c : info->chunks) rans += c.coder == 1 ? 1 : 0;
+    EXPECT_GT(rans, 0) << r.file;
   }
 }
 

@@ -278,5 +278,43 @@ TEST(Fkbc, ShortClipsAndSegmentsDecode) {
   }
 }
 
+// Format version 2: each wavelet chunk that holds a band is coded by the
+// smaller of the range coder and rANS, or by rANS with favour_speed; the
+// coefficients, so the decoded values, are the same either way.
+TEST(FkbcCoders, EachChunkIsTheSmallerCoderAndFavourSpeedUsesRansThroughout) {
+  const Clip clip = synth_clip(SynthStyle::kCmu, SynthAction::kWalk, 900);
+  EncodeOptions o;
+  o.codec = CodecId::kFkbc;
+  o.mode = CodingMode::kStep;
+  o.step = 0.05;
+  o.levels = 3;
+  o.segment = 512;
+  const std::vector<std::uint8_t> smaller = motion_test::encode_ok(clip, o);
+  o.favour_speed = true;
+  const std::vector<std::uint8_t> fast = motion_test::encode_ok(clip, o);
+  StatusOr<StreamInfo> a = read_stream_info(smaller.data(), smaller.size());
+  StatusOr<StreamInfo> b = read_stream_info(fast.data(), fast.size());
+  ASSERT_TRUE(a.ok() && b.ok());
+  ASSERT_EQ(a->chunks.size(), b->chunks.size());
+  int rans_in_smaller = 0;
+  int rans_in_fast = 0;
+  for (std::size_t k = 0; k < a->chunks.size(); ++k) {
+    EXPECT_LE(a->chunks[k].size, b->chunks[k].size) << "chunk " << k;
+    if (a->chunks[k].coder == 1) {
+      EXPECT_EQ(a->chunks[k].size, b->chunks[k].size) << "chunk " << k;
+    }
+    rans_in_smaller += a->chunks[k].coder;
+    rans_in_fast += b->chunks[k].coder;
+  }
+  EXPECT_EQ(a->format_version, rans_in_smaller > 0 ? 2 : 1);
+  EXPECT_EQ(b->format_version, 2);
+  // Every chunk but the empty levels of a short last segment holds a band: 2 segments x 4 levels, less none.
+  EXPECT_EQ(rans_in_fast, static_cast<int>(b->chunks.size()));
+  StatusOr<Clip> da = decode_stream(smaller.data(), smaller.size());
+  StatusOr<Clip> db = decode_stream(fast.data(), fast.size());
+  ASSERT_TRUE(da.ok() && db.ok()) << db.status().message();
+  EXPECT_EQ(da->values, db->values);
+}
+
 }  // namespace
 }  // namespace motion

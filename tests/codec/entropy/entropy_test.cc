@@ -12,21 +12,10 @@
 #include "entropy/residual_decoder.h"
 #include "entropy/residual_encoder.h"
 #include "entropy/symbol_entropy.h"
+#include "laplacian.h"
 
 namespace motion::entropy {
 namespace {
-
-std::vector<std::int64_t> laplacian(std::size_t n, double scale, unsigned seed) {
-  std::mt19937_64 rng(seed);
-  std::exponential_distribution<double> e(1.0 / scale);
-  std::bernoulli_distribution s(0.5);
-  std::vector<std::int64_t> v(n);
-  for (auto& x : v) {
-    double m = std::floor(e(rng) + 0.5);
-    x = static_cast<std::int64_t>(s(rng) ? -m : m);
-  }
-  return v;
-}
 
 std::vector<std::uint8_t> encode_all(const std::vector<std::int64_t>& v) {
   RangeEncoder enc;

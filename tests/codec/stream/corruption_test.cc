@@ -230,6 +230,15 @@ std::vector<StreamCase> stream_cases() {
   StreamCase dwt{"dwt_step", dance, options(CodecId::kDwt, CodingMode::kStep, 0.5)};
   dwt.options.levels = 2;
   out.push_back(dwt);
+  // Format version 2: every wavelet chunk by coder 1 (docs/format.md 15).
+  StreamCase fk_rans{"fkbc_step_rans", walk, options(CodecId::kFkbc, CodingMode::kStep, 0.5)};
+  fk_rans.options.levels = 2;
+  fk_rans.options.favour_speed = true;
+  out.push_back(fk_rans);
+  StreamCase dwt_rans{"dwt_max_error_rans", dance, options(CodecId::kDwt, CodingMode::kMaxError, 0.5)};
+  dwt_rans.options.levels = 2;
+  dwt_rans.options.favour_speed = true;
+  out.push_back(dwt_rans);
   // IBKF pads a chunk whose values cost almost no bits (docs/format.md, 6b):
   // the walk's root alone (6 channels), standing still for 13312 frames: the
   // one segment has keys at both ends only, 12 bytes of coded data, and the
@@ -450,6 +459,11 @@ class Corruption : public ::testing::TestWithParam<std::string> {
     ASSERT_EQ(info.mode, case_.options.mode);
     ASSERT_EQ(info.levels, std::max(case_.options.levels, 0) * (info.mode == CodingMode::kLossless ? 0 : 1));
     ASSERT_GE(info.chunks.size(), case_.padded ? 1u : 3u);
+    if (case_.options.favour_speed) {  // the sweeps reach coder-1 chunks
+      ASSERT_EQ(info.format_version, 2);
+      ASSERT_TRUE(
+          std::any_of(info.chunks.begin(), info.chunks.end(), [](const motion::ChunkInfo& c) { return c.coder == 1; }));
+    }
     StatusOr<motion::stream::StreamHeader> h = motion::stream::parse_stream_header(stream_.data(), stream_.size());
     ASSERT_TRUE(h.ok()) << h.status().message();
     header_ = *h;

@@ -70,6 +70,48 @@ TEST(FormatVersion, AVersionAboveTheReadersIsRefusedWithItsOffset) {
   }
 }
 
+// Version 2's chunk key (docs/format.md 15.1): the refusals name the key's offset.
+::testing::AssertionResult refused_at_key(const std::vector<std::uint8_t>& bad, const std::string& what) {
+  StatusOr<stream::StreamHeader> h = stream::parse_stream_header(bad.data(), bad.size());
+  if (h.ok()) return ::testing::AssertionFailure() << "accepted";
+  if (h.status().code() != ErrorCode::kCorrupt) return ::testing::AssertionFailure() << h.status().message();
+  const std::string& m = h.status().message();
+  if (m.rfind("stream offset ", 0) != 0 || m.find(what) == std::string::npos) return ::testing::AssertionFailure() << m;
+  return ::testing::AssertionSuccess();
+}
+
+TEST(ChunkKey, AVersion2IndexRoundTripsItsKeys) {
+  const std::vector<std::uint8_t> bytes = lossless_stream(synth_clip(SynthStyle::kCmu, SynthAction::kWalk, 60), 20);
+  const std::vector<std::uint8_t> v2 = rewrite(bytes, [](stream::StreamHeader& h) { h.version = 2; });
+  EXPECT_EQ(v2.size(), bytes.size() + 3);  // one key byte per chunk
+  StatusOr<Clip> a = decode_stream(bytes.data(), bytes.size());
+  StatusOr<Clip> b = decode_stream(v2.data(), v2.size());
+  ASSERT_TRUE(a.ok() && b.ok()) << b.status().message();
+  EXPECT_EQ(a->values, b->values);
+}
+
+TEST(ChunkKey, ANonZeroLayerIsRefused) {
+  const std::vector<std::uint8_t> bytes = lossless_stream(synth_clip(SynthStyle::kCmu, SynthAction::kWalk, 60), 20);
+  const std::vector<std::uint8_t> bad = rewrite(bytes, [](stream::StreamHeader& h) { h.chunks[1].layer = 3; });
+  EXPECT_EQ(bad[4], 2);
+  EXPECT_TRUE(refused_at_key(bad, "chunk 1: layer 3: quality layers are not supported by this reader"));
+}
+
+TEST(ChunkKey, AnUnknownCoderIdIsRefused) {
+  const std::vector<std::uint8_t> bytes = lossless_stream(synth_clip(SynthStyle::kCmu, SynthAction::kWalk, 60), 20);
+  for (std::uint8_t coder : {std::uint8_t{2}, std::uint8_t{15}}) {
+    const std::vector<std::uint8_t> bad =
+        rewrite(bytes, [coder](stream::StreamHeader& h) { h.chunks[2].coder = coder; });
+    EXPECT_TRUE(refused_at_key(bad, "chunk 2: unknown coder id " + std::to_string(coder)));
+  }
+}
+
+TEST(ChunkKey, CoderOneOnAChunkThatHasNoRansFormIsRefused) {
+  const std::vector<std::uint8_t> bytes = lossless_stream(synth_clip(SynthStyle::kCmu, SynthAction::kWalk, 60), 20);
+  const std::vector<std::uint8_t> bad = rewrite(bytes, [](stream::StreamHeader& h) { h.chunks[0].coder = 1; });
+  EXPECT_TRUE(refused_at_key(bad, "chunk 0: coder 1 (rANS) is used only by"));
+}
+
 TEST(StreamIndex, OverlappingChunksAreRefused) {
   const std::vector<std::uint8_t> bytes = lossless_stream(synth_clip(SynthStyle::kCmu, SynthAction::kWalk, 60), 20);
   const std::vector<std::uint8_t> bad = rewrite(bytes, [](stream::StreamHeader& h) { h.chunks[1].first_frame = 0; });

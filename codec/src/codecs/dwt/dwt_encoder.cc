@@ -24,7 +24,8 @@ StepPlan dwt_step_plan(const Clip& clip) {
   return plan;
 }
 
-StatusOr<EncodedStream> encode_dwt(const Clip& clip, stream::StreamHeader header, const std::vector<int>* given) {
+StatusOr<EncodedStream> encode_dwt(const Clip& clip, stream::StreamHeader header, const std::vector<int>* given,
+                                   bool favour_speed) {
   const std::vector<int> exponents = given ? *given : dwt_step_plan(clip).exponents;
   const ProgressiveSetup setup = dwt_setup(clip.skeleton, header.step, exponents);
   stream::ByteWriter w;
@@ -50,7 +51,7 @@ StatusOr<EncodedStream> encode_dwt(const Clip& clip, stream::StreamHeader header
                            },
                            [](int, const std::vector<double>&) {}};
   EncodedStream out;
-  MOTION_RETURN_IF_ERROR(encode_progressive(clip.frames, setup, header, source, out));
+  MOTION_RETURN_IF_ERROR(encode_progressive(clip.frames, setup, header, source, out, favour_speed));
   out.header = std::move(header);
   return out;
 }

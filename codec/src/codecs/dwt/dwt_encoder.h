@@ -9,7 +9,8 @@
 namespace motion::codecs {
 
 StepPlan dwt_step_plan(const Clip& clip);
+// `favour_speed`: every wavelet chunk by coder 1 (progressive/progressive_encoder.h).
 StatusOr<EncodedStream> encode_dwt(const Clip& clip, stream::StreamHeader header,
-                                   const std::vector<int>* exponents = nullptr);
+                                   const std::vector<int>* exponents = nullptr, bool favour_speed = false);
 
 }  // namespace motion::codecs

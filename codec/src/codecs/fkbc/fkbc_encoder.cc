@@ -167,7 +167,7 @@ StepPlan fkbc_step_plan(const Clip& clip, double shell) {
 }
 
 StatusOr<EncodedStream> encode_fkbc(const Clip& clip, stream::StreamHeader header, const RoiSpec& roi,
-                                    bool fk_compensation, const std::vector<int>* given) {
+                                    bool fk_compensation, const std::vector<int>* given, bool favour_speed) {
   MOTION_RETURN_IF_ERROR(check_rotation_channels(clip.skeleton, "FKBC"));
   const AngleLayout layout = choose_angle_layout(clip);
   const TrackModel model = make_fkbc_model(clip.skeleton, layout, clip.position_rule);
@@ -184,7 +184,7 @@ StatusOr<EncodedStream> encode_fkbc(const Clip& clip, stream::StreamHeader heade
                            [&](int t) { return fkbc.signal(t); },
                            [&](int t, const std::vector<double>& v) { fkbc.decoded(t, v); }};
   EncodedStream out;
-  MOTION_RETURN_IF_ERROR(encode_progressive(clip.frames, setup, header, source, out));
+  MOTION_RETURN_IF_ERROR(encode_progressive(clip.frames, setup, header, source, out, favour_speed));
   out.header = std::move(header);
   return out;
 }

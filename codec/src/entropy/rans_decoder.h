@@ -1,0 +1,93 @@
+// Internal: the static-table interleaved rANS decoder (coder 1, docs/format.md 15.2).
+//
+// open() reads and checks a chunk's table description, raw-bit section and
+// states before any symbol is decoded; decode() then returns one residual per
+// call; finish() checks that the data ended where the encoder ended it.
+// decode() never reads outside the chunk: a bad symbol, an exhausted word or
+// raw-bit section sets a flag that finish() (or the caller, via failed())
+// turns into an error naming the offset.
+#pragma once
+
+#include <array>
+#include <cstddef>
+#include <cstdint>
+#include <vector>
+
+#include "entropy/rans_shared.h"
+#include "motion/status.h"
+
+namespace motion::entropy {
+
+// One context's decoding table: the symbol of each of the 4096 slots, and
+// each symbol's frequency and first slot. Slot symbol kRansInvalid marks a
+// context the chunk has no table for.
+struct RansDecodeTable {
+  static constexpr int kSymbols = 32;
+  std::uint8_t symbol[kRansTotal];
+  std::uint16_t freq[kSymbols];
+  std::uint16_t start[kSymbols];
+};
+inline constexpr int kRansInvalid = RansDecodeTable::kSymbols - 1;
+
+class RansDecoder {
+ public:
+  // Reads the coder-1 data of `size` bytes at `data` (`base`: its stream
+  // offset) for a codec with `contexts` contexts (at most kRansMaxContexts).
+  // Refuses a crafted description before anything is decoded.
+  Status open(const std::uint8_t* data, std::size_t size, std::size_t base, int contexts);
+
+  std::int64_t decode(int context) {
+    const RansDecodeTable& t = *table_[static_cast<std::size_t>(context)];
+    std::uint32_t& x = state_[next_];
+    next_ = (next_ + 1) & (kRansStates - 1);
+    const std::uint32_t slot = x & (kRansTotal - 1);
+    const int s = t.symbol[slot];
+    x = static_cast<std::uint32_t>(t.freq[s]) * (x >> kRansBits) + slot - t.start[s];
+    if (x < kRansLower) refill(x);
+    if (s < kRansEscape) return kValue[s];
+    return escape(s);
+  }
+
+  // True once a decode met something the encoder cannot have written.
+  bool failed() const { return failed_; }
+  // Checks the end: no failure, every state back at its start, every word and raw bit read.
+  Status finish() const;
+
+ private:
+  static constexpr std::array<std::int8_t, kRansAlphabet> kValue = [] {
+    std::array<std::int8_t, kRansAlphabet> v{};
+    for (int k = 1; k <= kRansDirect; ++k) {
+      v[static_cast<std::size_t>(2 * k - 1)] = static_cast<std::int8_t>(k);
+      v[static_cast<std::size_t>(2 * k)] = static_cast<std::int8_t>(-k);
+    }
+    return v;
+  }();
+
+  void refill(std::uint32_t& x) {
+    if (word_end_ - word_ >= 2) {
+      x = (x << 16) | static_cast<std::uint32_t>(word_[0]) | (static_cast<std::uint32_t>(word_[1]) << 8);
+      word_ += 2;
+    } else {
+      failed_ = true;
+      what_ = "the rANS words end early";
+    }
+  }
+  std::int64_t escape(int s);
+  std::uint64_t raw_bits(int count);
+
+  std::vector<RansDecodeTable> tables_;
+  std::vector<const RansDecodeTable*> table_;  // per context
+  std::uint32_t state_[kRansStates] = {};
+  unsigned next_ = 0;
+  const std::uint8_t* word_ = nullptr;
+  const std::uint8_t* word_end_ = nullptr;
+  const std::uint8_t* raw_ = nullptr;
+  std::size_t raw_size_ = 0;
+  std::size_t raw_bit_ = 0;
+  std::size_t words_at_ = 0;  // stream offsets, for messages
+  std::size_t raw_at_ = 0;
+  bool failed_ = false;
+  const char* what_ = "";
+};
+
+}  // namespace motion::entropy
