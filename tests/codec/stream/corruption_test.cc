@@ -75,6 +75,7 @@ std::vector<std::uint8_t> with_chunk(const std::vector<std::uint8_t>& stream, co
       w.varint(c.first_frame);
       w.varint(c.frames);
       w.u8(c.level);
+      if (h.version >= 2) w.u8(static_cast<std::uint8_t>((c.coder << 4) | c.layer));  // the key (format version 2)
       w.varint(r ? chunk.size() : c.size);
       w.u32(r ? motion::stream::crc32c(chunk.data(), chunk.size()) : c.crc);
     }
@@ -235,7 +236,7 @@ std::vector<StreamCase> stream_cases() {
   fk_rans.options.levels = 2;
   fk_rans.options.favour_speed = true;
   out.push_back(fk_rans);
-  StreamCase dwt_rans{"dwt_max_error_rans", dance, options(CodecId::kDwt, CodingMode::kMaxError, 0.5)};
+  StreamCase dwt_rans{"dwt_step_rans", cmu_dance, options(CodecId::kDwt, CodingMode::kStep, 0.5)};
   dwt_rans.options.levels = 2;
   dwt_rans.options.favour_speed = true;
   out.push_back(dwt_rans);
