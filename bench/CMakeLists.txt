@@ -11,3 +11,7 @@ add_executable(motion_bench_entropy entropy_bench.cc)
 target_include_directories(motion_bench_entropy PRIVATE ${PROJECT_SOURCE_DIR}/codec/src)
 target_compile_definitions(motion_bench_entropy PRIVATE MOTION_ENCODER_SIDE)
 target_link_libraries(motion_bench_entropy PRIVATE motion_codec motion_warnings benchmark::benchmark)
+
+add_executable(motion_bench_decode decode_bench.cc)
+target_compile_definitions(motion_bench_decode PRIVATE MOTION_BENCH_CORPUS_DIR="${MOTION_BENCH_CORPUS_DIR}")
+target_link_libraries(motion_bench_decode PRIVATE motion_codec motion_warnings benchmark::benchmark PkgConfig::ZSTD)

@@ -43,7 +43,7 @@ class RansDecoder {
     const std::uint32_t slot = x & (kRansTotal - 1);
     const int s = t.symbol[slot];
     x = static_cast<std::uint32_t>(t.freq[s]) * (x >> kRansBits) + slot - t.start[s];
-    if (x < kRansLower) refill(x);
+    refill(x);
     if (s < kRansEscape) return kValue[s];
     return escape(s);
   }
@@ -63,11 +63,16 @@ class RansDecoder {
     return v;
   }();
 
+  // Renormalises x when it fell below 2^16, without a data-dependent branch
+  // (whether a state needs a word is as unpredictable as the data).
   void refill(std::uint32_t& x) {
-    if (word_end_ - word_ >= 2) {
-      x = (x << 16) | static_cast<std::uint32_t>(word_[0]) | (static_cast<std::uint32_t>(word_[1]) << 8);
-      word_ += 2;
-    } else {
+    const bool have = word_end_ - word_ >= 2;  // false only at the end of corrupt data
+    const std::uint32_t w =
+        have ? static_cast<std::uint32_t>(word_[0]) | (static_cast<std::uint32_t>(word_[1]) << 8) : 0u;
+    const bool need = x < kRansLower;
+    x = need ? (x << 16) | w : x;
+    word_ += (need && have) ? 2 : 0;
+    if (need && !have) {
       failed_ = true;
       what_ = "the rANS words end early";
     }
