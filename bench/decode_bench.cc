@@ -175,9 +175,9 @@ int main(int argc, char** argv) {
     keep_sizes.push_back(sizes);
     const std::vector<std::size_t>* sz = &keep_sizes.back();
     const std::int64_t frames = set.frames;
-    benchmark::RegisterBenchmark((std::string("zstd_d/") + set.name).c_str(),
-                                 [ref, sz, frames](benchmark::State& st) { zstd_all(st, *ref, *sz, frames); })
-        ->Unit(benchmark::kMillisecond);
+    benchmark::RegisterBenchmark((std::string("zstd_d/") + set.name).c_str(), [ref, sz, frames](benchmark::State& st) {
+      zstd_all(st, *ref, *sz, frames);
+    })->Unit(benchmark::kMillisecond);
   }
   benchmark::RunSpecifiedBenchmarks();
   benchmark::Shutdown();
