@@ -147,7 +147,7 @@ def header_cases(spblf):
     frame_time_at = 12 + 2 + 32 + len(varint(s.frames))
     out = {
         "bad_magic": b"MOTX" + spblf[4:],
-        "bad_version": patched(spblf, 4, 2),
+        "bad_version": patched(spblf, 4, 3),  # 2 is a version this reader reads
         "version_zero": patched(spblf, 4, 0),
         "unknown_codec": patched(spblf, 5, 9),
         "truncated_prefix": spblf[:10],
