@@ -190,10 +190,14 @@ def bench_cases(tmp):
             check(one["motion_vs_xz"] == f"{ratio:.4f}", f"motion_vs_xz {one['motion_vs_xz']} vs {ratio:.4f}")
         # Times are seconds printed with 4 decimals: how long they are is for benchmarks, not
         # for this test (a fast machine prints 0.0000); the TOTAL row's equal the file's.
-        times = want[6:]
+        times = [k for k in want[6:] if k.endswith("_s")]
         check(all(re.fullmatch(r"[0-9]+\.[0-9]{4}", r[k] or "") for r in rows for k in times),
               f"bench archive times: {rows}")
         check(all(total[k] == one[k] for k in times), f"bench archive TOTAL times: {total} vs {one}")
+        # The FKBC columns: frames and sizes are counts the TOTAL row adds up (one file: equal).
+        counts = ["frames", "fkbc_bytes", "fkbc_rans_bytes"]
+        check(all(one[k].isdigit() and int(one[k]) > 0 and total[k] == one[k] for k in counts),
+              f"bench archive FKBC counts: {one} / {total}")
     for args, what in ((("archive", clip, "--step", "x"), "--step takes a number"),
                        (("rd", clip, "--steps", "0.5,abc"), "--steps takes a number"),
                        (("rd", clip, "--max-errors", "-1"), "--max-errors takes a number")):
