@@ -307,7 +307,8 @@ TEST(EncodeOptionTable, OptionsJsonRoundTrips) {
   EXPECT_EQ(json,
             "{\"codec\":\"fkbc\",\"step\":0.5,\"segment\":64,\"shell\":0.5,\"lambda\":0.5,\"levels\":3,"
             "\"roi_joints\":[\"" +
-                test_clip().skeleton.nodes[1].name + "\"],\"roi_frames\":[[0,3],[10,10]],\"fk_compensation\":false}");
+                test_clip().skeleton.nodes[1].name +
+                "\"],\"roi_frames\":[[0,3],[10,10]],\"fk_compensation\":false,\"favour_speed\":true}");
   motion::StatusOr<motion::EncodeOptions> back = motion::parse_encode_options_json(json);
   ASSERT_TRUE(back.ok()) << back.status().message();
   EXPECT_EQ(motion::encode_options_json(*back), json);

@@ -47,6 +47,8 @@ def parts(data):
     size = r.varint()
     p.section = r.take(size)
     p.chunks = [(e.first_frame, e.frames, e.level, s.chunk_bytes(i)) for i, e in enumerate(s.chunks)]
+    # Version 2: each chunk's key (coder id) goes with its bytes.
+    p.keys = {s.chunk_bytes(i): e.key for i, e in enumerate(s.chunks)}
     return p
 
 
@@ -56,7 +58,8 @@ def write(p):
     body += varint(s.frames) + struct.pack("<d", s.frame_time) + varint(s.segment_frames) + bytes([s.levels])
     body += varint(len(p.section)) + p.section + varint(len(s.params)) + s.params + varint(len(p.chunks))
     for first, frames, level, data in p.chunks:
-        body += varint(first) + varint(frames) + bytes([level]) + varint(len(data)) + struct.pack("<I", crc32c(data))
+        key = bytes([p.keys.get(data, 0)]) if s.version >= 2 else b""
+        body += varint(first) + varint(frames) + bytes([level]) + key + varint(len(data)) + struct.pack("<I", crc32c(data))
     size = 12 + len(body) + 4
     head = b"MOTN" + bytes([s.version, s.codec]) + struct.pack("<HI", s.flags, size) + bytes(body)
     return head + struct.pack("<I", crc32c(head)) + b"".join(c[3] for c in p.chunks)

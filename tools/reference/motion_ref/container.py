@@ -233,7 +233,7 @@ def parse_skeleton(raw):
 
 # ---------------------------------------------------------------- stream
 class ChunkEntry:
-    __slots__ = ("first_frame", "frames", "level", "size", "crc", "offset")
+    __slots__ = ("first_frame", "frames", "level", "key", "size", "crc", "offset")
 
     def __repr__(self):
         return "Chunk(first=%d, frames=%d, level=%d, size=%d, off=%d)" % (
@@ -267,7 +267,9 @@ def parse_stream(data):
     s.data = data
     s.cache = {}
     s.version = data[4]
-    if s.version == 0 or s.version > 1:
+    # Version 2 (docs/format.md 15): the container is read (the chunk key); decode.py
+    # decodes coder-0 chunks only.
+    if s.version == 0 or s.version > 2:
         raise FormatError("stream offset 4: bad version")
     s.codec = data[5]
     if s.codec not in CODEC_NAMES:
@@ -334,6 +336,9 @@ def parse_stream(data):
         e.first_frame = r.varint()
         e.frames = r.varint()
         e.level = r.u8()
+        e.key = r.u8() if s.version >= 2 else 0
+        if e.key & 0x0F or e.key >> 4 > 1:
+            raise FormatError("chunk index: bad key")
         e.size = r.varint()
         e.crc = r.u32()
         if e.first_frame > 2**31 - 1 or e.frames < 1 or e.first_frame + e.frames > s.frames:

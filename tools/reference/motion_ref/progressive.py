@@ -173,6 +173,8 @@ def decode_signals(stream, s, L):
         entry = stream.chunks[ci]
         if entry.level != hl or entry.first_frame != s * stream.segment_frames:
             raise FormatError("progressive: chunk %d out of order" % ci)
+        if entry.key >> 4 != 0:
+            raise FormatError("progressive: chunk %d is coder 1 (rANS), which this reference does not decode yet" % ci)
         data = stream.chunk_bytes(ci)
         if len(data) < 4:
             raise FormatError("progressive: chunk too short")
