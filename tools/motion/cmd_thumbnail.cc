@@ -58,8 +58,8 @@ int run_thumbnail(const Args& args) {
   std::vector<DrawnJoint> drawn;
   StatusOr<std::vector<std::uint8_t>> png = draw_filmstrip(*clip, o, &drawn);
   if (!png.ok()) return fail(png.status());
-  MOTION_RETURN_IF_ERROR_CLI(write_output(
-      args.positional[1], std::string_view(reinterpret_cast<const char*>(png->data()), png->size())));
+  MOTION_RETURN_IF_ERROR_CLI(
+      write_output(args.positional[1], std::string_view(reinterpret_cast<const char*>(png->data()), png->size())));
   if (args.has("--joints")) MOTION_RETURN_IF_ERROR_CLI(write_stdout(joints_csv(*clip, drawn)));
   return 0;
 }

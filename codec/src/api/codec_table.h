@@ -32,6 +32,7 @@ struct EncodeExtras {
   RoiSpec roi;
   bool fk_compensation = true;
   IkbpSettings ikbp;
+  bool favour_speed = false;  // EncodeOptions::favour_speed
 };
 
 // The tips of the end effectors that a codec codes by position, read from

@@ -58,6 +58,7 @@ StatusOr<Extras> resolve_extras(const Clip& clip, const EncodeOptions& o) {
   e.ikbp.revision = o.ikbp_revision == 2 ? 2 : 1;
   if (o.ik_velocity >= 0) e.ikbp.velocity_weight = o.ik_velocity;
   if (o.ik_tip_velocity >= 0) e.ikbp.tip_velocity_weight = o.ik_tip_velocity;
+  e.favour_speed = o.favour_speed;
   for (const std::string& name : o.roi_joints) {
     const int node = clip.skeleton.find(name);
     if (node < 0) return Status(ErrorCode::kInvalidArgument, "\"roi_joints\": no joint named '" + name + "'");
