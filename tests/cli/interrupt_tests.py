@@ -8,7 +8,7 @@ the rest, each clip once. Before commit d8bcb89 SIGINT killed the process (statu
 usage: interrupt_tests.py MOTION CORPUS_DIR
 
 The long clip is generated (tests/support/long_clip.py). CORPUS_DIR is ../shared/corpus:
-the encode of cmu/01_01.bvh (FKBC at --max-error 0.1, about 80 s) and the import of
+the encode of cmu/01_01.bvh (FKBC at --max-error 0.1, about 2 s of CPU) and the import of
 bandai1 clips run when it is there, and fail under CI (CI set to anything) when it is not.
 Prints "N passed, N failed" and exits 1 on any failure.
 """
@@ -37,11 +37,10 @@ STOP = 1.0  # seconds from SIGINT to the exit
 # its first segment without polling (1.5 s of the long clip on a shared core); an import
 # commits on the way out.
 SLOW_STOP = 5.0
-# TODO: FKBC's encoder polls once per segment (progressive/progressive_encoder.cc), and a
-# segment of cmu/01_01 (1024 frames) takes about 10 s in the max-error search: that stop is
-# printed, not asserted.
-UNPOLLED = None
-IMPORT_FILES = 6  # bandai1 clips from two thirds up the sizes (250 KB, 2 to 3 s each with FKBC)
+UNPOLLED = None  # a stop that is printed, not asserted
+# The larger third of bandai1 (250 KB and up; FKBC's encoder takes 0.1-0.3 s of CPU each
+# since it aims link directions once per segment, so 1 s into the import most are still to do).
+IMPORT_FILES = 58
 
 checks = Checks(echo=True)
 check = checks.check
@@ -123,8 +122,8 @@ def main():
 
         cmu, bandai = os.path.join(CORPUS, "cmu", "01_01.bvh"), os.path.join(CORPUS, "bandai1")
         if os.path.isfile(cmu) and os.path.isdir(bandai):
-            interrupt("encode fkbc", [MOTION, "encode", cmu, out, "--codec", "fkbc", "--max-error", "0.1"], 1.0,
-                      UNPOLLED)
+            interrupt("encode fkbc", [MOTION, "encode", cmu, out, "--codec", "fkbc", "--max-error", "0.1"], 0.5,
+                      SLOW_STOP)
             check(not os.path.exists(out), "encode fkbc: an output file was left")
             import_cases(folder, bandai)
         elif in_ci():

@@ -41,7 +41,8 @@ def thumbnail_cases(demo, clips):
     for i, path in enumerate(inputs):
         out = os.path.join(ARTIFACTS, "thumbnail_" + os.path.basename(path).replace(".", "_") + ".png")
         view = ("front", "side", "top")[i % 3]
-        p = run("thumbnail", path, out, "--poses", "5", "--width", "500", "--height", "120", "--view", view, "--joints")
+        p = run("thumbnail", path, out, "--poses", "5", "--width", "500", "--height", "120", "--view", view, "--joints",
+                "-f")
         check(p.returncode == 0, f"thumbnail {path}: exit {p.returncode}: {p.stderr}")
         if p.returncode != 0:
             continue
@@ -55,19 +56,20 @@ def thumbnail_cases(demo, clips):
         check(rows and not off, f"thumbnail {path}: joints on background: {off[:3]}")
     # The level-2 preview of a stream draws too.
     out = os.path.join(ARTIFACTS, "thumbnail_level2.png")
-    check(run("thumbnail", stream, out, "--level", "2").returncode == 0, "thumbnail --level 2")
+    check(run("thumbnail", stream, out, "--level", "2", "-f").returncode == 0, "thumbnail --level 2")
     for bad, what in ((["--poses", "0"], "poses must be"), (["--view", "up"], "--view must be"),
                       (["--width", "8"], "width and height")):
-        p = run("thumbnail", stream, os.path.join(ARTIFACTS, "bad.png"), *bad)
-        check(p.returncode == 1 and what in p.stderr, f"thumbnail {bad}: exit {p.returncode}, {p.stderr!r}")
+        p = run("thumbnail", stream, os.path.join(ARTIFACTS, "bad.png"), "-f", *bad)
+        # A bad option value is a usage error (docs/cli.md): exit 2, before any work.
+        check(p.returncode == 2 and what in p.stderr, f"thumbnail {bad}: exit {p.returncode}, {p.stderr!r}")
     # A damaged stream is reported as a stream, not parsed as BVH.
     damaged = os.path.join(demo, "damaged.mot")
     with open(stream, "rb") as f, open(damaged, "wb") as g:
         g.write(f.read()[:40])
-    p = run("thumbnail", damaged, os.path.join(ARTIFACTS, "bad.png"))
+    p = run("thumbnail", damaged, os.path.join(ARTIFACTS, "bad.png"), "-f")
     check(p.returncode == 1 and "damaged.mot" in p.stderr and "HIERARCHY" not in p.stderr,
           f"thumbnail of a damaged stream: exit {p.returncode}, {p.stderr!r}")
-    p = run("thumbnail", os.path.join(demo, "missing.bvh"), os.path.join(ARTIFACTS, "bad.png"))
+    p = run("thumbnail", os.path.join(demo, "missing.bvh"), os.path.join(ARTIFACTS, "bad.png"), "-f")
     check(p.returncode == 1 and "missing.bvh" in p.stderr, f"thumbnail of a missing file: {p.stderr!r}")
 
 

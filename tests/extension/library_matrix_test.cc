@@ -18,6 +18,7 @@
 
 #include "library_test_db.h"
 #include "motion/bvh.h"
+#include "motion/bvh_precision.h"
 #include "motion/codec.h"
 #include "motion/synth.h"
 #include "test_support.h"
@@ -81,7 +82,8 @@ std::string expected_bvh(sqlite3* db, const Bytes& m, const motion::StreamInfo& 
     sub.values.insert(sub.values.end(), row, row + static_cast<std::ptrdiff_t>(channels));
     ++sub.frames;
   }
-  return motion::format_bvh(sub);
+  // Printed as the bvh column prints a stream's values (to its precision; motion/bvh_precision.h).
+  return motion::format_bvh(sub, motion::stream_precision(info, sub));
 }
 
 // The options that encode a part again as the library's `clip` does (docs/library.md): the

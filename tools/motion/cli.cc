@@ -300,6 +300,25 @@ bool check_name(const Args& args, const std::string& name, std::string* error) {
   return false;
 }
 
+// A whole number within [lo, hi], or an error that names the option and says `what`.
+bool check_int_in(const Args& args, const std::string& name, int lo, int hi, const std::string& what,
+                  std::string* error) {
+  int x = 0;
+  if (parse_frame_option(args, name, lo, &x, error) && x >= lo && x <= hi) return true;
+  *error = name + ": " + what + " must be " + std::to_string(lo) + ".." + std::to_string(hi) + ", not '" +
+           args.get(name) + "'";
+  return false;
+}
+bool check_poses(const Args& args, const std::string& name, std::string* error) {
+  return check_int_in(args, name, 1, 64, "poses", error);
+}
+bool check_pixels(const Args& args, const std::string& name, std::string* error) {
+  return check_int_in(args, name, 16, 4096, "width and height (pixels)", error);
+}
+bool check_port(const Args& args, const std::string& name, std::string* error) {
+  return check_int_in(args, name, 0, 65535, "the port", error);
+}
+
 bool check_view(const Args& args, const std::string& name, std::string* error) {
   const std::string v = args.get(name);
   if (v == "front" || v == "side" || v == "top") return true;
@@ -315,9 +334,9 @@ const std::map<std::string, OptionCheck>& option_checks() {
       {"--steps", check_numbers},       {"--max-errors", check_numbers},
       {"--precision", check_precision}, {"--position-rule", check_position_rule},
       {"--codec", check_codec_list},    {"--table", check_name},
-      {"--poses", check_frame},         {"--width", check_frame},
-      {"--height", check_frame},        {"--view", check_view},
-      {"--port", check_frame},          {"--host", check_name},
+      {"--poses", check_poses},         {"--width", check_pixels},
+      {"--height", check_pixels},       {"--view", check_view},
+      {"--port", check_port},           {"--host", check_name},
   };
   return checks;
 }
