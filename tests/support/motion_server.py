@@ -3,15 +3,25 @@
     server = MotionServer(motion, db); server.get("/api/clips") -> (status, headers, body)
     server.raw(bytes) -> (status or None, answer bytes); server.stop()
 """
+import ctypes
+import signal
 import socket
 import subprocess
 import urllib.error
 import urllib.request
 
 
+def _die_with_parent():
+    PR_SET_PDEATHSIG = 1
+    ctypes.CDLL("libc.so.6", use_errno=True).prctl(PR_SET_PDEATHSIG, signal.SIGTERM)
+
+
 class MotionServer:
     def __init__(self, motion, db):
-        self.p = subprocess.Popen([motion, "serve", db, "--port", "0"], stdout=subprocess.PIPE, text=True)
+        # The server gets SIGTERM when this process dies (PR_SET_PDEATHSIG), however it dies:
+        # an orphaned server would hold the test's output pipes open and stall ctest.
+        self.p = subprocess.Popen([motion, "serve", db, "--port", "0"], stdout=subprocess.PIPE, text=True,
+                                  preexec_fn=_die_with_parent)
         self.first_line = self.p.stdout.readline().strip()
         prefix = "motion serve: http://127.0.0.1:"
         if not self.first_line.startswith(prefix):
