@@ -122,10 +122,17 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
       MOTION_FUZZ_CHECK(pi.ok(), pi.status().message().c_str());
       const int expect = (frames - 1) / (1 << level) + 1;
       MOTION_FUZZ_CHECK(pi->frames == expect, "a preview's frame count");
-      // Progressive previews copy chunks undecoded, so they decode when the source does;
-      // the others are encoded afresh and always decode.
+      // A level-0 preview is the stream itself and progressive previews copy chunks
+      // undecoded, so both decode when the source does; the others are encoded afresh
+      // and always decode.
       motion::StatusOr<motion::Clip> pd = motion::decode_stream(p->data(), p->size());
-      if (whole || info->levels == 0) MOTION_FUZZ_CHECK(pd.ok(), pd.status().message().c_str());
+      if (level == 0) {
+        MOTION_FUZZ_CHECK(p->size() <= s.size() && std::memcmp(p->data(), s.data(), p->size()) == 0,
+                          "a level-0 preview is not the stream itself");
+        if (whole) MOTION_FUZZ_CHECK(pd.ok(), pd.status().message().c_str());
+      } else if (whole || info->levels == 0) {
+        MOTION_FUZZ_CHECK(pd.ok(), pd.status().message().c_str());
+      }
     }
   }
   if (ops & 16) {
