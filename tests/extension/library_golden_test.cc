@@ -13,6 +13,7 @@
 #include <sqlite3.h>
 
 #include <cstdlib>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -125,10 +126,17 @@ std::string answer_hash(sqlite3* db, const std::string& sql, std::string* error)
 // version's encoder, so a later encoder (a faster bound search, say) may give
 // other bytes. Such answers have no MANIFEST line: they are checked by what
 // they guarantee (reencode_holds_the_bound).
+const char* const kClipQuery = "SELECT clip FROM lib WHERE name = '";
+
+// The clip a kClipQuery query names.
+std::string clip_name_of(const std::string& q) {
+  const std::size_t at = std::strlen(kClipQuery);
+  return q.substr(at, q.find('\'', at) - at);
+}
+
 bool is_bound_reencode(sqlite3* db, const std::string& q) {
-  const std::string prefix = "SELECT clip FROM lib WHERE name = '";
-  if (q.rfind(prefix, 0) != 0) return false;
-  const std::string name = q.substr(prefix.size(), q.find('\'', prefix.size()) - prefix.size());
+  if (q.rfind(kClipQuery, 0) != 0) return false;
+  const std::string name = clip_name_of(q);
   const bool range = q.find("from_frame") != std::string::npos;
   const bool level = q.find("level = ") != std::string::npos;
   if (!range && !level) return false;
@@ -143,7 +151,7 @@ bool is_bound_reencode(sqlite3* db, const std::string& q) {
 // length, levels and damping, at the source's bound and shell, whose decode is
 // within the bound of the `bvh` of the same part (which MANIFEST checks exactly).
 void reencode_holds_the_bound(sqlite3* db, const std::string& q, const std::string& what) {
-  const std::string name = q.substr(q.find('\'') + 1, q.find('\'', q.find('\'') + 1) - q.find('\'') - 1);
+  const std::string name = clip_name_of(q);
   const std::string where = q.substr(std::string("SELECT clip").size());
   const motion_test::Bytes clip = motion_test::bytes_of(motion_test::one(db, q, {}, what));
   const motion_test::Bytes source =

@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "cli_io.h"
+#include "filmstrip.h"
 
 namespace motion::cli {
 
@@ -310,19 +311,19 @@ bool check_int_in(const Args& args, const std::string& name, int lo, int hi, con
   return false;
 }
 bool check_poses(const Args& args, const std::string& name, std::string* error) {
-  return check_int_in(args, name, 1, 64, "poses", error);
+  return check_int_in(args, name, 1, kMaxFilmstripPoses, "poses", error);
 }
 bool check_pixels(const Args& args, const std::string& name, std::string* error) {
-  return check_int_in(args, name, 16, 4096, "width and height (pixels)", error);
+  return check_int_in(args, name, kMinFilmstripPixels, kMaxFilmstripPixels, "width and height (pixels)", error);
 }
 bool check_port(const Args& args, const std::string& name, std::string* error) {
   return check_int_in(args, name, 0, 65535, "the port", error);
 }
 
 bool check_view(const Args& args, const std::string& name, std::string* error) {
-  const std::string v = args.get(name);
-  if (v == "front" || v == "side" || v == "top") return true;
-  *error = name + " must be front, side or top, not '" + v + "'";
+  FilmstripView view;
+  if (parse_filmstrip_view(args.get(name), &view)) return true;
+  *error = name + " must be front, side or top, not '" + args.get(name) + "'";
   return false;
 }
 

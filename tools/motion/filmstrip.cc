@@ -27,8 +27,10 @@ Status check_options(const Clip& clip, const FilmstripOptions& o) {
     return Status(ErrorCode::kInvalidArgument, "the clip has no frames");
   if (o.poses < 1 || o.poses > kMaxFilmstripPoses)
     return Status(ErrorCode::kInvalidArgument, "poses must be 1.." + std::to_string(kMaxFilmstripPoses));
-  if (o.width < 16 || o.width > kMaxFilmstripPixels || o.height < 16 || o.height > kMaxFilmstripPixels)
-    return Status(ErrorCode::kInvalidArgument, "width and height must be 16.." + std::to_string(kMaxFilmstripPixels));
+  if (o.width < kMinFilmstripPixels || o.width > kMaxFilmstripPixels || o.height < kMinFilmstripPixels ||
+      o.height > kMaxFilmstripPixels)
+    return Status(ErrorCode::kInvalidArgument, "width and height must be " + std::to_string(kMinFilmstripPixels) +
+                                                   ".." + std::to_string(kMaxFilmstripPixels));
   if (o.width / o.poses < 4) return Status(ErrorCode::kInvalidArgument, "width must give each pose at least 4 pixels");
   return Status();
 }

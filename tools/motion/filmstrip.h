@@ -23,6 +23,7 @@ struct FilmstripOptions {
 
 // Limits of the options above, checked by draw_filmstrip.
 inline constexpr int kMaxFilmstripPoses = 64;
+inline constexpr int kMinFilmstripPixels = 16;
 inline constexpr int kMaxFilmstripPixels = 4096;
 
 // Parses "front", "side" or "top".
