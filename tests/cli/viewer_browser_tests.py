@@ -7,7 +7,10 @@ On the demo library: the page loads with no console error; the list shows every 
 after a click the page plays the preview, then the full clip, and the joint positions it
 draws at frames f equal motion_positions at f within 1e-4 of the height; the preview's
 positions request carries fewer bytes than the full one; the screenshot (kept as
-ARTIFACT_DIR/viewer.png) is not blank. Prints the time from the click to the first frame.
+ARTIFACT_DIR/viewer.png) is not blank. The server runs with --compare, a lossless library
+of the same clips: the page shows the clip's lossless original beside it at once, draws its
+joints at motion_positions of the original, and shows the per-frame error /api/error
+gives. Prints the time from the click to the first frame.
 Skips (77) without Chromium or puppeteer-core (bash scripts/setup installs both); fails
 instead under CI.
 """
@@ -49,11 +52,18 @@ def main():
         clip = clips[0]
         frames_total = sql.execute("SELECT frames FROM library WHERE name = ?", (clip,)).fetchone()[0]
         frames = sorted({0, 1, 7, frames_total // 2, frames_total - 1})
-        server = MotionServer(MOTION, db)
+        bvhs = sorted(os.path.join(demo, f) for f in os.listdir(demo) if f.endswith(".bvh"))
+        lossless = os.path.join(demo, "lossless.db")
+        check(checks.run(MOTION, "import", lossless, *bvhs, "--lossless", "-q", timeout=300).returncode == 0,
+              "import of the demo clips, lossless")
+        server = MotionServer(MOTION, db, "--compare", lossless)
+        _, _, body = server.get(f"/api/error?name={clip}")
+        want_error = json.loads(body)
         shot = os.path.join(ARTIFACTS, "viewer.png")
         try:
             p = subprocess.run(["node", os.path.join(BROWSER_DIR, "viewer_page.mjs"), server.url + "/", clip,
-                                ",".join(map(str, frames)), shot], capture_output=True, text=True, timeout=300)
+                                ",".join(map(str, frames)), shot, "compare"], capture_output=True, text=True,
+                               timeout=300)
         finally:
             server.stop()
         check(p.returncode == 0, f"viewer_page.mjs: exit {p.returncode}: {p.stderr[-2000:]}")
@@ -75,6 +85,25 @@ def main():
             ref = by_frame[f]
             worst = max(abs(a - b) for a, b in zip(drawn, ref)) if len(drawn) == len(ref) else float("inf")
             check(worst <= 1e-4 * height, f"frame {f}: drawn joints off motion_positions by {worst} (height {height})")
+        sql.execute("ATTACH ? AS original", (lossless,))
+        original = {}
+        for f, x, y, z in sql.execute("SELECT frame, x, y, z FROM motion_positions((SELECT motion FROM "
+                                      "original.library WHERE name = ?))", (clip,)):
+            original.setdefault(f, []).extend((x, y, z))
+        c = seen.get("compare") or {}
+        check(c.get("name") == clip and c.get("source") == "compare" and c.get("selected") == clip and
+              c.get("graphShown") and not c.get("problem"),
+              f"side by side: the page shows {c.get('name')} from {c.get('source')} ({c.get('problem')}), want "
+              f"{clip} from the --compare library with the error graph")
+        for f in frames:
+            got = (c.get("frames") or {}).get(str(f)) or {}
+            drawn = got.get("drawn") or []
+            ref = original[f]
+            worst = max(abs(a - b) for a, b in zip(drawn, ref)) if len(drawn) == len(ref) else float("inf")
+            check(worst <= 1e-4 * height, f"side by side, frame {f}: the original drawn off motion_positions by {worst}")
+            check(got.get("max") == want_error["frame_max_position_error"][f] and "error at this frame" in got.get("text", ""),
+                  f"side by side, frame {f}: the page shows error {got.get('max')} ({got.get('text')!r}), /api/error "
+                  f"gives {want_error['frame_max_position_error'][f]}")
         req = seen["requests"]
         levels = sorted(req, key=int)
         check(len(levels) == 2 and req[levels[-1]] < req["0"],

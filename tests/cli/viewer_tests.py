@@ -8,9 +8,13 @@ joint the command reports drawing lies on a non-background pixel; bad options ar
 errors. Server: the clip list holds every clip of the demo library; positions equal
 motion_positions of the stored stream; the preview carries fewer bytes than the full
 clip; 1,000 malformed requests each get a 4xx (a JSON error from the API) and the
-server keeps serving. The thumbnails are kept in ARTIFACT_DIR.
+server keeps serving. The side-by-side mode (--compare, a lossless library of the same
+clips): the per-frame error equals the largest node distance between the two streams'
+motion_positions, within the stored clip's bound; bad comparisons are 4xx errors. The
+thumbnails are kept in ARTIFACT_DIR.
 """
 import json
+import math
 import os
 import random
 import shutil
@@ -110,10 +114,85 @@ def api_cases(server, db, clips):
         img = read_png(png)
         check(st == 200 and h["Content-Type"] == "image/png" and img[:2] == (300, 60) and stats(img)["stddev"] > 5,
               f"thumbnail {name}: {st}")
+    for path, status, what in ((f"/api/error?name={clips[0]}", 400, "another clip"),
+                               (f"/api/error?name={clips[0]}&source=compare", 400, "--compare"),
+                               (f"/api/positions?name={clips[0]}&source=compare", 400, "--compare")):
+        st, _, body = server.get(path)
+        msg = json.loads(body).get("error", "")
+        check(st == status and what in msg, f"{path}: {st} {msg!r}, want {status} naming {what!r}")
     st, h, page = server.get("/")
     check(st == 200 and b"viewer.js" in page, f"page: {st}")
     st, h, three = server.get("/three.module.js")
     check(st == 200 and b"WebGLRenderer" in three, f"three.module.js: {st} (scripts/setup installs it)")
+
+
+def positions_by_frame(sql, table_ref, name):
+    """{frame: [(x, y, z) per node]} of motion_positions of a clip of `table_ref`."""
+    out = {}
+    for f, x, y, z in sql.execute(f"SELECT frame, x, y, z FROM motion_positions((SELECT motion FROM {table_ref}"
+                                  " WHERE name = ?))", (name,)):
+        out.setdefault(f, []).append((x, y, z))
+    return out
+
+
+def compare_cases(demo, db, clips):
+    """motion serve DB --compare LOSSLESS: each clip beside its lossless original."""
+    bvhs = sorted(os.path.join(demo, f) for f in os.listdir(demo) if f.endswith(".bvh"))
+    lossless = os.path.join(demo, "lossless.db")
+    p = run("import", lossless, *bvhs, "--lossless", "-q")
+    check(p.returncode == 0, f"import of the demo clips, lossless: {p.returncode} {p.stderr}")
+    sql = connect(EXTENSION, db)
+    sql.execute("ATTACH ? AS original", (lossless,))
+    originals = sorted(r[0] for r in sql.execute("SELECT name FROM original.library"))
+    check(originals == sorted(clips), f"the lossless library holds {originals}, want {sorted(clips)}")
+    server = MotionServer(MOTION, db, "--compare", lossless)
+    try:
+        st, _, body = server.get("/api/clips?source=compare")
+        listed = json.loads(body)
+        check(st == 200 and listed["sources"] == {"self": "library.db", "compare": "lossless.db"} and
+              sorted(c["name"] for c in listed["clips"]) == originals, f"compare clip list: {st} {body[:200]!r}")
+        for name in clips:
+            st, _, body = server.get(f"/api/error?name={name}")
+            e = json.loads(body)
+            if not check(st == 200, f"error of {name}: {st} {body[:200]!r}"):
+                continue
+            mine = positions_by_frame(sql, "main.library", name)
+            ref = positions_by_frame(sql, "original.library", name)
+            want = [max(math.dist(a, b) for a, b in zip(mine[f], ref[f])) for f in sorted(mine)]
+            ys = [y for nodes in ref.values() for _, y, _ in nodes]
+            height = max(ys) - min(ys)
+            got = e["frame_max_position_error"]
+            worst = max(abs(a - b) for a, b in zip(got, want)) if len(got) == len(want) else float("inf")
+            check(e["frames"] == len(want) and worst <= 1e-9 * height,
+                  f"error of {name}: per-frame maxima off motion_positions by {worst}")
+            check(e["max_position_error"] == max(got) and got[e["max_frame"]] == max(got),
+                  f"error of {name}: the maximum {e['max_position_error']} at frame {e['max_frame']} is not the "
+                  f"largest per-frame value")
+            bound = sql.execute("SELECT motion_info(motion) ->> '$.max_error' FROM library WHERE name = ?",
+                                (name,)).fetchone()[0]
+            check(bound is not None and 0 < e["max_position_error"] <= bound,
+                  f"error of {name}: max {e['max_position_error']}, want in (0, bound {bound}]")
+            means = e["frame_mean_position_error"]
+            check(len(means) == len(got) and all(0 <= m <= x for m, x in zip(means, got)),
+                  f"error of {name}: a per-frame mean above its maximum")
+            st, h, full = server.get(f"/api/positions?name={name}&source=compare")
+            flat = [v for f in sorted(ref) for node in ref[f] for v in node]
+            got_pos = struct.unpack(f"<{len(full) // 4}f", full)
+            off = max(abs(a - b) for a, b in zip(got_pos, flat)) if len(got_pos) == len(flat) else float("inf")
+            check(st == 200 and off <= 1e-4 * height, f"compare positions of {name}: off by {off}")
+        for path, status, what in (
+                (f"/api/error?name={clips[0]}&with=nope", 404, "nope"),
+                ("/api/error?name=nope", 404, "no clip"),
+                (f"/api/error?name={clips[0]}&source=elsewhere", 400, "source must be"),
+                (f"/api/error?name={clips[0]}&with={clips[1]}", None, "")):
+            st, _, body = server.get(path)
+            msg = json.loads(body).get("error", "")
+            if status is None:  # another clip: a mismatch (skeleton or frames) or an answer
+                check(st in (200, 409), f"{path}: {st} {msg}")
+            else:
+                check(st == status and what in msg, f"{path}: {st} {msg!r}, want {status} naming {what!r}")
+    finally:
+        server.stop()
 
 
 def malformed(rng, name):
@@ -127,7 +206,8 @@ def malformed(rng, name):
         f"/api/positions?name={long}", f"/api/thumbnail?name={name}&width=100000", f"/api/thumbnail?name={name}&poses=0",
         f"/api/thumbnail?name={name}&view=%00", "/api/clip?name=", "/api/clip?name=%27%3B%20DROP%20TABLE%20library",
         f"/api/clips?limit=0", "/api/clips?limit=1e9", f"/api/clip?name={name}%00x",
-        f"/api/positions?name={name}&from=%ff%fe",
+        f"/api/positions?name={name}&from=%ff%fe", f"/api/error?name={name}", f"/api/error?name={long}",
+        f"/api/error?name={name}&source=%00", f"/api/clips?source={long}",
     ]
     other = ["/../../etc/passwd", "/%2e%2e/%2e%2e/etc/passwd", "/node_modules/three/package.json", "/viewer.js/..",
              "/index.html%00.js", "/" + long]
@@ -194,6 +274,7 @@ def main():
             safety_cases(server, clips)
         finally:
             server.stop()
+        compare_cases(demo, os.path.join(demo, "library.db"), clips)
         p = run("serve", os.path.join(demo, "missing.db"))
         check(p.returncode == 1 and "missing.db" in p.stderr, f"serve of a missing database: {p.stderr!r}")
     finally:

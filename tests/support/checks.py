@@ -22,12 +22,14 @@ class Checks:
         self.echo = echo  # print each failure as it happens
 
     def check(self, cond, what):
+        """Records cond (a failure says `what`); returns it as a bool."""
         if cond:
             self.passed += 1
         else:
             self.failures.append(what)
             if self.echo:
                 print("FAIL", what)
+        return bool(cond)
 
     def run(self, program, *args, timeout=120):
         """Runs `program args...`, capturing text output; a kill by signal is a failure."""

@@ -1,6 +1,6 @@
 """`motion serve` for the tests: started on a free port, stopped at the end.
 
-    server = MotionServer(motion, db); server.get("/api/clips") -> (status, headers, body)
+    server = MotionServer(motion, db[, option...]); server.get("/api/clips") -> (status, headers, body)
     server.raw(bytes) -> (status or None, answer bytes); server.stop()
 """
 import ctypes
@@ -17,10 +17,10 @@ def _die_with_parent():
 
 
 class MotionServer:
-    def __init__(self, motion, db):
+    def __init__(self, motion, db, *options):
         # The server gets SIGTERM when this process dies (PR_SET_PDEATHSIG), however it dies:
         # an orphaned server would hold the test's output pipes open and stall ctest.
-        self.p = subprocess.Popen([motion, "serve", db, "--port", "0"], stdout=subprocess.PIPE, text=True,
+        self.p = subprocess.Popen([motion, "serve", db, "--port", "0", *options], stdout=subprocess.PIPE, text=True,
                                   preexec_fn=_die_with_parent)
         self.first_line = self.p.stdout.readline().strip()
         prefix = "motion serve: http://127.0.0.1:"

@@ -44,6 +44,10 @@ const std::map<std::string, OptionDoc>& option_docs() {
       {"--joints", {"--joints", "thumbnail: also print where each joint was drawn, as CSV on stdout. Default: off."}},
       {"--host", {"--host H", "serve: the address to listen on. Default: 127.0.0.1 (this machine only)."}},
       {"--port", {"--port P", "serve: the TCP port; 0 takes a free one (printed). Default: 8470."}},
+      {"--compare",
+       {"--compare DB2",
+        "serve: a second library (same table) for the side-by-side mode: each clip against DB2's clip of the "
+        "same name, with the per-frame error. Default: none."}},
   };
   return docs;
 }

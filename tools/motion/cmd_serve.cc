@@ -1,4 +1,4 @@
-// motion serve DB [--host H] [--port P] [--table T]: the library in a web browser
+// motion serve DB [--host H] [--port P] [--table T] [--compare DB2]: the library in a web browser
 // (docs/viewer.md). Read-only; bound to 127.0.0.1 unless --host says otherwise.
 #include <atomic>
 #include <chrono>
@@ -62,7 +62,8 @@ int run_serve(const Args& args) {
   std::string error;
   if (!parse_frame_option(args, "--port", 8470, &port, &error) || port > 65535)
     return fail(Status(ErrorCode::kInvalidArgument, error.empty() ? "--port must be 0..65535" : error));
-  StatusOr<std::unique_ptr<LibraryApi>> api = LibraryApi::open(args.positional[0], library_table(args));
+  StatusOr<std::unique_ptr<LibraryApi>> api =
+      LibraryApi::open(args.positional[0], library_table(args), args.get("--compare", ""));
   if (!api.ok()) return fail(api.status());
   httplib::Server svr;
   svr.set_payload_max_length(1 << 16);
@@ -70,6 +71,7 @@ int run_serve(const Args& args) {
   route(svr, "/api/clip", &LibraryApi::clip, api->get());
   route(svr, "/api/positions", &LibraryApi::positions, api->get());
   route(svr, "/api/thumbnail", &LibraryApi::thumbnail, api->get());
+  route(svr, "/api/error", &LibraryApi::error, api->get());
   svr.Get(".*", serve_page);
   const auto not_allowed = [](const httplib::Request&, httplib::Response& res) {
     send(api_error(405, "read-only: only GET is served"), res);

@@ -89,36 +89,72 @@ ApiResponse api_error(int status, const std::string& message) {
   return r;
 }
 
-StatusOr<std::unique_ptr<LibraryApi>> LibraryApi::open(const std::string& db_path, const std::string& table) {
-  StatusOr<std::unique_ptr<LibraryDb>> db = LibraryDb::open(db_path, false, true);
+StatusOr<LibraryApi::Library> LibraryApi::open_library(const std::string& path, const std::string& table) {
+  StatusOr<std::unique_ptr<LibraryDb>> db = LibraryDb::open(path, false, true);
   if (!db.ok()) return db.status();
   Status s = (*db)->require_table(table);
   if (!s.ok()) return s;
   StatusOr<std::vector<std::string>> cols = (*db)->columns(table);
   if (!cols.ok()) return cols.status();
-  std::vector<std::string> user;  // between name and the hidden motion column
-  for (std::size_t i = 1; i < cols->size() && (*cols)[i] != "motion"; ++i) user.push_back((*cols)[i]);
-  return std::unique_ptr<LibraryApi>(new LibraryApi(std::move(*db), table, std::move(user)));
+  Library lib;
+  // The user columns: between name and the hidden motion column.
+  for (std::size_t i = 1; i < cols->size() && (*cols)[i] != "motion"; ++i) lib.user_columns.push_back((*cols)[i]);
+  lib.db = std::move(*db);
+  const std::size_t slash = path.find_last_of('/');
+  lib.label = slash == std::string::npos ? path : path.substr(slash + 1);
+  return lib;
+}
+
+StatusOr<std::unique_ptr<LibraryApi>> LibraryApi::open(const std::string& db_path, const std::string& table,
+                                                       const std::string& compare_path) {
+  StatusOr<Library> self = open_library(db_path, table);
+  if (!self.ok()) return self.status();
+  Library compare;
+  if (!compare_path.empty()) {
+    StatusOr<Library> c = open_library(compare_path, table);
+    if (!c.ok()) return c.status();
+    compare = std::move(*c);
+  }
+  return std::unique_ptr<LibraryApi>(new LibraryApi(std::move(*self), std::move(compare), table));
+}
+
+bool LibraryApi::source(const ApiParams& p, const char* fallback, Library** out, ApiResponse* error) {
+  auto it = p.find("source");
+  const std::string s = it == p.end() ? fallback : it->second;
+  if (s == "self") {
+    *out = &self_;
+    return true;
+  }
+  if (s == "compare" && compare_.db) {
+    *out = &compare_;
+    return true;
+  }
+  *error = api_error(
+      400, s == "compare" ? "source=compare needs motion serve --compare DB" : "source must be self or compare");
+  return false;
 }
 
 ApiResponse LibraryApi::clips(const ApiParams& p) {
   long limit = 0;
   ApiResponse error;
+  Library* lib = nullptr;
+  if (!source(p, "self", &lib, &error)) return error;
+  const std::vector<std::string>& user_columns = lib->user_columns;
   if (!int_param(p, "limit", 1, kMaxClipList, kMaxClipList, &limit, &error)) return error;
   auto q = p.find("q");
   const std::string needle = q == p.end() ? "" : q->second;
   std::string sql = "SELECT name";
   for (const char* c : kFactColumns) sql += std::string(", ") + c;
-  for (const std::string& c : user_columns_) sql += ", " + sql_identifier(c);
+  for (const std::string& c : user_columns) sql += ", " + sql_identifier(c);
   sql += " FROM " + sql_identifier(table_);
   if (!needle.empty()) {
     sql += " WHERE instr(lower(name), lower(?1)) > 0";
-    for (const std::string& c : user_columns_)
+    for (const std::string& c : user_columns)
       sql += " OR instr(lower(CAST(" + sql_identifier(c) + " AS TEXT)), lower(?1)) > 0";
   }
   sql += " ORDER BY name LIMIT ?2";
   std::lock_guard<std::mutex> lock(mutex_);
-  StatusOr<Statement> s = db_->prepare(sql);
+  StatusOr<Statement> s = lib->db->prepare(sql);
   if (!s.ok()) return api_error(500, s.status().message());
   if (!needle.empty()) sqlite3_bind_text(s->get(), 1, needle.data(), static_cast<int>(needle.size()), SQLITE_TRANSIENT);
   sqlite3_bind_int64(s->get(), 2, limit);
@@ -129,21 +165,22 @@ ApiResponse LibraryApi::clips(const ApiParams& p) {
     row["name"] = column_text(s->get(), 0);
     for (int c = 0; c < 6; ++c) row[kFactColumns[c]] = column_json(s->get(), c + 1);
     json user = json::object();
-    for (std::size_t c = 0; c < user_columns_.size(); ++c)
-      user[user_columns_[c]] = column_json(s->get(), static_cast<int>(c) + 7);
+    for (std::size_t c = 0; c < user_columns.size(); ++c)
+      user[user_columns[c]] = column_json(s->get(), static_cast<int>(c) + 7);
     row["user"] = user;
     list.push_back(row);
   }
-  if (rc != SQLITE_DONE) return api_error(500, db_message(db_->handle()));
-  return json_response(json{{"table", table_}, {"user_columns", user_columns_}, {"clips", list}});
+  if (rc != SQLITE_DONE) return api_error(500, db_message(lib->db->handle()));
+  json sources{{"self", self_.label}, {"compare", compare_.db ? json(compare_.label) : json(nullptr)}};
+  return json_response(json{{"table", table_}, {"user_columns", user_columns}, {"sources", sources}, {"clips", list}});
 }
 
-bool LibraryApi::find(const std::string& name, Facts* out, ApiResponse* error) {
+bool LibraryApi::find(Library& lib, const std::string& name, Facts* out, ApiResponse* error) {
   std::string sql = "SELECT name";
   for (const char* c : kFactColumns) sql += std::string(", ") + c;
-  for (const std::string& c : user_columns_) sql += ", " + sql_identifier(c);
+  for (const std::string& c : lib.user_columns) sql += ", " + sql_identifier(c);
   sql += ", hash FROM " + sql_identifier(table_) + " WHERE name = ?1";
-  StatusOr<Statement> s = db_->prepare(sql);
+  StatusOr<Statement> s = lib.db->prepare(sql);
   if (!s.ok()) {
     *error = api_error(500, s.status().message());
     return false;
@@ -151,16 +188,16 @@ bool LibraryApi::find(const std::string& name, Facts* out, ApiResponse* error) {
   sqlite3_bind_text(s->get(), 1, name.data(), static_cast<int>(name.size()), SQLITE_TRANSIENT);
   const int rc = sqlite3_step(s->get());
   if (rc != SQLITE_ROW) {
-    *error = rc == SQLITE_DONE ? api_error(404, "no clip named that") : api_error(500, db_message(db_->handle()));
+    *error = rc == SQLITE_DONE ? api_error(404, "no clip named that") : api_error(500, db_message(lib.db->handle()));
     return false;
   }
   out->row["name"] = column_text(s->get(), 0);
   for (int c = 0; c < 6; ++c) out->row[kFactColumns[c]] = column_json(s->get(), c + 1);
   json user = json::object();
-  for (std::size_t c = 0; c < user_columns_.size(); ++c)
-    user[user_columns_[c]] = column_json(s->get(), static_cast<int>(c) + 7);
+  for (std::size_t c = 0; c < lib.user_columns.size(); ++c)
+    user[lib.user_columns[c]] = column_json(s->get(), static_cast<int>(c) + 7);
   out->row["user"] = user;
-  out->hash = column_text(s->get(), static_cast<int>(user_columns_.size()) + 7);
+  out->hash = column_text(s->get(), static_cast<int>(lib.user_columns.size()) + 7);
   out->frames = sqlite3_column_int(s->get(), 1);
   out->max_level = max_level(column_text(s->get(), 3), sqlite3_column_int(s->get(), 5), out->frames);
   out->row["max_level"] = out->max_level;
@@ -168,9 +205,9 @@ bool LibraryApi::find(const std::string& name, Facts* out, ApiResponse* error) {
   return true;
 }
 
-bool LibraryApi::read_clip(const std::string& name, int level, std::string* stream, ApiResponse* error) {
+bool LibraryApi::read_clip(Library& lib, const std::string& name, int level, std::string* stream, ApiResponse* error) {
   StatusOr<Statement> s =
-      db_->prepare("SELECT clip FROM " + sql_identifier(table_) + " WHERE name = ?1 AND level = ?2");
+      lib.db->prepare("SELECT clip FROM " + sql_identifier(table_) + " WHERE name = ?1 AND level = ?2");
   if (!s.ok()) {
     *error = api_error(500, s.status().message());
     return false;
@@ -179,7 +216,7 @@ bool LibraryApi::read_clip(const std::string& name, int level, std::string* stre
   sqlite3_bind_int(s->get(), 2, level);
   const int rc = sqlite3_step(s->get());
   if (rc != SQLITE_ROW) {
-    *error = rc == SQLITE_DONE ? api_error(404, "no clip named that") : api_error(500, db_message(db_->handle()));
+    *error = rc == SQLITE_DONE ? api_error(404, "no clip named that") : api_error(500, db_message(lib.db->handle()));
     return false;
   }
   const void* blob = sqlite3_column_blob(s->get(), 0);
@@ -190,13 +227,15 @@ bool LibraryApi::read_clip(const std::string& name, int level, std::string* stre
 ApiResponse LibraryApi::clip(const ApiParams& p) {
   std::string name;
   ApiResponse error;
+  Library* lib = nullptr;
+  if (!source(p, "self", &lib, &error)) return error;
   if (!name_param(p, &name, &error)) return error;
   std::lock_guard<std::mutex> lock(mutex_);
   Facts facts;
-  if (!find(name, &facts, &error)) return error;
+  if (!find(*lib, name, &facts, &error)) return error;
   // The skeleton from the smallest stream: the coarsest preview.
   std::string stream;
-  if (!read_clip(name, facts.max_level, &stream, &error)) return error;
+  if (!read_clip(*lib, name, facts.max_level, &stream, &error)) return error;
   StatusOr<StreamInfo> info = read_stream_info(reinterpret_cast<const std::uint8_t*>(stream.data()), stream.size());
   if (!info.ok()) return api_error(500, info.status().message());
   json joints = json::array();
@@ -209,12 +248,14 @@ ApiResponse LibraryApi::clip(const ApiParams& p) {
 ApiResponse LibraryApi::positions(const ApiParams& p) {
   std::string name;
   ApiResponse error;
+  Library* lib = nullptr;
+  if (!source(p, "self", &lib, &error)) return error;
   if (!name_param(p, &name, &error)) return error;
   long level = 0;
   if (!int_param(p, "level", 0, 30, 0, &level, &error)) return error;
   std::lock_guard<std::mutex> lock(mutex_);
   Facts facts;
-  if (!find(name, &facts, &error)) return error;
+  if (!find(*lib, name, &facts, &error)) return error;
   if (level > facts.max_level) return api_error(400, "level must be 0.." + std::to_string(facts.max_level));
   long from = 0;
   long to = 0;
@@ -224,7 +265,7 @@ ApiResponse LibraryApi::positions(const ApiParams& p) {
   // The whole clip at `level` (for progressive codecs only the chunks of that level are
   // read), then the rows of frames from..to of it through motion_positions.
   std::string stream;
-  if (!read_clip(name, static_cast<int>(level), &stream, &error)) return error;
+  if (!read_clip(*lib, name, static_cast<int>(level), &stream, &error)) return error;
   const long step = 1L << level;
   const long first = (from + step - 1) / step;
   const long last = to / step;
@@ -235,7 +276,7 @@ ApiResponse LibraryApi::positions(const ApiParams& p) {
   const std::size_t count = static_cast<std::size_t>(last - first + 1) * nodes * 3;
   if (count * sizeof(float) > kMaxPositionBytes)
     return api_error(413, "the range is too long: at most " + std::to_string(kMaxPositionBytes) + " bytes per request");
-  StatusOr<Statement> s = db_->prepare("SELECT x, y, z FROM motion_positions(?1, ?2, ?3)");
+  StatusOr<Statement> s = lib->db->prepare("SELECT x, y, z FROM motion_positions(?1, ?2, ?3)");
   if (!s.ok()) return api_error(500, s.status().message());
   sqlite3_bind_blob(s->get(), 1, stream.data(), static_cast<int>(stream.size()), SQLITE_STATIC);
   sqlite3_bind_int64(s->get(), 2, first);
@@ -245,7 +286,7 @@ ApiResponse LibraryApi::positions(const ApiParams& p) {
   int rc;
   while ((rc = sqlite3_step(s->get())) == SQLITE_ROW)
     for (int c = 0; c < 3; ++c) out.push_back(static_cast<float>(sqlite3_column_double(s->get(), c)));
-  if (rc != SQLITE_DONE) return api_error(500, db_message(db_->handle()));
+  if (rc != SQLITE_DONE) return api_error(500, db_message(lib->db->handle()));
   if (out.size() != count) return api_error(500, "motion_positions gave an unexpected row count");
   ApiResponse r;
   r.content_type = "application/octet-stream";
@@ -263,6 +304,8 @@ ApiResponse LibraryApi::positions(const ApiParams& p) {
 ApiResponse LibraryApi::thumbnail(const ApiParams& p) {
   std::string name;
   ApiResponse error;
+  Library* lib = nullptr;
+  if (!source(p, "self", &lib, &error)) return error;
   if (!name_param(p, &name, &error)) return error;
   FilmstripOptions o;
   long poses = 0;
@@ -284,9 +327,10 @@ ApiResponse LibraryApi::thumbnail(const ApiParams& p) {
   {
     std::lock_guard<std::mutex> lock(mutex_);
     Facts facts;
-    if (!find(name, &facts, &error)) return error;
-    key = name + '\n' + facts.hash + '\n' + std::to_string(poses) + 'x' + std::to_string(width) + 'x' +
-          std::to_string(height) + 'x' + std::to_string(static_cast<int>(o.view));
+    if (!find(*lib, name, &facts, &error)) return error;
+    key = std::string(lib == &self_ ? "self\n" : "compare\n") + name + '\n' + facts.hash + '\n' +
+          std::to_string(poses) + 'x' + std::to_string(width) + 'x' + std::to_string(height) + 'x' +
+          std::to_string(static_cast<int>(o.view));
     {
       std::lock_guard<std::mutex> cached(cache_mutex_);
       auto it = thumbnails_.find(key);
@@ -295,7 +339,7 @@ ApiResponse LibraryApi::thumbnail(const ApiParams& p) {
         return r;
       }
     }
-    if (!read_clip(name, preview_level(facts.max_level), &stream, &error)) return error;
+    if (!read_clip(*lib, name, preview_level(facts.max_level), &stream, &error)) return error;
   }
   StatusOr<Clip> clip = decode_stream(reinterpret_cast<const std::uint8_t*>(stream.data()), stream.size());
   if (!clip.ok()) return api_error(500, clip.status().message());

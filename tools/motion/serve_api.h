@@ -35,9 +35,13 @@ ApiResponse api_error(int status, const std::string& message);
 
 class LibraryApi {
  public:
-  // Opens `db_path` read-only with the extension; fails unless `table` is a motion_library table.
-  static StatusOr<std::unique_ptr<LibraryApi>> open(const std::string& db_path, const std::string& table);
+  // Opens `db_path` read-only with the extension; fails unless `table` is a motion_library
+  // table. `compare_path`, when not empty, is a second library (same table name) whose
+  // clips the side-by-side mode shows against the first's (`source=compare`).
+  static StatusOr<std::unique_ptr<LibraryApi>> open(const std::string& db_path, const std::string& table,
+                                                    const std::string& compare_path = "");
 
+  // Every call but error takes `source=self|compare` (default self): the library it reads.
   // GET /api/clips[?q=TEXT][&limit=N]: the clips (name, header facts, user columns) by
   // name; q keeps those whose name or a user column contains TEXT (case-insensitive).
   ApiResponse clips(const ApiParams& p);
@@ -49,21 +53,34 @@ class LibraryApi {
   // GET /api/thumbnail?name=N[&poses=K][&width=W][&height=H][&view=V]: a PNG filmstrip
   // drawn from the clip's coarse preview.
   ApiResponse thumbnail(const ApiParams& p);
+  // GET /api/error?name=N[&with=M][&source=S]: the side-by-side mode's per-frame position
+  // error of clip N (this library, full quality) against clip M (default N) of library S
+  // (default: compare when there is one, else self), as JSON (serve_compare.cc).
+  ApiResponse error(const ApiParams& p);
 
  private:
-  LibraryApi(std::unique_ptr<LibraryDb> db, std::string table, std::vector<std::string> user_columns)
-      : db_(std::move(db)), table_(std::move(table)), user_columns_(std::move(user_columns)) {}
+  // One library: its connection, the user columns of its table and a label for the page.
+  struct Library {
+    std::unique_ptr<LibraryDb> db;
+    std::vector<std::string> user_columns;
+    std::string label;
+  };
+  static StatusOr<Library> open_library(const std::string& path, const std::string& table);
+  LibraryApi(Library self, Library compare, std::string table)
+      : self_(std::move(self)), compare_(std::move(compare)), table_(std::move(table)) {}
   struct Facts;
-  bool find(const std::string& name, Facts* out, ApiResponse* error);
-  bool read_clip(const std::string& name, int level, std::string* stream, ApiResponse* error);
+  // The library the `source` parameter names (`fallback` when absent); false with a 400 otherwise.
+  bool source(const ApiParams& p, const char* fallback, Library** out, ApiResponse* error);
+  bool find(Library& lib, const std::string& name, Facts* out, ApiResponse* error);
+  bool read_clip(Library& lib, const std::string& name, int level, std::string* stream, ApiResponse* error);
 
-  std::mutex mutex_;  // one connection, one request at a time
+  std::mutex mutex_;  // one request at a time (both connections)
   // Filmstrips drawn so far, by clip name, content hash and options (at most kMaxCachedThumbnails).
   std::mutex cache_mutex_;
   std::map<std::string, std::string> thumbnails_;
-  std::unique_ptr<LibraryDb> db_;
+  Library self_;
+  Library compare_;  // compare_.db is null without --compare
   std::string table_;
-  std::vector<std::string> user_columns_;
 };
 
 }  // namespace motion::cli

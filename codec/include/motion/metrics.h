@@ -33,6 +33,9 @@ struct ErrorReport {
   double max_shell_error = 0.0;          // at the virtual points (0 unless a shell distance is given)
   std::vector<NodeError> per_node;       // every node, node order
   std::vector<NodeError> end_effectors;  // the skeleton's end effectors, node order
+  // Per frame, over the nodes (joints and End Sites): the largest and the mean position error.
+  std::vector<double> frame_max_position_error;
+  std::vector<double> frame_mean_position_error;
 };
 
 // Compares `decoded` against `original`. With shell > 0, also the virtual

@@ -23,6 +23,8 @@ StatusOr<ErrorReport> compare_clips(const Clip& original, const Clip& decoded, d
   r.per_node.resize(nodes);
   r.max_node = nodes > 0 ? 0 : -1;
   for (std::size_t i = 0; i < nodes; ++i) r.per_node[i].node = static_cast<int>(i);
+  r.frame_max_position_error.assign(static_cast<std::size_t>(original.frames), 0.0);
+  r.frame_mean_position_error.assign(static_cast<std::size_t>(original.frames), 0.0);
   std::vector<Transform> wa;
   std::vector<Transform> wb;
   double angle_sum = 0.0;
@@ -30,8 +32,12 @@ StatusOr<ErrorReport> compare_clips(const Clip& original, const Clip& decoded, d
   for (int f = 0; f < original.frames; ++f) {
     world_transforms(sk, original.frame(f), original.position_rule, &wa);
     world_transforms(sk, decoded.frame(f), decoded.position_rule, &wb);
+    double& frame_max = r.frame_max_position_error[static_cast<std::size_t>(f)];
+    double frame_sum = 0.0;
     for (std::size_t i = 0; i < nodes; ++i) {
       double e = (wa[i].translation - wb[i].translation).norm();
+      frame_sum += e;
+      frame_max = std::max(frame_max, e);
       NodeError& ne = r.per_node[i];
       ne.mean_position_error += e;
       if (e > ne.max_position_error) {
@@ -44,6 +50,7 @@ StatusOr<ErrorReport> compare_clips(const Clip& original, const Clip& decoded, d
         r.max_node = static_cast<int>(i);
       }
     }
+    if (nodes > 0) r.frame_mean_position_error[static_cast<std::size_t>(f)] = frame_sum / static_cast<double>(nodes);
     if (shell > 0) {
       for (std::size_t i = 0; i < nodes; ++i) {
         if (sk.nodes[i].is_end_site) continue;

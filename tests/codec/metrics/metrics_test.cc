@@ -107,6 +107,14 @@ TEST(Metrics, RootTranslationOfThreeFourZeroInOneFrameGivesFive) {
       EXPECT_EQ(r->per_node[i].max_frame, 2);
     }
   }
+  // Per frame: only frame 2 moves; there 3 of the 5 nodes are 5 away (max 5, mean 3).
+  ASSERT_EQ(r->frame_max_position_error.size(), 4u);
+  ASSERT_EQ(r->frame_mean_position_error.size(), 4u);
+  for (std::size_t f = 0; f < 4; ++f) {
+    SCOPED_TRACE(f);
+    EXPECT_NEAR(r->frame_max_position_error[f], f == 2 ? 5.0 : 0.0, kTight);
+    EXPECT_NEAR(r->frame_mean_position_error[f], f == 2 ? 3.0 : 0.0, kTight);
+  }
 }
 
 TEST(Metrics, PerNodeMeansFollowEquation25) {

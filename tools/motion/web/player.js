@@ -1,5 +1,6 @@
 // The 3D player: a skeleton (bones as lines, joints as dots) drawn with three.js from
-// world positions, frame by frame, and an optional trail of one joint.
+// world positions, frame by frame, an optional trail of one joint, and in the
+// side-by-side mode a second skeleton (another stream of the clip) beside the first.
 import * as THREE from 'three';
 
 // Positions of `nodes` nodes for frames first, first + step, ... (a Float32Array, frame-major x, y, z).
@@ -17,6 +18,32 @@ export class Track {
   node(k, n) { const i = (k * this.nodes + n) * 3; return this.data.subarray(i, i + 3); }
 }
 
+// One drawn skeleton: bones (line segments between each node and its parent) and joints (dots).
+class Figure {
+  constructor(scene, boneColor, jointColor) {
+    this.bones = new THREE.LineSegments(new THREE.BufferGeometry(), new THREE.LineBasicMaterial({ color: boneColor }));
+    this.joints = new THREE.Points(new THREE.BufferGeometry(), new THREE.PointsMaterial({ color: jointColor, size: 6, sizeAttenuation: false }));
+    scene.add(this.bones, this.joints);
+  }
+  load(parents) {
+    const pairs = [];
+    parents.forEach((p, n) => { if (p >= 0) pairs.push(p, n); });
+    this.pairs = pairs;
+    this.bones.geometry.setAttribute('position', new THREE.BufferAttribute(new Float32Array(pairs.length * 3), 3));
+    this.joints.geometry.setAttribute('position', new THREE.BufferAttribute(new Float32Array(parents.length * 3), 3));
+  }
+  // Draws sample k of `track`, moved by `offset` (x, y, z).
+  draw(track, k, offset) {
+    const jp = this.joints.geometry.attributes.position, bp = this.bones.geometry.attributes.position;
+    const put = (arr, at, n) => { const v = track.node(k, n); for (let c = 0; c < 3; ++c) arr[at + c] = v[c] + offset[c]; };
+    for (let n = 0; n < track.nodes; ++n) put(jp.array, n * 3, n);
+    this.pairs.forEach((n, i) => put(bp.array, i * 3, n));
+    jp.needsUpdate = bp.needsUpdate = true;
+  }
+  set visible(v) { this.bones.visible = this.joints.visible = v; }
+  drawn() { return Array.from(this.joints.geometry.attributes.position.array); }
+}
+
 export class Player {
   constructor(container) {
     this.container = container;
@@ -25,10 +52,13 @@ export class Player {
     container.appendChild(this.renderer.domElement);
     this.scene = new THREE.Scene();
     this.camera = new THREE.PerspectiveCamera(40, 1, 0.01, 1e6);
-    this.bones = new THREE.LineSegments(new THREE.BufferGeometry(), new THREE.LineBasicMaterial({ color: 0x264d99 }));
-    this.joints = new THREE.Points(new THREE.BufferGeometry(), new THREE.PointsMaterial({ color: 0xcc3319, size: 6, sizeAttenuation: false }));
+    this.figure = new Figure(this.scene, 0x264d99, 0xcc3319);
+    this.second = new Figure(this.scene, 0x8a8a8a, 0xe08a00);  // the side-by-side stream
+    this.second.visible = false;
+    this.compareTrack = null;
+    this.offset = [0, 0, 0];
     this.trail = new THREE.Line(new THREE.BufferGeometry(), new THREE.LineBasicMaterial({ color: 0x2a9d3a }));
-    this.scene.add(this.bones, this.joints, this.trail);
+    this.scene.add(this.trail);
     this.frame = 0;
     this.trailNode = -1;
     new ResizeObserver(() => this.resize()).observe(container);
@@ -44,21 +74,42 @@ export class Player {
   // A new clip: its parents (node -> parent index, -1 for a root) and a first track.
   load(parents, track) {
     this.parents = parents;
-    const pairs = [];
-    parents.forEach((p, n) => { if (p >= 0) pairs.push(p, n); });
-    this.pairs = pairs;
-    this.bones.geometry.setAttribute('position', new THREE.BufferAttribute(new Float32Array(pairs.length * 3), 3));
-    this.joints.geometry.setAttribute('position', new THREE.BufferAttribute(new Float32Array(parents.length * 3), 3));
+    this.figure.load(parents);
     this.track = track;
     this.frame = 0;
-    this.frameCamera();
+    this.setCompare(null);
     this.setTrail(this.trailNode);
+  }
+  // The side-by-side stream (its parents and full-rate track), drawn beside the clip, or
+  // none (null). The offset along x is 1.5 x the larger of the clip's width and depth at frame 0.
+  setCompare(parents, track) {
+    this.compareTrack = parents ? track : null;
+    this.second.visible = !!parents;
+    if (parents) {
+      this.second.load(parents);
+      const box = this.boxOf(this.track, [0, 0, 0]);
+      const size = box.getSize(new THREE.Vector3());
+      this.offset = [1.5 * Math.max(size.x, size.z, 0.3 * size.y), 0, 0];
+    } else {
+      this.offset = [0, 0, 0];
+    }
+    this.frameCamera();
+    if (this.pairsReady()) this.show(this.frame);
+  }
+  pairsReady() { return !!this.figure.pairs && !!this.track; }
+  boxOf(track, offset) {
+    const box = new THREE.Box3();
+    for (let n = 0; n < track.nodes; ++n) {
+      const v = track.node(0, n);
+      box.expandByPoint(new THREE.Vector3(v[0] + offset[0], v[1] + offset[1], v[2] + offset[2]));
+    }
+    return box;
   }
   // A better track of the same clip (the full clip after the preview).
   refine(track) { this.track = track; this.setTrail(this.trailNode); this.show(this.frame); }
   frameCamera() {
-    const box = new THREE.Box3();
-    for (let n = 0; n < this.track.nodes; ++n) box.expandByPoint(new THREE.Vector3(...this.track.node(0, n)));
+    const box = this.boxOf(this.track, [0, 0, 0]);
+    if (this.compareTrack) box.union(this.boxOf(this.compareTrack, this.offset));
     const c = box.getCenter(new THREE.Vector3()), size = box.getSize(new THREE.Vector3());
     this.height = size.y || 1;
     const d = Math.max(size.x, size.y, size.z, 1e-6) * 2.6;
@@ -81,14 +132,17 @@ export class Player {
   show(f) {
     this.frame = f;
     const t = this.track, k = t.sampleAt(f);
-    const jp = this.joints.geometry.attributes.position, bp = this.bones.geometry.attributes.position;
-    for (let n = 0; n < t.nodes; ++n) jp.array.set(t.node(k, n), n * 3);
-    this.pairs.forEach((n, i) => bp.array.set(t.node(k, n), i * 3));
-    jp.needsUpdate = bp.needsUpdate = true;
+    this.figure.draw(t, k, [0, 0, 0]);
+    if (this.compareTrack) this.second.draw(this.compareTrack, this.compareTrack.sampleAt(f), this.offset);
     this.shownSample = k;
     this.render();
   }
   // The joint positions drawn now (node-major x, y, z), for tests and tools.
-  drawnJoints() { return Array.from(this.joints.geometry.attributes.position.array); }
+  drawnJoints() { return this.figure.drawn(); }
+  // The side-by-side stream's joints drawn now, without the offset.
+  drawnCompareJoints() {
+    if (!this.compareTrack) return null;
+    return this.second.drawn().map((v, i) => v - this.offset[i % 3]);
+  }
   render() { this.renderer.render(this.scene, this.camera); }
 }

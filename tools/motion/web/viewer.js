@@ -1,13 +1,16 @@
 // The page of `motion serve` (docs/viewer.md): the clip list with filmstrips and
 // search, and the player, which starts from the coarse preview and refines to the
-// full clip. window.viewerState exposes what it plays (for the browser test).
+// full clip; the side-by-side mode draws a second stream of the clip beside it with
+// the per-frame error. window.viewerState exposes what it plays (for the browser test).
 import { Player, Track } from '/player.js';
 
 const $ = (id) => document.getElementById(id);
 const player = new Player($('view'));
-const state = { clips: [], clip: null, playing: null, bytes: {}, firstFrameMs: null, player };
+const state = { clips: [], clip: null, playing: null, bytes: {}, firstFrameMs: null, player, sources: null,
+                candidates: [], compare: null };
 window.viewerState = state;
 let request = 0;  // the latest clip chosen; answers for earlier ones are dropped
+let compareRequest = 0;  // the same for the side-by-side stream
 
 async function getJson(url) {
   const r = await fetch(url);
@@ -16,14 +19,16 @@ async function getJson(url) {
   return body;
 }
 
-async function getTrack(name, level) {
-  const r = await fetch(`/api/positions?name=${encodeURIComponent(name)}&level=${level}`);
+async function getTrack(name, level, source = 'self') {
+  const r = await fetch(`/api/positions?name=${encodeURIComponent(name)}&level=${level}&source=${source}`);
   if (!r.ok) throw new Error((await r.json()).error || r.statusText);
   const h = (k) => Number(r.headers.get(k));
   const data = new Float32Array(await r.arrayBuffer());
   return new Track(data, h('X-Motion-Nodes'), h('X-Motion-First-Frame'), h('X-Motion-Frame-Step'), level,
                    h('X-Motion-Stream-Bytes'));
 }
+
+function fmtLength(x) { return x.toPrecision(3); }
 
 function fmtBytes(n) { return n < 1024 ? `${n} B` : n < 1 << 20 ? `${(n / 1024).toFixed(1)} KiB` : `${(n / 1048576).toFixed(2)} MiB`; }
 
@@ -35,8 +40,36 @@ function showStatus() {
   if (b.preview !== undefined) parts.push(`preview (level ${c.preview_level}) ${fmtBytes(b.preview)}`);
   if (b.full !== undefined) parts.push(`full (level 0) ${fmtBytes(b.full)}`);
   else parts.push('full clip loading');
+  const m = state.compare;
+  if (m && m.error) parts.push(`beside ${m.name} (${m.label}): max error ${fmtLength(m.error.max_position_error)} at frame ${m.error.max_frame} (${m.error.max_node}), mean ${fmtLength(m.error.mean_position_error)}`);
+  else if (m && m.problem) parts.push(`beside ${m.name} (${m.label}): ${m.problem}`);
   $('status').textContent = parts.join(' · ');
 }
+
+// Filmstrips load through a queue: at most two at once, visible ones only, and none while
+// a clip is opening, so that a click's requests never wait behind the list's images for
+// one of the browser's six connections to the server.
+const thumbnails = { queue: [], inFlight: 0, paused: false };
+const thumbnailObserver = new IntersectionObserver((entries) => {
+  for (const e of entries) {
+    if (!e.isIntersecting) continue;
+    thumbnailObserver.unobserve(e.target);
+    thumbnails.queue.push(e.target);
+  }
+  pumpThumbnails();
+});
+function pumpThumbnails() {
+  while (!thumbnails.paused && thumbnails.inFlight < 2 && thumbnails.queue.length) {
+    const img = thumbnails.queue.shift();
+    if (!img.isConnected) continue;
+    ++thumbnails.inFlight;
+    const done = () => { --thumbnails.inFlight; pumpThumbnails(); };
+    img.addEventListener('load', done, { once: true });
+    img.addEventListener('error', done, { once: true });
+    img.src = img.dataset.src;
+  }
+}
+function pauseThumbnails(paused) { thumbnails.paused = paused; pumpThumbnails(); }
 
 function renderList() {
   const ul = $('clips');
@@ -51,11 +84,13 @@ function renderList() {
     const user = Object.entries(c.user).map(([k, v]) => `${k}: ${v}`).join(', ');
     facts.textContent = `${c.frames} frames · ${(c.frames * c.frame_time).toFixed(1)} s · ${c.codec} ${c.mode} · ${fmtBytes(c.bytes)}${user ? ' · ' + user : ''}`;
     const img = document.createElement('img');
-    img.loading = 'lazy';
     img.alt = `filmstrip of ${c.name}`;
-    img.src = `/api/thumbnail?name=${encodeURIComponent(c.name)}&poses=6&width=320&height=64`;
+    img.width = 320;
+    img.height = 64;
+    img.dataset.src = `/api/thumbnail?name=${encodeURIComponent(c.name)}&poses=6&width=320&height=64`;
+    thumbnailObserver.observe(img);
     li.append(title, img, facts);
-    li.addEventListener('click', () => openClip(c.name));
+    li.addEventListener('click', () => openClip(c.name).catch(report));
     if (state.clip && state.clip.name === c.name) li.classList.add('selected');
     ul.append(li);
   }
@@ -70,6 +105,15 @@ async function loadList() {
   renderList();
 }
 
+// The streams the side-by-side mode can show: the --compare library's clips, or else
+// this library's own; fetched once.
+async function loadCandidates() {
+  const first = await getJson('/api/clips?limit=1');
+  state.sources = first.sources;
+  const source = state.sources.compare ? 'compare' : 'self';
+  state.candidates = (await getJson(`/api/clips?source=${source}`)).clips.map((c) => ({ ...c, source }));
+}
+
 async function openClip(name) {
   const mine = ++request;
   const t0 = performance.now();
@@ -77,6 +121,16 @@ async function openClip(name) {
   state.bytes = {};
   state.firstFrameMs = null;
   for (const li of $('clips').children) li.classList.toggle('selected', li.dataset.name === name);
+  pauseThumbnails(true);
+  try {
+    await showFirstFrame(name, mine, t0);
+  } finally {
+    if (mine === request) pauseThumbnails(false);
+  }
+}
+
+// The clip's coarse preview on screen, then (not awaited by the caller's pause) the full clip.
+async function showFirstFrame(name, mine, t0) {
   const clip = await getJson(`/api/clip?name=${encodeURIComponent(name)}`);
   if (mine !== request) return;
   state.clip = clip;
@@ -91,6 +145,10 @@ async function openClip(name) {
   player.show(0);
   state.firstFrameMs = performance.now() - t0;
   showStatus();
+  refineLater(full, mine, t0).catch(report);
+}
+
+async function refineLater(full, mine, t0) {
   const track = await full;
   if (mine !== request) return;
   state.bytes.full = track.bytes;
@@ -98,6 +156,81 @@ async function openClip(name) {
   state.fullMs = performance.now() - t0;
   player.refine(track);
   showStatus();
+}
+
+// Fills the compare list with the streams of the same length as `clip` (another clip of
+// this library, or a clip of the --compare library) and shows the --compare library's
+// clip of the same name at once when there is one.
+async function setupCompare(clip) {
+  await candidatesReady;
+  if (clip !== state.clip || !state.sources) return;
+  const sel = $('compare-with');
+  sel.replaceChildren(new Option('nothing', ''));
+  let pick = '';
+  for (const c of state.candidates) {
+    if (c.frames !== clip.frames || (c.source === 'self' && c.name === clip.name)) continue;
+    const label = c.source === 'compare' ? `${c.name} (${state.sources.compare})` : c.name;
+    sel.append(new Option(`${label} · ${c.codec} ${c.mode} · ${fmtBytes(c.bytes)}`, c.name));
+    if (c.source === 'compare' && c.name === clip.name) pick = c.name;
+  }
+  sel.disabled = sel.options.length < 2;
+  sel.value = pick;
+  return openCompare(pick);
+}
+
+async function openCompare(withName) {
+  const mine = ++compareRequest;
+  const clip = state.clip;
+  state.compare = null;
+  player.setCompare(null);
+  drawErrorGraph();
+  if (!withName || !clip) { showStatus(); return; }
+  const source = state.sources.compare ? 'compare' : 'self';
+  const label = source === 'compare' ? state.sources.compare : state.sources.self;
+  const q = `name=${encodeURIComponent(withName)}&source=${source}`;
+  const [info, track, error] = await Promise.all([
+    getJson(`/api/clip?${q}`),
+    getTrack(withName, 0, source),
+    getJson(`/api/error?name=${encodeURIComponent(clip.name)}&with=${encodeURIComponent(withName)}&source=${source}`)
+      .catch((e) => ({ problem: e.message })),
+  ]);
+  if (mine !== compareRequest || clip !== state.clip) return;
+  state.compare = { name: withName, source, label, bytes: track.bytes, offset: null,
+                    error: error.problem ? null : error, problem: error.problem || null };
+  player.setCompare(info.joints.map((j) => j.parent), track);
+  state.compare.offset = player.offset.slice();
+  showFrame(player.frame);
+  showStatus();
+}
+
+// The per-frame error of the side-by-side mode: the largest node distance per frame
+// (dark) and the mean (light), 0 at the bottom, the clip's largest at the top; a
+// vertical line at the frame shown.
+function drawErrorGraph() {
+  const canvas = $('error-graph');
+  const e = state.compare && state.compare.error;
+  canvas.hidden = !e;
+  if (!e) { $('frame-error').textContent = ''; return; }
+  const w = canvas.width = canvas.clientWidth || 600, h = canvas.height;
+  const g = canvas.getContext('2d');
+  g.clearRect(0, 0, w, h);
+  const top = e.max_position_error || 1, n = e.frames;
+  const line = (values, color) => {
+    g.strokeStyle = color;
+    g.beginPath();
+    values.forEach((v, f) => {
+      const x = n > 1 ? (f / (n - 1)) * (w - 1) : 0, y = h - 1 - (v / top) * (h - 2);
+      if (f) g.lineTo(x, y); else g.moveTo(x, y);
+    });
+    g.stroke();
+  };
+  line(e.frame_mean_position_error, '#9bb7e0');
+  line(e.frame_max_position_error, '#264d99');
+  const x = n > 1 ? (player.frame / (n - 1)) * (w - 1) : 0;
+  g.strokeStyle = '#cc3319';
+  g.beginPath(); g.moveTo(x, 0); g.lineTo(x, h); g.stroke();
+  const f = Math.min(player.frame, n - 1);
+  $('frame-error').textContent = `error at this frame: max ${fmtLength(e.frame_max_position_error[f])}, mean ${fmtLength(e.frame_mean_position_error[f])} (graph top: ${fmtLength(top)})`;
 }
 
 function setupControls(clip) {
@@ -117,12 +250,14 @@ function setupControls(clip) {
   });
   player.setTrail($('trail').checked ? Number(sel.value) : -1);
   showFrame(0);
+  setupCompare(clip).catch(report);
 }
 
 function showFrame(f) {
   player.show(f);
   $('timeline').value = f;
   $('frame').textContent = `frame ${f} / ${state.clip.frames - 1}`;
+  drawErrorGraph();
 }
 
 let playing = false, last = 0, position = 0;
@@ -144,9 +279,18 @@ $('timeline').addEventListener('input', (e) => { position = Number(e.target.valu
 $('trail').addEventListener('change', (e) => player.setTrail(e.target.checked ? Number($('trail-joint').value) : -1));
 $('trail-joint').addEventListener('change', (e) => { if ($('trail').checked) player.setTrail(Number(e.target.value)); });
 $('search').addEventListener('input', () => loadList().catch(report));
+$('compare-with').addEventListener('change', (e) => openCompare(e.target.value).catch(report));
 
 // Shows the frame the test asks for and returns what is drawn.
 state.showFrame = (f) => { showFrame(f); return player.drawnJoints(); };
+// The same for the side-by-side stream: its joints as drawn (without the offset) and the
+// error the page shows at that frame.
+state.showCompareFrame = (f) => {
+  showFrame(f);
+  return { drawn: player.drawnCompareJoints(), text: $('frame-error').textContent,
+           max: state.compare && state.compare.error ? state.compare.error.frame_max_position_error[f] : null };
+};
 
 function report(e) { $('status').textContent = `error: ${e.message}`; }
 loadList().catch(report);
+const candidatesReady = loadCandidates().catch(report);
