@@ -1,6 +1,12 @@
 #include "stream/crc32c.h"
 
 #include <array>
+#include <cstring>
+
+#if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__))
+#include <nmmintrin.h>
+#define MOTION_CRC32C_SSE42 1
+#endif
 
 namespace motion::stream {
 namespace {
@@ -20,9 +26,29 @@ constexpr std::array<std::array<std::uint32_t, 256>, 4> make_tables() {
 
 constexpr auto kTables = make_tables();
 
+#ifdef MOTION_CRC32C_SSE42
+// The SSE 4.2 crc32 instruction computes exactly this CRC (polynomial 0x1EDC6F41,
+// reflected), 8 bytes per instruction; the inversions before and after are ours.
+__attribute__((target("sse4.2"))) std::uint32_t crc32c_sse42(const std::uint8_t* data, std::size_t size,
+                                                             std::uint32_t crc) {
+  std::uint64_t c = ~crc;
+  std::size_t i = 0;
+  for (; i + 8 <= size; i += 8) {
+    std::uint64_t word;
+    std::memcpy(&word, data + i, 8);  // x86-64 is little endian: the bytes in stream order
+    c = _mm_crc32_u64(c, word);
+  }
+  auto c32 = static_cast<std::uint32_t>(c);
+  for (; i < size; ++i) c32 = _mm_crc32_u8(c32, data[i]);
+  return ~c32;
+}
+
+const bool kHaveSse42 = __builtin_cpu_supports("sse4.2");
+#endif
+
 }  // namespace
 
-std::uint32_t crc32c(const std::uint8_t* data, std::size_t size, std::uint32_t crc) {
+std::uint32_t crc32c_portable(const std::uint8_t* data, std::size_t size, std::uint32_t crc) {
   std::uint32_t c = ~crc;
   std::size_t i = 0;
   for (; i + 4 <= size; i += 4) {
@@ -32,6 +58,13 @@ std::uint32_t crc32c(const std::uint8_t* data, std::size_t size, std::uint32_t c
   }
   for (; i < size; ++i) c = (c >> 8) ^ kTables[0][(c ^ data[i]) & 0xFF];
   return ~c;
+}
+
+std::uint32_t crc32c(const std::uint8_t* data, std::size_t size, std::uint32_t crc) {
+#ifdef MOTION_CRC32C_SSE42
+  if (kHaveSse42) return crc32c_sse42(data, size, crc);
+#endif
+  return crc32c_portable(data, size, crc);
 }
 
 }  // namespace motion::stream
