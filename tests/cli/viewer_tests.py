@@ -19,6 +19,7 @@ import os
 import random
 import shutil
 import struct
+import subprocess
 import sys
 import tempfile
 
@@ -61,6 +62,19 @@ def thumbnail_cases(demo, clips):
     # The level-2 preview of a stream draws too.
     out = os.path.join(ARTIFACTS, "thumbnail_level2.png")
     check(run("thumbnail", stream, out, "--level", "2", "-f").returncode == 0, "thumbnail --level 2")
+    # "-" reads the BVH or the stream from stdin and writes the PNG to stdout: the same
+    # image as from the file.
+    for path in (os.path.join(demo, clips[0] + ".bvh"), stream):
+        with open(path, "rb") as f:
+            data = f.read()
+        from_file = subprocess.run([MOTION, "thumbnail", path, "-", "--poses", "4"], capture_output=True, timeout=300)
+        piped = subprocess.run([MOTION, "thumbnail", "-", "-", "--poses", "4"], input=data, capture_output=True,
+                               timeout=300)
+        check(piped.returncode == 0 and piped.stdout.startswith(b"\x89PNG") and piped.stdout == from_file.stdout,
+              f"thumbnail - - of {os.path.basename(path)}: exit {piped.returncode}, {piped.stderr[-300:]!r}")
+    piped = subprocess.run([MOTION, "thumbnail", "-", "-"], input=b"MOTN garbage", capture_output=True, timeout=60)
+    check(piped.returncode == 1 and b"<stdin>" in piped.stderr,
+          f"thumbnail of a damaged stream on stdin: exit {piped.returncode}, {piped.stderr!r}")
     for bad, what in ((["--poses", "0"], "poses must be"), (["--view", "up"], "--view must be"),
                       (["--width", "8"], "width and height")):
         p = run("thumbnail", stream, os.path.join(ARTIFACTS, "bad.png"), "-f", *bad)

@@ -1,7 +1,6 @@
 // motion thumbnail IN OUT.png [--poses N] [--view front|side|top] [--width W] [--height H] [--level L]
 // [--joints]: a filmstrip of N evenly spaced poses (filmstrip.h) from a BVH file or a stream.
 #include <charconv>
-#include <fstream>
 
 #include "cli_io.h"
 #include "filmstrip.h"
@@ -10,19 +9,20 @@
 namespace motion::cli {
 namespace {
 
-// A clip from a BVH file, or from a stream at wavelet level --level.
+// A clip from a BVH file or a stream (at wavelet level --level), from a file or from
+// stdin for "-": a stream by its magic (as `motion info` tells them apart), else BVH
+// text with BVH's errors.
 StatusOr<Clip> load_clip(const Args& args, const std::string& path) {
-  // A stream by its magic (as `motion info` tells them apart), else BVH text with BVH's errors.
-  char magic[4] = {};
-  std::ifstream(path, std::ios::binary).read(magic, sizeof magic);
-  if (std::string(magic, sizeof magic) != "MOTN") return load_bvh(args, path);
-  StatusOr<LoadedStream> s = load_stream(path);
-  if (!s.ok()) return s.status();
+  MOTION_ASSIGN_OR_RETURN(std::string bytes, read_input(path));
+  if (bytes.compare(0, 4, "MOTN") != 0) return parse_bvh_text(args, input_name(path), bytes);
+  const auto* data = reinterpret_cast<const std::uint8_t*>(bytes.data());
+  StatusOr<StreamInfo> info = read_stream_info(data, bytes.size());
+  if (!info.ok()) return at_path(input_name(path), info.status());
   int level = 0;
   std::string error;
   if (!parse_frame_option(args, "--level", 0, &level, &error)) return Status(ErrorCode::kInvalidArgument, error);
-  StatusOr<Clip> clip = decode_stream_level(s->data(), s->size(), level, 0, s->info.frames - 1);
-  if (!clip.ok()) return at_path(path, clip.status());
+  StatusOr<Clip> clip = decode_stream_level(data, bytes.size(), level, 0, info->frames - 1);
+  if (!clip.ok()) return at_path(input_name(path), clip.status());
   return clip;
 }
 

@@ -140,7 +140,7 @@ const Command kCommands[] = {
      2,
      motion::cli::run_thumbnail,
      false,
-     "A filmstrip PNG of N evenly spaced poses of a BVH file or a stream (OUT '-': stdout).",
+     "A filmstrip PNG of N evenly spaced poses of a BVH file or a stream (IN '-': stdin, OUT '-': stdout).",
      "motion thumbnail walk.mot walk.png --poses 8 --view side",
      1,
      true},
