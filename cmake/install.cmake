@@ -7,6 +7,7 @@
 #   LIBDIR/cmake/motion/                find_package(motion): motion::codec, motion::codec_static
 #   LIBDIR/pkgconfig/motion.pc          pkg-config motion
 #   share/doc/sqlite-motion/, share/man/man1/motion.1
+#   share/motion/plot_rd.py             `motion bench plot` finds it at <bin>/../share/motion/
 # GNUInstallDirs: included by the top-level CMakeLists.txt, before the targets.
 include(CMakePackageConfigHelpers)
 set(MOTION_INSTALL_EXTENSIONDIR lib CACHE STRING
@@ -14,6 +15,8 @@ set(MOTION_INSTALL_EXTENSIONDIR lib CACHE STRING
 set(MOTION_INSTALL_CMAKEDIR ${CMAKE_INSTALL_LIBDIR}/cmake/motion)
 
 install(TARGETS motion RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR} COMPONENT runtime)
+install(FILES ${PROJECT_SOURCE_DIR}/tools/plot/plot_rd.py DESTINATION ${CMAKE_INSTALL_DATADIR}/motion
+        COMPONENT runtime)
 install(TARGETS motion_extension LIBRARY DESTINATION ${MOTION_INSTALL_EXTENSIONDIR} COMPONENT runtime)
 install(TARGETS motion_codec_shared motion_codec_static EXPORT motionTargets
         LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR} COMPONENT runtime NAMELINK_COMPONENT development

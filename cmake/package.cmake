@@ -25,5 +25,5 @@ set(CPACK_DEBIAN_PACKAGE_RECOMMENDS "zstd")
 set(CPACK_DEBIAN_PACKAGE_GENERATE_SHLIBS ON)
 set(CPACK_DEBIAN_PACKAGE_GENERATE_SHLIBS_POLICY ">=")
 # Building against the headers needs Eigen (and libzstd-dev for the static archive).
-set(CPACK_DEBIAN_PACKAGE_SUGGESTS "sqlite3, libeigen3-dev, libzstd-dev, pkg-config")
+set(CPACK_DEBIAN_PACKAGE_SUGGESTS "sqlite3, libeigen3-dev, libzstd-dev, pkg-config, python3-matplotlib")
 include(CPack)

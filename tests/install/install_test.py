@@ -46,7 +46,7 @@ for rel in ["bin/motion", "lib/motion.so", f"{libdir}/libmotion_codec.a", f"{lib
             f"{libdir}/pkgconfig/motion.pc", f"{libdir}/cmake/motion/motionConfig.cmake",
             f"{libdir}/cmake/motion/motionConfigVersion.cmake", f"{libdir}/cmake/motion/motionTargets.cmake",
             "include/motion/codec.h", "include/motion/export.h", "share/doc/sqlite-motion/README.md",
-            "share/doc/sqlite-motion/install.md", "share/doc/sqlite-motion/cli.md"]:
+            "share/doc/sqlite-motion/install.md", "share/doc/sqlite-motion/cli.md", "share/motion/plot_rd.py"]:
     check(os.path.exists(os.path.join(PREFIX, rel)), f"not installed: {rel}")
 headers = sorted(os.path.basename(h) for h in glob.glob(f"{SOURCE}/codec/include/motion/*.h"))
 check(sorted(os.listdir(f"{PREFIX}/include/motion")) == headers, f"include/motion is not codec/include/motion")
