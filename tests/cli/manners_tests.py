@@ -204,6 +204,16 @@ def progress_cases(tmp):
     check(p.returncode == 0 and p.stderr == "", f"progress when stderr is not a terminal: {p.stderr!r}")
     status, term, _, _ = with_pty(args[:2] + [os.path.join(tmp, "w3.mot")] + args[3:] + ["-q"])
     check(status == 0 and "left" not in term, f"progress under -q: {term!r}")
+    # motion bench: a bar over the files on stderr; the CSV on stdout stays clean.
+    bench = ["bench", "rd", bvh, TINY, "--codec", "spblf", "--steps", "0.5"]
+    status, term, out, _ = with_pty(bench)
+    rows = out.decode().splitlines()
+    check(status == 0 and re.search(r"\[#+\]  2/2 files .*done", term) is not None,
+          f"bench rd on a terminal: exit {status}, no bar over the files: {term!r}")
+    check(len(rows) == 3 and "\033" not in out.decode() and "\r" not in out.decode(),
+          f"bench rd's CSV with the bar on stderr: {rows!r}")
+    p = run(*bench)
+    check(p.returncode == 0 and p.stderr == "", f"bench rd's bar when stderr is not a terminal: {p.stderr!r}")
 
 
 def main():

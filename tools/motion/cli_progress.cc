@@ -21,6 +21,71 @@ std::string time_left_text(double seconds) {
   return buf;
 }
 
+namespace {
+
+constexpr int kBarWidth = 20;
+constexpr double kTerminalPeriod = 0.1;  // seconds between redraws of the bar
+
+}  // namespace
+
+ProgressBar::ProgressBar(std::size_t total, std::string unit, bool terminal)
+    : total_(total), unit_(std::move(unit)), terminal_(terminal) {}
+
+std::string ProgressBar::line() const {
+  const double s = seconds();
+  const double rate = s > 0 ? static_cast<double>(done_) / s : 0.0;
+  char buf[96];
+  std::snprintf(buf, sizeof buf, "%zu/%zu %s  %.1f %s/s  ", done_, total_, unit_.c_str(), rate, unit_.c_str());
+  // The items left at the rate so far.
+  const std::string left = done_ >= total_ ? std::string("done")
+                           : rate > 0      ? time_left_text(static_cast<double>(total_ - done_) / rate)
+                                           : "";
+  const int filled =
+      total_
+          ? static_cast<int>(static_cast<double>(kBarWidth) * static_cast<double>(done_) / static_cast<double>(total_))
+          : kBarWidth;
+  return "[" + std::string(static_cast<std::size_t>(filled), '#') +
+         std::string(static_cast<std::size_t>(kBarWidth - filled), '-') + "]  " + buf +
+         (detail_.empty() ? "" : detail_ + "  ") + left;
+}
+
+ProgressBar::~ProgressBar() { clear(); }
+
+void ProgressBar::clear() {
+  if (!drawn_) return;
+  std::fprintf(stderr, "\r\033[K");
+  std::fflush(stderr);
+  drawn_ = false;
+}
+
+void ProgressBar::draw() {
+  if (!terminal_) return;
+  std::fprintf(stderr, "\r\033[K%s", line().c_str());
+  drawn_ = true;
+  std::fflush(stderr);
+  last_ = Clock::now();
+}
+
+void ProgressBar::update(std::size_t done, const std::string& detail) {
+  done_ = done;
+  detail_ = detail;
+  const double since = std::chrono::duration<double>(Clock::now() - last_).count();
+  if (since >= kTerminalPeriod || done == total_) draw();
+}
+
+void ProgressBar::message(const std::string& text) {
+  if (drawn_) std::fprintf(stderr, "\r\033[K");
+  std::fprintf(stderr, "%s\n", text.c_str());
+  if (drawn_) std::fprintf(stderr, "%s", line().c_str());
+  std::fflush(stderr);
+}
+
+void ProgressBar::finish() {
+  if (drawn_) std::fprintf(stderr, "\r\033[K%s\n", line().c_str());
+  std::fflush(stderr);
+  drawn_ = false;
+}
+
 EncodeProgress::EncodeProgress(const std::string& what, bool show) : what_(what), show_(show), scope_(limits_) {
   limits_.interrupted = &EncodeProgress::on_poll;
   limits_.progress = &EncodeProgress::on_round;

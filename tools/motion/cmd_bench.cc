@@ -16,6 +16,7 @@
 
 #include "bench_plot.h"
 #include "cli.h"
+#include "cli_progress.h"
 #include "library_db.h"
 #include "motion/kinematics.h"
 #include "motion/metrics.h"
@@ -133,7 +134,10 @@ int bench_rd(const Args& args, const std::vector<std::string>& files) {
       "clip,codec,mode,setting,frames,joints,bytes,bits_per_value,bits_per_angle,entropy_bits_per_value,"
       "bits_per_joint_frame,mean_position_error,max_position_error,max_shell_error,mean_angle_error,encode_fps,"
       "decode_fps,level3_byte_fraction,level3_speedup\n");
+  ProgressBar bar(files.size(), "files", show_progress());
+  std::size_t done = 0;
   for (const std::string& path : files) {
+    bar.update(done++);
     StatusOr<Clip> clip = load_bvh(args, path);
     if (!clip.ok()) return fail(clip.status());
     for (CodecId codec : codecs) {
@@ -158,6 +162,7 @@ int bench_rd(const Args& args, const std::vector<std::string>& files) {
         const double joint_frames = static_cast<double>(clip->frames) * clip->skeleton.joint_count();
         const double bits = 8.0 * static_cast<double>(bytes->size());
         const LevelFigures l3 = level_figures(*bytes, 3, dec);
+        bar.clear();
         std::printf("%s,%s,%s,%g,%d,%d,%zu,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%s,%s\n",
                     std::filesystem::path(path).filename().c_str(), codec_name(codec), mode_name(st.mode), st.value,
                     clip->frames, clip->skeleton.joint_count(), bytes->size(), bits / values, bits / angles,
@@ -167,6 +172,8 @@ int bench_rd(const Args& args, const std::vector<std::string>& files) {
       }
     }
   }
+  bar.update(done);
+  bar.finish();
   return 0;
 }
 
@@ -186,7 +193,10 @@ int bench_archive(const Args& args, const std::vector<std::string>& files) {
   std::size_t fk_total[3] = {0, 0, 0};  // frames, bytes, rANS bytes
   double fk_times[2] = {0, 0};
   const std::string tmp = (std::filesystem::temp_directory_path() / "motion-bench-archive.zst").string();
+  ProgressBar bar(files.size(), "files", show_progress());
+  std::size_t done = 0;
   for (const std::string& path : files) {
+    bar.update(done++);
     StatusOr<std::string> text = read_file(path);
     if (!text.ok()) return fail(text.status());
     const Clock::time_point t0 = Clock::now();
@@ -228,6 +238,7 @@ int bench_archive(const Args& args, const std::vector<std::string>& files) {
     const auto zd = run_command("zstd -d -q -c " + shell_quote(tmp));
     if (xz.second < 0 || zs.second < 0 || zd.second < 0)
       return fail(Status(ErrorCode::kIo, "xz or zstd failed on " + path));
+    bar.clear();
     std::printf("%s,%zu,%zu,%zu,%zu,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%d,%zu,%.4f,%zu,%.4f\n",
                 std::filesystem::path(path).filename().c_str(), text->size(), bytes->size(), xz.first, zs.first,
                 static_cast<double>(bytes->size()) / static_cast<double>(xz.first), enc, xz.second, zs.second, dec,
@@ -250,6 +261,8 @@ int bench_archive(const Args& args, const std::vector<std::string>& files) {
     times[6] += step_s[1];
   }
   std::filesystem::remove(tmp);
+  bar.update(done);
+  bar.finish();
   std::printf("TOTAL,%zu,%zu,%zu,%zu,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%zu,%zu,%.4f,%zu,%.4f\n", total[0],
               total[1], total[2], total[3],
               total[2] ? static_cast<double>(total[1]) / static_cast<double>(total[2]) : 0.0, times[0], times[1],

@@ -1,12 +1,14 @@
-// The progress report of `motion import` on stderr: a bar redrawn in place on
-// a terminal, with an estimate of the time left; nothing otherwise (or under -q).
+// The progress report of `motion import` on stderr: a ProgressBar (cli_progress.h)
+// redrawn in place on a terminal, with an estimate of the time left; nothing
+// otherwise (or under -q).
 //
 //   [##########----------]  87/174 clips  21.3 clips/s  4.9 MB/s  ratio 8.41  ~4 s left
 #pragma once
 
-#include <chrono>
 #include <cstddef>
 #include <string>
+
+#include "cli_progress.h"
 
 namespace motion::cli {
 
@@ -23,16 +25,9 @@ class ImportProgress {
   void finish();
 
  private:
-  std::string line() const;
-  void draw();
-
-  using Clock = std::chrono::steady_clock;
-  std::size_t total_;
-  bool terminal_;
-  Clock::time_point start_ = Clock::now();
-  Clock::time_point last_ = start_;
-  bool drawn_ = false;
-  std::size_t done_ = 0;
+  // "4.9 MB/s  ratio 8.41": BVH bytes read per second, BVH bytes per stream byte stored.
+  std::string detail() const;
+  ProgressBar bar_;
   std::size_t bvh_read_ = 0;
   std::size_t bvh_stored_ = 0;
   std::size_t stream_stored_ = 0;
