@@ -53,6 +53,10 @@ def run_golden(d):
             print("%-32s %-10s MISMATCH (parse: %s)" % (fname, "header", ex))
             bad += 1
             continue
+        except container.Unsupported as ex:
+            print("%-32s %-10s unsupported (%s)" % (fname, "header", ex))
+            bad += 1
+            continue
         if stream.frames != frames:
             print("%-32s %-10s MISMATCH (frames %d, manifest %d)" % (fname, "frames", stream.frames, frames))
             bad += 1

@@ -1,4 +1,4 @@
-"""Container layer of the motion stream format v1 (format.md sections 0-4).
+"""Container layer of the motion stream format, versions 1 and 2 (format.md sections 0-4, 15.1).
 
 API
   crc32c(data: bytes, crc: int = 0) -> int        CRC-32C (Castagnoli); crc32c(b'123456789') == 0xE3069283
@@ -7,6 +7,7 @@ API
   doubles_bytes(values) -> bytes                   little-endian f64 encoding of an iterable of floats
   fnv1a64(data: bytes) -> int                      FNV-1a 64 (basis 0xcbf29ce484222325, prime 0x100000001b3)
   class FormatError(Exception)                     every decode failure (carries a message)
+  class Unsupported(Exception)                     a feature this reader does not read (layers)
   class ByteReader(data, pos=0, end=None)          .u8() .i8() .u16() .u32() .f64() .varint() .take(n)
                                                    .left() .pos .end ; raises FormatError on overrun
                                                    .count(what): varint <= left(), else FormatError(what)
@@ -21,7 +22,8 @@ API
                            rotation_channels(i) -> [(channel, axis)] of node i, channel order
                            is_position_channel(c) -> bool ; axis(c) -> int (id mod 3)
   parse_skeleton(raw: bytes) -> Skeleton           parse the decompressed R bytes (section 3)
-  class ChunkEntry fields: first_frame frames level size crc offset (absolute byte offset in the stream)
+  class ChunkEntry fields: first_frame frames level layer coder (15.1; 0, 0 in version 1) size crc
+                          offset (absolute byte offset in the stream)
   class Stream    fields: data(bytes) version codec flags header_size mode position_rule step max_error
                           shell lam frames frame_time segment_frames levels skeleton(Skeleton)
                           params(bytes) chunks(list[ChunkEntry]) cache(dict, free for codecs to memoise
@@ -43,6 +45,10 @@ CODEC_NAMES = {1: "SPBLF", 2: "IKBP", 3: "FKBC", 4: "IBKF", 5: "DWT"}
 
 class FormatError(Exception):
     pass
+
+
+class Unsupported(Exception):
+    """A valid stream using a feature this reader does not read (e.g. quality layers)."""
 
 
 # ---------------------------------------------------------------- CRC-32C
@@ -233,7 +239,7 @@ def parse_skeleton(raw):
 
 # ---------------------------------------------------------------- stream
 class ChunkEntry:
-    __slots__ = ("first_frame", "frames", "level", "key", "size", "crc", "offset")
+    __slots__ = ("first_frame", "frames", "level", "layer", "coder", "size", "crc", "offset")
 
     def __repr__(self):
         return "Chunk(first=%d, frames=%d, level=%d, size=%d, off=%d)" % (
@@ -259,6 +265,19 @@ class Stream:
         return b
 
 
+def _read_key(r, i):
+    """The version-2 chunk key (15.1) of chunk i: (layer, coder id)."""
+    at = r.pos
+    key = r.u8()
+    layer, coder = key & 0x0F, key >> 4
+    if coder > 1:
+        raise FormatError("stream offset %d: chunk %d: unknown coder id %d" % (at, i, coder))
+    if layer != 0:
+        raise Unsupported("stream offset %d: chunk %d: layer %d: quality layers are not "
+                          "supported by this reader" % (at, i, layer))
+    return layer, coder
+
+
 def parse_stream(data):
     data = bytes(data)
     if len(data) < 12 or data[0:4] != b"MOTN":
@@ -267,8 +286,8 @@ def parse_stream(data):
     s.data = data
     s.cache = {}
     s.version = data[4]
-    # Version 2 (docs/format.md 15): the container is read (the chunk key); decode.py
-    # decodes coder-0 chunks only.
+    # Version 2 (format.md 15): the chunk key (15.1) here, coder 1 in rans.py, IKBP
+    # revision 2 in ikbp_rev2.py; sections 1-14 otherwise.
     if s.version == 0 or s.version > 2:
         raise FormatError("stream offset 4: bad version")
     s.codec = data[5]
@@ -336,9 +355,10 @@ def parse_stream(data):
         e.first_frame = r.varint()
         e.frames = r.varint()
         e.level = r.u8()
-        e.key = r.u8() if s.version >= 2 else 0
-        if e.key & 0x0F or e.key >> 4 > 1:
-            raise FormatError("chunk index: bad key")
+        e.layer, e.coder = _read_key(r, len(s.chunks)) if s.version >= 2 else (0, 0)
+        if e.coder == 1 and not (s.mode != LOSSLESS and s.codec in (FKBC, DWT)):
+            raise FormatError("stream offset %d: chunk %d: coder 1 outside a lossy FKBC or DWT "
+                              "stream" % (r.pos - 1, len(s.chunks)))
         e.size = r.varint()
         e.crc = r.u32()
         if e.first_frame > 2**31 - 1 or e.frames < 1 or e.first_frame + e.frames > s.frames:

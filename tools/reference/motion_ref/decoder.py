@@ -9,11 +9,7 @@ API
 """
 from . import codecs
 from .kinematics import node_position
-from .container import FormatError
-
-
-class Unsupported(Exception):
-    pass
+from .container import FormatError, Unsupported  # noqa: F401  (Unsupported: re-exported)
 
 
 def _get(stream, key):

@@ -1,4 +1,4 @@
-"""FKBC (codec 3) and DWT (codec 5), lossy: format.md section 11."""
+"""FKBC (codec 3) and DWT (codec 5), lossy: format.md section 11; coder-1 chunks 15.2."""
 import math
 from types import SimpleNamespace
 
@@ -9,8 +9,10 @@ from .numeric import exp2q
 from .kinematics import RAD
 from .converted import read_layout, converted_to_rows
 from .wavelet import Bands, inverse_level
+from .rans import RansDecoder
 
 LIMIT = 1 << 50
+CONTEXTS = 12          # coder-1 contexts of a wavelet chunk (15.2): 4 classes x 3 groups
 
 
 def get_params(stream):
@@ -150,6 +152,45 @@ def _coef_steps(p, bands, track, seg_first, seg_last):
     return out
 
 
+class _Coder0:
+    """11.4: the adaptive range coder, models m[class][prev][parent]."""
+
+    def __init__(self, data):
+        self.rc = RangeDecoder(data, 4)
+        self.models = model_array(4, 6, 3)
+
+    def residual(self, cls, prev, parent):
+        return decode_residual(self.rc, self.models[cls][prev][parent])
+
+    def check(self):
+        self.rc.check("(progressive)")
+
+    def finish(self):
+        pass
+
+
+class _Coder1:
+    """15.2: static-table rANS, context 3 x class + g(prev), no parent."""
+    GROUP = (0, 1, 1, 2, 2, 2)
+
+    def __init__(self, data):
+        self.dec = RansDecoder(data, 4, CONTEXTS)
+
+    def residual(self, cls, prev, parent):
+        return self.dec.residual(3 * cls + self.GROUP[prev])
+
+    def check(self):
+        pass
+
+    def finish(self):
+        self.dec.finish()
+
+
+def _band_coder(coder, data):
+    """The residual source of a chunk holding a band, by the chunk key's coder id (15.1)."""
+    return _Coder1(data) if coder == 1 else _Coder0(data)
+
+
 def decode_signals(stream, s, L):
     """Level-L signals of every track of segment s: list (track) of lists (frames)."""
     p = get_params(stream)
@@ -173,8 +214,6 @@ def decode_signals(stream, s, L):
         entry = stream.chunks[ci]
         if entry.level != hl or entry.first_frame != s * stream.segment_frames:
             raise FormatError("progressive: chunk %d out of order" % ci)
-        if entry.key >> 4 != 0:
-            raise FormatError("progressive: chunk %d is coder 1 (rANS), which this reference does not decode yet" % ci)
         data = stream.chunk_bytes(ci)
         if len(data) < 4:
             raise FormatError("progressive: chunk too short")
@@ -182,8 +221,7 @@ def decode_signals(stream, s, L):
         tl = hl + B
         b = bands.band_of_level(tl, p.Kp)
         if b is not None:
-            rc = RangeDecoder(data, 4)
-            models = model_array(4, 6, 3)
+            coder = _band_coder(entry.coder, data)
             st = bands.starts[b]
             sz = bands.sizes[b]
             if b >= 2:
@@ -191,14 +229,14 @@ def decode_signals(stream, s, L):
                 psz = bands.sizes[b - 1]
             for t in range(ntr):
                 qt = q[t]
-                m = models[p.tracks[t]]
+                cls = p.tracks[t]
                 prev = 0
                 for k in range(sz):
                     if b < 2:
                         parent = 0
                     else:
                         parent = min(bucket(qt[pst + min(k // 2, psz - 1)]), 2)
-                    r = decode_residual(rc, m[prev][parent])
+                    r = coder.residual(cls, prev, parent)
                     i = st + k
                     if b == 0 and k > 0:
                         v = qt[i - 1] + r
@@ -206,13 +244,14 @@ def decode_signals(stream, s, L):
                         v = r
                     if r > LIMIT or r < -LIMIT or v > LIMIT or v < -LIMIT:
                         raise FormatError("progressive: coefficient out of range")
-                    rc.check("(progressive)")
+                    coder.check()
                     qt[i] = v
                     prev = bucket(r)
                 stp = steps[t][b]
                 ct = c[t]
                 for k in range(sz):
                     ct[st + k] = float(qt[st + k]) * stp[k]
+            coder.finish()
             have[b] = True
         # the signal at transform level tl
         if tl >= Ks:
