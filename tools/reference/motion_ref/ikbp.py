@@ -1,20 +1,21 @@
-"""IKBP (codec 2), lossy modes: format.md section 10."""
+"""IKBP (codec 2), lossy modes: format.md section 10 (revision 2, 10.7: with ikbp_rev2.py)."""
 from types import SimpleNamespace
 
 from .container import ByteReader, FormatError, crc32c, crc32c_doubles
 from .range_coder import RangeDecoder
 from .residual import model_array, decode_residual, bucket
-from .libm import sin, cos, sqrt
 from .numeric import exp2q
 from .kinematics import identity, p_plus_Av, norm, normalized, local_translation, RAD
 from .converted import (read_layout, rebuild, direction_angles, converted_to_rows)
+from .ikbp_ik import extrapolate, start_angles, full_pose, predict_rev1
+from . import ikbp_rev2
 
 K_POS, K_EULER, K_PSI, K_TIP, K_CHAIN, K_FREE = 0, 1, 2, 3, 4, 5
 LIMIT = 1 << 52
 
 
 class Track:
-    __slots__ = ("kind", "where", "a", "b", "step", "derived_tip", "var")
+    __slots__ = ("kind", "where", "a", "b", "step", "derived_tip", "var", "fixed", "w")
 
     def __init__(self, kind, where, a, b=0):
         self.kind = kind
@@ -23,110 +24,148 @@ class Track:
         self.b = b
         self.step = 0.0
         self.derived_tip = -1   # psi track of a derived joint: its tip
-        self.var = -1           # chain track: its chain variable
+        self.var = -1           # predicted by IK (chain track; 10.7 also psi): its chain variable
+        self.fixed = None       # 10.7: a fixed joint's value, the prediction at every frame
+        self.w = None           # 10.7: velocity weight of the linear predictor (None: 2 x1 - x2)
 
 
 def get_model(stream):
     return stream.cached("ikbp_model", _build_model)
 
 
-def _build_model(stream):
-    skel = stream.skeleton
-    r = ByteReader(stream.params)
-    m = SimpleNamespace(skel=skel, specs=read_layout(r, skel))
-    T = r.count("ikbp params: exponent count")
-    exps = [r.i8() for _ in range(T)]
-    if not stream.step > 0:
-        raise FormatError("ikbp: step must be > 0")
+def _reach(skel):
+    """10.2: reach[n], the longest chain of OFFSET lengths below n."""
     nodes = skel.nodes
-    spec_of = {s.node: s for s in m.specs}
-    jl_of = {s.node: k for k, s in enumerate(m.specs)}
-    m.spec_of = spec_of
-    m.jl_of = jl_of
-
-    # tips (10.2)
-    tips = []          # (tip node, last-link joint node)
-    used_last = set()
-    for e in skel.end_effectors:
-        tip = e
-        for ch in nodes[e].children:
-            if nodes[ch].is_end and norm(nodes[ch].offset) > 0:
-                tip = ch
-                break
-        if tip != e:
-            last = e
-        else:
-            last = nodes[e].parent
-            if last < 0:
-                continue
-        sp = spec_of[last]
-        if sp.kind == 0 and sp.primary == tip and last not in used_last:
-            tips.append((tip, last))
-            used_last.add(last)
-    m.tips = tips
-    m.derived = {last: k for k, (tip, last) in enumerate(tips)}
-
-    # chain variables
-    is_var = set()
-    for tip, _ in tips:
-        path = skel.chain_to(tip)
-        for i in range(len(path) - 1):
-            sp = spec_of.get(path[i])
-            if sp is not None and sp.kind == 0 and sp.primary == path[i + 1]:
-                is_var.add(path[i])
-    m.vars = [s.node for s in m.specs if s.node in is_var]     # layout order
-    var_of = {n: v for v, n in enumerate(m.vars)}
-    m.var_of = var_of
-    m.tip_vars = []
-    for tip, _ in tips:
-        path = skel.chain_to(tip)
-        lst = []
-        for i in range(len(path) - 1):
-            n = path[i]
-            if n in var_of and spec_of[n].primary == path[i + 1]:
-                lst.append(var_of[n])
-        m.tip_vars.append(lst)
-
-    # tracks (10.2)
-    tracks = []
-    for pi in range(len(skel.position_channels)):
-        tracks.append(Track(K_POS, 'pos', pi))
-    for jl, s in enumerate(m.specs):
-        if s.kind == 1:
-            for n in range(len(s.rot_channels)):
-                tracks.append(Track(K_EULER, 'ang', jl, n))
-    for k in range(len(tips)):
-        for c in range(3):
-            tracks.append(Track(K_TIP, 'tip', k, c))
-    for jl, s in enumerate(m.specs):
-        if s.kind == 0:
-            if s.node not in m.derived:
-                kind = K_CHAIN if s.node in var_of else K_FREE
-                for slot in (0, 1):
-                    t = Track(kind, 'ang', jl, slot)
-                    if kind == K_CHAIN:
-                        t.var = var_of[s.node]
-                    tracks.append(t)
-            t = Track(K_PSI, 'ang', jl, 2)
-            if s.node in m.derived:
-                t.derived_tip = m.derived[s.node]
-            tracks.append(t)
-    if T != len(tracks):
-        raise FormatError("ikbp params: %d exponents for %d tracks" % (T, len(tracks)))
-
-    # steps
     reach = [0.0] * len(nodes)
     for i in range(len(nodes) - 1, -1, -1):
         p = nodes[i].parent
         if p >= 0:
             reach[p] = max(reach[p], reach[i] + norm(nodes[i].offset))
+    return reach
+
+
+def _tip_of(skel, e):
+    """10.2: end effector e's tip candidate, and its last-link joint (None: e has no tip)."""
+    nodes = skel.nodes
+    tip = e
+    for ch in nodes[e].children:
+        if nodes[ch].is_end and norm(nodes[ch].offset) > 0:
+            tip = ch
+            break
+    last = e if tip != e else nodes[e].parent
+    return None if last < 0 else (tip, last)
+
+
+def _tips(m, reach):
+    """10.2 (10.7: chain ends); [(tip node, last-link joint node)]."""
+    skel = m.skel
+    tips = []
+    used_last = set()
+    for e in skel.end_effectors:
+        cand = _tip_of(skel, e)
+        if m.revision == 2:
+            end = ikbp_rev2.chain_end(skel, e, reach)
+            if end is not None:
+                cand = (end, skel.nodes[end].parent)
+        if cand is None:
+            continue
+        tip, last = cand
+        sp = m.spec_of[last]
+        if sp.kind == 0 and sp.primary == tip and last not in used_last:
+            tips.append((tip, last))
+            used_last.add(last)
+    return tips
+
+
+def _chain_variables(m):
+    """10.2 (10.7): chain variables (layout order) and per tip its variables, root first."""
+    skel = m.skel
+    per_tip = []
+    for tip, _ in m.tips:
+        path = skel.chain_to(tip)
+        lst = []
+        for i in range(len(path) - 1):
+            n = path[i]
+            sp = m.spec_of.get(n)
+            if sp is None or sp.kind != 0:
+                continue
+            if m.revision == 2 and ikbp_rev2.is_variable(m, n):
+                lst.append(n)
+            elif m.revision == 1 and sp.primary == path[i + 1]:
+                lst.append(n)
+        per_tip.append(lst)
+    on_path = set(n for lst in per_tip for n in lst)
+    m.vars = [s.node for s in m.specs if s.node in on_path]
+    m.var_of = {n: v for v, n in enumerate(m.vars)}
+    m.tip_vars = [[m.var_of[n] for n in lst] for lst in per_tip]
+
+
+def _build_model(stream):
+    skel = stream.skeleton
+    r = ByteReader(stream.params)
+    m = SimpleNamespace(skel=skel, revision=1, w=None, w_tip=None, fixed={})
+    if stream.version >= 2:
+        ikbp_rev2.read_prefix(r, skel, m)
+    m.specs = read_layout(r, skel)
+    T = r.count("ikbp params: exponent count")
+    exps = [r.i8() for _ in range(T)]
+    if not stream.step > 0:
+        raise FormatError("ikbp: step must be > 0")
+    m.spec_of = {s.node: s for s in m.specs}
+    m.jl_of = {s.node: k for k, s in enumerate(m.specs)}
+    reach = _reach(skel)
+    m.tips = _tips(m, reach)
+    m.derived = {last: k for k, (tip, last) in enumerate(m.tips)}
+    _chain_variables(m)
+    m.tracks = _tracks(m)
+    if T != len(m.tracks):
+        raise FormatError("ikbp params: %d exponents for %d tracks" % (T, len(m.tracks)))
+    _steps(m, stream.step, reach, exps)
+    m.tip_tracks = [t for t in m.tracks if t.kind == K_TIP]
+    return m
+
+
+def _tracks(m):
+    """10.2 (10.7): the tracks in coding order, with their predictor's inputs."""
+    tracks = []
+    for pi in range(len(m.skel.position_channels)):
+        tracks.append(Track(K_POS, 'pos', pi))
+    for jl, s in enumerate(m.specs):
+        if s.kind == 1:
+            for n in range(len(s.rot_channels)):
+                tracks.append(Track(K_EULER, 'ang', jl, n))
+    for k in range(len(m.tips)):
+        for c in range(3):
+            tracks.append(Track(K_TIP, 'tip', k, c))
+    for jl, s in enumerate(m.specs):
+        if s.kind == 0:
+            var = m.var_of.get(s.node, -1)
+            if s.node not in m.derived:
+                kind = K_CHAIN if var >= 0 else K_FREE
+                for slot in (0, 1):
+                    t = Track(kind, 'ang', jl, slot)
+                    t.var = var
+                    tracks.append(t)
+            t = Track(K_PSI, 'ang', jl, 2)
+            if m.revision == 2:
+                t.var = var
+            if s.node in m.derived:
+                t.derived_tip = m.derived[s.node]
+            tracks.append(t)
+    for t in tracks:
+        if t.where == 'ang' and t.a in m.fixed:
+            t.fixed = m.fixed[t.a][t.b]
+        t.w = m.w_tip if t.kind == K_TIP else m.w
+    return tracks
+
+
+def _steps(m, step, reach, exps):
     M = 0.0
-    for i, n in enumerate(nodes):
+    for i, n in enumerate(m.skel.nodes):
         if n.parent < 0 and reach[i] > M:
             M = reach[i]
     ref = max(M * 0.5, 1e-9)
-    step = stream.step
-    for t, e in zip(tracks, exps):
+    for t, e in zip(m.tracks, exps):
         if t.kind in (K_POS, K_EULER):
             unit = step
         elif t.kind == K_TIP:
@@ -134,66 +173,6 @@ def _build_model(stream):
         else:
             unit = step * RAD
         t.step = unit * exp2q(e)
-    m.tracks = tracks
-    m.tip_tracks = [t for t in tracks if t.kind == K_TIP]
-    return m
-
-
-# ---------------------------------------------------------------- damped least squares
-def dls_step(J, dx, v, m, nv, lam):
-    da = list(v)
-    if m == 0 or nv == 0:
-        return da
-    e = [0.0] * m
-    for i in range(m):
-        s = dx[i]
-        Ji = J[i]
-        for j in range(nv):
-            s = s - Ji[j] * v[j]
-        e[i] = s
-    A = [[0.0] * m for _ in range(m)]
-    for i in range(m):
-        Ji = J[i]
-        for k in range(i + 1):
-            Jk = J[k]
-            s = 0.0
-            for j in range(nv):
-                s = s + Ji[j] * Jk[j]
-            A[i][k] = s
-        A[i][i] = A[i][i] + lam * lam
-    for j in range(m):
-        Aj = A[j]
-        d = Aj[j]
-        for k in range(j):
-            d = d - Aj[k] * Aj[k]
-        if not (d > 0.0):
-            return da
-        l = sqrt(d)
-        Aj[j] = l
-        for i in range(j + 1, m):
-            Ai = A[i]
-            s = Ai[j]
-            for k in range(j):
-                s = s - Ai[k] * Aj[k]
-            Ai[j] = s / l
-    z = list(e)
-    for i in range(m):
-        s = z[i]
-        Ai = A[i]
-        for k in range(i):
-            s = s - Ai[k] * z[k]
-        z[i] = s / Ai[i]
-    for i in range(m - 1, -1, -1):
-        s = z[i]
-        for k in range(i + 1, m):
-            s = s - A[k][i] * z[k]
-        z[i] = s / A[i][i]
-    for j in range(nv):
-        s = 0.0
-        for i in range(m):
-            s = s + J[i][j] * z[i]
-        da[j] = da[j] + s
-    return da
 
 
 # ---------------------------------------------------------------- chunk layout
@@ -219,12 +198,13 @@ def _position_row(skel, positions_f):
     return row
 
 
-def _pred_linear(vals, f):
+def _pred_linear(vals, f, w):
+    """10.4's 0.0, x1, 2.0 * x1 - x2 (10.7: x1 + w * (x1 - x2))."""
     if f == 0:
         return 0.0
     if f == 1:
         return vals[f - 1]
-    return 2.0 * vals[f - 1] - vals[f - 2]
+    return extrapolate(vals[f - 1], vals[f - 2], w)
 
 
 def decode_converted(stream, chunk_index):
@@ -249,7 +229,7 @@ def decode_converted(stream, chunk_index):
     vals = [[0.0] * F for _ in tracks]
     b_prev = [0] * len(tracks)
     lam = stream.lam
-    nodes = skel.nodes
+    rule = stream.position_rule
 
     def place(j, f):
         row = _position_row(skel, positions[f])
@@ -267,68 +247,12 @@ def decode_converted(stream, chunk_index):
         return p, w
 
     def ik_prediction(f):
-        a = [list(x) for x in angles[f]]
-        for jl, s in enumerate(specs):
-            if s.kind == 0:
-                if f >= 2:
-                    a[jl][0] = 2.0 * angles[f - 1][jl][0] - angles[f - 2][jl][0]
-                    a[jl][1] = 2.0 * angles[f - 1][jl][1] - angles[f - 2][jl][1]
-                else:
-                    a[jl][0] = angles[f - 1][jl][0]
-                    a[jl][1] = angles[f - 1][jl][1]
-                a[jl][2] = angles[f - 1][jl][2]
+        a = start_angles(mdl, angles, f)
         row = _position_row(skel, positions[f])
-        I = identity()
-        Ws = [None] * len(nodes)
-        ps = [None] * len(nodes)
-        for i, n in enumerate(nodes):
-            t = local_translation(skel, i, row, stream.position_rule)
-            if n.parent < 0:
-                Wp = I
-                pos = t
-            else:
-                Wp = Ws[n.parent]
-                pos = p_plus_Av(ps[n.parent], Wp, t)
-            ps[i] = pos
-            if n.is_end:
-                Ws[i] = Wp
-            else:
-                Ws[i] = rebuild(mdl.spec_of[i], Wp, a[mdl.jl_of[i]])
-        m = 3 * ntips
-        nv = 2 * len(mdl.vars)
-        e = [0.0] * m
-        for k, (tip, _) in enumerate(mdl.tips):
-            for c in range(3):
-                e[3 * k + c] = tips[f][k][c] - ps[tip][c]
-        J = [[0.0] * nv for _ in range(m)]
-        for k in range(ntips):
-            for v in mdl.tip_vars[k]:
-                j = mdl.vars[v]
-                s = mdl.spec_of[j]
-                jl = mdl.jl_of[j]
-                th = a[jl][0]
-                ph = a[jl][1]
-                r = s.link_len
-                st = sin(th)
-                ct = cos(th)
-                sp = sin(ph)
-                cp = cos(ph)
-                p = s.pole
-                r1 = J[3 * k + (p + 1) % 3]
-                r2 = J[3 * k + (p + 2) % 3]
-                r3 = J[3 * k + p]
-                r1[2 * v] = (r * ct) * cp
-                r1[2 * v + 1] = ((-r) * st) * sp
-                r2[2 * v] = (r * ct) * sp
-                r2[2 * v + 1] = (r * st) * cp
-                r3[2 * v] = (-r) * st
-                r3[2 * v + 1] = 0.0
-        da = dls_step(J, e, [0.0] * nv, m, nv, lam)
-        pred = []
-        for v, j in enumerate(mdl.vars):
-            jl = mdl.jl_of[j]
-            pred.append((a[jl][0] + da[2 * v], a[jl][1] + da[2 * v + 1]))
-        return pred
+        Ws, ps = full_pose(mdl, row, rule, a)
+        if mdl.revision == 2:
+            return ikbp_rev2.predict(mdl, a, Ws, ps, row, rule, tips[f], lam)
+        return predict_rev1(mdl, a, ps, tips[f], lam)
 
     for f in range(F):
         b_left_main = 0
@@ -350,17 +274,16 @@ def decode_converted(stream, chunk_index):
                     angles[f][jl][1] = ph
             kind = tr.kind
             v = vals[i]
-            if kind == K_CHAIN:
-                if f == 0:
-                    pred = 0.0
-                else:
-                    if ik is None:
-                        ik = ik_prediction(f)
-                    pred = ik[tr.var][tr.b]
-            elif kind == K_PSI:
+            if tr.fixed is not None:
+                pred = tr.fixed
+            elif tr.var >= 0 and f >= 1:
+                if ik is None:
+                    ik = ik_prediction(f)
+                pred = ik[tr.var][tr.b]
+            elif kind in (K_CHAIN, K_PSI):
                 pred = 0.0 if f == 0 else v[f - 1]
             else:
-                pred = _pred_linear(v, f)
+                pred = _pred_linear(v, f, tr.w)
             if kind == K_TIP:
                 rc = rc_tip
                 r = decode_residual(rc, models[kind][b_prev[i]][b_left_tip])
@@ -413,7 +336,7 @@ def decode_tips(stream, chunk_index):
     for f in range(F):
         b_left = 0
         for i, tr in enumerate(tt):
-            pred = _pred_linear(vals[i], f)
+            pred = _pred_linear(vals[i], f, tr.w)
             r = decode_residual(rc, models[K_TIP][b_prev[i]][b_left])
             if r > LIMIT or r < -LIMIT:
                 raise FormatError("ikbp: residual out of range")
