@@ -85,10 +85,12 @@ add_subdirectory(architecture)
 add_subdirectory(install)
 
 # The second decoder, written from docs/format.md alone (tools/reference/):
-# every golden stream decodes to MANIFEST's hashes.
+# every golden stream decodes to MANIFEST's hashes, of format version 1 and of version 2.
 add_test(NAME reference_decoder_golden COMMAND sh ${PROJECT_SOURCE_DIR}/tools/reference/run_golden.sh
          ${CMAKE_CURRENT_SOURCE_DIR}/data/golden)
-set_tests_properties(reference_decoder_golden PROPERTIES LABELS unit)
+add_test(NAME reference_decoder_golden_v2 COMMAND sh ${PROJECT_SOURCE_DIR}/tools/reference/run_golden.sh
+         ${CMAKE_CURRENT_SOURCE_DIR}/data/golden/v2)
+set_tests_properties(reference_decoder_golden reference_decoder_golden_v2 PROPERTIES LABELS unit)
 
 # Release builds only: under the sanitizers time and memory are not what the bounds are
 # about, and the long clip the interrupt tests make takes minutes.

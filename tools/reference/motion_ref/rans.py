@@ -40,22 +40,22 @@ def _read_table(r):
     at = r.pos
     n = r.varint()
     if not 1 <= n <= MAX_SYMBOLS:
-        raise FormatError("stream offset %d: rans table: symbol count %d" % (at, n))
+        raise FormatError("chunk offset %d: rans table: symbol count %d" % (at, n))
     freq = []
     while len(freq) < n:
         at = r.pos
         v = r.varint()
         if v > PRECISION:
-            raise FormatError("stream offset %d: rans table: frequency %d" % (at, v))
+            raise FormatError("chunk offset %d: rans table: frequency %d" % (at, v))
         if v:
             freq.append(v)
             continue
         z = r.varint()
         if len(freq) + z + 1 > n - 1:
-            raise FormatError("stream offset %d: rans table: zero run reaches the last symbol" % at)
+            raise FormatError("chunk offset %d: rans table: zero run reaches the last symbol" % at)
         freq.extend([0] * (z + 1))
     if sum(freq) != PRECISION:
-        raise FormatError("stream offset %d: rans table: frequencies sum to %d" % (at, sum(freq)))
+        raise FormatError("chunk offset %d: rans table: frequencies sum to %d" % (at, sum(freq)))
     return _Table(freq)
 
 
@@ -65,29 +65,31 @@ class RansDecoder:
         at = r.pos
         T = r.varint()
         if T > contexts:
-            raise FormatError("stream offset %d: rans: %d tables for %d contexts" % (at, T, contexts))
+            raise FormatError("chunk offset %d: rans: %d tables for %d contexts" % (at, T, contexts))
         self.tables = [None] * contexts
         last = -1
         for _ in range(T):
             at = r.pos
             c = r.varint()
             if c >= contexts or c <= last:
-                raise FormatError("stream offset %d: rans: context %d out of order" % (at, c))
+                raise FormatError("chunk offset %d: rans: context %d out of order" % (at, c))
             self.tables[c] = _read_table(r)
             last = c
-        R = r.count("stream offset %d: rans: raw-bit section longer than the chunk" % r.pos)
+        R = r.count("chunk offset %d: rans: raw-bit section longer than the chunk" % r.pos)
         self.raw = r.take(R)
         self.raw_pos = 0                       # in bits
         at = r.pos
         W = r.varint()
+        if W > r.left() // 2:
+            raise FormatError("chunk offset %d: rans: %d words, more than the chunk holds" % (at, W))
         if 16 + 2 * W > r.left():
-            raise FormatError("stream offset %d: rans: %d words past the chunk" % (at, W))
+            raise FormatError("chunk offset %d: rans: states and words truncated" % at)
         self.states = []
         for _ in range(4):
             at = r.pos
             x = r.u32()
             if x < STATE_LOW:
-                raise FormatError("stream offset %d: rans: state below 2^16" % at)
+                raise FormatError("chunk offset %d: rans: state below 2^16" % at)
             self.states.append(x)
         self.words = [r.u16() for _ in range(W)]
         self.word_pos = 0
