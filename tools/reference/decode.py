@@ -1,5 +1,5 @@
 #!/usr/bin/python3
-"""Second decoder of the sqlite-motion stream format v1, written from docs/format.md.
+"""Second decoder of the sqlite-motion stream format (versions 1 and 2), written from docs/format.md.
 
 Usage:
   decode.py --golden DIR        decode every stream of DIR/MANIFEST and compare the three hashes
