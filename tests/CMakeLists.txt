@@ -90,7 +90,11 @@ add_test(NAME reference_decoder_golden COMMAND sh ${PROJECT_SOURCE_DIR}/tools/re
          ${CMAKE_CURRENT_SOURCE_DIR}/data/golden)
 add_test(NAME reference_decoder_golden_v2 COMMAND sh ${PROJECT_SOURCE_DIR}/tools/reference/run_golden.sh
          ${CMAKE_CURRENT_SOURCE_DIR}/data/golden/v2)
-set_tests_properties(reference_decoder_golden reference_decoder_golden_v2 PROPERTIES LABELS unit)
+# What it does not read (a quality layer) it reports unsupported, and it refuses bad coder ids.
+add_test(NAME reference_decoder_refuses_unread_keys COMMAND /usr/bin/python3
+         ${PROJECT_SOURCE_DIR}/tools/reference/check_refusals.py ${CMAKE_CURRENT_SOURCE_DIR}/data/golden/v2)
+set_tests_properties(reference_decoder_golden reference_decoder_golden_v2 reference_decoder_refuses_unread_keys
+                     PROPERTIES LABELS unit)
 
 # Release builds only: under the sanitizers time and memory are not what the bounds are
 # about, and the long clip the interrupt tests make takes minutes.

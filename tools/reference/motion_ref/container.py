@@ -22,7 +22,8 @@ API
                            rotation_channels(i) -> [(channel, axis)] of node i, channel order
                            is_position_channel(c) -> bool ; axis(c) -> int (id mod 3)
   parse_skeleton(raw: bytes) -> Skeleton           parse the decompressed R bytes (section 3)
-  class ChunkEntry fields: first_frame frames level layer coder (15.1; 0, 0 in version 1) size crc
+  class ChunkEntry fields: first_frame frames level layer coder (15.1; 0, 0 in version 1)
+                          key_at (stream offset of the key byte, None in version 1) size crc
                           offset (absolute byte offset in the stream)
   class Stream    fields: data(bytes) version codec flags header_size mode position_rule step max_error
                           shell lam frames frame_time segment_frames levels skeleton(Skeleton)
@@ -239,7 +240,7 @@ def parse_skeleton(raw):
 
 # ---------------------------------------------------------------- stream
 class ChunkEntry:
-    __slots__ = ("first_frame", "frames", "level", "layer", "coder", "size", "crc", "offset")
+    __slots__ = ("first_frame", "frames", "level", "layer", "coder", "key_at", "size", "crc", "offset")
 
     def __repr__(self):
         return "Chunk(first=%d, frames=%d, level=%d, size=%d, off=%d)" % (
@@ -355,10 +356,11 @@ def parse_stream(data):
         e.first_frame = r.varint()
         e.frames = r.varint()
         e.level = r.u8()
+        e.key_at = r.pos if s.version >= 2 else None
         e.layer, e.coder = _read_key(r, len(s.chunks)) if s.version >= 2 else (0, 0)
         if e.coder == 1 and not (s.mode != LOSSLESS and s.codec in (FKBC, DWT)):
             raise FormatError("stream offset %d: chunk %d: coder 1 outside a lossy FKBC or DWT "
-                              "stream" % (r.pos - 1, len(s.chunks)))
+                              "stream" % (e.key_at, len(s.chunks)))
         e.size = r.varint()
         e.crc = r.u32()
         if e.first_frame > 2**31 - 1 or e.frames < 1 or e.first_frame + e.frames > s.frames:
