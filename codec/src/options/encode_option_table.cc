@@ -242,7 +242,9 @@ std::string option_values_text(const EncodeOption& o, OptionSyntax syntax) {
       return s;
     }
     case OptionKind::kSwitch: return json ? "true or false" : "given without a value";
-    case OptionKind::kNumber: return std::string("a number ") + (o.above_min ? "> " : ">= ") + number_text(o.min);
+    case OptionKind::kNumber:
+      if (o.max < kHuge) return "a number " + number_text(o.min) + ".." + number_text(o.max);
+      return std::string("a number ") + (o.above_min ? "> " : ">= ") + number_text(o.min);
     case OptionKind::kInteger:
       if (o.max >= kIntMax) return "an integer >= " + number_text(o.min);
       return "an integer " + number_text(o.min) + ".." + number_text(o.max);
