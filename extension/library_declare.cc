@@ -52,7 +52,7 @@ int construct(sqlite3* db, int argc, const char* const* argv, sqlite3_vtab** out
       return SQLITE_ERROR;
     }
   }
-  int rc = sqlite3_declare_vtab(db, declare_vtab_sql(*spec).c_str());
+  int rc = sqlite3_declare_vtab(db, declare_vtab_sql(*spec, name).c_str());
   if (rc != SQLITE_OK) {
     *err = sqlite3_mprintf("motion: motion_library: %s", sqlite3_errmsg(db));
     return rc;
@@ -79,6 +79,8 @@ int x_destroy(sqlite3_vtab* vt) {
   return guarded_vtab(vt, as_table(vt)->db, [&] {
     LibraryTable* t = as_table(vt);
     t->store.close();
+    Status dropped = t->boxes.drop();
+    if (!dropped.ok()) return fail(vt, t->db, dropped);
     Status s = exec(t->db, "DROP TABLE IF EXISTS " + shadow_table(t->schema, t->name, "chunk") +
                                "; DROP TABLE IF EXISTS " + t->clip_table() + ";");
     if (!s.ok()) return fail(vt, t->db, s);
@@ -97,8 +99,10 @@ int x_rename(sqlite3_vtab* vt, const char* new_name) {
              quote_identifier(std::string(new_name) + "_" + suffix) + ";";
     }
     Status s = exec(t->db, sql);
+    if (s.ok()) s = t->boxes.rename(new_name);
     if (!s.ok()) return fail(vt, t->db, s);
     t->name = new_name;
+    t->boxes = BoxIndex(t->db, t->schema, t->name);
     t->store.rename(new_name);
     return SQLITE_OK;
   });

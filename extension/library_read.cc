@@ -327,6 +327,8 @@ int x_column(sqlite3_vtab_cursor* cur, sqlite3_context* ctx, int col) {
     }
     return SQLITE_OK;
   }
+  // The command column (INSERT INTO T(T) VALUES('rebuild')) reads as NULL.
+  if (col - 1 - users >= static_cast<int>(Hidden::kCount)) return SQLITE_OK;
   // An UPDATE that leaves a stream column alone need not assemble it (xUpdate keeps it).
   if (sqlite3_vtab_nochange(ctx)) return SQLITE_OK;
   guarded(ctx, [&] {

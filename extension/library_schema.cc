@@ -5,6 +5,7 @@
 #include <set>
 #include <utility>
 
+#include "library_boxes.h"
 #include "motion/encode_options_json.h"
 
 namespace motion::sql::library {
@@ -165,13 +166,24 @@ std::string shadow_table(const std::string& schema, const std::string& table, co
   return quote_identifier(schema) + "." + quote_identifier(table + "_" + suffix);
 }
 
-std::string declare_vtab_sql(const TableSpec& spec) {
+bool has_command_column(const TableSpec& spec, const std::string& table) {
+  for (const UserColumn& c : spec.columns) {
+    if (lower(c.name) == lower(table)) return false;
+  }
+  for (const char* h : kHiddenNames) {
+    if (lower(table) == h) return false;
+  }
+  return lower(table) != "name";
+}
+
+std::string declare_vtab_sql(const TableSpec& spec, const std::string& table) {
   std::string sql = "CREATE TABLE x(name TEXT";
   for (const UserColumn& c : spec.columns)
     sql += ", " + quote_identifier(c.name) + (c.type.empty() ? "" : " " + c.type);
   for (int i = 0; i < static_cast<int>(Hidden::kCount); ++i) {
     sql += std::string(", ") + kHiddenNames[i] + " " + kHiddenTypes[i] + " HIDDEN";
   }
+  if (has_command_column(spec, table)) sql += ", " + quote_identifier(table) + " TEXT HIDDEN";
   return sql + ")";
 }
 
@@ -186,12 +198,12 @@ std::string create_shadow_tables_sql(const std::string& schema, const std::strin
   }
   sql += ", UNIQUE(hash, id));";
   sql += "CREATE TABLE " + shadow_table(schema, table, "chunk") + "(id INTEGER PRIMARY KEY, data BLOB NOT NULL);";
-  return sql;
+  return sql + create_box_tables_sql(schema, table);
 }
 
 bool is_shadow_suffix(const char* suffix) {
   const std::string s = suffix;
-  return s == "clip" || s == "chunk";
+  return s == "clip" || s == "chunk" || s == "bbox" || s == "boxclip" || s == "skeleton";
 }
 
 }  // namespace motion::sql::library

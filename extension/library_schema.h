@@ -50,12 +50,16 @@ enum class Hidden : int {
 };
 const char* hidden_column_name(Hidden h);
 
-// The statement for sqlite3_declare_vtab.
-std::string declare_vtab_sql(const TableSpec& spec);
+// The statement for sqlite3_declare_vtab: the columns above, then, unless a
+// user column has the table's name, the command column (HIDDEN, named as the
+// table: INSERT INTO T(T) VALUES('rebuild'), FTS5's style; has_command_column).
+std::string declare_vtab_sql(const TableSpec& spec, const std::string& table);
+bool has_command_column(const TableSpec& spec, const std::string& table);
 // CREATE TABLE statements of the shadow tables <table>_clip (with the digest
-// column, library_binding.h) and <table>_chunk.
+// column, library_binding.h), <table>_chunk and the spatial index tables
+// (library_boxes.h).
 std::string create_shadow_tables_sql(const std::string& schema, const std::string& table, const TableSpec& spec);
-// True for the suffixes of the shadow tables ("clip", "chunk").
+// True for the suffixes of the shadow tables ("clip", "chunk", "bbox", "boxclip", "skeleton").
 bool is_shadow_suffix(const char* suffix);
 
 // "x" with inner quotes doubled, in double quotes.

@@ -29,6 +29,7 @@
 #include <utility>
 
 #include "library_binding.h"
+#include "library_boxes.h"
 #include "library_schema.h"
 #include "library_store.h"
 #include "sql_support.h"
@@ -54,10 +55,13 @@ struct LibraryTable {
   std::string name;
   TableSpec spec;
   ClipStore store;
+  BoxIndex boxes;
+  bool command_column;  // has_command_column
   std::optional<bool> digest_column;
 
   LibraryTable(sqlite3* d, std::string s, std::string n, TableSpec sp)
-      : base(), db(d), schema(std::move(s)), name(std::move(n)), spec(std::move(sp)), store(db, schema, name) {}
+      : base(), db(d), schema(std::move(s)), name(std::move(n)), spec(std::move(sp)), store(db, schema, name),
+        boxes(db, schema, name), command_column(has_command_column(spec, name)) {}
 
   // Whether <table>_clip has the digest column (library_binding.h: tables made
   // before it have not, and are read checking the facts alone); asked once.
@@ -71,6 +75,8 @@ struct LibraryTable {
 
   int user_columns() const { return static_cast<int>(spec.columns.size()); }
   int hidden_index(Hidden h) const { return 1 + user_columns() + static_cast<int>(h); }
+  // The command column's index (when command_column): after the hidden columns.
+  int command_index() const { return hidden_index(Hidden::kCount); }
   std::string clip_table() const { return shadow_table(schema, name, "clip"); }
 };
 
@@ -93,5 +99,8 @@ void add_declare_methods(sqlite3_module* m);  // library_declare.cc
 void add_plan_methods(sqlite3_module* m);     // library_plan.cc
 void add_read_methods(sqlite3_module* m);     // library_read.cc
 void add_write_methods(sqlite3_module* m);    // library_write.cc
+
+// INSERT INTO T(T) VALUES('rebuild' | 'integrity-check') (library_commands.cc).
+Status run_command(LibraryTable* t, sqlite3_value* command);
 
 }  // namespace motion::sql::library

@@ -90,6 +90,11 @@ void bind_stream_facts(sqlite3_stmt* s, const NewStream& n, std::int64_t hash) {
 // The first parameter of the user columns in the statements of <table>_clip (after id, name, the facts, the digest).
 constexpr int kFirstUserParameter = 11;
 
+// `s` with the clip's name in front of its message.
+Status with_clip(const std::string& name, const Status& s) {
+  return s.ok() ? s : Status(s.code(), "clip '" + name + "': " + s.message());
+}
+
 // Runs a prepared write on <table>_clip, turning a clash of names into a clear message.
 Status step_clip_write(LibraryTable* t, sqlite3_stmt* s, const std::string& name) {
   const int rc = sqlite3_step(s);
@@ -204,6 +209,8 @@ Status insert_clip(LibraryTable* t, sqlite3_value* rowid, sqlite3_value** cols, 
   MOTION_RETURN_IF_ERROR(step_clip_write(t, s.s, name));
   // Any failure from here on is undone by SQLite's statement rollback.
   MOTION_RETURN_IF_ERROR(t->store.write_stream(id, n.bytes, n.info, n.heads));
+  MOTION_ASSIGN_OR_RETURN(const bool indexed, t->boxes.present());
+  if (indexed) MOTION_RETURN_IF_ERROR(with_clip(name, t->boxes.add(id, n.bytes.data(), n.bytes.size(), n.info)));
   *out_rowid = id;
   return Status();
 }
@@ -272,10 +279,18 @@ Status update_clip(LibraryTable* t, sqlite3_int64 old_id, sqlite3_value* new_row
   for (int i = 0; i < t->user_columns(); ++i) sqlite3_bind_value(s.s, kFirstUserParameter + i, cols[1 + i]);
   sqlite3_bind_int64(s.s, old_id_parameter, old_id);
   MOTION_RETURN_IF_ERROR(step_clip_write(t, s.s, name));
-  if (new_id != old_id) MOTION_RETURN_IF_ERROR(t->store.move_stream(old_id, new_id));
+  MOTION_ASSIGN_OR_RETURN(const bool indexed, t->boxes.present());
+  if (new_id != old_id) {
+    MOTION_RETURN_IF_ERROR(t->store.move_stream(old_id, new_id));
+    if (indexed) MOTION_RETURN_IF_ERROR(t->boxes.move(old_id, new_id));
+  }
   if (n) {
     MOTION_RETURN_IF_ERROR(t->store.delete_stream(new_id));
     MOTION_RETURN_IF_ERROR(t->store.write_stream(new_id, n->bytes, n->info, n->heads));
+    if (indexed) {
+      MOTION_RETURN_IF_ERROR(t->boxes.remove(new_id));
+      MOTION_RETURN_IF_ERROR(with_clip(name, t->boxes.add(new_id, n->bytes.data(), n->bytes.size(), n->info)));
+    }
   }
   return Status();
 }
@@ -285,7 +300,9 @@ Status delete_clip(LibraryTable* t, sqlite3_int64 id) {
   MOTION_RETURN_IF_ERROR(prepare(t, "DELETE FROM " + t->clip_table() + " WHERE id = ?1", &s));
   sqlite3_bind_int64(s.s, 1, id);
   if (sqlite3_step(s.s) != SQLITE_DONE) return Status(ErrorCode::kIo, sqlite3_errmsg(t->db));
-  return t->store.delete_stream(id);
+  MOTION_RETURN_IF_ERROR(t->store.delete_stream(id));
+  MOTION_ASSIGN_OR_RETURN(const bool indexed, t->boxes.present());
+  return indexed ? t->boxes.remove(id) : Status();
 }
 
 int x_update(sqlite3_vtab* vt, int argc, sqlite3_value** argv, sqlite3_int64* rowid) {
@@ -294,6 +311,9 @@ int x_update(sqlite3_vtab* vt, int argc, sqlite3_value** argv, sqlite3_int64* ro
     Status s;
     if (argc == 1) {
       s = delete_clip(t, sqlite3_value_int64(argv[0]));
+    } else if (sqlite3_value_type(argv[0]) == SQLITE_NULL && t->command_column &&
+               sqlite3_value_type(argv[2 + t->command_index()]) != SQLITE_NULL) {
+      s = run_command(t, argv[2 + t->command_index()]);
     } else if (sqlite3_value_type(argv[0]) == SQLITE_NULL) {
       s = insert_clip(t, argv[1], argv + 2, rowid);
     } else {

@@ -25,6 +25,7 @@ void result_status(sqlite3_context* ctx, const Status& status);
 int register_scalar_functions(sqlite3* db);
 int register_table_functions(sqlite3* db);
 int register_library_module(sqlite3* db);
+int register_search_function(sqlite3* db);  // motion_search (search_vtab.cc)
 
 // Flags of every pure function: the same arguments always give the same result
 // and no side effect (safe in views, triggers, indexes and generated columns).

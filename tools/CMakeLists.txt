@@ -33,6 +33,7 @@ add_executable(motion
   motion/cmd_serve.cc
   motion/serve_api.cc
   motion/serve_static.cc
+  motion/bench_query.cc
 )
 pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo)  # libcairo2-dev: motion thumbnail
 pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)  # libcpp-httplib-dev: motion serve

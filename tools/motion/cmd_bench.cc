@@ -15,6 +15,7 @@
 #include <sstream>
 
 #include "bench_plot.h"
+#include "bench_query.h"
 #include "cli.h"
 #include "library_db.h"
 #include "motion/kinematics.h"
@@ -264,14 +265,15 @@ int run_bench(const Args& args) {
   const std::string& kind = args.positional[0];
   if (kind == "plot") return bench_plot(args);
   std::vector<std::string> paths(args.positional.begin() + 1, args.positional.end());
-  if (kind != "rd" && kind != "archive" && kind != "library") {
-    return usage_fail("bench", "unknown bench '" + kind + "' (rd, archive, library or plot)");
+  if (kind != "rd" && kind != "archive" && kind != "library" && kind != "query") {
+    return usage_fail("bench", "unknown bench '" + kind + "' (rd, archive, library, query or plot)");
   }
   if (paths.empty()) return usage_fail("bench", "bench " + kind + " needs at least one PATH");
   StatusOr<std::vector<std::string>> files = collect(paths);
   if (!files.ok()) return fail(files.status());
   if (kind == "rd") return bench_rd(args, *files);
   if (kind == "archive") return bench_archive(args, *files);
+  if (kind == "query") return bench_query(args, *files);
   return bench_library(args, *files);
 }
 

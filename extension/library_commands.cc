@@ -1,0 +1,167 @@
+// motion_library's commands, FTS5's style (docs/library.md, "Maintenance"):
+//
+//   INSERT INTO lib(lib) VALUES('rebuild');          -- (re)builds the spatial index from the streams
+//   INSERT INTO lib(lib) VALUES('integrity-check');  -- checks it against the streams
+//
+// Both read every clip's stream through ClipStore, so each is checked as any
+// read is (CRCs, the clip row's facts and digest) before it is summarised.
+#include <cstring>
+#include <functional>
+#include <string>
+#include <utility>
+
+#include "library_vtab.h"
+
+namespace motion::sql::library {
+namespace {
+
+struct Stmt {
+  sqlite3_stmt* s = nullptr;
+  ~Stmt() { sqlite3_finalize(s); }
+};
+
+Status prepare(sqlite3* db, const std::string& sql, Stmt* out) {
+  if (sqlite3_prepare_v2(db, sql.c_str(), -1, &out->s, nullptr) != SQLITE_OK) {
+    return Status(ErrorCode::kIo, sqlite3_errmsg(db));
+  }
+  return Status();
+}
+
+// Calls `each(id, what, stream)` for every clip in rowid order with its whole
+// stream, read and checked as the `motion` column reads it.
+Status for_each_stream(LibraryTable* t,
+                       const std::function<Status(std::int64_t, const std::string&, const PartialStream&)>& each) {
+  MOTION_ASSIGN_OR_RETURN(const bool digest, t->has_digest());
+  Stmt rows;
+  MOTION_RETURN_IF_ERROR(prepare(t->db,
+                                 std::string("SELECT id, name, frames, frame_time, codec, mode, levels, bytes, ") +
+                                     (digest ? "digest" : "NULL") + " FROM " + t->clip_table() + " ORDER BY id",
+                                 &rows));
+  int rc;
+  while ((rc = sqlite3_step(rows.s)) == SQLITE_ROW) {
+    const std::int64_t id = sqlite3_column_int64(rows.s, 0);
+    const char* name = reinterpret_cast<const char*>(sqlite3_column_text(rows.s, 1));
+    const std::string what = std::string("clip '") + (name ? name : "") + "'";
+    ClipBinding binding = read_binding(rows.s, 2, digest, what);
+    MOTION_ASSIGN_OR_RETURN(PartialStream s, t->store.read_header(id, std::move(binding)));
+    MOTION_RETURN_IF_ERROR(t->store.read_chunks(id, all_chunks(s.info), &s));
+    MOTION_RETURN_IF_ERROR(each(id, what, s));
+  }
+  if (rc != SQLITE_DONE) return Status(ErrorCode::kIo, sqlite3_errmsg(t->db));
+  return Status();
+}
+
+Status rebuild(LibraryTable* t) {
+  MOTION_ASSIGN_OR_RETURN(const int present, t->boxes.tables_present());
+  if (present == 3) {
+    // Emptied rather than dropped: a DROP TABLE fails while this INSERT runs.
+    for (const char* suffix : {"bbox", "boxclip", "skeleton"}) {
+      char* err = nullptr;
+      const std::string sql = "DELETE FROM " + t->boxes.table(suffix);
+      if (sqlite3_exec(t->db, sql.c_str(), nullptr, nullptr, &err) != SQLITE_OK) {
+        Status s(ErrorCode::kIo, err ? err : sqlite3_errmsg(t->db));
+        sqlite3_free(err);
+        return s;
+      }
+    }
+  } else {
+    MOTION_RETURN_IF_ERROR(t->boxes.create());
+  }
+  return for_each_stream(t, [&](std::int64_t id, const std::string& what, const PartialStream& s) {
+    const Status added = t->boxes.add(id, s.bytes.data(), s.bytes.size(), s.info);
+    return added.ok() ? added : Status(added.code(), what + ": " + added.message());
+  });
+}
+
+Status damaged(const LibraryTable* t, const std::string& what) {
+  return Status(ErrorCode::kCorrupt, t->name + ": integrity-check: " + what + " (INSERT INTO " + t->name + "(" +
+                                         t->name + ") VALUES('rebuild') makes the index again)");
+}
+
+// Checks one clip's index row and boxes against its stream; adds its box count to *boxes.
+Status check_clip(LibraryTable* t, std::int64_t id, const std::string& what, const PartialStream& s,
+                  std::int64_t* boxes) {
+  const StreamInfo& info = s.info;
+  Stmt row;
+  MOTION_RETURN_IF_ERROR(prepare(t->db,
+                                 "SELECT c.frames, c.nodes, c.block, c.header, k.names FROM " +
+                                     t->boxes.table("boxclip") + " c LEFT JOIN " + t->boxes.table("skeleton") +
+                                     " k ON k.id = c.skeleton WHERE c.clip = ?1",
+                                 &row));
+  sqlite3_bind_int64(row.s, 1, id);
+  if (sqlite3_step(row.s) != SQLITE_ROW) return damaged(t, what + ": its index row is missing");
+  const std::vector<std::uint8_t> names = pack_names(info.skeleton);
+  const bool same_names =
+      sqlite3_column_type(row.s, 4) == SQLITE_BLOB &&
+      static_cast<std::size_t>(sqlite3_column_bytes(row.s, 4)) == names.size() &&
+      (names.empty() || std::memcmp(sqlite3_column_blob(row.s, 4), names.data(), names.size()) == 0);
+  if (sqlite3_column_int64(row.s, 0) != info.frames || sqlite3_column_int64(row.s, 1) != info.skeleton.node_count() ||
+      sqlite3_column_int64(row.s, 2) != kBoxFrames ||
+      sqlite3_column_int64(row.s, 3) != header_hash(s.bytes.data(), info) || !same_names) {
+    return damaged(t, what + ": its index row does not describe its stream");
+  }
+  MOTION_ASSIGN_OR_RETURN(const std::vector<Box> expected, stream_boxes(s.bytes.data(), s.bytes.size(), info));
+  Stmt get;
+  MOTION_RETURN_IF_ERROR(prepare(
+      t->db, "SELECT x0, x1, y0, y1, z0, z1, f0, f1, n0, n1 FROM " + t->boxes.table("bbox") + " WHERE id = ?1", &get));
+  for (const Box& b : expected) {
+    sqlite3_reset(get.s);
+    sqlite3_bind_int64(get.s, 1, box_id(id, b.block, b.node));
+    const std::string box = what + ": the box of node '" + info.skeleton.nodes[static_cast<std::size_t>(b.node)].name +
+                            "' over frames " + std::to_string(b.first) + ".." + std::to_string(b.last);
+    if (sqlite3_step(get.s) != SQLITE_ROW) return damaged(t, box + " is missing");
+    Box stored;
+    for (int k = 0; k < 3; ++k) {
+      stored.lo[k] = sqlite3_column_double(get.s, 2 * k);
+      stored.hi[k] = sqlite3_column_double(get.s, 2 * k + 1);
+    }
+    stored.first = static_cast<int>(sqlite3_column_double(get.s, 6));
+    stored.last = static_cast<int>(sqlite3_column_double(get.s, 7));
+    const bool node_ok = sqlite3_column_double(get.s, 8) == b.node && sqlite3_column_double(get.s, 9) == b.node;
+    if (!node_ok || !box_holds(stored, b) || !box_tight(stored, b)) return damaged(t, box + " differs from the stream");
+  }
+  *boxes += static_cast<std::int64_t>(expected.size());
+  return Status();
+}
+
+StatusOr<std::int64_t> count_rows(LibraryTable* t, const char* suffix) {
+  Stmt s;
+  MOTION_RETURN_IF_ERROR(prepare(t->db, "SELECT count(*) FROM " + t->boxes.table(suffix), &s));
+  if (sqlite3_step(s.s) != SQLITE_ROW) return Status(ErrorCode::kIo, sqlite3_errmsg(t->db));
+  return static_cast<std::int64_t>(sqlite3_column_int64(s.s, 0));
+}
+
+Status integrity_check(LibraryTable* t) {
+  MOTION_ASSIGN_OR_RETURN(const bool indexed, t->boxes.present());
+  if (!indexed) return Status();  // a table made before the index: nothing to check (docs/library.md)
+  std::int64_t clips = 0;
+  std::int64_t boxes = 0;
+  MOTION_RETURN_IF_ERROR(for_each_stream(t, [&](std::int64_t id, const std::string& what, const PartialStream& s) {
+    ++clips;
+    return check_clip(t, id, what, s, &boxes);
+  }));
+  MOTION_ASSIGN_OR_RETURN(const std::int64_t box_rows, count_rows(t, "bbox"));
+  if (box_rows != boxes) {
+    return damaged(t,
+                   "the index holds " + std::to_string(box_rows) + " boxes, the streams make " + std::to_string(boxes));
+  }
+  MOTION_ASSIGN_OR_RETURN(const std::int64_t clip_rows, count_rows(t, "boxclip"));
+  if (clip_rows != clips) {
+    return damaged(
+        t, "the index has rows for " + std::to_string(clip_rows) + " clips, the table holds " + std::to_string(clips));
+  }
+  return Status();
+}
+
+}  // namespace
+
+Status run_command(LibraryTable* t, sqlite3_value* command) {
+  const unsigned char* text = sqlite3_value_text(command);
+  const std::string c = text ? reinterpret_cast<const char*>(text) : "";
+  if (sqlite3_value_type(command) == SQLITE_TEXT && c == "rebuild") return rebuild(t);
+  if (sqlite3_value_type(command) == SQLITE_TEXT && c == "integrity-check") return integrity_check(t);
+  return Status(ErrorCode::kInvalidArgument, t->name + ": unknown command '" + c + "' (INSERT INTO " + t->name + "(" +
+                                                 t->name + ") VALUES('rebuild') or VALUES('integrity-check'))");
+}
+
+}  // namespace motion::sql::library

@@ -1,0 +1,413 @@
+#include "search_rows.h"
+
+#include <algorithm>
+#include <cctype>
+#include <optional>
+#include <utility>
+
+#include "library_binding.h"
+#include "library_schema.h"
+
+namespace motion::sql::search {
+namespace {
+
+using library::BoxIndex;
+using library::ClipBinding;
+using library::ClipStore;
+using library::kBoxFrames;
+using library::PartialStream;
+
+constexpr const char* kFn = "motion_search";
+constexpr std::size_t kCachedBlocks = 4096;  // decoded blocks a cursor keeps (32 frames each)
+
+struct Stmt {
+  sqlite3_stmt* s = nullptr;
+  ~Stmt() { sqlite3_finalize(s); }
+};
+
+Status prepare(sqlite3* db, const std::string& sql, Stmt* out) {
+  if (sqlite3_prepare_v2(db, sql.c_str(), -1, &out->s, nullptr) != SQLITE_OK) {
+    return Status(ErrorCode::kIo, std::string(kFn) + ": " + sqlite3_errmsg(db));
+  }
+  return Status();
+}
+
+Status bad(const std::string& what) { return Status(ErrorCode::kInvalidArgument, std::string(kFn) + ": " + what); }
+
+std::string text_of(sqlite3_value* v) {
+  return std::string(reinterpret_cast<const char*>(sqlite3_value_text(v)),
+                     static_cast<std::size_t>(sqlite3_value_bytes(v)));
+}
+
+std::string lower(std::string s) {
+  for (char& c : s) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return s;
+}
+
+// The name of the motion_library table `library` names in main (as SQLite spells it).
+StatusOr<std::string> library_table(sqlite3* db, sqlite3_value* library) {
+  if (sqlite3_value_type(library) != SQLITE_TEXT) {
+    return bad(std::string("library must be the name of a motion_library table (TEXT), not ") +
+               sql_type_name(sqlite3_value_type(library)));
+  }
+  const std::string asked = text_of(library);
+  Stmt s;
+  MOTION_RETURN_IF_ERROR(
+      prepare(db, "SELECT name, sql FROM main.sqlite_master WHERE type = 'table' AND name = ?1 COLLATE NOCASE", &s));
+  sqlite3_bind_text(s.s, 1, asked.c_str(), static_cast<int>(asked.size()), SQLITE_TRANSIENT);
+  if (sqlite3_step(s.s) == SQLITE_ROW) {
+    const char* sql = reinterpret_cast<const char*>(sqlite3_column_text(s.s, 1));
+    if (sql && lower(sql).find("using motion_library") != std::string::npos) {
+      return std::string(reinterpret_cast<const char*>(sqlite3_column_text(s.s, 0)));
+    }
+  }
+  return bad("library: no motion_library table named '" + asked + "' in main");
+}
+
+// The node `joint` names in a skeleton of these node names, or -1.
+int node_in(const std::vector<std::string>& names, sqlite3_value* joint) {
+  if (sqlite3_value_type(joint) == SQLITE_INTEGER) {
+    const sqlite3_int64 n = sqlite3_value_int64(joint);
+    return n >= 0 && n < static_cast<sqlite3_int64>(names.size()) ? static_cast<int>(n) : -1;
+  }
+  const std::string name = text_of(joint);
+  for (std::size_t i = 0; i < names.size(); ++i) {
+    if (names[i] == name) return static_cast<int>(i);
+  }
+  return -1;
+}
+
+std::vector<std::string> names_of(const Skeleton& sk) {
+  std::vector<std::string> out;
+  for (const Node& n : sk.nodes) out.push_back(n.name);
+  return out;
+}
+
+// One clip to search: its node for the joint and, with an index, the blocks whose boxes can match.
+struct Candidate {
+  std::int64_t clip = 0;
+  int node = -1;
+  std::int64_t frames = 0;
+  std::map<std::int64_t, library::Box> blocks;  // block -> its stored box (indexed tables)
+};
+
+class Searcher {
+ public:
+  Searcher(sqlite3* db, std::string table, sqlite3_value* joint, const Bounds& b, SearchCache* cache)
+      : db_(db), table_(std::move(table)), joint_(joint), b_(b), cache_(cache), store_(db, "main", table_),
+        index_(db, "main", table_) {}
+
+  StatusOr<SearchResult> run() {
+    MOTION_ASSIGN_OR_RETURN(const bool indexed, index_.present());
+    std::optional<std::int64_t> only;
+    if (b_.name) {
+      MOTION_ASSIGN_OR_RETURN(only, clip_named(*b_.name));
+      if (!only) return SearchResult();
+    }
+    std::vector<Candidate> clips;
+    bool any_clip = false;
+    if (indexed) {
+      MOTION_ASSIGN_OR_RETURN(clips, indexed_clips(only, &any_clip));
+      MOTION_RETURN_IF_ERROR(only ? boxes_by_id(&clips) : boxes_by_rtree(&clips));
+    } else {
+      MOTION_ASSIGN_OR_RETURN(clips, all_clips(only, &any_clip));
+    }
+    if (any_clip && clips.empty()) {
+      return bad("joint: no clip of " + table_ + " has a joint " +
+                 (sqlite3_value_type(joint_) == SQLITE_INTEGER ? "index " + text_of(joint_)
+                                                               : "named '" + text_of(joint_) + "'"));
+    }
+    SearchResult out;
+    for (Candidate& c : clips) {
+      if (indexed && c.blocks.empty()) continue;
+      MOTION_RETURN_IF_ERROR(scan(c, indexed, &out));
+    }
+    return out;
+  }
+
+ private:
+  StatusOr<std::optional<std::int64_t>> clip_named(const std::string& name) {
+    Stmt s;
+    MOTION_RETURN_IF_ERROR(
+        prepare(db_, "SELECT id FROM " + library::shadow_table("main", table_, "clip") + " WHERE name = ?1", &s));
+    sqlite3_bind_text(s.s, 1, name.c_str(), static_cast<int>(name.size()), SQLITE_TRANSIENT);
+    if (sqlite3_step(s.s) != SQLITE_ROW) return std::optional<std::int64_t>();
+    return std::optional<std::int64_t>(sqlite3_column_int64(s.s, 0));
+  }
+
+  // The frames of a clip the bounds on `frame` leave.
+  std::pair<std::int64_t, std::int64_t> frame_window(std::int64_t frames) const {
+    const Bound& f = b_.col[kFrame];
+    std::int64_t lo = 0;
+    std::int64_t hi = frames - 1;
+    if (f.lo > 0) lo = std::max<std::int64_t>(lo, static_cast<std::int64_t>(std::min(std::ceil(f.lo), 4e18)));
+    if (f.hi < static_cast<double>(hi)) hi = static_cast<std::int64_t>(std::max(std::floor(f.hi), -1.0));
+    return {lo, hi};
+  }
+
+  // Indexed tables: the clips of <t>_boxclip whose skeleton has the joint.
+  StatusOr<std::vector<Candidate>> indexed_clips(std::optional<std::int64_t> only, bool* any) {
+    std::map<std::int64_t, int> node_of_skeleton;
+    Stmt k;
+    MOTION_RETURN_IF_ERROR(prepare(db_, "SELECT id, names FROM " + index_.table("skeleton"), &k));
+    while (sqlite3_step(k.s) == SQLITE_ROW) {
+      const std::vector<std::string> names =
+          library::unpack_names(sqlite3_column_blob(k.s, 1), static_cast<std::size_t>(sqlite3_column_bytes(k.s, 1)));
+      node_of_skeleton[sqlite3_column_int64(k.s, 0)] = node_in(names, joint_);
+    }
+    Stmt c;
+    MOTION_RETURN_IF_ERROR(prepare(db_,
+                                   "SELECT clip, skeleton, frames FROM " + index_.table("boxclip") +
+                                       (only ? " WHERE clip = ?1" : " ORDER BY clip"),
+                                   &c));
+    if (only) sqlite3_bind_int64(c.s, 1, *only);
+    std::vector<Candidate> out;
+    while (sqlite3_step(c.s) == SQLITE_ROW) {
+      *any = true;
+      const auto it = node_of_skeleton.find(sqlite3_column_int64(c.s, 1));
+      if (it == node_of_skeleton.end()) {
+        return damaged("the index row of clip rowid " + std::to_string(sqlite3_column_int64(c.s, 0)) +
+                       " names no stored skeleton");
+      }
+      if (it->second < 0) continue;
+      Candidate cand;
+      cand.clip = sqlite3_column_int64(c.s, 0);
+      cand.node = it->second;
+      cand.frames = sqlite3_column_int64(c.s, 2);
+      out.push_back(std::move(cand));
+    }
+    if (only && !*any) return damaged("clip rowid " + std::to_string(*only) + " has no index row");
+    return out;
+  }
+
+  Status damaged(const std::string& what) const {
+    return Status(ErrorCode::kCorrupt, std::string(kFn) + ": library '" + table_ + "': " + what +
+                                           ": the spatial index is damaged (INSERT INTO " + table_ + "(" + table_ +
+                                           ") VALUES('integrity-check') reports it, VALUES('rebuild') mends it)");
+  }
+
+  bool box_can_match(const library::Box& box) const {
+    for (int k = 0; k < 3; ++k) {
+      const Bound& q = b_.col[kX + k];
+      if (box.hi[k] < q.lo || box.lo[k] > q.hi) return false;
+    }
+    return true;
+  }
+
+  static library::Box box_of_row(sqlite3_stmt* s, int first) {
+    library::Box box;
+    for (int k = 0; k < 3; ++k) {
+      box.lo[k] = sqlite3_column_double(s, first + 2 * k);
+      box.hi[k] = sqlite3_column_double(s, first + 2 * k + 1);
+    }
+    box.first = static_cast<int>(sqlite3_column_double(s, first + 6));
+    box.last = static_cast<int>(sqlite3_column_double(s, first + 7));
+    return box;
+  }
+
+  // One clip (a name constraint): its boxes by id, over the frames left.
+  Status boxes_by_id(std::vector<Candidate>* clips) {
+    Stmt s;
+    MOTION_RETURN_IF_ERROR(
+        prepare(db_, "SELECT x0, x1, y0, y1, z0, z1, f0, f1 FROM " + index_.table("bbox") + " WHERE id = ?1", &s));
+    for (Candidate& c : *clips) {
+      const auto [lo, hi] = frame_window(c.frames);
+      for (std::int64_t block = lo / kBoxFrames; lo <= hi && block <= hi / kBoxFrames; ++block) {
+        sqlite3_reset(s.s);
+        sqlite3_bind_int64(s.s, 1, library::box_id(c.clip, block, c.node));
+        if (sqlite3_step(s.s) != SQLITE_ROW) {
+          return damaged("clip rowid " + std::to_string(c.clip) + ": the box of node " + std::to_string(c.node) +
+                         " block " + std::to_string(block) + " is missing");
+        }
+        const library::Box box = box_of_row(s.s, 0);
+        if (box_can_match(box)) c.blocks[block] = box;
+      }
+    }
+    return Status();
+  }
+
+  // Every clip: the R*Tree's boxes that overlap the bounds.
+  Status boxes_by_rtree(std::vector<Candidate>* clips) {
+    std::map<std::int64_t, Candidate*> by_clip;
+    int node_lo = library::kMaxBoxNodes;
+    int node_hi = -1;
+    for (Candidate& c : *clips) {
+      by_clip[c.clip] = &c;
+      node_lo = std::min(node_lo, c.node);
+      node_hi = std::max(node_hi, c.node);
+    }
+    if (clips->empty()) return Status();
+    Stmt s;
+    MOTION_RETURN_IF_ERROR(prepare(db_,
+                                   "SELECT id, x0, x1, y0, y1, z0, z1, f0, f1 FROM " + index_.table("bbox") +
+                                       " WHERE x1 >= ?1 AND x0 <= ?2 AND y1 >= ?3 AND y0 <= ?4 AND z1 >= ?5 AND "
+                                       "z0 <= ?6 AND f1 >= ?7 AND f0 <= ?8 AND n1 >= ?9 AND n0 <= ?10",
+                                   &s));
+    for (int k = 0; k < 4; ++k) {
+      const Bound& q = b_.col[k == 3 ? kFrame : kX + k];
+      sqlite3_bind_double(s.s, 1 + 2 * k, q.lo);
+      sqlite3_bind_double(s.s, 2 + 2 * k, q.hi);
+    }
+    sqlite3_bind_int(s.s, 9, node_lo);
+    sqlite3_bind_int(s.s, 10, node_hi);
+    int rc;
+    while ((rc = sqlite3_step(s.s)) == SQLITE_ROW) {
+      const std::int64_t id = sqlite3_column_int64(s.s, 0);
+      const auto it = by_clip.find(library::box_clip(id));
+      if (it == by_clip.end() || it->second->node != library::box_node(id)) continue;
+      it->second->blocks[library::box_block(id)] = box_of_row(s.s, 1);
+    }
+    if (rc != SQLITE_DONE) return Status(ErrorCode::kIo, std::string(kFn) + ": " + sqlite3_errmsg(db_));
+    return Status();
+  }
+
+  // Tables without an index: every clip that has the joint, whole (or the frames left).
+  StatusOr<std::vector<Candidate>> all_clips(std::optional<std::int64_t> only, bool* any) {
+    Stmt c;
+    MOTION_RETURN_IF_ERROR(prepare(
+        db_,
+        "SELECT id FROM " + library::shadow_table("main", table_, "clip") + (only ? " WHERE id = ?1" : " ORDER BY id"),
+        &c));
+    if (only) sqlite3_bind_int64(c.s, 1, *only);
+    std::vector<Candidate> out;
+    while (sqlite3_step(c.s) == SQLITE_ROW) {
+      *any = true;
+      Candidate cand;
+      cand.clip = sqlite3_column_int64(c.s, 0);
+      MOTION_ASSIGN_OR_RETURN(PartialStream h, header(cand.clip));
+      cand.node = node_in(names_of(h.info.skeleton), joint_);
+      cand.frames = h.info.frames;
+      if (cand.node >= 0) out.push_back(std::move(cand));
+    }
+    return out;
+  }
+
+  // The clip row's name and binding, then its header row checked against it.
+  StatusOr<PartialStream> header(std::int64_t clip) {
+    if (!cache_->digest) {
+      MOTION_ASSIGN_OR_RETURN(const bool has, library::has_digest_column(db_, "main", table_));
+      cache_->digest = has;
+    }
+    const bool digest = *cache_->digest;
+    Stmt s;
+    MOTION_RETURN_IF_ERROR(prepare(db_,
+                                   std::string("SELECT name, frames, frame_time, codec, mode, levels, bytes, ") +
+                                       (digest ? "digest" : "NULL") + " FROM " +
+                                       library::shadow_table("main", table_, "clip") + " WHERE id = ?1",
+                                   &s));
+    sqlite3_bind_int64(s.s, 1, clip);
+    if (sqlite3_step(s.s) != SQLITE_ROW) {
+      return damaged("clip rowid " + std::to_string(clip) + " has boxes but no clip row");
+    }
+    const std::string name = reinterpret_cast<const char*>(sqlite3_column_text(s.s, 0));
+    cache_->names[clip] = name;
+    ClipBinding binding = library::read_binding(s.s, 1, digest, "clip '" + name + "'");
+    return store_.read_header(clip, std::move(binding));
+  }
+
+  // Positions of `node` over frames from..to, read as the trajectory column reads them.
+  StatusOr<std::vector<Eigen::Vector3d>> decode(std::int64_t clip, PartialStream* s, int node, int from, int to) {
+    StatusOr<TrajectoryReads> reads = trajectory_reads(s->bytes.data(), s->info.header_bytes, node, from, to);
+    if (!reads.ok()) return Status(reads.status().code(), s->binding.what + ": " + reads.status().message());
+    const bool heads_alone = reads->heads_only && s->binding.digest;
+    MOTION_RETURN_IF_ERROR(heads_alone ? store_.read_heads(clip, reads->chunks, s)
+                                       : store_.read_chunks(clip, reads->chunks, s));
+    StatusOr<std::vector<Eigen::Vector3d>> p = decode_trajectory(s->bytes.data(), s->bytes.size(), node, from, to);
+    if (!p.ok()) return Status(p.status().code(), s->binding.what + ": " + p.status().message());
+    return p;
+  }
+
+  void emit(const Candidate& c, int name, int first, const std::vector<Eigen::Vector3d>& p, SearchResult* out) const {
+    for (std::size_t i = 0; i < p.size(); ++i) {
+      const int frame = first + static_cast<int>(i);
+      if (!b_.col[kFrame].holds(frame)) continue;
+      if (!b_.col[kX].holds(p[i].x()) || !b_.col[kY].holds(p[i].y()) || !b_.col[kZ].holds(p[i].z())) continue;
+      out->rows.push_back(Row{c.clip, name, frame, p[i]});
+    }
+  }
+
+  Status scan(const Candidate& c, bool indexed, SearchResult* out) {
+    std::optional<PartialStream> s;
+    auto open = [&]() -> Status {
+      if (s) return Status();
+      MOTION_ASSIGN_OR_RETURN(PartialStream h, header(c.clip));
+      s = std::move(h);
+      if (indexed) MOTION_RETURN_IF_ERROR(check_index_row(c.clip, *s));
+      return Status();
+    };
+    if (!indexed) {
+      const auto [lo, hi] = frame_window(c.frames);
+      if (lo > hi) return Status();
+      MOTION_RETURN_IF_ERROR(open());
+      MOTION_ASSIGN_OR_RETURN(std::vector<Eigen::Vector3d> p,
+                              decode(c.clip, &*s, c.node, static_cast<int>(lo), static_cast<int>(hi)));
+      out->names.push_back(cache_->names[c.clip]);
+      emit(c, static_cast<int>(out->names.size()) - 1, static_cast<int>(lo), p, out);
+      return Status();
+    }
+    int name = -1;
+    for (const auto& [block, box] : c.blocks) {
+      const auto key = std::make_tuple(c.clip, c.node, block);
+      auto it = cache_->blocks.find(key);
+      if (it == cache_->blocks.end()) {
+        MOTION_RETURN_IF_ERROR(open());
+        const int first = static_cast<int>(block * kBoxFrames);
+        const int last = static_cast<int>(std::min<std::int64_t>(c.frames, (block + 1) * kBoxFrames) - 1);
+        MOTION_ASSIGN_OR_RETURN(std::vector<Eigen::Vector3d> p, decode(c.clip, &*s, c.node, first, last));
+        ++cache_->blocks_decoded;
+        // The stored box must hold what the block decodes to: a box edited smaller would hide rows.
+        const library::Box actual = library::bound_points(p, 0, p.size(), first);
+        if (!library::box_holds(box, actual)) {
+          return damaged(s->binding.what + ": the box of node " + std::to_string(c.node) + " over frames " +
+                         std::to_string(first) + ".." + std::to_string(last) + " does not hold its positions");
+        }
+        if (cache_->blocks.size() >= kCachedBlocks) cache_->blocks.clear();
+        it = cache_->blocks.emplace(key, std::move(p)).first;
+      }
+      if (name < 0) {
+        out->names.push_back(cache_->names[c.clip]);
+        name = static_cast<int>(out->names.size()) - 1;
+      }
+      emit(c, name, static_cast<int>(block * kBoxFrames), it->second, out);
+    }
+    return Status();
+  }
+
+  // The clip's index row must describe the stream its rows now hold.
+  Status check_index_row(std::int64_t clip, const PartialStream& s) {
+    Stmt r;
+    MOTION_RETURN_IF_ERROR(
+        prepare(db_, "SELECT frames, nodes, header FROM " + index_.table("boxclip") + " WHERE clip = ?1", &r));
+    sqlite3_bind_int64(r.s, 1, clip);
+    if (sqlite3_step(r.s) != SQLITE_ROW || sqlite3_column_int64(r.s, 0) != s.info.frames ||
+        sqlite3_column_int64(r.s, 1) != s.info.skeleton.node_count() ||
+        sqlite3_column_int64(r.s, 2) != library::header_hash(s.bytes.data(), s.info)) {
+      return damaged(s.binding.what + ": its index row does not describe its stream");
+    }
+    return Status();
+  }
+
+  sqlite3* db_;
+  std::string table_;
+  sqlite3_value* joint_;
+  const Bounds& b_;
+  SearchCache* cache_;
+  ClipStore store_;
+  BoxIndex index_;
+};
+
+}  // namespace
+
+StatusOr<SearchResult> search(sqlite3* db, sqlite3_value* library, sqlite3_value* joint, const Bounds& bounds,
+                              SearchCache* cache) {
+  MOTION_ASSIGN_OR_RETURN(const std::string table, library_table(db, library));
+  const int type = sqlite3_value_type(joint);
+  if (type != SQLITE_TEXT && type != SQLITE_INTEGER) {
+    return bad(std::string("joint must be a joint name (TEXT) or a node index (INTEGER), not ") + sql_type_name(type));
+  }
+  if (bounds.empty) return SearchResult();
+  Searcher s(db, table, joint, bounds, cache);
+  return s.run();
+}
+
+}  // namespace motion::sql::search

@@ -1,0 +1,283 @@
+// motion_search and the spatial index of motion_library (docs/sql.md,
+// docs/library.md "Spatial summaries"): its rows are exactly those of the
+// brute-force query through motion_trajectory, on synthesized libraries (and
+// the corpus when /work/shared/corpus exists); writes, rollbacks and the
+// commands keep the index in step; bad arguments and damaged index rows give
+// clear errors.
+#include <filesystem>
+#include <fstream>
+#include <iterator>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "library_test_db.h"
+
+namespace {
+
+namespace fs = std::filesystem;
+using motion_test::Db;
+using motion_test::temp_db;
+
+using Rows = std::vector<std::vector<std::string>>;
+
+Rows query(Db& db, const std::string& sql, std::string* error = nullptr) {
+  std::string e;
+  Rows r = motion_test::select(db.get(), sql, {}, &e);
+  if (error) {
+    *error = e;
+  } else {
+    EXPECT_EQ(e, "") << sql;
+  }
+  return r;
+}
+
+// The rows of motion_search('lib', joint) WHERE cond, and of the brute-force
+// query through motion_trajectory over every clip that has the joint.
+std::string searched(const std::string& joint, const std::string& cond, const std::string& table = "lib") {
+  return "SELECT name, frame, printf('%.17g %.17g %.17g', x, y, z) FROM motion_search('" + table + "', " + joint + ")" +
+         (cond.empty() ? "" : " WHERE " + cond) + " ORDER BY name, frame";
+}
+std::string brute(const std::string& joint, const std::string& cond, const std::string& table = "lib") {
+  const std::string has =
+      joint.front() == '\''
+          ? "EXISTS (SELECT 1 FROM motion_joints(" + table + ".motion) j WHERE j.name = " + joint + ")"
+          : "(SELECT count(*) FROM motion_joints(" + table + ".motion)) > " + joint;
+  return "SELECT name, frame, printf('%.17g %.17g %.17g', x, y, z) FROM (SELECT " + table +
+         ".name AS name, t.frame AS "
+         "frame, t.x AS x, t.y AS y, t.z AS z FROM " +
+         table + ", motion_trajectory(" + table + ".motion, " + joint + ") t WHERE " + has + ")" +
+         (cond.empty() ? "" : " WHERE " + cond) + " ORDER BY name, frame";
+}
+
+void expect_same(Db& db, const std::string& joint, const std::string& cond, const std::string& table = "lib") {
+  const Rows s = query(db, searched(joint, cond, table));
+  const Rows b = query(db, brute(joint, cond, table));
+  EXPECT_EQ(s, b) << joint << " WHERE " << cond;
+}
+
+// A library of short clips of two skeletons (lossy IKBP by default: tips from
+// tip streams), built once per options and copied for each test.
+std::string base_library(const std::string& options) {
+  static std::map<std::string, std::string> built;
+  auto it = built.find(options);
+  if (it != built.end()) return it->second;
+  const std::string path = temp_db("base" + std::to_string(built.size()));
+  {
+    Db db(path);
+    EXPECT_EQ(db.exec("CREATE VIRTUAL TABLE lib USING motion_library(name TEXT, style TEXT" +
+                      (options.empty() ? std::string() : ", options='" + options + "'") + ")"),
+              "");
+    using motion::SynthAction;
+    using motion::SynthStyle;
+    const struct {
+      const char* name;
+      SynthStyle style;
+      SynthAction action;
+      int frames;
+    } clips[] = {{"walk_cmu", SynthStyle::kCmu, SynthAction::kWalk, 50},
+                 {"kick_bandai", SynthStyle::kBandai, SynthAction::kKick, 70},
+                 {"dance_bandai", SynthStyle::kBandai, SynthAction::kDance, 45},
+                 {"walk_bandai", SynthStyle::kBandai, SynthAction::kWalk, 33}};
+    for (const auto& c : clips) {
+      db.rows("INSERT INTO lib(name, style, motion) VALUES(?1, 'synth', ?2)",
+              {c.name, motion::format_bvh(motion::synth_clip(c.style, c.action, c.frames))});
+    }
+  }
+  built[options] = path;
+  return path;
+}
+
+// A fresh copy of the base library.
+std::string fill(const std::string& name, const std::string& options = "") {
+  const std::string path = temp_db(name);
+  fs::copy_file(base_library(options), path, fs::copy_options::overwrite_existing);
+  return path;
+}
+
+void expect_integrity(Db& db) { EXPECT_EQ(db.exec("INSERT INTO lib(lib) VALUES('integrity-check')"), ""); }
+
+TEST(LibrarySearch, SameRowsAsBruteForce) {
+  for (const std::string& options : std::vector<std::string>{std::string(), std::string("{\"lossless\":true}")}) {
+    Db db(fill("same", options));
+    expect_integrity(db);
+    // Hips (node 0 in both skeletons), a joint, an End Site of a tip and node indices.
+    const std::string head = db.one(
+        "SELECT name FROM motion_joints((SELECT motion FROM lib WHERE name = "
+        "'walk_cmu')) WHERE is_end_site LIMIT 1 OFFSET 2");
+    for (const std::string& joint :
+         std::vector<std::string>{std::string("0"), std::string("5"), "'" + head + "'", std::string("'Hips'")}) {
+      const std::string y = db.one("SELECT printf('%.17g', t.y) FROM lib, motion_trajectory(lib.motion, " + joint +
+                                   ") t ORDER BY t.y DESC LIMIT 1 OFFSET 12");
+      const std::string y_all =
+          db.one("SELECT printf('%.17g', avg(t.y)) FROM lib, motion_trajectory(lib.motion, " + joint + ") t");
+      for (const std::string& cond : std::vector<std::string>{
+               std::string(), "y > " + y, "y >= " + y + " AND frame BETWEEN 10 AND 50", "y < " + y_all,
+               "x > 0 AND z <= 0", "name = 'kick_bandai' AND frame = 40", std::string("frame = 33")}) {
+        expect_same(db, joint, cond);
+      }
+    }
+  }
+}
+
+TEST(LibrarySearch, SelfJoinAboveTheHead) {
+  Db db(fill("join"));
+  const std::string join =
+      "SELECT a.name, a.frame FROM motion_search('lib', 'Hips') a JOIN motion_search('lib', 0) b "
+      "ON b.name = a.name AND b.frame = a.frame WHERE a.y >= b.y AND a.x > b.x - 1 ORDER BY 1, 2";
+  const std::string brute_join =
+      "SELECT lib.name, a.frame FROM lib, motion_trajectory(lib.motion, 'Hips') a, motion_trajectory(lib.motion, 0) b "
+      "WHERE b.frame = a.frame AND a.y >= b.y AND a.x > b.x - 1 ORDER BY 1, 2";
+  const Rows s = query(db, join);
+  EXPECT_FALSE(s.empty());
+  EXPECT_EQ(s, query(db, brute_join));
+}
+
+TEST(LibrarySearch, WritesAndRollbackKeepTheIndexInStep) {
+  Db db(fill("writes"));
+  const std::string kick =
+      motion::format_bvh(motion::synth_clip(motion::SynthStyle::kBandai, motion::SynthAction::kDance, 40));
+  db.rows("UPDATE lib SET motion = ?1 WHERE name = 'kick_bandai'", {kick});
+  expect_integrity(db);
+  EXPECT_EQ(db.exec("UPDATE lib SET rowid = 77 WHERE name = 'walk_cmu'"), "");
+  expect_integrity(db);
+  EXPECT_EQ(db.exec("DELETE FROM lib WHERE name = 'dance_bandai'"), "");
+  expect_integrity(db);
+  EXPECT_EQ(db.exec("UPDATE lib SET name = 'renamed' WHERE name = 'walk_bandai'"), "");
+  expect_integrity(db);
+  expect_same(db, "'Hips'", "y > 90");
+  expect_same(db, "3", "");
+  const Rows before = query(db, searched("'Hips'", ""));
+  ASSERT_EQ(db.exec("BEGIN"), "");
+  db.rows("INSERT INTO lib(name, motion) VALUES('new', ?1)", {kick});
+  EXPECT_EQ(db.exec("DELETE FROM lib WHERE name = 'renamed'"), "");
+  EXPECT_EQ(db.exec("UPDATE lib SET rowid = 99 WHERE name = 'walk_cmu'"), "");
+  expect_integrity(db);
+  ASSERT_EQ(db.exec("ROLLBACK"), "");
+  expect_integrity(db);
+  EXPECT_EQ(query(db, searched("'Hips'", "")), before);
+  // A failing INSERT (a name taken) leaves no boxes behind.
+  std::string error;
+  db.rows("INSERT INTO lib(name, motion) VALUES('walk_cmu', ?1)", {kick}, nullptr, &error);
+  EXPECT_NE(error.find("already in lib"), std::string::npos) << error;
+  expect_integrity(db);
+}
+
+TEST(LibrarySearch, TablesWithoutIndexAnswerByBruteForceUntilRebuilt) {
+  Db db(fill("old"));
+  const Rows indexed = query(db, searched("'Hips'", "y > 80"));
+  ASSERT_EQ(db.exec("DROP TABLE lib_bbox; DROP TABLE lib_boxclip; DROP TABLE lib_skeleton;"), "");
+  EXPECT_EQ(query(db, searched("'Hips'", "y > 80")), indexed);
+  expect_same(db, "'Hips'", "name = 'walk_cmu' AND frame < 50");
+  expect_integrity(db);  // nothing to check
+  // Writes to such a table keep working without an index.
+  EXPECT_EQ(db.exec("DELETE FROM lib WHERE name = 'dance_bandai'"), "");
+  ASSERT_EQ(db.exec("INSERT INTO lib(lib) VALUES('rebuild')"), "");
+  expect_integrity(db);
+  expect_same(db, "'Hips'", "y > 80");
+  ASSERT_EQ(db.exec("INSERT INTO lib(lib) VALUES('rebuild')"), "");  // again, over a present index
+  expect_integrity(db);
+  EXPECT_NE(db.exec("INSERT INTO lib(lib) VALUES('optimize')").find("unknown command 'optimize'"), std::string::npos);
+}
+
+TEST(LibrarySearch, GoldenLibraryAnswersBeforeAndAfterRebuild) {
+  const fs::path golden = fs::path(MOTION_SOURCE_DIR) / "tests" / "data" / "golden_library" / "library_v1.db";
+  const std::string copy = temp_db("golden");
+  fs::copy_file(golden, copy, fs::copy_options::overwrite_existing);
+  Db db(copy);
+  const std::string clips = db.one("SELECT count(*) FROM lib");
+  ASSERT_NE(clips, "0");
+  for (const std::string& cond :
+       std::vector<std::string>{std::string(), std::string("y > 60"), std::string("frame = 3")}) {
+    expect_same(db, "0", cond);
+  }
+  ASSERT_EQ(db.exec("INSERT INTO lib(lib) VALUES('rebuild')"), "");
+  expect_integrity(db);
+  for (const std::string& cond :
+       std::vector<std::string>{std::string(), std::string("y > 60"), std::string("frame = 3")}) {
+    expect_same(db, "0", cond);
+  }
+}
+
+TEST(LibrarySearch, BadArgumentsNameTheArgument) {
+  Db db(fill("bad"));
+  ASSERT_EQ(db.exec("CREATE TABLE plain(a)"), "");
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {"SELECT * FROM motion_search('nope', 'Hips')", "library: no motion_library table named 'nope'"},
+      {"SELECT * FROM motion_search('plain', 'Hips')", "library: no motion_library table named 'plain'"},
+      {"SELECT * FROM motion_search(42, 'Hips')", "library must be the name of a motion_library table (TEXT)"},
+      {"SELECT * FROM motion_search('lib', 'Tail')", "joint: no clip of lib has a joint named 'Tail'"},
+      {"SELECT * FROM motion_search('lib', 4000)", "joint: no clip of lib has a joint index 4000"},
+      {"SELECT * FROM motion_search('lib', 1.5)", "joint must be a joint name (TEXT) or a node index (INTEGER)"},
+      {"SELECT * FROM motion_search('lib')", "missing argument joint"},
+  };
+  for (const auto& [sql, message] : cases) {
+    std::string error;
+    query(db, sql, &error);
+    EXPECT_NE(error.find(message), std::string::npos) << sql << ": " << error;
+  }
+}
+
+TEST(LibrarySearch, DamagedIndexRowsAreReported) {
+  Db db(fill("damaged"));
+  const std::string id = db.one(
+      "SELECT b.id FROM lib_bbox b JOIN lib_clip c ON c.id = b.id >> 31 WHERE c.name = 'kick_bandai' AND "
+      "b.y1 > b.y0 + 1 AND b.f0 = 32 LIMIT 1");
+  // A box made smaller than its positions.
+  ASSERT_EQ(db.exec("UPDATE lib_bbox SET y1 = y0 WHERE id = " + id), "");
+  std::string error = db.exec("INSERT INTO lib(lib) VALUES('integrity-check')");
+  EXPECT_NE(error.find("clip 'kick_bandai': the box of node '"), std::string::npos) << error;
+  EXPECT_NE(error.find("' over frames 32..63 differs from the stream"), std::string::npos) << error;
+  const std::string node = "(" + id + ") & 2047";
+  query(db, searched(db.one("SELECT " + node), "name = 'kick_bandai'"), &error);
+  EXPECT_NE(error.find("does not hold its positions"), std::string::npos) << error;
+  query(db, searched(db.one("SELECT " + node), ""), &error);
+  EXPECT_NE(error.find("the spatial index is damaged"), std::string::npos) << error;
+  // A box row deleted.
+  ASSERT_EQ(db.exec("INSERT INTO lib(lib) VALUES('rebuild')"), "");
+  ASSERT_EQ(db.exec("DELETE FROM lib_bbox WHERE id = " + id), "");
+  error = db.exec("INSERT INTO lib(lib) VALUES('integrity-check')");
+  EXPECT_NE(error.find("over frames 32..63 is missing"), std::string::npos) << error;
+  query(db, searched(db.one("SELECT " + node), "name = 'kick_bandai'"), &error);
+  EXPECT_NE(error.find("is missing"), std::string::npos) << error;
+  // A stray box, and an index row that no longer describes its stream.
+  ASSERT_EQ(db.exec("INSERT INTO lib(lib) VALUES('rebuild')"), "");
+  ASSERT_EQ(db.exec("INSERT INTO lib_bbox VALUES(999 << 31, 0, 1, 0, 1, 0, 1, 0, 1, 0, 0)"), "");
+  error = db.exec("INSERT INTO lib(lib) VALUES('integrity-check')");
+  EXPECT_NE(error.find("boxes, the streams make"), std::string::npos) << error;
+  ASSERT_EQ(db.exec("INSERT INTO lib(lib) VALUES('rebuild')"), "");
+  ASSERT_EQ(db.exec("UPDATE lib_boxclip SET header = header + 1 WHERE clip = (SELECT rowid FROM lib WHERE name = "
+                    "'walk_cmu')"),
+            "");
+  error = db.exec("INSERT INTO lib(lib) VALUES('integrity-check')");
+  EXPECT_NE(error.find("clip 'walk_cmu': its index row does not describe its stream"), std::string::npos) << error;
+  query(db, searched("0", "name = 'walk_cmu'"), &error);
+  EXPECT_NE(error.find("its index row does not describe its stream"), std::string::npos) << error;
+}
+
+// The corpus, when this machine has it: one clip of each collection.
+TEST(LibrarySearch, CorpusSameRowsAsBruteForce) {
+  const fs::path corpus = MOTION_CORPUS_DIR;
+  if (!fs::exists(corpus)) GTEST_SKIP() << "no corpus at " << corpus;
+  Db db(temp_db("corpus"));
+  ASSERT_EQ(db.exec("CREATE VIRTUAL TABLE lib USING motion_library(name TEXT)"), "");
+  int n = 0;
+  for (const auto& e : fs::recursive_directory_iterator(corpus)) {
+    if (e.path().extension() != ".bvh" || n >= 3) continue;
+    if (fs::file_size(e.path()) > 300000) continue;
+    std::ifstream in(e.path(), std::ios::binary);
+    const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    db.rows("INSERT INTO lib(name, motion) VALUES(?1, ?2)", {e.path().filename().string() + std::to_string(n), text});
+    ++n;
+  }
+  ASSERT_GT(n, 0);
+  expect_integrity(db);
+  for (const std::string& joint : std::vector<std::string>{std::string("0"), std::string("7"), std::string("12")}) {
+    const std::string y = db.one("SELECT printf('%.17g', t.y) FROM lib, motion_trajectory(lib.motion, " + joint +
+                                 ") t ORDER BY t.y DESC LIMIT 1 OFFSET 200");
+    expect_same(db, joint, "y > " + y);
+    expect_same(db, joint, "frame BETWEEN 40 AND 90 AND x < 0");
+  }
+}
+
+}  // namespace
