@@ -346,29 +346,50 @@ class Searcher {
       return Status();
     }
     int name = -1;
-    for (const auto& [block, box] : c.blocks) {
-      const auto key = std::make_tuple(c.clip, c.node, block);
-      auto it = cache_->blocks.find(key);
-      if (it == cache_->blocks.end()) {
-        MOTION_RETURN_IF_ERROR(open());
-        const int first = static_cast<int>(block * kBoxFrames);
-        const int last = static_cast<int>(std::min<std::int64_t>(c.frames, (block + 1) * kBoxFrames) - 1);
-        MOTION_ASSIGN_OR_RETURN(std::vector<Eigen::Vector3d> p, decode(c.clip, &*s, c.node, first, last));
-        ++cache_->blocks_decoded;
-        // The stored box must hold what the block decodes to: a box edited smaller would hide rows.
-        const library::Box actual = library::bound_points(p, 0, p.size(), first);
-        if (!library::box_holds(box, actual)) {
-          return damaged(s->binding.what + ": the box of node " + std::to_string(c.node) + " over frames " +
-                         std::to_string(first) + ".." + std::to_string(last) + " does not hold its positions");
-        }
-        if (cache_->blocks.size() >= kCachedBlocks) cache_->blocks.clear();
-        it = cache_->blocks.emplace(key, std::move(p)).first;
-      }
+    auto name_index = [&] {
       if (name < 0) {
         out->names.push_back(cache_->names[c.clip]);
         name = static_cast<int>(out->names.size()) - 1;
       }
-      emit(c, name, static_cast<int>(block * kBoxFrames), it->second, out);
+      return name;
+    };
+    auto key = [&](std::int64_t block) { return std::make_tuple(c.clip, c.node, block); };
+    for (auto run = c.blocks.begin(); run != c.blocks.end();) {
+      const auto cached = cache_->blocks.find(key(run->first));
+      if (cached != cache_->blocks.end()) {
+        emit(c, name_index(), static_cast<int>(run->first * kBoxFrames), cached->second, out);
+        ++run;
+        continue;
+      }
+      // Consecutive blocks not decoded yet: one decode.
+      auto stop = std::next(run);
+      while (stop != c.blocks.end() && stop->first == std::prev(stop)->first + 1 &&
+             cache_->blocks.count(key(stop->first)) == 0) {
+        ++stop;
+      }
+      MOTION_RETURN_IF_ERROR(open());
+      const int first = static_cast<int>(run->first * kBoxFrames);
+      const int last =
+          static_cast<int>(std::min<std::int64_t>(c.frames, (std::prev(stop)->first + 1) * kBoxFrames) - 1);
+      MOTION_ASSIGN_OR_RETURN(const std::vector<Eigen::Vector3d> p, decode(c.clip, &*s, c.node, first, last));
+      if (cache_->blocks.size() >= kCachedBlocks) cache_->blocks.clear();
+      for (auto b = run; b != stop; ++b) {
+        const int from = static_cast<int>(b->first * kBoxFrames);
+        const auto begin = static_cast<std::size_t>(from - first);
+        const std::size_t end = std::min(p.size(), begin + static_cast<std::size_t>(kBoxFrames));
+        std::vector<Eigen::Vector3d> block(p.begin() + static_cast<std::ptrdiff_t>(begin),
+                                           p.begin() + static_cast<std::ptrdiff_t>(end));
+        ++cache_->blocks_decoded;
+        // The stored box must hold what the block decodes to: a box edited smaller would hide rows.
+        if (!library::box_holds(b->second, library::bound_points(block, 0, block.size(), from))) {
+          return damaged(s->binding.what + ": the box of node " + std::to_string(c.node) + " over frames " +
+                         std::to_string(from) + ".." + std::to_string(from + static_cast<int>(block.size()) - 1) +
+                         " does not hold its positions");
+        }
+        emit(c, name_index(), from, block, out);
+        cache_->blocks.emplace(key(b->first), std::move(block));
+      }
+      run = stop;
     }
     return Status();
   }
