@@ -1,6 +1,7 @@
 #include "library_boxes.h"
 
 #include <algorithm>
+#include <cfloat>
 #include <cmath>
 #include <cstring>
 #include <utility>
@@ -34,9 +35,60 @@ Status step_done(sqlite3* db, sqlite3_stmt* s, const char* what) {
   return Status();
 }
 
-// How far the R*Tree's float storage may move a bound outward (it rounds
-// away from the box by at most a few float ulps).
-double float_slack(double v) { return std::fabs(v) * 0x1p-21 + 1e-37; }
+// `d` rounded to a float toward -inf (down) or +inf (up), as a double.
+double float_down(double d) {
+  if (d > static_cast<double>(FLT_MAX)) return static_cast<double>(FLT_MAX);
+  if (!(d >= -static_cast<double>(FLT_MAX))) return -HUGE_VAL;
+  const float f = static_cast<float>(d);
+  const double back = static_cast<double>(f);
+  return back > d ? static_cast<double>(std::nextafter(f, -HUGE_VALF)) : back;
+}
+double float_up(double d) {
+  if (d < -static_cast<double>(FLT_MAX)) return -static_cast<double>(FLT_MAX);
+  if (!(d <= static_cast<double>(FLT_MAX))) return HUGE_VAL;
+  const float f = static_cast<float>(d);
+  const double back = static_cast<double>(f);
+  return back < d ? static_cast<double>(std::nextafter(f, HUGE_VALF)) : back;
+}
+
+int max_level(int bits) { return (1 << bits) - 1; }
+
+// The value of level q of `bits` between lo and hi (q = 0: lo, q = max: hi).
+double level_value(double lo, double hi, int q, int bits) {
+  const int top = max_level(bits);
+  if (q <= 0) return lo;
+  if (q >= top) return hi;
+  return lo + (hi - lo) * (static_cast<double>(q) / top);
+}
+
+// The highest level whose value is <= v (down) or the lowest whose value is >= v (up).
+int level_down(double lo, double hi, double v, int bits) {
+  const int top = max_level(bits);
+  double guess = hi > lo ? std::floor((v - lo) / (hi - lo) * top) : 0;
+  int q = std::isfinite(guess) ? static_cast<int>(std::clamp(guess, 0.0, static_cast<double>(top))) : 0;
+  while (q > 0 && !(level_value(lo, hi, q, bits) <= v)) --q;
+  return q;
+}
+int level_up(double lo, double hi, double v, int bits) {
+  const int top = max_level(bits);
+  double guess = hi > lo ? std::ceil((v - lo) / (hi - lo) * top) : top;
+  int q = std::isfinite(guess) ? static_cast<int>(std::clamp(guess, 0.0, static_cast<double>(top))) : top;
+  while (q < top && !(level_value(lo, hi, q, bits) >= v)) ++q;
+  return q;
+}
+
+// Bound i (node * 6 + axis * 2 + side) of packed node bytes.
+int get_level(const std::uint8_t* p, std::size_t i, int bits) {
+  if (bits == 8) return p[i];
+  return (p[i / 2] >> (4 * (i % 2))) & 15;
+}
+void put_level(std::vector<std::uint8_t>* p, std::size_t i, int q, int bits) {
+  if (bits == 8) {
+    (*p)[i] = static_cast<std::uint8_t>(q);
+  } else {
+    (*p)[i / 2] = static_cast<std::uint8_t>((*p)[i / 2] | (q << (4 * (i % 2))));
+  }
+}
 
 }  // namespace
 
@@ -57,22 +109,31 @@ Box bound_points(const std::vector<Eigen::Vector3d>& p, std::size_t begin, std::
   return b;
 }
 
-bool box_holds(const Box& stored, const Box& actual) {
+bool box_holds(const Box& outer, const Box& inner) {
   for (int k = 0; k < 3; ++k) {
-    if (!(stored.lo[k] <= actual.lo[k] && stored.hi[k] >= actual.hi[k])) return false;
+    if (!(outer.lo[k] <= inner.lo[k] && outer.hi[k] >= inner.hi[k])) return false;
   }
-  return stored.first <= actual.first && stored.last >= actual.last;
+  return outer.first <= inner.first && outer.last >= inner.last;
 }
 
-bool box_tight(const Box& stored, const Box& actual) {
-  for (int k = 0; k < 3; ++k) {
-    if (!(stored.lo[k] >= actual.lo[k] - float_slack(actual.lo[k]))) return false;
-    if (!(stored.hi[k] <= actual.hi[k] + float_slack(actual.hi[k]))) return false;
-  }
-  return stored.first == actual.first && stored.last == actual.last;
+std::size_t node_bytes(std::int64_t nodes, int bits) {
+  return (static_cast<std::size_t>(nodes) * 6 * static_cast<std::size_t>(bits) + 7) / 8;
 }
 
-StatusOr<std::vector<Box>> stream_boxes(const std::uint8_t* data, std::size_t size, const StreamInfo& info) {
+Box node_box(const Box& body, const std::uint8_t* nodes, int node, int bits) {
+  Box b;
+  b.first = body.first;
+  b.last = body.last;
+  const std::size_t at = static_cast<std::size_t>(node) * 6;
+  for (int k = 0; k < 3; ++k) {
+    const std::size_t i = at + 2 * static_cast<std::size_t>(k);
+    b.lo[k] = level_value(body.lo[k], body.hi[k], get_level(nodes, i, bits), bits);
+    b.hi[k] = level_value(body.lo[k], body.hi[k], get_level(nodes, i + 1, bits), bits);
+  }
+  return b;
+}
+
+StatusOr<std::vector<BlockBoxes>> stream_blocks(const std::uint8_t* data, std::size_t size, const StreamInfo& info) {
   const int nodes = info.skeleton.node_count();
   const int frames = info.frames;
   if (nodes > kMaxBoxNodes || (frames + kBoxFrames - 1) / kBoxFrames > kMaxBoxBlocks) {
@@ -81,10 +142,13 @@ StatusOr<std::vector<Box>> stream_boxes(const std::uint8_t* data, std::size_t si
                                          std::to_string(kMaxBoxNodes) + " nodes, " +
                                          std::to_string(kMaxBoxBlocks * kBoxFrames) + " frames)");
   }
-  std::vector<Box> out;
-  if (frames <= 0) return out;
+  std::vector<BlockBoxes> out;
+  if (frames <= 0 || nodes <= 0) return out;
   MOTION_ASSIGN_OR_RETURN(Clip clip, decode_stream(data, size));
   MOTION_ASSIGN_OR_RETURN(std::vector<Eigen::Vector3d> all, world_positions(clip, 0, frames - 1));
+  const int blocks = (frames + kBoxFrames - 1) / kBoxFrames;
+  // boxes[block * nodes + node]: each node's exact box in each block.
+  std::vector<Box> boxes(static_cast<std::size_t>(blocks) * static_cast<std::size_t>(nodes));
   std::vector<Eigen::Vector3d> p(static_cast<std::size_t>(frames));
   for (int n = 0; n < nodes; ++n) {
     MOTION_ASSIGN_OR_RETURN(TrajectoryReads reads, trajectory_reads(data, size, n, 0, frames - 1));
@@ -97,13 +161,39 @@ StatusOr<std::vector<Box>> stream_boxes(const std::uint8_t* data, std::size_t si
             all[static_cast<std::size_t>(f) * static_cast<std::size_t>(nodes) + static_cast<std::size_t>(n)];
       }
     }
-    for (int first = 0; first < frames; first += kBoxFrames) {
+    for (int b = 0; b < blocks; ++b) {
+      const int first = b * kBoxFrames;
       const int end = std::min(frames, first + kBoxFrames);
-      Box b = bound_points(p, static_cast<std::size_t>(first), static_cast<std::size_t>(end), first);
-      b.block = first / kBoxFrames;
-      b.node = n;
-      out.push_back(b);
+      boxes[static_cast<std::size_t>(b) * static_cast<std::size_t>(nodes) + static_cast<std::size_t>(n)] =
+          bound_points(p, static_cast<std::size_t>(first), static_cast<std::size_t>(end), first);
     }
+  }
+  for (int b = 0; b < blocks; ++b) {
+    const Box* nb = &boxes[static_cast<std::size_t>(b) * static_cast<std::size_t>(nodes)];
+    BlockBoxes block;
+    block.block = b;
+    block.body = nb[0];
+    for (int n = 1; n < nodes; ++n) {
+      for (int k = 0; k < 3; ++k) {
+        block.body.lo[k] = std::min(block.body.lo[k], nb[n].lo[k]);
+        block.body.hi[k] = std::max(block.body.hi[k], nb[n].hi[k]);
+      }
+    }
+    for (int k = 0; k < 3; ++k) {
+      block.body.lo[k] = float_down(block.body.lo[k]);
+      block.body.hi[k] = float_up(block.body.hi[k]);
+    }
+    block.nodes.assign(node_bytes(nodes, kBoundBits), 0);
+    for (int n = 0; n < nodes; ++n) {
+      for (int k = 0; k < 3; ++k) {
+        const double lo = block.body.lo[k];
+        const double hi = block.body.hi[k];
+        const std::size_t i = static_cast<std::size_t>(n) * 6 + 2 * static_cast<std::size_t>(k);
+        put_level(&block.nodes, i, level_down(lo, hi, nb[n].lo[k], kBoundBits), kBoundBits);
+        put_level(&block.nodes, i + 1, level_up(lo, hi, nb[n].hi[k], kBoundBits), kBoundBits);
+      }
+    }
+    out.push_back(std::move(block));
   }
   return out;
 }
@@ -139,11 +229,11 @@ std::int64_t header_hash(const std::uint8_t* data, const StreamInfo& info) {
 
 std::string create_box_tables_sql(const std::string& schema, const std::string& table) {
   return "CREATE VIRTUAL TABLE " + shadow_table(schema, table, "bbox") +
-         " USING rtree(id, x0, x1, y0, y1, z0, z1, f0, f1, n0, n1);"
+         " USING rtree(id, x0, x1, y0, y1, z0, z1, +nodes);"
          "CREATE TABLE " +
          shadow_table(schema, table, "boxclip") +
          "(clip INTEGER PRIMARY KEY, skeleton INTEGER NOT NULL, frames INTEGER NOT NULL, nodes INTEGER NOT NULL, "
-         "block INTEGER NOT NULL, header INTEGER NOT NULL);"
+         "block INTEGER NOT NULL, bits INTEGER NOT NULL, header INTEGER NOT NULL);"
          "CREATE TABLE " +
          shadow_table(schema, table, "skeleton") + "(id INTEGER PRIMARY KEY, names BLOB NOT NULL UNIQUE);";
 }
@@ -221,66 +311,59 @@ StatusOr<std::int64_t> BoxIndex::skeleton_id(const Skeleton& sk) const {
 }
 
 Status BoxIndex::add(std::int64_t clip, const std::uint8_t* data, std::size_t size, const StreamInfo& info) const {
-  MOTION_ASSIGN_OR_RETURN(const std::vector<Box> boxes, stream_boxes(data, size, info));
+  MOTION_ASSIGN_OR_RETURN(const std::vector<BlockBoxes> blocks, stream_blocks(data, size, info));
   MOTION_ASSIGN_OR_RETURN(const std::int64_t skeleton, skeleton_id(info.skeleton));
   Stmt row;
-  MOTION_RETURN_IF_ERROR(prepare(db_,
-                                 "INSERT INTO " + table("boxclip") +
-                                     "(clip, skeleton, frames, nodes, block, header) VALUES(?1, ?2, ?3, ?4, ?5, ?6)",
-                                 &row));
+  MOTION_RETURN_IF_ERROR(
+      prepare(db_,
+              "INSERT INTO " + table("boxclip") +
+                  "(clip, skeleton, frames, nodes, block, bits, header) VALUES(?1, ?2, ?3, ?4, ?5, ?6, ?7)",
+              &row));
   sqlite3_bind_int64(row.s, 1, clip);
   sqlite3_bind_int64(row.s, 2, skeleton);
   sqlite3_bind_int(row.s, 3, info.frames);
   sqlite3_bind_int(row.s, 4, info.skeleton.node_count());
   sqlite3_bind_int(row.s, 5, kBoxFrames);
-  sqlite3_bind_int64(row.s, 6, header_hash(data, info));
+  sqlite3_bind_int(row.s, 6, kBoundBits);
+  sqlite3_bind_int64(row.s, 7, header_hash(data, info));
   MOTION_RETURN_IF_ERROR(step_done(db_, row.s, "storing a clip's index row"));
   Stmt put;
   MOTION_RETURN_IF_ERROR(
-      prepare(db_, "INSERT INTO " + table("bbox") + " VALUES(?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10, ?11)", &put));
-  for (const Box& b : boxes) {
-    sqlite3_bind_int64(put.s, 1, box_id(clip, b.block, b.node));
+      prepare(db_, "INSERT INTO " + table("bbox") + " VALUES(?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8)", &put));
+  for (const BlockBoxes& b : blocks) {
+    sqlite3_bind_int64(put.s, 1, box_id(clip, b.block));
     for (int k = 0; k < 3; ++k) {
-      sqlite3_bind_double(put.s, 2 + 2 * k, b.lo[k]);
-      sqlite3_bind_double(put.s, 3 + 2 * k, b.hi[k]);
+      sqlite3_bind_double(put.s, 2 + 2 * k, b.body.lo[k]);
+      sqlite3_bind_double(put.s, 3 + 2 * k, b.body.hi[k]);
     }
-    sqlite3_bind_int(put.s, 8, b.first);
-    sqlite3_bind_int(put.s, 9, b.last);
-    sqlite3_bind_int(put.s, 10, b.node);
-    sqlite3_bind_int(put.s, 11, b.node);
+    sqlite3_bind_blob64(put.s, 8, b.nodes.data(), b.nodes.size(), SQLITE_STATIC);
     MOTION_RETURN_IF_ERROR(step_done(db_, put.s, "storing a box"));
   }
   return Status();
 }
 
-StatusOr<BoxIndex::Shape> BoxIndex::shape_of(std::int64_t clip) const {
+StatusOr<std::int64_t> BoxIndex::blocks_of(std::int64_t clip) const {
   Stmt row;
-  MOTION_RETURN_IF_ERROR(
-      prepare(db_, "SELECT frames, nodes, block FROM " + table("boxclip") + " WHERE clip = ?1", &row));
+  MOTION_RETURN_IF_ERROR(prepare(db_, "SELECT frames, block FROM " + table("boxclip") + " WHERE clip = ?1", &row));
   sqlite3_bind_int64(row.s, 1, clip);
   const int rc = sqlite3_step(row.s);
-  Shape out;
-  if (rc == SQLITE_DONE) return out;
+  if (rc == SQLITE_DONE) return std::int64_t{0};
   if (rc != SQLITE_ROW) return sqlite_error(db_, "reading a clip's index row");
   const std::int64_t frames = sqlite3_column_int64(row.s, 0);
-  const std::int64_t block = std::max<std::int64_t>(sqlite3_column_int64(row.s, 2), 1);
-  out.nodes = std::clamp<std::int64_t>(sqlite3_column_int64(row.s, 1), 0, kMaxBoxNodes);
-  out.blocks = std::clamp<std::int64_t>((frames + block - 1) / block, 0, kMaxBoxBlocks);
-  return out;
+  const std::int64_t block = std::max<std::int64_t>(sqlite3_column_int64(row.s, 1), 1);
+  return std::clamp<std::int64_t>((frames + block - 1) / block, 0, kMaxBoxBlocks);
 }
 
 Status BoxIndex::each_box(std::int64_t from, std::int64_t to, const std::string& box_sql, const std::string& clip_sql,
                           const char* what) const {
-  MOTION_ASSIGN_OR_RETURN(const Shape shape, shape_of(from));
+  MOTION_ASSIGN_OR_RETURN(const std::int64_t blocks, blocks_of(from));
   Stmt each;
   MOTION_RETURN_IF_ERROR(prepare(db_, box_sql, &each));
   const bool moves = sqlite3_bind_parameter_count(each.s) >= 2;
-  for (std::int64_t b = 0; b < shape.blocks; ++b) {
-    for (std::int64_t n = 0; n < shape.nodes; ++n) {
-      sqlite3_bind_int64(each.s, 1, box_id(from, b, n));
-      if (moves) sqlite3_bind_int64(each.s, 2, box_id(to, b, n));
-      MOTION_RETURN_IF_ERROR(step_done(db_, each.s, what));
-    }
+  for (std::int64_t b = 0; b < blocks; ++b) {
+    sqlite3_bind_int64(each.s, 1, box_id(from, b));
+    if (moves) sqlite3_bind_int64(each.s, 2, box_id(to, b));
+    MOTION_RETURN_IF_ERROR(step_done(db_, each.s, what));
   }
   Stmt row;
   MOTION_RETURN_IF_ERROR(prepare(db_, clip_sql, &row));

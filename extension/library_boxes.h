@@ -1,13 +1,16 @@
 // The spatial summaries of a motion_library table (docs/library.md, "Spatial
-// summaries"): per clip, per block of kBoxFrames frames and per node (joints
-// and End Sites), the bounding box of the node's world positions as a reader
-// decodes them (decode_trajectory's values), kept in three shadow tables:
+// summaries"): per clip and per block of kBoxFrames frames, the bounding box
+// of the whole body's world positions as a reader decodes them
+// (decode_trajectory's values), and beside it each node's box (joints and End
+// Sites) quantised inside the body box, rounded outward. Three shadow tables:
 //
-//   <table>_bbox      R*Tree (SQLite's rtree module): id, x0, x1, y0, y1, z0, z1, f0, f1, n0, n1
-//   <table>_boxclip   one row per indexed clip: its skeleton, frames, nodes, block length and header hash
+//   <table>_bbox      R*Tree (SQLite's rtree module): id, x0, x1, y0, y1, z0, z1, +nodes
+//                     (the body box, float-exact; nodes: the quantised node boxes, node_box)
+//   <table>_boxclip   one row per indexed clip: its skeleton, frames, nodes, block length,
+//                     bits per bound and header hash
 //   <table>_skeleton  the node names of each distinct skeleton (the node a joint name means, per clip)
 //
-// A box's id packs clip (bits 31..62), block (bits 11..30) and node (bits 0..10).
+// A box's id packs clip (bits 20..62) and block (bits 0..19).
 #pragma once
 
 #include <cstdint>
@@ -19,39 +22,48 @@
 
 namespace motion::sql::library {
 
-// Frames per box (docs/results.md, "Spatial summaries": box count against selectivity).
+// Frames per block and bits per quantised bound (docs/results.md, "Content
+// queries": index bytes against the blocks a selective query decodes).
 inline constexpr int kBoxFrames = 32;
-inline constexpr int kMaxBoxNodes = 1 << 11;
+inline constexpr int kBoundBits = 8;
+inline constexpr int kMaxBoxNodes = 1 << 15;
 inline constexpr std::int64_t kMaxBoxBlocks = std::int64_t{1} << 20;
 
-inline constexpr std::int64_t box_id(std::int64_t clip, std::int64_t block, std::int64_t node) {
-  return (clip << 31) | (block << 11) | node;
-}
-inline constexpr std::int64_t box_clip(std::int64_t id) { return id >> 31; }
-inline constexpr std::int64_t box_block(std::int64_t id) { return (id >> 11) & (kMaxBoxBlocks - 1); }
-inline constexpr int box_node(std::int64_t id) { return static_cast<int>(id & (kMaxBoxNodes - 1)); }
+inline constexpr std::int64_t box_id(std::int64_t clip, std::int64_t block) { return (clip << 20) | block; }
+inline constexpr std::int64_t box_clip(std::int64_t id) { return id >> 20; }
+inline constexpr std::int64_t box_block(std::int64_t id) { return id & (kMaxBoxBlocks - 1); }
 
 struct Box {
-  std::int64_t block = 0;
-  int node = 0;
   double lo[3] = {0, 0, 0};
   double hi[3] = {0, 0, 0};
   int first = 0;  // frames first..last
   int last = 0;
 };
 
+// One row of <table>_bbox: a block of a clip.
+struct BlockBoxes {
+  std::int64_t block = 0;
+  Box body;                         // bounds exactly representable as floats (the R*Tree keeps them exactly)
+  std::vector<std::uint8_t> nodes;  // node_box's bytes
+};
+
+// The bytes of the quantised boxes of `nodes` nodes at `bits` (4 or 8) per bound.
+std::size_t node_bytes(std::int64_t nodes, int bits);
+// Node `node`'s box within block box `body` from the block's node bytes
+// (node_bytes(nodes, bits) of them: the caller checks the size). It holds
+// every position of the node that the body box's quantisation was made from.
+Box node_box(const Box& body, const std::uint8_t* nodes, int node, int bits);
+
 // The bounding box of points p (frames first..first + p.size() - 1).
 Box bound_points(const std::vector<Eigen::Vector3d>& p, std::size_t begin, std::size_t end, int first_frame);
 
-// Whether a stored box (read back from the R*Tree, float precision) holds
-// `actual` and is no larger than float rounding makes it.
-bool box_holds(const Box& stored, const Box& actual);
-bool box_tight(const Box& stored, const Box& actual);
+// Whether box `outer` holds box `inner` (bounds and frames).
+bool box_holds(const Box& outer, const Box& inner);
 
-// The boxes of a whole stream (`data`, all of it): for every node the
-// positions decode_trajectory gives (the tips of lossy IKBP from the tip
-// streams, the others by forward kinematics of the decoded clip).
-StatusOr<std::vector<Box>> stream_boxes(const std::uint8_t* data, std::size_t size, const StreamInfo& info);
+// The blocks of a whole stream (`data`, all of it), from every node's
+// positions as decode_trajectory gives them (the tips of lossy IKBP from the
+// tip streams, the others by forward kinematics of the decoded clip).
+StatusOr<std::vector<BlockBoxes>> stream_blocks(const std::uint8_t* data, std::size_t size, const StreamInfo& info);
 
 // The node names of a skeleton as stored in <table>_skeleton.names (each
 // name's length in 4 bytes little-endian, then its bytes), and back.
@@ -87,12 +99,8 @@ class BoxIndex {
 
   std::string table(const char* suffix) const;
 
-  // The box grid of an indexed clip (0 x 0 when it has no index row).
-  struct Shape {
-    std::int64_t blocks = 0;
-    std::int64_t nodes = 0;
-  };
-  StatusOr<Shape> shape_of(std::int64_t clip) const;
+  // The blocks of an indexed clip (0 when it has no index row).
+  StatusOr<std::int64_t> blocks_of(std::int64_t clip) const;
 
  private:
   Status exec(const std::string& sql) const;

@@ -78,13 +78,14 @@ Status damaged(const LibraryTable* t, const std::string& what) {
                                          t->name + ") VALUES('rebuild') makes the index again)");
 }
 
-// Checks one clip's index row and boxes against its stream; adds its box count to *boxes.
+// Checks one clip's index row and boxes against its stream (they must be
+// exactly what it makes); adds its box count to *boxes.
 Status check_clip(LibraryTable* t, std::int64_t id, const std::string& what, const PartialStream& s,
                   std::int64_t* boxes) {
   const StreamInfo& info = s.info;
   Stmt row;
   MOTION_RETURN_IF_ERROR(prepare(t->db,
-                                 "SELECT c.frames, c.nodes, c.block, c.header, k.names FROM " +
+                                 "SELECT c.frames, c.nodes, c.block, c.bits, c.header, k.names FROM " +
                                      t->boxes.table("boxclip") + " c LEFT JOIN " + t->boxes.table("skeleton") +
                                      " k ON k.id = c.skeleton WHERE c.clip = ?1",
                                  &row));
@@ -92,33 +93,32 @@ Status check_clip(LibraryTable* t, std::int64_t id, const std::string& what, con
   if (sqlite3_step(row.s) != SQLITE_ROW) return damaged(t, what + ": its index row is missing");
   const std::vector<std::uint8_t> names = pack_names(info.skeleton);
   const bool same_names =
-      sqlite3_column_type(row.s, 4) == SQLITE_BLOB &&
-      static_cast<std::size_t>(sqlite3_column_bytes(row.s, 4)) == names.size() &&
-      (names.empty() || std::memcmp(sqlite3_column_blob(row.s, 4), names.data(), names.size()) == 0);
+      sqlite3_column_type(row.s, 5) == SQLITE_BLOB &&
+      static_cast<std::size_t>(sqlite3_column_bytes(row.s, 5)) == names.size() &&
+      (names.empty() || std::memcmp(sqlite3_column_blob(row.s, 5), names.data(), names.size()) == 0);
   if (sqlite3_column_int64(row.s, 0) != info.frames || sqlite3_column_int64(row.s, 1) != info.skeleton.node_count() ||
-      sqlite3_column_int64(row.s, 2) != kBoxFrames ||
-      sqlite3_column_int64(row.s, 3) != header_hash(s.bytes.data(), info) || !same_names) {
+      sqlite3_column_int64(row.s, 2) != kBoxFrames || sqlite3_column_int64(row.s, 3) != kBoundBits ||
+      sqlite3_column_int64(row.s, 4) != header_hash(s.bytes.data(), info) || !same_names) {
     return damaged(t, what + ": its index row does not describe its stream");
   }
-  MOTION_ASSIGN_OR_RETURN(const std::vector<Box> expected, stream_boxes(s.bytes.data(), s.bytes.size(), info));
+  MOTION_ASSIGN_OR_RETURN(const std::vector<BlockBoxes> expected, stream_blocks(s.bytes.data(), s.bytes.size(), info));
   Stmt get;
-  MOTION_RETURN_IF_ERROR(prepare(
-      t->db, "SELECT x0, x1, y0, y1, z0, z1, f0, f1, n0, n1 FROM " + t->boxes.table("bbox") + " WHERE id = ?1", &get));
-  for (const Box& b : expected) {
+  MOTION_RETURN_IF_ERROR(
+      prepare(t->db, "SELECT x0, x1, y0, y1, z0, z1, nodes FROM " + t->boxes.table("bbox") + " WHERE id = ?1", &get));
+  for (const BlockBoxes& b : expected) {
     sqlite3_reset(get.s);
-    sqlite3_bind_int64(get.s, 1, box_id(id, b.block, b.node));
-    const std::string box = what + ": the box of node '" + info.skeleton.nodes[static_cast<std::size_t>(b.node)].name +
-                            "' over frames " + std::to_string(b.first) + ".." + std::to_string(b.last);
-    if (sqlite3_step(get.s) != SQLITE_ROW) return damaged(t, box + " is missing");
-    Box stored;
+    sqlite3_bind_int64(get.s, 1, box_id(id, b.block));
+    const std::string box =
+        what + ": the boxes of frames " + std::to_string(b.body.first) + ".." + std::to_string(b.body.last);
+    if (sqlite3_step(get.s) != SQLITE_ROW) return damaged(t, box + " are missing");
+    bool same = sqlite3_column_type(get.s, 6) == SQLITE_BLOB &&
+                static_cast<std::size_t>(sqlite3_column_bytes(get.s, 6)) == b.nodes.size() &&
+                (b.nodes.empty() || std::memcmp(sqlite3_column_blob(get.s, 6), b.nodes.data(), b.nodes.size()) == 0);
     for (int k = 0; k < 3; ++k) {
-      stored.lo[k] = sqlite3_column_double(get.s, 2 * k);
-      stored.hi[k] = sqlite3_column_double(get.s, 2 * k + 1);
+      same = same && sqlite3_column_double(get.s, 2 * k) == b.body.lo[k] &&
+             sqlite3_column_double(get.s, 2 * k + 1) == b.body.hi[k];
     }
-    stored.first = static_cast<int>(sqlite3_column_double(get.s, 6));
-    stored.last = static_cast<int>(sqlite3_column_double(get.s, 7));
-    const bool node_ok = sqlite3_column_double(get.s, 8) == b.node && sqlite3_column_double(get.s, 9) == b.node;
-    if (!node_ok || !box_holds(stored, b) || !box_tight(stored, b)) return damaged(t, box + " differs from the stream");
+    if (!same) return damaged(t, box + " differ from the stream");
   }
   *boxes += static_cast<std::int64_t>(expected.size());
   return Status();

@@ -14,7 +14,6 @@ namespace {
 using library::BoxIndex;
 using library::ClipBinding;
 using library::ClipStore;
-using library::kBoxFrames;
 using library::PartialStream;
 
 constexpr const char* kFn = "motion_search";
@@ -88,7 +87,10 @@ struct Candidate {
   std::int64_t clip = 0;
   int node = -1;
   std::int64_t frames = 0;
-  std::map<std::int64_t, library::Box> blocks;  // block -> its stored box (indexed tables)
+  int block_frames = 0;  // indexed tables: the clip's block length, its bits per bound and node count
+  int bits = 0;
+  std::int64_t nodes = 0;
+  std::map<std::int64_t, library::Box> blocks;  // block -> the node's box in it (indexed tables)
 };
 
 class Searcher {
@@ -147,17 +149,17 @@ class Searcher {
 
   // Indexed tables: the clips of <t>_boxclip whose skeleton has the joint.
   StatusOr<std::vector<Candidate>> indexed_clips(std::optional<std::int64_t> only, bool* any) {
-    std::map<std::int64_t, int> node_of_skeleton;
+    std::map<std::int64_t, std::pair<int, std::size_t>> node_of_skeleton;  // -> node, node count
     Stmt k;
     MOTION_RETURN_IF_ERROR(prepare(db_, "SELECT id, names FROM " + index_.table("skeleton"), &k));
     while (sqlite3_step(k.s) == SQLITE_ROW) {
       const std::vector<std::string> names =
           library::unpack_names(sqlite3_column_blob(k.s, 1), static_cast<std::size_t>(sqlite3_column_bytes(k.s, 1)));
-      node_of_skeleton[sqlite3_column_int64(k.s, 0)] = node_in(names, joint_);
+      node_of_skeleton[sqlite3_column_int64(k.s, 0)] = {node_in(names, joint_), names.size()};
     }
     Stmt c;
     MOTION_RETURN_IF_ERROR(prepare(db_,
-                                   "SELECT clip, skeleton, frames FROM " + index_.table("boxclip") +
+                                   "SELECT clip, skeleton, frames, nodes, block, bits FROM " + index_.table("boxclip") +
                                        (only ? " WHERE clip = ?1" : " ORDER BY clip"),
                                    &c));
     if (only) sqlite3_bind_int64(c.s, 1, *only);
@@ -169,11 +171,20 @@ class Searcher {
         return damaged("the index row of clip rowid " + std::to_string(sqlite3_column_int64(c.s, 0)) +
                        " names no stored skeleton");
       }
-      if (it->second < 0) continue;
       Candidate cand;
       cand.clip = sqlite3_column_int64(c.s, 0);
-      cand.node = it->second;
+      cand.node = it->second.first;
       cand.frames = sqlite3_column_int64(c.s, 2);
+      cand.nodes = sqlite3_column_int64(c.s, 3);
+      const std::int64_t block = sqlite3_column_int64(c.s, 4);
+      const std::int64_t bits = sqlite3_column_int64(c.s, 5);
+      if (cand.nodes != static_cast<std::int64_t>(it->second.second) || block < 1 || block > (1 << 16) ||
+          (bits != 4 && bits != 8) || cand.frames < 0 || cand.frames > block * library::kMaxBoxBlocks) {
+        return damaged("the index row of clip rowid " + std::to_string(cand.clip) + " is not a valid one");
+      }
+      cand.block_frames = static_cast<int>(block);
+      cand.bits = static_cast<int>(bits);
+      if (cand.node < 0) continue;
       out.push_back(std::move(cand));
     }
     if (only && !*any) return damaged("clip rowid " + std::to_string(*only) + " has no index row");
@@ -194,33 +205,46 @@ class Searcher {
     return true;
   }
 
-  static library::Box box_of_row(sqlite3_stmt* s, int first) {
-    library::Box box;
+  // Block `block` of candidate `c` from a row of <table>_bbox (x0, x1, y0, y1,
+  // z0, z1, nodes from column `first` on): kept when the node's box in it can match.
+  Status consider(Candidate* c, std::int64_t block, sqlite3_stmt* s, int first) {
+    library::Box body;
     for (int k = 0; k < 3; ++k) {
-      box.lo[k] = sqlite3_column_double(s, first + 2 * k);
-      box.hi[k] = sqlite3_column_double(s, first + 2 * k + 1);
+      body.lo[k] = sqlite3_column_double(s, first + 2 * k);
+      body.hi[k] = sqlite3_column_double(s, first + 2 * k + 1);
     }
-    box.first = static_cast<int>(sqlite3_column_double(s, first + 6));
-    box.last = static_cast<int>(sqlite3_column_double(s, first + 7));
-    return box;
+    const std::int64_t from = block * c->block_frames;
+    const void* nodes = sqlite3_column_blob(s, first + 6);
+    const auto bytes = static_cast<std::size_t>(sqlite3_column_bytes(s, first + 6));
+    if (from >= c->frames || sqlite3_column_type(s, first + 6) != SQLITE_BLOB ||
+        bytes != library::node_bytes(c->nodes, c->bits)) {
+      return damaged("clip rowid " + std::to_string(c->clip) + ": the box of block " + std::to_string(block) +
+                     " is not one of its blocks' boxes");
+    }
+    body.first = static_cast<int>(from);
+    body.last = static_cast<int>(std::min(c->frames, from + c->block_frames) - 1);
+    const auto [lo, hi] = frame_window(c->frames);
+    if (body.last < lo || body.first > hi) return Status();
+    const library::Box box = library::node_box(body, static_cast<const std::uint8_t*>(nodes), c->node, c->bits);
+    if (box_can_match(box)) c->blocks[block] = box;
+    return Status();
   }
 
   // One clip (a name constraint): its boxes by id, over the frames left.
   Status boxes_by_id(std::vector<Candidate>* clips) {
     Stmt s;
     MOTION_RETURN_IF_ERROR(
-        prepare(db_, "SELECT x0, x1, y0, y1, z0, z1, f0, f1 FROM " + index_.table("bbox") + " WHERE id = ?1", &s));
+        prepare(db_, "SELECT x0, x1, y0, y1, z0, z1, nodes FROM " + index_.table("bbox") + " WHERE id = ?1", &s));
     for (Candidate& c : *clips) {
       const auto [lo, hi] = frame_window(c.frames);
-      for (std::int64_t block = lo / kBoxFrames; lo <= hi && block <= hi / kBoxFrames; ++block) {
+      for (std::int64_t block = lo / c.block_frames; lo <= hi && block <= hi / c.block_frames; ++block) {
         sqlite3_reset(s.s);
-        sqlite3_bind_int64(s.s, 1, library::box_id(c.clip, block, c.node));
+        sqlite3_bind_int64(s.s, 1, library::box_id(c.clip, block));
         if (sqlite3_step(s.s) != SQLITE_ROW) {
-          return damaged("clip rowid " + std::to_string(c.clip) + ": the box of node " + std::to_string(c.node) +
-                         " block " + std::to_string(block) + " is missing");
+          return damaged("clip rowid " + std::to_string(c.clip) + ": the box of block " + std::to_string(block) +
+                         " is missing");
         }
-        const library::Box box = box_of_row(s.s, 0);
-        if (box_can_match(box)) c.blocks[block] = box;
+        MOTION_RETURN_IF_ERROR(consider(&c, block, s.s, 0));
       }
     }
     return Status();
@@ -229,33 +253,25 @@ class Searcher {
   // Every clip: the R*Tree's boxes that overlap the bounds.
   Status boxes_by_rtree(std::vector<Candidate>* clips) {
     std::map<std::int64_t, Candidate*> by_clip;
-    int node_lo = library::kMaxBoxNodes;
-    int node_hi = -1;
-    for (Candidate& c : *clips) {
-      by_clip[c.clip] = &c;
-      node_lo = std::min(node_lo, c.node);
-      node_hi = std::max(node_hi, c.node);
-    }
+    for (Candidate& c : *clips) by_clip[c.clip] = &c;
     if (clips->empty()) return Status();
     Stmt s;
     MOTION_RETURN_IF_ERROR(prepare(db_,
-                                   "SELECT id, x0, x1, y0, y1, z0, z1, f0, f1 FROM " + index_.table("bbox") +
+                                   "SELECT id, x0, x1, y0, y1, z0, z1, nodes FROM " + index_.table("bbox") +
                                        " WHERE x1 >= ?1 AND x0 <= ?2 AND y1 >= ?3 AND y0 <= ?4 AND z1 >= ?5 AND "
-                                       "z0 <= ?6 AND f1 >= ?7 AND f0 <= ?8 AND n1 >= ?9 AND n0 <= ?10",
+                                       "z0 <= ?6",
                                    &s));
-    for (int k = 0; k < 4; ++k) {
-      const Bound& q = b_.col[k == 3 ? kFrame : kX + k];
+    for (int k = 0; k < 3; ++k) {
+      const Bound& q = b_.col[kX + k];
       sqlite3_bind_double(s.s, 1 + 2 * k, q.lo);
       sqlite3_bind_double(s.s, 2 + 2 * k, q.hi);
     }
-    sqlite3_bind_int(s.s, 9, node_lo);
-    sqlite3_bind_int(s.s, 10, node_hi);
     int rc;
     while ((rc = sqlite3_step(s.s)) == SQLITE_ROW) {
       const std::int64_t id = sqlite3_column_int64(s.s, 0);
       const auto it = by_clip.find(library::box_clip(id));
-      if (it == by_clip.end() || it->second->node != library::box_node(id)) continue;
-      it->second->blocks[library::box_block(id)] = box_of_row(s.s, 1);
+      if (it == by_clip.end()) continue;
+      MOTION_RETURN_IF_ERROR(consider(it->second, library::box_block(id), s.s, 1));
     }
     if (rc != SQLITE_DONE) return Status(ErrorCode::kIo, std::string(kFn) + ": " + sqlite3_errmsg(db_));
     return Status();
@@ -357,7 +373,7 @@ class Searcher {
     for (auto run = c.blocks.begin(); run != c.blocks.end();) {
       const auto cached = cache_->blocks.find(key(run->first));
       if (cached != cache_->blocks.end()) {
-        emit(c, name_index(), static_cast<int>(run->first * kBoxFrames), cached->second, out);
+        emit(c, name_index(), static_cast<int>(run->first * c.block_frames), cached->second, out);
         ++run;
         continue;
       }
@@ -368,15 +384,15 @@ class Searcher {
         ++stop;
       }
       MOTION_RETURN_IF_ERROR(open());
-      const int first = static_cast<int>(run->first * kBoxFrames);
+      const int first = static_cast<int>(run->first * c.block_frames);
       const int last =
-          static_cast<int>(std::min<std::int64_t>(c.frames, (std::prev(stop)->first + 1) * kBoxFrames) - 1);
+          static_cast<int>(std::min<std::int64_t>(c.frames, (std::prev(stop)->first + 1) * c.block_frames) - 1);
       MOTION_ASSIGN_OR_RETURN(const std::vector<Eigen::Vector3d> p, decode(c.clip, &*s, c.node, first, last));
       if (cache_->blocks.size() >= kCachedBlocks) cache_->blocks.clear();
       for (auto b = run; b != stop; ++b) {
-        const int from = static_cast<int>(b->first * kBoxFrames);
+        const int from = static_cast<int>(b->first * c.block_frames);
         const auto begin = static_cast<std::size_t>(from - first);
-        const std::size_t end = std::min(p.size(), begin + static_cast<std::size_t>(kBoxFrames));
+        const std::size_t end = std::min(p.size(), begin + static_cast<std::size_t>(c.block_frames));
         std::vector<Eigen::Vector3d> block(p.begin() + static_cast<std::ptrdiff_t>(begin),
                                            p.begin() + static_cast<std::ptrdiff_t>(end));
         ++cache_->blocks_decoded;

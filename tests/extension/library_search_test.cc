@@ -120,6 +120,33 @@ TEST(LibrarySearch, SameRowsAsBruteForce) {
   }
 }
 
+// Every node's quantised box holds all its positions (a search decoding a
+// block checks that, failing with "does not hold its positions"), and the
+// extreme positions of each node are found by bounds equal to them.
+TEST(LibrarySearch, QuantisedNodeBoxesHoldEveryPosition) {
+  for (const std::string& options : std::vector<std::string>{std::string(), std::string("{\"lossless\":true}")}) {
+    Db db(fill("quantised", options));
+    const int nodes =
+        std::stoi(db.one("SELECT max(n) FROM (SELECT (SELECT count(*) FROM motion_joints(lib.motion)) AS n FROM lib)"));
+    ASSERT_GT(nodes, 20);
+    for (int n = 0; n < nodes; ++n) {
+      const std::string joint = std::to_string(n);
+      expect_same(db, joint, "");
+      for (const char* axis : {"x", "y", "z"}) {
+        // The extremes as values (SQLite's printf does not give every double's digits back).
+        const std::string of = std::string(axis) + ") FROM lib, motion_trajectory(lib.motion, " + joint +
+                               ") t WHERE (SELECT count(*) FROM motion_joints(lib.motion)) > " + joint + ")";
+        const std::string hi = std::string(axis) + " >= (SELECT max(t." + of;
+        const std::string lo = std::string(axis) + " <= (SELECT min(t." + of;
+        expect_same(db, joint, hi);
+        expect_same(db, joint, lo);
+        EXPECT_FALSE(query(db, searched(joint, hi)).empty()) << joint << " " << hi;
+        EXPECT_FALSE(query(db, searched(joint, lo)).empty()) << joint << " " << lo;
+      }
+    }
+  }
+}
+
 TEST(LibrarySearch, SelfJoinAboveTheHead) {
   Db db(fill("join"));
   const std::string join =
@@ -218,41 +245,57 @@ TEST(LibrarySearch, BadArgumentsNameTheArgument) {
   }
 }
 
+// After a rebuild, `damage` (SQL) run on the index: what integrity-check then says.
+std::string damaged_check(Db& db, const std::string& damage) {
+  EXPECT_EQ(db.exec("INSERT INTO lib(lib) VALUES('rebuild')"), "");
+  EXPECT_EQ(db.exec(damage), "") << damage;
+  return db.exec("INSERT INTO lib(lib) VALUES('integrity-check')");
+}
+
+// The error of motion_search('lib', joint) WHERE cond.
+std::string search_error(Db& db, const std::string& joint, const std::string& cond) {
+  std::string error;
+  query(db, searched(joint, cond), &error);
+  return error;
+}
+
 TEST(LibrarySearch, DamagedIndexRowsAreReported) {
   Db db(fill("damaged"));
+  // The box of frames 32..63 of kick_bandai (block 1).
   const std::string id = db.one(
-      "SELECT b.id FROM lib_bbox b JOIN lib_clip c ON c.id = b.id >> 31 WHERE c.name = 'kick_bandai' AND "
-      "b.y1 > b.y0 + 1 AND b.f0 = 32 LIMIT 1");
-  // A box made smaller than its positions.
-  ASSERT_EQ(db.exec("UPDATE lib_bbox SET y1 = y0 WHERE id = " + id), "");
-  std::string error = db.exec("INSERT INTO lib(lib) VALUES('integrity-check')");
-  EXPECT_NE(error.find("clip 'kick_bandai': the box of node '"), std::string::npos) << error;
-  EXPECT_NE(error.find("' over frames 32..63 differs from the stream"), std::string::npos) << error;
-  const std::string node = "(" + id + ") & 2047";
-  query(db, searched(db.one("SELECT " + node), "name = 'kick_bandai'"), &error);
-  EXPECT_NE(error.find("does not hold its positions"), std::string::npos) << error;
-  query(db, searched(db.one("SELECT " + node), ""), &error);
-  EXPECT_NE(error.find("the spatial index is damaged"), std::string::npos) << error;
+      "SELECT b.id FROM lib_bbox b JOIN lib_clip c ON c.id = b.id >> 20 WHERE c.name = 'kick_bandai' AND "
+      "(b.id & 1048575) = 1");
+  ASSERT_NE(id, "");
+  const std::string kick = "name = 'kick_bandai'";
+  // A body box made smaller than its positions.
+  std::string error = damaged_check(db, "UPDATE lib_bbox SET y1 = y0 WHERE id = " + id);
+  EXPECT_NE(error.find("clip 'kick_bandai': the boxes of frames 32..63 differ from the stream"), std::string::npos)
+      << error;
+  EXPECT_NE(search_error(db, "0", kick).find("does not hold its positions"), std::string::npos);
+  EXPECT_NE(search_error(db, "0", "").find("the spatial index is damaged"), std::string::npos);
+  // The quantised node boxes zeroed (each node's box shrunk to the body box's low corner), or cut short.
+  error = damaged_check(db, "UPDATE lib_bbox SET nodes = zeroblob(length(nodes)) WHERE id = " + id);
+  EXPECT_NE(error.find("the boxes of frames 32..63 differ from the stream"), std::string::npos) << error;
+  EXPECT_NE(search_error(db, "'Hips'", kick).find("does not hold its positions"), std::string::npos);
+  ASSERT_EQ(db.exec("UPDATE lib_bbox SET nodes = x'00' WHERE id = " + id), "");
+  EXPECT_NE(search_error(db, "'Hips'", "").find("is not one of its blocks' boxes"), std::string::npos);
   // A box row deleted.
-  ASSERT_EQ(db.exec("INSERT INTO lib(lib) VALUES('rebuild')"), "");
-  ASSERT_EQ(db.exec("DELETE FROM lib_bbox WHERE id = " + id), "");
-  error = db.exec("INSERT INTO lib(lib) VALUES('integrity-check')");
-  EXPECT_NE(error.find("over frames 32..63 is missing"), std::string::npos) << error;
-  query(db, searched(db.one("SELECT " + node), "name = 'kick_bandai'"), &error);
-  EXPECT_NE(error.find("is missing"), std::string::npos) << error;
-  // A stray box, and an index row that no longer describes its stream.
-  ASSERT_EQ(db.exec("INSERT INTO lib(lib) VALUES('rebuild')"), "");
-  ASSERT_EQ(db.exec("INSERT INTO lib_bbox VALUES(999 << 31, 0, 1, 0, 1, 0, 1, 0, 1, 0, 0)"), "");
-  error = db.exec("INSERT INTO lib(lib) VALUES('integrity-check')");
+  error = damaged_check(db, "DELETE FROM lib_bbox WHERE id = " + id);
+  EXPECT_NE(error.find("the boxes of frames 32..63 are missing"), std::string::npos) << error;
+  EXPECT_NE(search_error(db, "0", kick).find("is missing"), std::string::npos);
+  // A stray box.
+  error = damaged_check(db, "INSERT INTO lib_bbox VALUES(999 << 20, 0, 1, 0, 1, 0, 1, x'00')");
   EXPECT_NE(error.find("boxes, the streams make"), std::string::npos) << error;
-  ASSERT_EQ(db.exec("INSERT INTO lib(lib) VALUES('rebuild')"), "");
-  ASSERT_EQ(db.exec("UPDATE lib_boxclip SET header = header + 1 WHERE clip = (SELECT rowid FROM lib WHERE name = "
-                    "'walk_cmu')"),
-            "");
-  error = db.exec("INSERT INTO lib(lib) VALUES('integrity-check')");
+  // An index row that no longer describes its stream, or is not a valid one.
+  error = damaged_check(db,
+                        "UPDATE lib_boxclip SET header = header + 1 WHERE clip = (SELECT rowid FROM lib WHERE name = "
+                        "'walk_cmu')");
   EXPECT_NE(error.find("clip 'walk_cmu': its index row does not describe its stream"), std::string::npos) << error;
-  query(db, searched("0", "name = 'walk_cmu'"), &error);
+  EXPECT_NE(search_error(db, "0", "name = 'walk_cmu'").find("its index row does not describe its stream"),
+            std::string::npos);
+  error = damaged_check(db, "UPDATE lib_boxclip SET bits = 3");
   EXPECT_NE(error.find("its index row does not describe its stream"), std::string::npos) << error;
+  EXPECT_NE(search_error(db, "0", "").find("is not a valid one"), std::string::npos);
 }
 
 // The corpus, when this machine has it: one clip of each collection.
