@@ -24,7 +24,7 @@ namespace motion::sql::library {
 
 // Frames per block and bits per quantised bound (docs/results.md, "Content
 // queries": index bytes against the blocks a selective query decodes).
-inline constexpr int kBoxFrames = 32;
+inline constexpr int kBoxFrames = 128;
 inline constexpr int kBoundBits = 8;
 inline constexpr int kMaxBoxNodes = 1 << 15;
 inline constexpr std::int64_t kMaxBoxBlocks = std::int64_t{1} << 20;

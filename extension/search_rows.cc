@@ -19,15 +19,23 @@ using library::PartialStream;
 constexpr const char* kFn = "motion_search";
 constexpr std::size_t kCachedBlocks = 4096;  // decoded blocks a cursor keeps (32 frames each)
 
+// A statement of the cursor's cache (SearchCache::statements), reset when done with.
 struct Stmt {
   sqlite3_stmt* s = nullptr;
-  ~Stmt() { sqlite3_finalize(s); }
+  ~Stmt() {
+    if (s) {
+      sqlite3_reset(s);
+      sqlite3_clear_bindings(s);
+    }
+  }
 };
 
-Status prepare(sqlite3* db, const std::string& sql, Stmt* out) {
-  if (sqlite3_prepare_v2(db, sql.c_str(), -1, &out->s, nullptr) != SQLITE_OK) {
+Status prepare(sqlite3* db, SearchCache* cache, const std::string& sql, Stmt* out) {
+  sqlite3_stmt*& slot = cache->statements[sql];
+  if (!slot && sqlite3_prepare_v3(db, sql.c_str(), -1, SQLITE_PREPARE_PERSISTENT, &slot, nullptr) != SQLITE_OK) {
     return Status(ErrorCode::kIo, std::string(kFn) + ": " + sqlite3_errmsg(db));
   }
+  out->s = slot;
   return Status();
 }
 
@@ -44,20 +52,24 @@ std::string lower(std::string s) {
 }
 
 // The name of the motion_library table `library` names in main (as SQLite spells it).
-StatusOr<std::string> library_table(sqlite3* db, sqlite3_value* library) {
+StatusOr<std::string> library_table(sqlite3* db, SearchCache* cache, sqlite3_value* library) {
   if (sqlite3_value_type(library) != SQLITE_TEXT) {
     return bad(std::string("library must be the name of a motion_library table (TEXT), not ") +
                sql_type_name(sqlite3_value_type(library)));
   }
   const std::string asked = text_of(library);
+  const auto known = cache->tables.find(asked);
+  if (known != cache->tables.end()) return known->second;
   Stmt s;
-  MOTION_RETURN_IF_ERROR(
-      prepare(db, "SELECT name, sql FROM main.sqlite_master WHERE type = 'table' AND name = ?1 COLLATE NOCASE", &s));
+  MOTION_RETURN_IF_ERROR(prepare(
+      db, cache, "SELECT name, sql FROM main.sqlite_master WHERE type = 'table' AND name = ?1 COLLATE NOCASE", &s));
   sqlite3_bind_text(s.s, 1, asked.c_str(), static_cast<int>(asked.size()), SQLITE_TRANSIENT);
   if (sqlite3_step(s.s) == SQLITE_ROW) {
     const char* sql = reinterpret_cast<const char*>(sqlite3_column_text(s.s, 1));
     if (sql && lower(sql).find("using motion_library") != std::string::npos) {
-      return std::string(reinterpret_cast<const char*>(sqlite3_column_text(s.s, 0)));
+      const std::string table = reinterpret_cast<const char*>(sqlite3_column_text(s.s, 0));
+      cache->tables[asked] = table;
+      return table;
     }
   }
   return bad("library: no motion_library table named '" + asked + "' in main");
@@ -96,11 +108,15 @@ struct Candidate {
 class Searcher {
  public:
   Searcher(sqlite3* db, std::string table, sqlite3_value* joint, const Bounds& b, SearchCache* cache)
-      : db_(db), table_(std::move(table)), joint_(joint), b_(b), cache_(cache), store_(db, "main", table_),
+      : db_(db), table_(std::move(table)), joint_(joint), b_(b), cache_(cache), store_(*cache->store),
         index_(db, "main", table_) {}
 
   StatusOr<SearchResult> run() {
-    MOTION_ASSIGN_OR_RETURN(const bool indexed, index_.present());
+    if (!cache_->indexed) {
+      MOTION_ASSIGN_OR_RETURN(const bool present, index_.present());
+      cache_->indexed = present;
+    }
+    const bool indexed = *cache_->indexed;
     std::optional<std::int64_t> only;
     if (b_.name) {
       MOTION_ASSIGN_OR_RETURN(only, clip_named(*b_.name));
@@ -130,8 +146,8 @@ class Searcher {
  private:
   StatusOr<std::optional<std::int64_t>> clip_named(const std::string& name) {
     Stmt s;
-    MOTION_RETURN_IF_ERROR(
-        prepare(db_, "SELECT id FROM " + library::shadow_table("main", table_, "clip") + " WHERE name = ?1", &s));
+    MOTION_RETURN_IF_ERROR(prepare(
+        db_, cache_, "SELECT id FROM " + library::shadow_table("main", table_, "clip") + " WHERE name = ?1", &s));
     sqlite3_bind_text(s.s, 1, name.c_str(), static_cast<int>(name.size()), SQLITE_TRANSIENT);
     if (sqlite3_step(s.s) != SQLITE_ROW) return std::optional<std::int64_t>();
     return std::optional<std::int64_t>(sqlite3_column_int64(s.s, 0));
@@ -151,14 +167,14 @@ class Searcher {
   StatusOr<std::vector<Candidate>> indexed_clips(std::optional<std::int64_t> only, bool* any) {
     std::map<std::int64_t, std::pair<int, std::size_t>> node_of_skeleton;  // -> node, node count
     Stmt k;
-    MOTION_RETURN_IF_ERROR(prepare(db_, "SELECT id, names FROM " + index_.table("skeleton"), &k));
+    MOTION_RETURN_IF_ERROR(prepare(db_, cache_, "SELECT id, names FROM " + index_.table("skeleton"), &k));
     while (sqlite3_step(k.s) == SQLITE_ROW) {
       const std::vector<std::string> names =
           library::unpack_names(sqlite3_column_blob(k.s, 1), static_cast<std::size_t>(sqlite3_column_bytes(k.s, 1)));
       node_of_skeleton[sqlite3_column_int64(k.s, 0)] = {node_in(names, joint_), names.size()};
     }
     Stmt c;
-    MOTION_RETURN_IF_ERROR(prepare(db_,
+    MOTION_RETURN_IF_ERROR(prepare(db_, cache_,
                                    "SELECT clip, skeleton, frames, nodes, block, bits FROM " + index_.table("boxclip") +
                                        (only ? " WHERE clip = ?1" : " ORDER BY clip"),
                                    &c));
@@ -233,8 +249,8 @@ class Searcher {
   // One clip (a name constraint): its boxes by id, over the frames left.
   Status boxes_by_id(std::vector<Candidate>* clips) {
     Stmt s;
-    MOTION_RETURN_IF_ERROR(
-        prepare(db_, "SELECT x0, x1, y0, y1, z0, z1, nodes FROM " + index_.table("bbox") + " WHERE id = ?1", &s));
+    MOTION_RETURN_IF_ERROR(prepare(
+        db_, cache_, "SELECT x0, x1, y0, y1, z0, z1, nodes FROM " + index_.table("bbox") + " WHERE id = ?1", &s));
     for (Candidate& c : *clips) {
       const auto [lo, hi] = frame_window(c.frames);
       for (std::int64_t block = lo / c.block_frames; lo <= hi && block <= hi / c.block_frames; ++block) {
@@ -256,7 +272,7 @@ class Searcher {
     for (Candidate& c : *clips) by_clip[c.clip] = &c;
     if (clips->empty()) return Status();
     Stmt s;
-    MOTION_RETURN_IF_ERROR(prepare(db_,
+    MOTION_RETURN_IF_ERROR(prepare(db_, cache_,
                                    "SELECT id, x0, x1, y0, y1, z0, z1, nodes FROM " + index_.table("bbox") +
                                        " WHERE x1 >= ?1 AND x0 <= ?2 AND y1 >= ?3 AND y0 <= ?4 AND z1 >= ?5 AND "
                                        "z0 <= ?6",
@@ -281,7 +297,7 @@ class Searcher {
   StatusOr<std::vector<Candidate>> all_clips(std::optional<std::int64_t> only, bool* any) {
     Stmt c;
     MOTION_RETURN_IF_ERROR(prepare(
-        db_,
+        db_, cache_,
         "SELECT id FROM " + library::shadow_table("main", table_, "clip") + (only ? " WHERE id = ?1" : " ORDER BY id"),
         &c));
     if (only) sqlite3_bind_int64(c.s, 1, *only);
@@ -306,7 +322,7 @@ class Searcher {
     }
     const bool digest = *cache_->digest;
     Stmt s;
-    MOTION_RETURN_IF_ERROR(prepare(db_,
+    MOTION_RETURN_IF_ERROR(prepare(db_, cache_,
                                    std::string("SELECT name, frames, frame_time, codec, mode, levels, bytes, ") +
                                        (digest ? "digest" : "NULL") + " FROM " +
                                        library::shadow_table("main", table_, "clip") + " WHERE id = ?1",
@@ -333,9 +349,11 @@ class Searcher {
     return p;
   }
 
-  void emit(const Candidate& c, int name, int first, const std::vector<Eigen::Vector3d>& p, SearchResult* out) const {
-    for (std::size_t i = 0; i < p.size(); ++i) {
-      const int frame = first + static_cast<int>(i);
+  // The rows of positions p[begin..end) (frames first..), filtered by the bounds.
+  void emit(const Candidate& c, int name, int first, const std::vector<Eigen::Vector3d>& p, std::size_t begin,
+            std::size_t end, SearchResult* out) const {
+    for (std::size_t i = begin; i < end; ++i) {
+      const int frame = first + static_cast<int>(i - begin);
       if (!b_.col[kFrame].holds(frame)) continue;
       if (!b_.col[kX].holds(p[i].x()) || !b_.col[kY].holds(p[i].y()) || !b_.col[kZ].holds(p[i].z())) continue;
       out->rows.push_back(Row{c.clip, name, frame, p[i]});
@@ -358,7 +376,7 @@ class Searcher {
       MOTION_ASSIGN_OR_RETURN(std::vector<Eigen::Vector3d> p,
                               decode(c.clip, &*s, c.node, static_cast<int>(lo), static_cast<int>(hi)));
       out->names.push_back(cache_->names[c.clip]);
-      emit(c, static_cast<int>(out->names.size()) - 1, static_cast<int>(lo), p, out);
+      emit(c, static_cast<int>(out->names.size()) - 1, static_cast<int>(lo), p, 0, p.size(), out);
       return Status();
     }
     int name = -1;
@@ -370,40 +388,42 @@ class Searcher {
       return name;
     };
     auto key = [&](std::int64_t block) { return std::make_tuple(c.clip, c.node, block); };
+    // Only a search of one clip (the inner side of a join, called again per outer row) keeps what it decodes.
+    const bool keep = b_.name.has_value();
+    auto cached = [&](std::int64_t block) { return keep && cache_->blocks.count(key(block)) != 0; };
     for (auto run = c.blocks.begin(); run != c.blocks.end();) {
-      const auto cached = cache_->blocks.find(key(run->first));
-      if (cached != cache_->blocks.end()) {
-        emit(c, name_index(), static_cast<int>(run->first * c.block_frames), cached->second, out);
+      if (cached(run->first)) {
+        const std::vector<Eigen::Vector3d>& p = cache_->blocks.find(key(run->first))->second;
+        emit(c, name_index(), static_cast<int>(run->first * c.block_frames), p, 0, p.size(), out);
         ++run;
         continue;
       }
       // Consecutive blocks not decoded yet: one decode.
       auto stop = std::next(run);
-      while (stop != c.blocks.end() && stop->first == std::prev(stop)->first + 1 &&
-             cache_->blocks.count(key(stop->first)) == 0) {
-        ++stop;
-      }
+      while (stop != c.blocks.end() && stop->first == std::prev(stop)->first + 1 && !cached(stop->first)) ++stop;
       MOTION_RETURN_IF_ERROR(open());
       const int first = static_cast<int>(run->first * c.block_frames);
       const int last =
           static_cast<int>(std::min<std::int64_t>(c.frames, (std::prev(stop)->first + 1) * c.block_frames) - 1);
       MOTION_ASSIGN_OR_RETURN(const std::vector<Eigen::Vector3d> p, decode(c.clip, &*s, c.node, first, last));
-      if (cache_->blocks.size() >= kCachedBlocks) cache_->blocks.clear();
+      if (keep && cache_->blocks.size() >= kCachedBlocks) cache_->blocks.clear();
       for (auto b = run; b != stop; ++b) {
         const int from = static_cast<int>(b->first * c.block_frames);
         const auto begin = static_cast<std::size_t>(from - first);
         const std::size_t end = std::min(p.size(), begin + static_cast<std::size_t>(c.block_frames));
-        std::vector<Eigen::Vector3d> block(p.begin() + static_cast<std::ptrdiff_t>(begin),
-                                           p.begin() + static_cast<std::ptrdiff_t>(end));
         ++cache_->blocks_decoded;
         // The stored box must hold what the block decodes to: a box edited smaller would hide rows.
-        if (!library::box_holds(b->second, library::bound_points(block, 0, block.size(), from))) {
+        if (!library::box_holds(b->second, library::bound_points(p, begin, end, from))) {
           return damaged(s->binding.what + ": the box of node " + std::to_string(c.node) + " over frames " +
-                         std::to_string(from) + ".." + std::to_string(from + static_cast<int>(block.size()) - 1) +
+                         std::to_string(from) + ".." + std::to_string(from + static_cast<int>(end - begin) - 1) +
                          " does not hold its positions");
         }
-        emit(c, name_index(), from, block, out);
-        cache_->blocks.emplace(key(b->first), std::move(block));
+        emit(c, name_index(), from, p, begin, end, out);
+        if (keep) {
+          cache_->blocks.emplace(key(b->first),
+                                 std::vector<Eigen::Vector3d>(p.begin() + static_cast<std::ptrdiff_t>(begin),
+                                                              p.begin() + static_cast<std::ptrdiff_t>(end)));
+        }
       }
       run = stop;
     }
@@ -414,7 +434,7 @@ class Searcher {
   Status check_index_row(std::int64_t clip, const PartialStream& s) {
     Stmt r;
     MOTION_RETURN_IF_ERROR(
-        prepare(db_, "SELECT frames, nodes, header FROM " + index_.table("boxclip") + " WHERE clip = ?1", &r));
+        prepare(db_, cache_, "SELECT frames, nodes, header FROM " + index_.table("boxclip") + " WHERE clip = ?1", &r));
     sqlite3_bind_int64(r.s, 1, clip);
     if (sqlite3_step(r.s) != SQLITE_ROW || sqlite3_column_int64(r.s, 0) != s.info.frames ||
         sqlite3_column_int64(r.s, 1) != s.info.skeleton.node_count() ||
@@ -429,20 +449,34 @@ class Searcher {
   sqlite3_value* joint_;
   const Bounds& b_;
   SearchCache* cache_;
-  ClipStore store_;
+  ClipStore& store_;
   BoxIndex index_;
 };
 
 }  // namespace
 
+SearchCache::~SearchCache() {
+  for (auto& [sql, stmt] : statements) sqlite3_finalize(stmt);
+}
+
 StatusOr<SearchResult> search(sqlite3* db, sqlite3_value* library, sqlite3_value* joint, const Bounds& bounds,
                               SearchCache* cache) {
-  MOTION_ASSIGN_OR_RETURN(const std::string table, library_table(db, library));
+  MOTION_ASSIGN_OR_RETURN(const std::string table, library_table(db, cache, library));
   const int type = sqlite3_value_type(joint);
   if (type != SQLITE_TEXT && type != SQLITE_INTEGER) {
     return bad(std::string("joint must be a joint name (TEXT) or a node index (INTEGER), not ") + sql_type_name(type));
   }
   if (bounds.empty) return SearchResult();
+  if (cache->table != table || !cache->store) {
+    for (auto& [sql, stmt] : cache->statements) sqlite3_finalize(stmt);
+    cache->statements.clear();
+    cache->table = table;
+    cache->store = std::make_unique<ClipStore>(db, "main", table);
+    cache->indexed.reset();
+    cache->digest.reset();
+    cache->blocks.clear();
+    cache->names.clear();
+  }
   Searcher s(db, table, joint, bounds, cache);
   return s.run();
 }

@@ -5,6 +5,7 @@
 
 #include <cstdint>
 #include <map>
+#include <memory>
 #include <optional>
 #include <string>
 #include <tuple>
@@ -28,8 +29,19 @@ struct SearchResult {
   std::vector<Row> rows;  // by clip id, then frame
 };
 
-// What a cursor keeps between calls (the inner side of a join calls it once per outer row).
+// What a cursor keeps between calls (the inner side of a join calls it once per
+// outer row): its statements, prepared once, and what it decoded.
 struct SearchCache {
+  SearchCache() = default;
+  SearchCache(const SearchCache&) = delete;
+  SearchCache& operator=(const SearchCache&) = delete;
+  ~SearchCache();
+  // Of the table last searched (`table`): its statements by SQL, its stream reader and whether it is indexed.
+  std::string table;
+  std::map<std::string, sqlite3_stmt*> statements;
+  std::unique_ptr<library::ClipStore> store;
+  std::optional<bool> indexed;
+  std::map<std::string, std::string> tables;  // library argument -> the table it names
   std::map<std::tuple<std::int64_t, int, std::int64_t>, std::vector<Eigen::Vector3d>> blocks;
   std::map<std::int64_t, std::string> names;  // clip id -> name, of the clips whose header was read
   std::optional<bool> digest;                 // whether <table>_clip has the digest column

@@ -56,7 +56,7 @@ void expect_same(Db& db, const std::string& joint, const std::string& cond, cons
   EXPECT_EQ(s, b) << joint << " WHERE " << cond;
 }
 
-// A library of short clips of two skeletons (lossy IKBP by default: tips from
+// A library of clips of two skeletons (lossy IKBP by default: tips from
 // tip streams), built once per options and copied for each test.
 std::string base_library(const std::string& options) {
   static std::map<std::string, std::string> built;
@@ -78,7 +78,9 @@ std::string base_library(const std::string& options) {
     } clips[] = {{"walk_cmu", SynthStyle::kCmu, SynthAction::kWalk, 50},
                  {"kick_bandai", SynthStyle::kBandai, SynthAction::kKick, 70},
                  {"dance_bandai", SynthStyle::kBandai, SynthAction::kDance, 45},
-                 {"walk_bandai", SynthStyle::kBandai, SynthAction::kWalk, 33}};
+                 {"walk_bandai", SynthStyle::kBandai, SynthAction::kWalk, 33},
+                 // Several blocks of the index (library_boxes.h, kBoxFrames).
+                 {"long_cmu", SynthStyle::kCmu, SynthAction::kDance, 300}};
     for (const auto& c : clips) {
       db.rows("INSERT INTO lib(name, style, motion) VALUES(?1, 'synth', ?2)",
               {c.name, motion::format_bvh(motion::synth_clip(c.style, c.action, c.frames))});
@@ -113,7 +115,8 @@ TEST(LibrarySearch, SameRowsAsBruteForce) {
           db.one("SELECT printf('%.17g', avg(t.y)) FROM lib, motion_trajectory(lib.motion, " + joint + ") t");
       for (const std::string& cond : std::vector<std::string>{
                std::string(), "y > " + y, "y >= " + y + " AND frame BETWEEN 10 AND 50", "y < " + y_all,
-               "x > 0 AND z <= 0", "name = 'kick_bandai' AND frame = 40", std::string("frame = 33")}) {
+               "x > 0 AND z <= 0", "name = 'kick_bandai' AND frame = 40", std::string("frame = 33"),
+               "frame BETWEEN 120 AND 260 AND y > " + y_all, "name = 'long_cmu' AND frame >= 127 AND y < " + y_all}) {
         expect_same(db, joint, cond);
       }
     }
@@ -261,27 +264,27 @@ std::string search_error(Db& db, const std::string& joint, const std::string& co
 
 TEST(LibrarySearch, DamagedIndexRowsAreReported) {
   Db db(fill("damaged"));
-  // The box of frames 32..63 of kick_bandai (block 1).
+  // The box of kick_bandai's frames 0..69 (its one block).
   const std::string id = db.one(
       "SELECT b.id FROM lib_bbox b JOIN lib_clip c ON c.id = b.id >> 20 WHERE c.name = 'kick_bandai' AND "
-      "(b.id & 1048575) = 1");
+      "(b.id & 1048575) = 0");
   ASSERT_NE(id, "");
   const std::string kick = "name = 'kick_bandai'";
   // A body box made smaller than its positions.
   std::string error = damaged_check(db, "UPDATE lib_bbox SET y1 = y0 WHERE id = " + id);
-  EXPECT_NE(error.find("clip 'kick_bandai': the boxes of frames 32..63 differ from the stream"), std::string::npos)
+  EXPECT_NE(error.find("clip 'kick_bandai': the boxes of frames 0..69 differ from the stream"), std::string::npos)
       << error;
   EXPECT_NE(search_error(db, "0", kick).find("does not hold its positions"), std::string::npos);
   EXPECT_NE(search_error(db, "0", "").find("the spatial index is damaged"), std::string::npos);
   // The quantised node boxes zeroed (each node's box shrunk to the body box's low corner), or cut short.
   error = damaged_check(db, "UPDATE lib_bbox SET nodes = zeroblob(length(nodes)) WHERE id = " + id);
-  EXPECT_NE(error.find("the boxes of frames 32..63 differ from the stream"), std::string::npos) << error;
+  EXPECT_NE(error.find("the boxes of frames 0..69 differ from the stream"), std::string::npos) << error;
   EXPECT_NE(search_error(db, "'Hips'", kick).find("does not hold its positions"), std::string::npos);
   ASSERT_EQ(db.exec("UPDATE lib_bbox SET nodes = x'00' WHERE id = " + id), "");
   EXPECT_NE(search_error(db, "'Hips'", "").find("is not one of its blocks' boxes"), std::string::npos);
   // A box row deleted.
   error = damaged_check(db, "DELETE FROM lib_bbox WHERE id = " + id);
-  EXPECT_NE(error.find("the boxes of frames 32..63 are missing"), std::string::npos) << error;
+  EXPECT_NE(error.find("the boxes of frames 0..69 are missing"), std::string::npos) << error;
   EXPECT_NE(search_error(db, "0", kick).find("is missing"), std::string::npos);
   // A stray box.
   error = damaged_check(db, "INSERT INTO lib_bbox VALUES(999 << 20, 0, 1, 0, 1, 0, 1, x'00')");

@@ -6,7 +6,8 @@
 // directory (run it from build/), once into a table with the spatial index
 // and once into one without (its index tables dropped), and reports the
 // insert times, the index's bytes against the streams' (dbstat), and, warm
-// (best of 3 after one run), the time and bytes read (counting VFS) of a
+// (best of 3 after one run), the time and bytes read (counting VFS; also of
+// the first run, from an empty page cache) of a
 // selective query (about 0.5 % of the frames), an unselective one and a
 // self-join through motion_search against the brute-force queries through
 // motion_trajectory, after checking that each gives identical rows.
@@ -15,6 +16,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
+#include <ctime>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
@@ -32,18 +34,24 @@ constexpr int kMinClips = 3000;
 
 struct Run {
   double seconds = 0;
+  double cpu_seconds = 0;  // of this process (std::clock), steadier than wall time on a loaded machine
   std::uint64_t bytes = 0;
+  std::uint64_t cold_bytes = 0;  // of the first run, after the page cache was emptied
   std::vector<std::string> rows;
 };
 
-// `sql` on `db`: best of 3 after one warm-up run; rows as text.
+// `sql` on `db`: best of 3 after one warm-up run (which starts from an empty
+// page cache: its bytes are the cold figure); rows as text.
 StatusOr<Run> timed(LibraryDb& db, const std::string& sql) {
   Run best;
+  std::uint64_t cold = 0;
   for (int i = 0; i < 4; ++i) {
+    if (i == 0) MOTION_RETURN_IF_ERROR(db.exec("PRAGMA shrink_memory"));
     MOTION_ASSIGN_OR_RETURN(auto s, db.prepare(sql));
     Run r;
     reset_read_counts();
     const Clock::time_point t0 = Clock::now();
+    const std::clock_t c0 = std::clock();
     int rc;
     while ((rc = sqlite3_step(s.get())) == SQLITE_ROW) {
       std::string line;
@@ -54,10 +62,13 @@ StatusOr<Run> timed(LibraryDb& db, const std::string& sql) {
       r.rows.push_back(std::move(line));
     }
     r.seconds = std::chrono::duration<double>(Clock::now() - t0).count();
+    r.cpu_seconds = static_cast<double>(std::clock() - c0) / CLOCKS_PER_SEC;
     r.bytes = read_bytes();
     if (rc != SQLITE_DONE) return db.error("running '" + sql + "'");
+    if (i == 0) cold = r.bytes;
     if (i == 1 || (i > 1 && r.seconds < best.seconds)) best = std::move(r);
   }
+  best.cold_bytes = cold;
   return best;
 }
 
@@ -94,8 +105,10 @@ Status compare(LibraryDb& db, const char* what, const std::string& fast_sql, con
                                            " rows, the brute-force query " + std::to_string(brute.rows.size()) +
                                            " (or other rows)");
   }
-  std::printf("%s,%zu,%.6f,%llu,%.6f,%llu,%.1f\n", what, fast.rows.size(), fast.seconds,
-              static_cast<unsigned long long>(fast.bytes), brute.seconds, static_cast<unsigned long long>(brute.bytes),
+  std::printf("%s,%zu,%.6f,%.6f,%llu,%llu,%.6f,%.6f,%llu,%llu,%.1f\n", what, fast.rows.size(), fast.seconds,
+              fast.cpu_seconds, static_cast<unsigned long long>(fast.bytes),
+              static_cast<unsigned long long>(fast.cold_bytes), brute.seconds, brute.cpu_seconds,
+              static_cast<unsigned long long>(brute.bytes), static_cast<unsigned long long>(brute.cold_bytes),
               fast.seconds > 0 ? brute.seconds / fast.seconds : 0.0);
   return Status();
 }
@@ -146,7 +159,10 @@ Status run(const std::vector<std::string>& files) {
   MOTION_ASSIGN_OR_RETURN(const std::string y,
                           one(*db, "SELECT printf('%.17g', t.y) FROM lib, motion_trajectory(lib.motion, " + joint +
                                        ") t ORDER BY t.y DESC LIMIT 1 OFFSET " + std::to_string(n / 200)));
-  std::printf("query,rows,search_s,search_bytes,brute_s,brute_bytes,speedup\n");
+  std::printf(
+      "query,rows,search_s,search_cpu_s,search_bytes,search_cold_bytes,brute_s,brute_cpu_s,brute_bytes,brute_cold_"
+      "bytes,"
+      "speedup\n");
   const std::string cols = "printf('%.17g %.17g %.17g', x, y, z)";
   MOTION_RETURN_IF_ERROR(compare(*db, "selective (y > T)",
                                  "SELECT name, frame, " + cols + " FROM motion_search('lib', " + joint +
