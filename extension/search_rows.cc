@@ -136,6 +136,13 @@ class Searcher {
                                                                : "named '" + text_of(joint_) + "'"));
     }
     SearchResult out;
+    // Room for every row the candidates can give, at once (growing by doubling costs as much as the decode).
+    std::size_t most = 0;
+    for (const Candidate& c : clips) {
+      most +=
+          static_cast<std::size_t>(indexed ? static_cast<std::int64_t>(c.blocks.size()) * c.block_frames : c.frames);
+    }
+    out.rows.reserve(std::min<std::size_t>(most, std::size_t{1} << 24));
     for (Candidate& c : clips) {
       if (indexed && c.blocks.empty()) continue;
       MOTION_RETURN_IF_ERROR(scan(c, indexed, &out));
