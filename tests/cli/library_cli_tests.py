@@ -97,7 +97,8 @@ def import_cases(tmp):
     con = sqlite3.connect(db)
     check(con.execute("PRAGMA integrity_check").fetchone()[0] == "ok", "integrity_check")
     tables = sorted(r[0] for r in con.execute("SELECT name FROM sqlite_schema WHERE type = 'table'"))
-    check(tables == ["library", "library_chunk", "library_clip"], f"tables: {tables}")
+    index = ["library_bbox", "library_bbox_node", "library_bbox_parent", "library_bbox_rowid", "library_boxclip"]
+    check(tables == ["library"] + index + ["library_chunk", "library_clip", "library_skeleton"], f"tables: {tables}")
     con.close()
     return db, demo
 
