@@ -17,7 +17,7 @@ using library::ClipStore;
 using library::PartialStream;
 
 constexpr const char* kFn = "motion_search";
-constexpr std::size_t kCachedBlocks = 4096;  // decoded blocks a cursor keeps (32 frames each)
+constexpr std::size_t kCachedBlocks = 4096;  // decoded blocks a cursor keeps (a search of one clip)
 
 // A statement of the cursor's cache (SearchCache::statements), reset when done with.
 struct Stmt {
