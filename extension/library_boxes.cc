@@ -339,7 +339,14 @@ Status BoxIndex::add(std::int64_t clip, const std::uint8_t* data, std::size_t si
     sqlite3_bind_blob64(put.s, 8, b.nodes.data(), b.nodes.size(), SQLITE_STATIC);
     MOTION_RETURN_IF_ERROR(step_done(db_, put.s, "storing a box"));
   }
-  return Status();
+  return release_rtree();
+}
+
+Status BoxIndex::release_rtree() const {
+  // A statement that writes several rows and may abort opens a statement journal, and
+  // SQLite then calls xSavepoint of every virtual table in the transaction: the R*Tree's
+  // closes its node blob. This one writes nothing.
+  return exec("INSERT INTO " + table("skeleton") + " SELECT * FROM " + table("skeleton") + " WHERE 0");
 }
 
 StatusOr<std::int64_t> BoxIndex::blocks_of(std::int64_t clip) const {
@@ -369,7 +376,8 @@ Status BoxIndex::each_box(std::int64_t from, std::int64_t to, const std::string&
   MOTION_RETURN_IF_ERROR(prepare(db_, clip_sql, &row));
   sqlite3_bind_int64(row.s, 1, from);
   if (sqlite3_bind_parameter_count(row.s) >= 2) sqlite3_bind_int64(row.s, 2, to);
-  return step_done(db_, row.s, what);
+  MOTION_RETURN_IF_ERROR(step_done(db_, row.s, what));
+  return release_rtree();
 }
 
 Status BoxIndex::remove(std::int64_t clip) const {

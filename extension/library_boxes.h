@@ -99,6 +99,13 @@ class BoxIndex {
 
   std::string table(const char* suffix) const;
 
+  // Makes the R*Tree close the blob handle it keeps open on its node table for the
+  // rest of a write transaction (SQLite 3.40's rtree): an open handle counts as a
+  // running statement, so a sqlite3_interrupt would stay in force, failing every later
+  // statement of the connection, COMMIT and ROLLBACK too (tests/sql/interrupt_test.py).
+  // add, remove and move call it after their writes.
+  Status release_rtree() const;
+
   // The blocks of an indexed clip (0 when it has no index row).
   StatusOr<std::int64_t> blocks_of(std::int64_t clip) const;
 

@@ -67,10 +67,11 @@ Status rebuild(LibraryTable* t) {
   } else {
     MOTION_RETURN_IF_ERROR(t->boxes.create());
   }
-  return for_each_stream(t, [&](std::int64_t id, const std::string& what, const PartialStream& s) {
+  MOTION_RETURN_IF_ERROR(for_each_stream(t, [&](std::int64_t id, const std::string& what, const PartialStream& s) {
     const Status added = t->boxes.add(id, s.bytes.data(), s.bytes.size(), s.info);
     return added.ok() ? added : Status(added.code(), what + ": " + added.message());
-  });
+  }));
+  return t->boxes.release_rtree();  // after the DELETE of an empty table's rows too
 }
 
 Status damaged(const LibraryTable* t, const std::string& what) {

@@ -193,6 +193,30 @@ TEST(LibrarySearch, WritesAndRollbackKeepTheIndexInStep) {
   expect_integrity(db);
 }
 
+// Each write of the index, inside a transaction, leaves no statement of its own
+// running (the R*Tree's node blob closed, library_boxes.h release_rtree): a
+// sqlite3_interrupt then stops only what runs, and the connection goes on.
+TEST(LibrarySearch, InterruptsAfterIndexWritesDoNotStick) {
+  Db db(fill("interrupt"));
+  const std::string kick =
+      motion::format_bvh(motion::synth_clip(motion::SynthStyle::kBandai, motion::SynthAction::kKick, 40));
+  const std::vector<std::string> writes = {"UPDATE lib SET rowid = 50 WHERE name = 'walk_cmu'",
+                                           "DELETE FROM lib WHERE name = 'dance_bandai'",
+                                           "INSERT INTO lib(lib) VALUES('rebuild')", "INSERT"};
+  for (const std::string& write : writes) {
+    ASSERT_EQ(db.exec("BEGIN"), "");
+    if (write == "INSERT") {
+      db.rows("INSERT INTO lib(name, motion) VALUES('new', ?1)", {kick});
+    } else {
+      ASSERT_EQ(db.exec(write), "") << write;
+    }
+    sqlite3_interrupt(db.get());  // nothing runs: a no-op
+    EXPECT_EQ(db.one("SELECT count(*) > 0 FROM lib"), "1") << write;
+    EXPECT_EQ(db.exec("COMMIT"), "") << write;
+  }
+  expect_integrity(db);
+}
+
 TEST(LibrarySearch, TablesWithoutIndexAnswerByBruteForceUntilRebuilt) {
   Db db(fill("old"));
   const Rows indexed = query(db, searched("'Hips'", "y > 80"));
