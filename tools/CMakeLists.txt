@@ -34,6 +34,8 @@ add_executable(motion
   motion/serve_api.cc
   motion/serve_static.cc
   motion/serve_compare.cc
+  # motion bench query (issue 14): content queries against brute force.
+  motion/bench_query.cc
 )
 pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo)  # libcairo2-dev: motion thumbnail
 pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)  # libcpp-httplib-dev: motion serve
