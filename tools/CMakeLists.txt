@@ -26,6 +26,11 @@ add_executable(motion
   motion/library_progress.cc
   motion/library_counting_vfs.cc
   motion/bench_library.cc
+  # A replicated library (docs/cluster.md): motion node (libdqlite) and the wire-protocol client.
+  motion/cmd_node.cc
+  motion/cluster_wire.cc
+  motion/cluster_client.cc
+  motion/library_sql.cc
   # Looking at motion (docs/viewer.md): filmstrip thumbnails (cairo).
   motion/cmd_thumbnail.cc
   motion/filmstrip.cc
@@ -36,8 +41,9 @@ add_executable(motion
 )
 pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo)  # libcairo2-dev: motion thumbnail
 pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)  # libcpp-httplib-dev: motion serve
+pkg_check_modules(DQLITE REQUIRED IMPORTED_TARGET dqlite)  # libdqlite-dev: motion node
 target_link_libraries(motion PRIVATE motion_codec motion_report motion_warnings Threads::Threads PkgConfig::SQLITE3
-                                     PkgConfig::CAIRO PkgConfig::HTTPLIB nlohmann_json::nlohmann_json)
+                                     PkgConfig::CAIRO PkgConfig::HTTPLIB PkgConfig::DQLITE ${CMAKE_DL_LIBS} nlohmann_json::nlohmann_json)
 target_compile_definitions(motion PRIVATE MOTION_WEB_DIR="${CMAKE_CURRENT_SOURCE_DIR}/motion/web")
 # extension/shared/: what the CLI shares with the extension (the content hash).
 target_include_directories(motion PRIVATE ${PROJECT_SOURCE_DIR}/extension)

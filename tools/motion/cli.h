@@ -147,6 +147,8 @@ int run_encode(const Args& args);
 int run_decode(const Args& args);
 int run_trajectory(const Args& args);
 int run_bench(const Args& args);
+// motion node (cmd_node.cc): one dqlite node of a replicated library (docs/cluster.md).
+int run_node(const Args& args);
 
 // Bytes a shell command writes to stdout and the seconds it took (-1 on failure).
 std::pair<std::size_t, double> run_command(const std::string& cmd);

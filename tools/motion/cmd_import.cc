@@ -1,7 +1,7 @@
-// motion import DB PATH... [the encode options, motion/encode_option_table.h] [--jobs N] [--table T]
+// motion import DB|--cluster HOST:PORT,... PATH... [the encode options, motion/encode_option_table.h] [--jobs N]
+// [--table T]
 #include <algorithm>
 #include <cstdio>
-#include <filesystem>
 #include <thread>
 
 #include "library_import.h"
@@ -18,16 +18,18 @@ int run_import(const Args& args) {
   if (!parse_frame_option(args, "--jobs", cores, &settings.jobs, &error) || settings.jobs < 1) {
     return fail(Status(ErrorCode::kInvalidArgument, error.empty() ? "--jobs takes 1 or more" : error));
   }
+  const std::vector<std::string> paths = library_operands(args);
+  if (paths.empty()) return usage_fail("import", "give the BVH files or folders to import");
   std::vector<std::string> missing;
-  const std::vector<ImportFile> files =
-      import_files(std::vector<std::string>(args.positional.begin() + 1, args.positional.end()), &missing);
+  const std::vector<ImportFile> files = import_files(paths, &missing);
   for (const std::string& m : missing) std::fprintf(stderr, "motion: %s: no such file or folder\n", m.c_str());
-  StatusOr<std::unique_ptr<LibraryDb>> db = LibraryDb::open(args.positional[0], true, false);
-  if (!db.ok()) return fail(db.status());
-  StatusOr<ImportSummary> sum = import_into(**db, files, settings);
+  std::unique_ptr<LibraryDb> local;
+  StatusOr<std::unique_ptr<LibrarySql>> sql = open_library(args, true, false, &local);
+  if (!sql.ok()) return fail(sql.status());
+  // A file: in WAL mode and checkpointed after (import_into of a LibraryDb); a cluster: as dqlite keeps it.
+  StatusOr<ImportSummary> sum = local ? import_into(*local, files, settings) : import_into(**sql, files, settings);
   if (!sum.ok()) return fail(sum.status());
-  std::error_code ec;
-  const auto db_bytes = std::filesystem::file_size(args.positional[0], ec);
+  const std::uint64_t db_bytes = (*sql)->bytes();
   JsonWriter j;
   j.begin_object();
   j.key("files").value(static_cast<std::int64_t>(sum->files + missing.size()));
@@ -36,7 +38,7 @@ int run_import(const Args& args) {
   j.key("failed").value(static_cast<std::int64_t>(sum->failed + missing.size()));
   j.key("bvh_bytes").value(static_cast<std::int64_t>(sum->bvh_bytes));
   j.key("stream_bytes").value(static_cast<std::int64_t>(sum->stream_bytes));
-  j.key("database_bytes").value(static_cast<std::int64_t>(ec ? 0 : db_bytes));
+  j.key("database_bytes").value(static_cast<std::int64_t>(db_bytes));
   j.key("seconds").value(sum->seconds);
   j.end_object();
   MOTION_RETURN_IF_ERROR_CLI(write_stdout(j.str() + "\n"));

@@ -1,7 +1,7 @@
-// motion ls DB [--table T]: one CSV row per clip, by name.
+// motion ls DB|--cluster HOST:PORT,... [--table T]: one CSV row per clip, by name.
 #include <string>
 
-#include "library_db.h"
+#include "library_sql.h"
 
 namespace motion::cli {
 namespace {
@@ -18,20 +18,22 @@ std::string csv_field(const std::string& s) {
 
 int run_ls(const Args& args) {
   const std::string table = library_table(args);
-  StatusOr<std::unique_ptr<LibraryDb>> db = LibraryDb::open(args.positional[0], false, true);
-  if (!db.ok()) return fail(db.status());
-  MOTION_RETURN_IF_ERROR_CLI((*db)->require_table(table));
-  StatusOr<Statement> s = (*db)->prepare("SELECT name, frames, frame_time, codec, mode, levels, bytes FROM " +
+  if (!library_operands(args).empty() || (!args.has("--cluster") && args.positional.empty())) {
+    return usage_fail("ls", "give one database file, or --cluster");
+  }
+  std::unique_ptr<LibraryDb> local;
+  StatusOr<std::unique_ptr<LibrarySql>> sql = open_library(args, false, true, &local);
+  if (!sql.ok()) return fail(sql.status());
+  MOTION_RETURN_IF_ERROR_CLI(library_require_table(**sql, table));
+  StatusOr<SqlRows> rows = (*sql)->query("SELECT name, frames, frame_time, codec, mode, levels, bytes FROM " +
                                          sql_identifier(table) + " ORDER BY name");
-  if (!s.ok()) return fail(s.status());
+  if (!rows.ok()) return fail(rows.status());
   std::string out = "name,frames,frame_time,codec,mode,levels,bytes\n";
-  int rc;
-  while ((rc = sqlite3_step(s->get())) == SQLITE_ROW) {
-    out += csv_field(column_text(s->get(), 0));
-    for (int c = 1; c < 7; ++c) out += "," + column_text(s->get(), c);
+  for (const cluster::Row& r : rows->rows) {
+    out += csv_field(value_text(r[0]));
+    for (std::size_t c = 1; c < r.size(); ++c) out += "," + value_text(r[c]);
     out += "\n";
   }
-  if (rc != SQLITE_DONE) return fail((*db)->error("listing " + table));
   MOTION_RETURN_IF_ERROR_CLI(write_stdout(out));
   return 0;
 }

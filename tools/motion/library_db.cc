@@ -1,9 +1,10 @@
 #include "library_db.h"
 
-#include <cctype>
 #include <cstdlib>
 #include <filesystem>
 #include <utility>
+
+#include "library_sql.h"
 
 namespace motion::cli {
 
@@ -63,33 +64,18 @@ StatusOr<Statement> LibraryDb::prepare(const std::string& sql) {
 }
 
 StatusOr<bool> LibraryDb::has_table(const std::string& table) {
-  MOTION_ASSIGN_OR_RETURN(Statement s, prepare("SELECT sql FROM sqlite_schema WHERE type = 'table' AND name = ?1"));
-  sqlite3_bind_text(s.get(), 1, table.c_str(), -1, SQLITE_TRANSIENT);
-  const int rc = sqlite3_step(s.get());
-  if (rc != SQLITE_ROW && rc != SQLITE_DONE) return error("reading the schema");
-  if (rc == SQLITE_DONE) return false;
-  std::string sql = column_text(s.get(), 0);
-  for (char& c : sql) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-  if (sql.find("using motion_library") == std::string::npos) {
-    return Status(ErrorCode::kInvalidArgument, path_ + ": table '" + table + "' is not a motion_library table");
-  }
-  return true;
+  LocalSql sql(*this);
+  return library_has_table(sql, table);
 }
 
 Status LibraryDb::require_table(const std::string& table) {
-  MOTION_ASSIGN_OR_RETURN(const bool present, has_table(table));
-  if (!present) return Status(ErrorCode::kIo, path_ + ": no table '" + table + "' (motion import creates it)");
-  return Status();
+  LocalSql sql(*this);
+  return library_require_table(sql, table);
 }
 
 StatusOr<std::vector<std::string>> LibraryDb::columns(const std::string& table) {
-  MOTION_ASSIGN_OR_RETURN(Statement s, prepare("SELECT name FROM pragma_table_xinfo(?1)"));
-  sqlite3_bind_text(s.get(), 1, table.c_str(), -1, SQLITE_TRANSIENT);
-  std::vector<std::string> out;
-  int rc;
-  while ((rc = sqlite3_step(s.get())) == SQLITE_ROW) out.push_back(column_text(s.get(), 0));
-  if (rc != SQLITE_DONE) return error("reading the columns of " + table);
-  return out;
+  LocalSql sql(*this);
+  return library_columns(sql, table);
 }
 
 std::string sql_identifier(const std::string& name) {

@@ -138,51 +138,68 @@ Outcome encode_file(const ImportFile& f, const EncodeOptions& options, HashSet* 
   return o;
 }
 
-Status load_hashes(LibraryDb& db, const std::string& table, HashSet* hashes) {
-  MOTION_ASSIGN_OR_RETURN(Statement s, db.prepare("SELECT hash FROM " + sql_identifier(table)));
-  int rc;
-  while ((rc = sqlite3_step(s.get())) == SQLITE_ROW) hashes->add(sqlite3_column_int64(s.get(), 0));
-  return rc == SQLITE_DONE ? Status() : db.error("reading the stored hashes");
+Status load_hashes(LibrarySql& sql, const std::string& table, HashSet* hashes) {
+  MOTION_ASSIGN_OR_RETURN(SqlRows rows, sql.query("SELECT hash FROM " + sql_identifier(table)));
+  for (const cluster::Row& r : rows.rows) hashes->add(r[0].integer);
+  return Status();
 }
 
-// The writer's side: inserts in file order, commits in batches.
+// How often one clip's insert follows a new leader before the import gives up.
+constexpr int kMaxFailovers = 5;
+
+// The writer's side: inserts in file order, commits in batches (a file) or
+// statement by statement (a cluster, where each commit is replicated).
 class Writer {
  public:
-  Writer(LibraryDb& db, Statement insert, bool with_source)
-      : db_(db), insert_(std::move(insert)), with_source_(with_source) {}
+  Writer(LibrarySql& sql, std::string table, bool with_source)
+      : sql_(sql), table_(std::move(table)), with_source_(with_source) {}
 
-  Status begin() { return db_.exec("BEGIN"); }
+  Status begin() { return sql_.batches() ? sql_.exec("BEGIN") : Status(); }
   // Inserts one clip; a refused row (a name already taken...) is returned as an error of that file only.
+  // On a cluster, a lost leader is followed: the clip goes in again unless its hash shows the
+  // first try was committed.
   Status insert(const ImportFile& f, const Outcome& o, bool* fatal) {
-    sqlite3_stmt* s = insert_.get();
-    sqlite3_reset(s);
-    sqlite3_bind_text(s, 1, f.name.c_str(), -1, SQLITE_TRANSIENT);
-    sqlite3_bind_blob64(s, 2, o.stream.data(), o.stream.size(), SQLITE_STATIC);
-    sqlite3_bind_int64(s, 3, o.hash);
-    if (with_source_) sqlite3_bind_text(s, 4, f.path.c_str(), -1, SQLITE_TRANSIENT);
-    const int rc = sqlite3_step(s);
-    sqlite3_reset(s);
-    if (rc == SQLITE_DONE) {
+    std::vector<SqlValue> params = {SqlValue::of_text(f.name),
+                                    SqlValue::of_blob(std::string(o.stream.begin(), o.stream.end())),
+                                    SqlValue::of_integer(o.hash)};
+    if (with_source_) params.push_back(SqlValue::of_text(f.path));
+    const std::string sql = "INSERT INTO " + sql_identifier(table_) +
+                            (with_source_ ? "(name, motion, hash, source) VALUES(?1, ?2, ?3, ?4)"
+                                          : "(name, motion, hash) VALUES(?1, ?2, ?3)");
+    Status error;
+    for (int attempt = 0;; ++attempt) {
+      error = sql_.exec(sql, params);
+      if (error.ok()) break;
+      if (attempt == kMaxFailovers || !sql_.failover()) break;
+      StatusOr<SqlRows> present =
+          sql_.query("SELECT 1 FROM " + sql_identifier(table_) + " WHERE hash = ?1", {SqlValue::of_integer(o.hash)});
+      if (present.ok() && !present->rows.empty()) {
+        error = Status();
+        break;
+      }
+    }
+    if (error.ok()) {
       pending_clips_ += 1;
       pending_bytes_ += o.stream.size();
       return Status();
     }
-    Status error(ErrorCode::kIo, f.path + ": " + db_message(db_.handle()));
     // Errors such as SQLITE_FULL roll the whole transaction back: what this batch held is gone.
-    *fatal = sqlite3_get_autocommit(db_.handle()) != 0;
-    return error;
+    // On a cluster the leader could not be reached again: the import stops.
+    *fatal = sql_.batches() ? !sql_.in_transaction() : error.code() == ErrorCode::kIo;
+    return Status(error.code(), f.path + ": " + error.message());
   }
   Status maybe_commit(bool force) {
+    if (!sql_.batches()) return Status();
     if (!force && pending_clips_ < kBatchClips && pending_bytes_ < kBatchBytes) return Status();
-    MOTION_RETURN_IF_ERROR(db_.exec("COMMIT"));
+    MOTION_RETURN_IF_ERROR(sql_.exec("COMMIT"));
     pending_clips_ = 0;
     pending_bytes_ = 0;
     return force ? Status() : begin();
   }
 
  private:
-  LibraryDb& db_;
-  Statement insert_;
+  LibrarySql& sql_;
+  std::string table_;
   bool with_source_;
   std::size_t pending_clips_ = 0;
   std::size_t pending_bytes_ = 0;
@@ -224,17 +241,23 @@ std::string create_library_sql(const std::string& table, const EncodeOptions& o)
 
 StatusOr<ImportSummary> import_into(LibraryDb& db, const std::vector<ImportFile>& files,
                                     const ImportSettings& settings) {
-  const auto t0 = std::chrono::steady_clock::now();
   // WAL (persistent in the file): readers go on while the library is written and never wait for a commit.
   MOTION_RETURN_IF_ERROR(db.exec("PRAGMA journal_mode=WAL"));
-  MOTION_ASSIGN_OR_RETURN(const bool present, db.has_table(settings.table));
+  LocalSql sql(db);
+  StatusOr<ImportSummary> sum = import_into(sql, files, settings);
+  // Copy the committed pages from the WAL into the file, so that its size is the library's. PASSIVE never
+  // waits for readers; what it leaves (pages a reader still sees) the next checkpoint copies.
+  if (sum.ok()) db.exec("PRAGMA wal_checkpoint(PASSIVE)");
+  return sum;
+}
+
+StatusOr<ImportSummary> import_into(LibrarySql& db, const std::vector<ImportFile>& files,
+                                    const ImportSettings& settings) {
+  const auto t0 = std::chrono::steady_clock::now();
+  MOTION_ASSIGN_OR_RETURN(const bool present, library_has_table(db, settings.table));
   if (!present) MOTION_RETURN_IF_ERROR(db.exec(create_library_sql(settings.table, settings.options)));
-  MOTION_ASSIGN_OR_RETURN(std::vector<std::string> columns, db.columns(settings.table));
+  MOTION_ASSIGN_OR_RETURN(std::vector<std::string> columns, library_columns(db, settings.table));
   const bool with_source = std::find(columns.begin(), columns.end(), "source") != columns.end();
-  MOTION_ASSIGN_OR_RETURN(Statement insert,
-                          db.prepare("INSERT INTO " + sql_identifier(settings.table) +
-                                     (with_source ? "(name, motion, hash, source) VALUES(?1, ?2, ?3, ?4)"
-                                                  : "(name, motion, hash) VALUES(?1, ?2, ?3)")));
   HashSet hashes;
   MOTION_RETURN_IF_ERROR(load_hashes(db, settings.table, &hashes));
 
@@ -255,7 +278,7 @@ StatusOr<ImportSummary> import_into(LibraryDb& db, const std::vector<ImportFile>
   ImportSummary sum;
   sum.files = files.size();
   ImportProgress progress(files.size(), show_progress());
-  Writer writer(db, std::move(insert), with_source);
+  Writer writer(db, settings.table, with_source);
   Status fatal_error = writer.begin();
   std::size_t bvh_read = 0;
   for (std::size_t i = 0; i < files.size() && fatal_error.ok(); ++i) {
@@ -284,7 +307,10 @@ StatusOr<ImportSummary> import_into(LibraryDb& db, const std::vector<ImportFile>
         sum.stream_bytes += o.stream.size();
         fatal_error = writer.maybe_commit(false);
       } else if (fatal) {
-        fatal_error = Status(error.code(), error.message() + " (the clips since the last commit were not stored)");
+        fatal_error =
+            Status(error.code(), error.message() + (db.batches() ? " (the clips since the last commit were not stored)"
+                                                                 : " (the clips before it are stored; the "
+                                                                   "same import goes on from there)"));
         error = Status();
       }
     }
@@ -303,12 +329,9 @@ StatusOr<ImportSummary> import_into(LibraryDb& db, const std::vector<ImportFile>
   if (fatal_error.ok()) fatal_error = writer.maybe_commit(true);
   if (settings.progress) progress.finish();
   if (!fatal_error.ok()) {
-    if (!sqlite3_get_autocommit(db.handle())) db.exec("ROLLBACK");
+    if (db.in_transaction()) db.exec("ROLLBACK");
     return fatal_error;
   }
-  // Copy the committed pages from the WAL into the file, so that its size is the library's. PASSIVE never
-  // waits for readers; what it leaves (pages a reader still sees) the next checkpoint copies.
-  db.exec("PRAGMA wal_checkpoint(PASSIVE)");
   sum.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return sum;
 }

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "library_db.h"
+#include "library_sql.h"
 #include "motion/codec.h"
 
 namespace motion::cli {
@@ -49,6 +50,10 @@ std::string create_library_sql(const std::string& table, const EncodeOptions& o)
 // on stderr ("motion: PATH:LINE:COL: ...") and counted in `failed`; the call
 // fails only when the database itself fails (what was committed stays).
 StatusOr<ImportSummary> import_into(LibraryDb& db, const std::vector<ImportFile>& files,
+                                    const ImportSettings& settings);
+// The same into a database file or a cluster (library_sql.h); on a cluster each clip is
+// its own commit, and a lost leader is followed to the next (docs/cluster.md).
+StatusOr<ImportSummary> import_into(LibrarySql& sql, const std::vector<ImportFile>& files,
                                     const ImportSettings& settings);
 
 }  // namespace motion::cli

@@ -84,32 +84,45 @@ const Command kCommands[] = {
      false,
      "One joint's world positions from a stream as CSV (IN '-': stdin).",
      "motion trajectory walk.mot LeftHand --from 0 --to 99"},
-    {"import", "motion import DB PATH... " + motion::cli::encode_options_usage() + " [--jobs N] [--table T]",
-     motion::cli::with_encode_value_flags({"--jobs", "--table"}), motion::cli::with_encode_switch_flags({}), 2, 100000,
-     motion::cli::run_import, true,
+    {"import",
+     "motion import DB|--cluster HOST:PORT,... PATH... " + motion::cli::encode_options_usage() +
+         " [--jobs N] [--table T]",
+     motion::cli::with_encode_value_flags({"--jobs", "--table", "--cluster"}),
+     motion::cli::with_encode_switch_flags({}), 1, 100000, motion::cli::run_import, true,
      "Encode BVH files and folders (recursively) into a motion_library table; a JSON summary on stdout.",
      "motion import lib.db corpus/ --codec spblf --lossless --jobs 2"},
     {"ls",
-     "motion ls DB [--table T]",
-     {"--table"},
+     "motion ls DB|--cluster HOST:PORT,... [--table T]",
+     {"--table", "--cluster"},
      {},
-     1,
+     0,
      1,
      motion::cli::run_ls,
      false,
      "One CSV row per clip of a motion_library table.",
      "motion ls lib.db"},
     {"export",
-     "motion export DB NAME OUT.bvh [--from A] [--to B] [--level L] [--precision N] [--table T] [-f]",
-     {"--from", "--to", "--level", "--table", "--precision"},
+     "motion export DB|--cluster HOST:PORT,... NAME OUT.bvh [--from A] [--to B] [--level L] [--precision N] "
+     "[--table T] [-f]",
+     {"--from", "--to", "--level", "--table", "--precision", "--cluster"},
      {"--force"},
-     3,
+     2,
      3,
      motion::cli::run_export,
      false,
      "Write a clip of a motion_library table as BVH text (OUT '-': stdout).",
      "motion export lib.db 01_01 - --from 0 --to 119",
      2},
+    {"node",
+     "motion node --id N --address HOST:PORT --data DIR [--join HOST:PORT,...]",
+     {"--id", "--address", "--data", "--join"},
+     {},
+     0,
+     0,
+     motion::cli::run_node,
+     false,
+     "Run one node of a replicated motion library (dqlite); id 1 founds a cluster, others --join it.",
+     "motion node --id 2 --address 127.0.0.1:9002 --data node2 --join 127.0.0.1:9001"},
     {"bench",
      "motion bench rd|archive|library PATH... [--codec ikbp,fkbc,spblf,ibkf,dwt] [--steps S,...] "
      "[--max-errors E,...] [--step S (archive)] [--position-rule replace|add] | motion bench plot CSV OUT.png",
@@ -184,8 +197,10 @@ int prepare(const Command& c, const motion::cli::Args& args) {
   set_verbosity(args.has("--quiet")     ? Verbosity::kQuiet
                 : args.has("--verbose") ? Verbosity::kVerbose
                                         : Verbosity::kNormal);
-  if (c.output_arg >= 0) {
-    const std::string& out = args.positional[static_cast<std::size_t>(c.output_arg)];
+  // --cluster stands in for a library command's database file, the first positional argument.
+  const int output_arg = c.output_arg - (args.has("--cluster") ? 1 : 0);
+  if (output_arg >= 0 && static_cast<std::size_t>(output_arg) < args.positional.size()) {
+    const std::string& out = args.positional[static_cast<std::size_t>(output_arg)];
     const motion::Status ok = check_output(out, c.binary_output, args.has("--force"));
     if (!ok.ok()) return fail(ok);
   }
