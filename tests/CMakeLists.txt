@@ -64,6 +64,15 @@ add_test(NAME cli_library COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/c
          $<TARGET_FILE:motion> ${MOTION_CORPUS_DIR})
 set_tests_properties(cli_library PROPERTIES LABELS cli)
 
+# A replicated library (docs/cluster.md). cluster_client_test: the dqlite wire-protocol
+# client against `motion node` processes on 127.0.0.1 (suites ClusterClient*, left out of
+# the asan stage, which runs no node).
+target_sources(cluster_client_test PRIVATE ${PROJECT_SOURCE_DIR}/tools/motion/cluster_wire.cc
+                                           ${PROJECT_SOURCE_DIR}/tools/motion/cluster_client.cc)
+target_include_directories(cluster_client_test PRIVATE ${PROJECT_SOURCE_DIR}/tools/motion)
+target_compile_definitions(cluster_client_test PRIVATE MOTION_CLI_PATH="$<TARGET_FILE:motion>")
+add_dependencies(cluster_client_test motion motion_extension)
+
 # motion thumbnail and motion serve (docs/viewer.md): PNGs kept in build/viewer-artifacts/.
 add_test(NAME cli_viewer COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/cli/viewer_tests.py
          $<TARGET_FILE:motion> $<TARGET_FILE:motion_extension> ${CMAKE_BINARY_DIR}/viewer-artifacts)

@@ -50,7 +50,9 @@ bool parse_args(const Command& cmd, int argc, char** argv, int first, Args* out)
       out->positional.push_back(a);
     }
   }
-  if (out->positional.size() < cmd.min_positional || out->positional.size() > cmd.max_positional) {
+  // A library command's --cluster stands in for its first argument, the database file.
+  const std::size_t cluster = cmd.value_options.count("--cluster") && out->has("--cluster") ? 1 : 0;
+  if (out->positional.size() + cluster < cmd.min_positional || out->positional.size() + cluster > cmd.max_positional) {
     usage_error(cmd, "wrong number of arguments");
     return false;
   }

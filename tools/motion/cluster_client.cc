@@ -324,7 +324,7 @@ StatusOr<Rows> ClusterClient::query(const std::string& sql, const std::vector<Va
       return fail(Failure::kProtocol, address_ + ": answered " + response_name(type) + " amid the rows");
     }
     BodyReader r(*next);
-    if (!r.more_rows(out.columns.size(), &out, &more)) {
+    if (!r.rows(&out, &more)) {
       return fail(Failure::kProtocol, address_ + ": a malformed ROWS answer");
     }
   }

@@ -177,7 +177,14 @@ bool BodyReader::row(std::size_t columns, Row* out) {
   return true;
 }
 
-bool BodyReader::more_rows(std::size_t columns, Rows* out, bool* more) {
+bool BodyReader::rows(Rows* out, bool* more) {
+  std::uint64_t n = 0;
+  if (!u64(&n) || n > body_.size() / 8) return false;
+  const auto columns = static_cast<std::size_t>(n);
+  out->columns.resize(columns);
+  for (std::string& name : out->columns) {
+    if (!text(&name)) return false;
+  }
   for (;;) {
     if (body_.size() - pos_ < 8) return false;
     const std::uint64_t marker = load_u64(body_.data() + pos_);
@@ -190,16 +197,6 @@ bool BodyReader::more_rows(std::size_t columns, Rows* out, bool* more) {
     if (columns == 0 || !row(columns, &r)) return false;
     out->rows.push_back(std::move(r));
   }
-}
-
-bool BodyReader::rows(Rows* out, bool* more) {
-  std::uint64_t n = 0;
-  if (!u64(&n) || n > body_.size() / 8) return false;
-  out->columns.resize(n);
-  for (std::string& name : out->columns) {
-    if (!text(&name)) return false;
-  }
-  return more_rows(n, out, more);
 }
 
 void parse_header(const unsigned char header[kHeaderBytes], std::size_t* body_bytes, std::uint8_t* type) {

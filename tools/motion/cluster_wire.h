@@ -91,11 +91,10 @@ class BodyReader {
   // The blob of a FILES entry or a value: its length word and padded bytes.
   bool blob(std::string* s);
   bool at_end() const { return pos_ == body_.size(); }
-  // A ROWS body: the column names, then rows up to the end marker; *more is
-  // true when the server ends this batch with "more rows follow".
+  // A ROWS body: the column names, then rows up to the end marker, appended to
+  // `out`; *more is true when the batch ends with "more rows follow" (the next
+  // ROWS answer, names repeated, continues it).
   bool rows(Rows* out, bool* more);
-  // A ROWS body that continues an earlier one (no column names).
-  bool more_rows(std::size_t columns, Rows* out, bool* more);
 
  private:
   bool row(std::size_t columns, Row* out);

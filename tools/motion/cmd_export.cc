@@ -41,7 +41,6 @@ int export_at_precision(LibrarySql& sql, const Args& args, const std::vector<std
 int run_export(const Args& args) {
   const std::string table = library_table(args);
   const std::vector<std::string> operands = library_operands(args);
-  if (operands.size() != 2) return usage_fail("export", "give NAME and OUT after a database file or --cluster");
   const std::string& name = operands[0];
   std::unique_ptr<LibraryDb> local;
   StatusOr<std::unique_ptr<LibrarySql>> sql = open_library(args, false, true, &local);

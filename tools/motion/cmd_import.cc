@@ -19,7 +19,6 @@ int run_import(const Args& args) {
     return fail(Status(ErrorCode::kInvalidArgument, error.empty() ? "--jobs takes 1 or more" : error));
   }
   const std::vector<std::string> paths = library_operands(args);
-  if (paths.empty()) return usage_fail("import", "give the BVH files or folders to import");
   std::vector<std::string> missing;
   const std::vector<ImportFile> files = import_files(paths, &missing);
   for (const std::string& m : missing) std::fprintf(stderr, "motion: %s: no such file or folder\n", m.c_str());

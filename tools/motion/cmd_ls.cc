@@ -18,9 +18,6 @@ std::string csv_field(const std::string& s) {
 
 int run_ls(const Args& args) {
   const std::string table = library_table(args);
-  if (!library_operands(args).empty() || (!args.has("--cluster") && args.positional.empty())) {
-    return usage_fail("ls", "give one database file, or --cluster");
-  }
   std::unique_ptr<LibraryDb> local;
   StatusOr<std::unique_ptr<LibrarySql>> sql = open_library(args, false, true, &local);
   if (!sql.ok()) return fail(sql.status());
