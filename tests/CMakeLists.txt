@@ -73,6 +73,17 @@ target_include_directories(cluster_client_test PRIVATE ${PROJECT_SOURCE_DIR}/too
 target_compile_definitions(cluster_client_test PRIVATE MOTION_CLI_PATH="$<TARGET_FILE:motion>")
 add_dependencies(cluster_client_test motion motion_extension)
 
+# motion node, --cluster import / ls / export and go-dqlite's dqlite shell; the faults
+# (a leader SIGKILLed mid-import, a follower killed and rejoining, a minority refusing
+# writes) on a 3-node cluster importing part of bandai1 (skipped, 77, without the corpus;
+# failed under CI). Label cluster: the release stage runs them, the asan stage does not.
+add_test(NAME cluster_node COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/cluster/node_tests.py
+         $<TARGET_FILE:motion> $<TARGET_FILE:motion_extension>)
+set_tests_properties(cluster_node PROPERTIES LABELS cluster TIMEOUT 300)
+add_test(NAME cluster_faults COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/cluster/fault_tests.py
+         $<TARGET_FILE:motion> $<TARGET_FILE:motion_extension> ${MOTION_CORPUS_DIR})
+set_tests_properties(cluster_faults PROPERTIES LABELS cluster TIMEOUT 400 SKIP_RETURN_CODE 77)
+
 # motion thumbnail and motion serve (docs/viewer.md): PNGs kept in build/viewer-artifacts/.
 add_test(NAME cli_viewer COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/cli/viewer_tests.py
          $<TARGET_FILE:motion> $<TARGET_FILE:motion_extension> ${CMAKE_BINARY_DIR}/viewer-artifacts)

@@ -170,7 +170,12 @@ class Writer {
     for (int attempt = 0;; ++attempt) {
       error = sql_.exec(sql, params);
       if (error.ok()) break;
-      if (attempt == kMaxFailovers || !sql_.failover()) break;
+      if (attempt == kMaxFailovers) break;
+      if (Status moved = sql_.failover(); !moved.ok()) {
+        if (moved.code() != ErrorCode::kUnsupported)
+          error = Status(error.code(), error.message() + "; " + moved.message());
+        break;
+      }
       StatusOr<SqlRows> present =
           sql_.query("SELECT 1 FROM " + sql_identifier(table_) + " WHERE hash = ?1", {SqlValue::of_integer(o.hash)});
       if (present.ok() && !present->rows.empty()) {

@@ -101,13 +101,15 @@ StatusOr<SqlRows> ClusterSql::query(const std::string& sql, const std::vector<Sq
   return rows;
 }
 
-bool ClusterSql::failover() {
+Status ClusterSql::failover() {
   const cluster::Failure f = client_->last_failure();
-  if (f != cluster::Failure::kNotLeader && f != cluster::Failure::kUnreachable) return false;
-  StatusOr<std::unique_ptr<cluster::ClusterClient>> c = cluster::ClusterClient::connect(addresses_);
-  if (!c.ok() || !(*c)->open(kClusterDatabase).ok()) return false;
-  client_ = std::move(c).value();
-  return true;
+  if (f != cluster::Failure::kNotLeader && f != cluster::Failure::kUnreachable) {
+    return Status(ErrorCode::kUnsupported, "no failover");
+  }
+  MOTION_ASSIGN_OR_RETURN(std::unique_ptr<cluster::ClusterClient> c, cluster::ClusterClient::connect(addresses_));
+  MOTION_RETURN_IF_ERROR(c->open(kClusterDatabase));
+  client_ = std::move(c);
+  return Status();
 }
 
 StatusOr<std::unique_ptr<LibrarySql>> open_library(const Args& args, bool create, bool read_only,

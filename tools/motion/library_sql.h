@@ -25,9 +25,10 @@ class LibrarySql {
   virtual StatusOr<SqlRows> query(const std::string& sql, const std::vector<SqlValue>& params = {}) = 0;
   // True inside an explicit transaction (a failed statement may have ended it).
   virtual bool in_transaction() const = 0;
-  // After a failed statement: true when the failure was the leader's loss and the
-  // connection now reaches a new leader (the statement may or may not be stored).
-  virtual bool failover() { return false; }
+  // After a failed statement: ok when the failure was the leader's loss and the
+  // connection now reaches a new leader (the statement may or may not be stored);
+  // kUnsupported when the failure was of another kind; else why no leader answers.
+  virtual Status failover() { return Status(ErrorCode::kUnsupported, "no failover"); }
   // Commits in batches (a file) or statement by statement (a cluster: each is a Raft commit).
   virtual bool batches() const { return true; }
   // The database's size in bytes after a write (0: unknown).
@@ -61,7 +62,7 @@ class ClusterSql : public LibrarySql {
   Status exec(const std::string& sql, const std::vector<SqlValue>& params = {}) override;
   StatusOr<SqlRows> query(const std::string& sql, const std::vector<SqlValue>& params = {}) override;
   bool in_transaction() const override { return false; }
-  bool failover() override;
+  Status failover() override;
   bool batches() const override { return false; }
 
  private:
