@@ -164,6 +164,9 @@ class Cluster:
         db, wal = self.dump(i)
         os.makedirs(folder, exist_ok=True)
         path = os.path.join(folder, f"node{i}.db")
+        for old in (path, path + "-wal", path + "-shm"):  # a stale -shm would misread the new WAL
+            if os.path.exists(old):
+                os.remove(old)
         with open(path, "wb") as f:
             f.write(db)
         with open(path + "-wal", "wb") as f:
