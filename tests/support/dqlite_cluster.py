@@ -172,3 +172,44 @@ class Cluster:
         with open(path + "-wal", "wb") as f:
             f.write(wal)
         return path
+
+
+class Connection:
+    """One open connection to node `address` with database `name` open: exec and query with
+    text or integer parameters, the answer's body undecoded (for timing and probes)."""
+
+    def __init__(self, address, name=DATABASE, timeout=10):
+        host, port = address.rsplit(":", 1)
+        self.s = socket.create_connection((host, int(port)), timeout=timeout)
+        self.s.sendall(struct.pack("<Q", 1))
+        got, _ = self._call(3, _padded_text(name) + struct.pack("<Q", 0) + _padded_text("volatile"))
+        if got != 4:
+            raise RuntimeError(f"{address}: OPEN answered type {got}")
+
+    def _call(self, rtype, body):
+        self.s.sendall(struct.pack("<IBBH", len(body) // 8, rtype, 0, 0) + body)
+        words, got, _, _ = struct.unpack("<IBBH", _recv(self.s, 8))
+        return got, _recv(self.s, words * 8)
+
+    @staticmethod
+    def _params(values):
+        head = bytes([len(values)] + [1 if isinstance(v, int) else 3 for v in values])
+        body = head + b"\0" * (-len(head) % 8)
+        for v in values:
+            body += struct.pack("<q", v) if isinstance(v, int) else _padded_text(v)
+        return body
+
+    def exec(self, sql, *values):
+        """True when the statement ran (RESULT), False on a FAILURE answer."""
+        got, _ = self._call(8, struct.pack("<Q", 0) + _padded_text(sql) + self._params(values))
+        return got == 6
+
+    def query(self, sql, *values):
+        """The ROWS answer's body (raises on a FAILURE)."""
+        got, body = self._call(9, struct.pack("<Q", 0) + _padded_text(sql) + self._params(values))
+        if got != 7:
+            raise RuntimeError(f"QUERY answered type {got}")
+        return body
+
+    def close(self):
+        self.s.close()
