@@ -189,6 +189,32 @@ TEST(ClusterClient, SqlErrorsAreNamed) {
   EXPECT_FALSE(c->exec("SELECT 1", too_many).ok());
 }
 
+TEST(ClusterClient, AWriteWaitsForAnotherConnectionsTransaction) {
+  NodeProcess n1(1, fresh_dir("busy"));
+  auto a = leader_of({n1.address()});
+  auto b = leader_of({n1.address()});
+  ASSERT_TRUE(a && b);
+  ASSERT_TRUE(a->exec("CREATE TABLE t(x)").ok());
+  ASSERT_TRUE(a->exec("BEGIN").ok());
+  ASSERT_TRUE(a->exec("INSERT INTO t VALUES(1)").ok());
+  // b's write meets a's open transaction: SQLITE_BUSY at once, nothing ran.
+  auto refused = b->exec("INSERT INTO t VALUES(2)");
+  ASSERT_FALSE(refused.ok());
+  EXPECT_TRUE(b->busy()) << refused.status().message();
+  std::thread commit([&] {
+    std::this_thread::sleep_for(std::chrono::milliseconds(300));
+    EXPECT_TRUE(a->exec("COMMIT").ok());
+  });
+  auto waited = motion::cli::cluster::while_busy(
+      *b, [&] { return b->exec("INSERT INTO t VALUES(2)"); }, 10000);
+  commit.join();
+  ASSERT_TRUE(waited.ok()) << waited.status().message();
+  auto q = a->query("SELECT x FROM t ORDER BY x");
+  ASSERT_TRUE(q.ok());
+  ASSERT_EQ(q->rows.size(), 2u);
+  EXPECT_EQ(q->rows[1][0].integer, 2);
+}
+
 TEST(ClusterClient, NoNodeAnswers) {
   ClientOptions o;
   o.leader_wait_ms = 300;

@@ -4,9 +4,12 @@
 // by the timeout; errors name the node and what failed. docs/cluster.md.
 #pragma once
 
+#include <algorithm>
+#include <chrono>
 #include <cstdint>
 #include <memory>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "cluster_wire.h"
@@ -64,6 +67,8 @@ class ClusterClient {
   std::uint64_t leader_id() const { return leader_id_; }
   Failure last_failure() const { return failure_; }
   std::uint64_t last_code() const { return code_; }
+  // The last call was answered SQLITE_BUSY: nothing ran, the same call may be sent again.
+  bool busy() const { return failure_ == Failure::kSql && (code_ & 0xff) == 5; }
 
   // Opens `database` (created when missing) for exec and query.
   Status open(const std::string& database);
@@ -96,5 +101,21 @@ class ClusterClient {
   Failure failure_ = Failure::kNone;
   std::uint64_t code_ = 0;
 };
+
+// `call()` (a call on `c`) again, after pauses from 5 ms doubling to 200 ms, while the leader
+// answers SQLITE_BUSY, for up to `wait_ms`. The leader runs one write transaction at a time
+// and answers another connection's write with "database is locked" at once (as it does
+// during a checkpoint), and takes one configuration change at a time.
+template <typename F>
+auto while_busy(const ClusterClient& c, F call, int wait_ms) -> decltype(call()) {
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::milliseconds(wait_ms);
+  int pause_ms = 5;
+  for (;;) {
+    auto out = call();
+    if (out.ok() || !c.busy() || std::chrono::steady_clock::now() > deadline) return out;
+    std::this_thread::sleep_for(std::chrono::milliseconds(pause_ms));
+    pause_ms = std::min(pause_ms * 2, 200);
+  }
+}
 
 }  // namespace motion::cli::cluster

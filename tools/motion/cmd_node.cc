@@ -49,20 +49,8 @@ bool has_raft_state(const fs::path& dir) {
   return fs::exists(dir / "metadata1", ec) || fs::exists(dir / "metadata2", ec);
 }
 
-// Raft takes one configuration change at a time: a change asked for while another
-// one (a node joining beside this one) commits is answered SQLITE_BUSY; it is asked again.
+// Raft takes one configuration change at a time (two nodes joining at once): asked again.
 constexpr int kBusyRetryMs = 30000;
-constexpr int kSqliteBusy = 5;
-
-template <typename F>
-Status while_busy(const ClusterClient& c, F change) {
-  const auto deadline = std::chrono::steady_clock::now() + std::chrono::milliseconds(kBusyRetryMs);
-  for (;;) {
-    Status s = change();
-    if (s.ok() || c.last_code() != kSqliteBusy || std::chrono::steady_clock::now() > deadline) return s;
-    std::this_thread::sleep_for(std::chrono::milliseconds(200));
-  }
-}
 
 // Asks the leader of `join` to add this node (id, address) as a voter, unless it is in already.
 Status join_cluster(const std::vector<std::string>& join, std::uint64_t id, const std::string& address,
@@ -85,8 +73,10 @@ Status join_cluster(const std::vector<std::string>& join, std::uint64_t id, cons
                     "address clash: " + address + " belongs to node " + std::to_string(m.id) + " of the cluster");
     }
   }
-  MOTION_RETURN_IF_ERROR(while_busy(*c, [&] { return c->add(id, address); }));
-  return while_busy(*c, [&] { return c->assign(id, cluster::Role::kVoter); });
+  MOTION_RETURN_IF_ERROR(cluster::while_busy(
+      *c, [&] { return c->add(id, address); }, kBusyRetryMs));
+  return cluster::while_busy(
+      *c, [&] { return c->assign(id, cluster::Role::kVoter); }, kBusyRetryMs);
 }
 
 struct NodeOptions {

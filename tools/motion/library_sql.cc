@@ -91,12 +91,18 @@ Status ClusterSql::named(const Status& s) const {
   return Status(s.code(), where_ + ": " + m);
 }
 
+// How long a statement waits for the leader's other writes (another import, the dqlite shell).
+constexpr int kBusyWaitMs = 30000;
+
 Status ClusterSql::exec(const std::string& sql, const std::vector<SqlValue>& params) {
-  return named(client_->exec(sql, params).status());
+  return named(cluster::while_busy(
+                   *client_, [&] { return client_->exec(sql, params); }, kBusyWaitMs)
+                   .status());
 }
 
 StatusOr<SqlRows> ClusterSql::query(const std::string& sql, const std::vector<SqlValue>& params) {
-  StatusOr<SqlRows> rows = client_->query(sql, params);
+  StatusOr<SqlRows> rows = cluster::while_busy(
+      *client_, [&] { return client_->query(sql, params); }, kBusyWaitMs);
   if (!rows.ok()) return named(rows.status());
   return rows;
 }
