@@ -24,8 +24,9 @@ namespace fs = std::filesystem;
 using cluster::ClusterClient;
 
 // The one-way network latency dqlite tunes Raft's timeouts to: heartbeats every 1.5 x,
-// an election after 15 x (1.5 s) without one. Loopback and a LAN are well below it.
-constexpr unsigned kLatencyMs = 100;
+// an election after 15 x (0.75 s) without one. Loopback and a LAN are well below it; the
+// election timeout bounds how long writes stop when the leader dies (docs/cluster.md).
+constexpr unsigned kLatencyMs = 50;
 
 // The extension's entry point registered for every connection this process opens,
 // dqlite's own included (the leader runs the SQL; followers only apply pages).
