@@ -319,7 +319,11 @@ StatusOr<Rows> ClusterClient::query(const std::string& sql, const std::vector<Va
   while (more) {
     std::uint8_t type = 0;
     StatusOr<std::string> next = read_message(&type);
-    if (!next.ok()) return next.status();
+    if (!next.ok()) {
+      ::close(fd_);  // mid-answer: what follows on the connection is not a message start
+      fd_ = -1;
+      return next.status();
+    }
     if (type != static_cast<std::uint8_t>(Response::kRows)) {
       return fail(Failure::kProtocol, address_ + ": answered " + response_name(type) + " amid the rows");
     }
