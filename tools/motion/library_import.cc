@@ -191,7 +191,10 @@ class Writer {
     // Errors such as SQLITE_FULL roll the whole transaction back: what this batch held is gone.
     // On a cluster the leader could not be reached again: the import stops.
     *fatal = sql_.batches() ? !sql_.in_transaction() : error.code() == ErrorCode::kIo;
-    return Status(error.code(), f.path + ": " + error.message());
+    // "FILE: what" (the database's name, which starts the message, left out).
+    std::string what = error.message();
+    if (what.rfind(sql_.where() + ": ", 0) == 0) what = what.substr(sql_.where().size() + 2);
+    return Status(error.code(), f.path + ": " + what);
   }
   Status maybe_commit(bool force) {
     if (!sql_.batches()) return Status();
