@@ -148,6 +148,33 @@ TEST(ClusterClient, ManyRowsArriveInSeveralBatches) {
   }
 }
 
+TEST(ClusterClient, DumpGivesTheNodesDatabaseAndWal) {
+  const fs::path dir = fresh_dir("dump");
+  NodeProcess n1(1, dir / "n1");
+  NodeProcess n2(2, dir / "n2", n1.address());
+  auto c = leader_of({n1.address()});
+  ASSERT_TRUE(c);
+  ASSERT_TRUE(c->exec("CREATE TABLE t(x)").ok());
+  ASSERT_TRUE(c->exec("INSERT INTO t VALUES(?1)", {Value::of_text("dumped value")}).ok());
+  // A follower's own copy: the pages it applied.
+  auto follower = ClusterClient::connect_node(n2.address());
+  ASSERT_TRUE(follower.ok());
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(20);
+  std::vector<std::pair<std::string, std::string>> files;
+  do {
+    auto d = (*follower)->dump("test");
+    ASSERT_TRUE(d.ok()) << d.status().message();
+    files = *d;
+    if (files.size() == 2 && files[1].second.find("dumped value") != std::string::npos) break;
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  } while (std::chrono::steady_clock::now() < deadline);
+  ASSERT_EQ(files.size(), 2u);
+  EXPECT_EQ(files[0].first, "test");
+  EXPECT_EQ(files[1].first, "test-wal");
+  EXPECT_EQ(files[0].second.compare(0, 16, std::string("SQLite format 3\0", 16)), 0);
+  EXPECT_NE(files[1].second.find("dumped value"), std::string::npos);
+}
+
 TEST(ClusterClient, MembershipAddAssignRemove) {
   NodeProcess n1(1, fresh_dir("members"));
   auto c = leader_of({n1.address()});
