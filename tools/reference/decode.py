@@ -1,5 +1,5 @@
 #!/usr/bin/python3
-"""Second decoder of the sqlite-motion stream format v1, written from docs/format.md.
+"""Second decoder of the sqlite-motion stream format (versions 1 and 2), written from docs/format.md.
 
 Usage:
   decode.py --golden DIR        decode every stream of DIR/MANIFEST and compare the three hashes
@@ -51,6 +51,10 @@ def run_golden(d):
             stream = container.parse_stream(data)
         except FormatError as ex:
             print("%-32s %-10s MISMATCH (parse: %s)" % (fname, "header", ex))
+            bad += 1
+            continue
+        except container.Unsupported as ex:
+            print("%-32s %-10s unsupported (%s)" % (fname, "header", ex))
             bad += 1
             continue
         if stream.frames != frames:
