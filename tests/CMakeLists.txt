@@ -72,6 +72,9 @@ target_sources(cluster_client_test PRIVATE ${PROJECT_SOURCE_DIR}/tools/motion/cl
 target_include_directories(cluster_client_test PRIVATE ${PROJECT_SOURCE_DIR}/tools/motion)
 target_compile_definitions(cluster_client_test PRIVATE MOTION_CLI_PATH="$<TARGET_FILE:motion>")
 add_dependencies(cluster_client_test motion motion_extension)
+# cluster_wire_test: the wire format alone (no node; runs in the asan stage too).
+target_sources(cluster_wire_test PRIVATE ${PROJECT_SOURCE_DIR}/tools/motion/cluster_wire.cc)
+target_include_directories(cluster_wire_test PRIVATE ${PROJECT_SOURCE_DIR}/tools/motion)
 
 # motion node, --cluster import / ls / export and go-dqlite's dqlite shell; the faults
 # (a leader SIGKILLed mid-import, a follower killed and rejoining, a minority refusing
