@@ -64,6 +64,29 @@ add_test(NAME cli_library COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/c
          $<TARGET_FILE:motion> ${MOTION_CORPUS_DIR})
 set_tests_properties(cli_library PROPERTIES LABELS cli)
 
+# A replicated library (docs/cluster.md). cluster_client_test: the dqlite wire-protocol
+# client against `motion node` processes on 127.0.0.1 (suites ClusterClient*, left out of
+# the asan stage, which runs no node).
+target_sources(cluster_client_test PRIVATE ${PROJECT_SOURCE_DIR}/tools/motion/cluster_wire.cc
+                                           ${PROJECT_SOURCE_DIR}/tools/motion/cluster_client.cc)
+target_include_directories(cluster_client_test PRIVATE ${PROJECT_SOURCE_DIR}/tools/motion)
+target_compile_definitions(cluster_client_test PRIVATE MOTION_CLI_PATH="$<TARGET_FILE:motion>")
+add_dependencies(cluster_client_test motion motion_extension)
+# cluster_wire_test: the wire format alone (no node; runs in the asan stage too).
+target_sources(cluster_wire_test PRIVATE ${PROJECT_SOURCE_DIR}/tools/motion/cluster_wire.cc)
+target_include_directories(cluster_wire_test PRIVATE ${PROJECT_SOURCE_DIR}/tools/motion)
+
+# motion node, --cluster import / ls / export and go-dqlite's dqlite shell; the faults
+# (a leader SIGKILLed mid-import, a follower killed and rejoining, a minority refusing
+# writes) on a 3-node cluster importing part of bandai1 (skipped, 77, without the corpus;
+# failed under CI). Label cluster: the release stage runs them, the asan stage does not.
+add_test(NAME cluster_node COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/cluster/node_tests.py
+         $<TARGET_FILE:motion> $<TARGET_FILE:motion_extension>)
+set_tests_properties(cluster_node PROPERTIES LABELS cluster TIMEOUT 300)
+add_test(NAME cluster_faults COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/cluster/fault_tests.py
+         $<TARGET_FILE:motion> $<TARGET_FILE:motion_extension> ${MOTION_CORPUS_DIR})
+set_tests_properties(cluster_faults PROPERTIES LABELS cluster TIMEOUT 400 SKIP_RETURN_CODE 77)
+
 # motion thumbnail and motion serve (docs/viewer.md): PNGs kept in build/viewer-artifacts/.
 add_test(NAME cli_viewer COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/cli/viewer_tests.py
          $<TARGET_FILE:motion> $<TARGET_FILE:motion_extension> ${CMAKE_BINARY_DIR}/viewer-artifacts)
