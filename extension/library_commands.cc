@@ -51,7 +51,11 @@ Status for_each_stream(LibraryTable* t,
   return Status();
 }
 
+Status rebuild_poses(LibraryTable* t);
+Status check_poses(LibraryTable* t);
+
 Status rebuild(LibraryTable* t) {
+  MOTION_RETURN_IF_ERROR(rebuild_poses(t));
   MOTION_ASSIGN_OR_RETURN(const int present, t->boxes.tables_present());
   if (present == 3) {
     // Emptied rather than dropped: a DROP TABLE fails while this INSERT runs.
@@ -132,6 +136,7 @@ StatusOr<std::int64_t> count_rows(LibraryTable* t, const char* suffix) {
 }
 
 Status integrity_check(LibraryTable* t) {
+  MOTION_RETURN_IF_ERROR(check_poses(t));
   MOTION_ASSIGN_OR_RETURN(const bool indexed, t->boxes.present());
   if (!indexed) return Status();  // a table made before the index: nothing to check (docs/library.md)
   std::int64_t clips = 0;
@@ -149,6 +154,32 @@ Status integrity_check(LibraryTable* t) {
   if (clip_rows != clips) {
     return damaged(
         t, "the index has rows for " + std::to_string(clip_rows) + " clips, the table holds " + std::to_string(clips));
+  }
+  return Status();
+}
+
+// The pose features (library_poses.h): made again from every stream; checked against them.
+Status rebuild_poses(LibraryTable* t) {
+  MOTION_RETURN_IF_ERROR(t->poses.reset());
+  return for_each_stream(t, [&](std::int64_t id, const std::string& what, const PartialStream& s) {
+    const Status added = t->poses.add(id, s.bytes.data(), s.bytes.size(), s.info);
+    return added.ok() ? added : Status(added.code(), what + ": " + added.message());
+  });
+}
+
+Status check_poses(LibraryTable* t) {
+  MOTION_ASSIGN_OR_RETURN(const bool present, t->poses.present());
+  if (!present) return Status();  // a table made before the pose features
+  std::int64_t clips = 0;
+  MOTION_RETURN_IF_ERROR(for_each_stream(t, [&](std::int64_t id, const std::string& what, const PartialStream& s) {
+    ++clips;
+    MOTION_ASSIGN_OR_RETURN(const std::string differs, t->poses.check(id, s.bytes.data(), s.bytes.size(), s.info));
+    return differs.empty() ? Status() : damaged(t, what + ": " + differs);
+  }));
+  MOTION_ASSIGN_OR_RETURN(const std::int64_t rows, t->poses.rows());
+  if (rows != clips) {
+    return damaged(t, "the pose features have rows for " + std::to_string(rows) + " clips, the table holds " +
+                          std::to_string(clips));
   }
   return Status();
 }

@@ -80,6 +80,7 @@ int x_destroy(sqlite3_vtab* vt) {
     LibraryTable* t = as_table(vt);
     t->store.close();
     Status dropped = t->boxes.drop();
+    if (dropped.ok()) dropped = t->poses.drop();
     if (!dropped.ok()) return fail(vt, t->db, dropped);
     Status s = exec(t->db, "DROP TABLE IF EXISTS " + shadow_table(t->schema, t->name, "chunk") +
                                "; DROP TABLE IF EXISTS " + t->clip_table() + ";");
@@ -100,9 +101,11 @@ int x_rename(sqlite3_vtab* vt, const char* new_name) {
     }
     Status s = exec(t->db, sql);
     if (s.ok()) s = t->boxes.rename(new_name);
+    if (s.ok()) s = t->poses.rename(new_name);
     if (!s.ok()) return fail(vt, t->db, s);
     t->name = new_name;
     t->boxes = BoxIndex(t->db, t->schema, t->name);
+    t->poses = PoseIndex(t->db, t->schema, t->name);
     t->store.rename(new_name);
     return SQLITE_OK;
   });

@@ -6,6 +6,7 @@
 #include <utility>
 
 #include "library_boxes.h"
+#include "library_poses.h"
 #include "motion/encode_options_json.h"
 
 namespace motion::sql::library {
@@ -198,12 +199,12 @@ std::string create_shadow_tables_sql(const std::string& schema, const std::strin
   }
   sql += ", UNIQUE(hash, id));";
   sql += "CREATE TABLE " + shadow_table(schema, table, "chunk") + "(id INTEGER PRIMARY KEY, data BLOB NOT NULL);";
-  return sql + create_box_tables_sql(schema, table);
+  return sql + create_box_tables_sql(schema, table) + create_pose_table_sql(schema, table);
 }
 
 bool is_shadow_suffix(const char* suffix) {
   const std::string s = suffix;
-  return s == "clip" || s == "chunk" || s == "bbox" || s == "boxclip" || s == "skeleton";
+  return s == "clip" || s == "chunk" || s == "bbox" || s == "boxclip" || s == "skeleton" || s == "pose";
 }
 
 }  // namespace motion::sql::library

@@ -30,6 +30,7 @@
 
 #include "library_binding.h"
 #include "library_boxes.h"
+#include "library_poses.h"
 #include "library_schema.h"
 #include "library_store.h"
 #include "sql_support.h"
@@ -56,12 +57,13 @@ struct LibraryTable {
   TableSpec spec;
   ClipStore store;
   BoxIndex boxes;
+  PoseIndex poses;      // pose features (library_poses.h)
   bool command_column;  // has_command_column
   std::optional<bool> digest_column;
 
   LibraryTable(sqlite3* d, std::string s, std::string n, TableSpec sp)
       : base(), db(d), schema(std::move(s)), name(std::move(n)), spec(std::move(sp)), store(db, schema, name),
-        boxes(db, schema, name), command_column(has_command_column(spec, name)) {}
+        boxes(db, schema, name), poses(db, schema, name), command_column(has_command_column(spec, name)) {}
 
   // Whether <table>_clip has the digest column (library_binding.h: tables made
   // before it have not, and are read checking the facts alone); asked once.

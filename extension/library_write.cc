@@ -211,6 +211,7 @@ Status insert_clip(LibraryTable* t, sqlite3_value* rowid, sqlite3_value** cols, 
   MOTION_RETURN_IF_ERROR(t->store.write_stream(id, n.bytes, n.info, n.heads));
   MOTION_ASSIGN_OR_RETURN(const bool indexed, t->boxes.present());
   if (indexed) MOTION_RETURN_IF_ERROR(with_clip(name, t->boxes.add(id, n.bytes.data(), n.bytes.size(), n.info)));
+  MOTION_RETURN_IF_ERROR(with_clip(name, t->poses.add(id, n.bytes.data(), n.bytes.size(), n.info)));
   *out_rowid = id;
   return Status();
 }
@@ -292,6 +293,8 @@ Status update_clip(LibraryTable* t, sqlite3_int64 old_id, sqlite3_value* new_row
       MOTION_RETURN_IF_ERROR(with_clip(name, t->boxes.add(new_id, n->bytes.data(), n->bytes.size(), n->info)));
     }
   }
+  MOTION_RETURN_IF_ERROR(with_clip(name, t->poses.update(old_id, new_id, n ? n->bytes.data() : nullptr,
+                                                         n ? n->bytes.size() : 0, n ? &n->info : nullptr)));
   return Status();
 }
 
@@ -301,6 +304,7 @@ Status delete_clip(LibraryTable* t, sqlite3_int64 id) {
   sqlite3_bind_int64(s.s, 1, id);
   if (sqlite3_step(s.s) != SQLITE_DONE) return Status(ErrorCode::kIo, sqlite3_errmsg(t->db));
   MOTION_RETURN_IF_ERROR(t->store.delete_stream(id));
+  MOTION_RETURN_IF_ERROR(t->poses.remove(id));
   MOTION_ASSIGN_OR_RETURN(const bool indexed, t->boxes.present());
   return indexed ? t->boxes.remove(id) : Status();
 }

@@ -17,6 +17,7 @@ int register_scalar_functions(sqlite3* db);
 int register_table_functions(sqlite3* db);
 int register_library_module(sqlite3* db);
 int register_search_function(sqlite3* db);
+int register_nearest_function(sqlite3* db);
 }  // namespace motion::sql
 
 namespace {
@@ -36,5 +37,6 @@ extern "C" __attribute__((visibility("default"))) int sqlite3_motion_init(sqlite
   if (rc == SQLITE_OK) rc = motion::sql::register_table_functions(db);
   if (rc == SQLITE_OK) rc = motion::sql::register_library_module(db);
   if (rc == SQLITE_OK) rc = motion::sql::register_search_function(db);
+  if (rc == SQLITE_OK) rc = motion::sql::register_nearest_function(db);
   return rc;
 }

@@ -6,6 +6,7 @@
 #include <utility>
 
 #include "library_binding.h"
+#include "library_lookup.h"
 #include "library_schema.h"
 
 namespace motion::sql::search {
@@ -37,31 +38,6 @@ Status bad(const std::string& what) { return Status(ErrorCode::kInvalidArgument,
 std::string text_of(sqlite3_value* v) {
   return std::string(reinterpret_cast<const char*>(sqlite3_value_text(v)),
                      static_cast<std::size_t>(sqlite3_value_bytes(v)));
-}
-
-std::string lower(std::string s) {
-  for (char& c : s) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-  return s;
-}
-
-// The name of the motion_library table `library` names in main (as SQLite spells it).
-StatusOr<std::string> library_table(sqlite3* db, sqlite3_value* library) {
-  if (sqlite3_value_type(library) != SQLITE_TEXT) {
-    return bad(std::string("library must be the name of a motion_library table (TEXT), not ") +
-               sql_type_name(sqlite3_value_type(library)));
-  }
-  const std::string asked = text_of(library);
-  Stmt s;
-  MOTION_RETURN_IF_ERROR(
-      prepare(db, "SELECT name, sql FROM main.sqlite_master WHERE type = 'table' AND name = ?1 COLLATE NOCASE", &s));
-  sqlite3_bind_text(s.s, 1, asked.c_str(), static_cast<int>(asked.size()), SQLITE_TRANSIENT);
-  if (sqlite3_step(s.s) == SQLITE_ROW) {
-    const char* sql = reinterpret_cast<const char*>(sqlite3_column_text(s.s, 1));
-    if (sql && lower(sql).find("using motion_library") != std::string::npos) {
-      return std::string(reinterpret_cast<const char*>(sqlite3_column_text(s.s, 0)));
-    }
-  }
-  return bad("library: no motion_library table named '" + asked + "' in main");
 }
 
 // The node `joint` names in a skeleton of these node names, or -1.
@@ -421,7 +397,7 @@ class Searcher {
 
 StatusOr<SearchResult> search(sqlite3* db, sqlite3_value* library, sqlite3_value* joint, const Bounds& bounds,
                               SearchCache* cache) {
-  MOTION_ASSIGN_OR_RETURN(const std::string table, library_table(db, library));
+  MOTION_ASSIGN_OR_RETURN(const std::string table, library_table_arg(db, library, kFn));
   const int type = sqlite3_value_type(joint);
   if (type != SQLITE_TEXT && type != SQLITE_INTEGER) {
     return bad(std::string("joint must be a joint name (TEXT) or a node index (INTEGER), not ") + sql_type_name(type));

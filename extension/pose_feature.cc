@@ -1,0 +1,359 @@
+#include "pose_feature.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include <Eigen/Core>
+
+#include "motion/kinematics.h"
+
+namespace motion::sql::pose {
+namespace {
+
+constexpr const char* kRoleNames[kEffectors] = {"head", "left_hand", "right_hand", "left_foot", "right_foot"};
+constexpr int kBlock = 32;     // frames per bit-packed block of the stored BLOB
+constexpr int kMaxWidth = 20;  // bits of a zigzag residual: |residual| <= 4 x kMaxValue
+constexpr std::uint8_t kVersion = 1;
+constexpr std::size_t kPrefixBytes = 1 + 2 * (kEffectors + 1) + 4;
+constexpr double kLimbShare = 0.25;   // two ends are on different limbs when they part this far (share of the body)
+constexpr double kAnkleShare = 0.04;  // a foot's toe vector starts this far up its chain (share of the height)
+
+// The decoded clip's world positions and root rotations, frame-major.
+struct Posed {
+  int nodes = 0;
+  int frames = 0;
+  std::vector<Eigen::Vector3d> p;         // frames x nodes
+  std::vector<Eigen::Matrix3d> rotation;  // frames x nodes
+  const Eigen::Vector3d& at(int f, int n) const {
+    return p[static_cast<std::size_t>(f) * static_cast<std::size_t>(nodes) + static_cast<std::size_t>(n)];
+  }
+  const Eigen::Matrix3d& rot(int f, int n) const {
+    return rotation[static_cast<std::size_t>(f) * static_cast<std::size_t>(nodes) + static_cast<std::size_t>(n)];
+  }
+};
+
+Posed pose_all(const Clip& clip) {
+  Posed out;
+  out.nodes = clip.skeleton.node_count();
+  out.frames = clip.frames;
+  const auto count = static_cast<std::size_t>(out.nodes) * static_cast<std::size_t>(out.frames);
+  out.p.resize(count);
+  out.rotation.resize(count);
+  std::vector<Transform> t;
+  for (int f = 0; f < clip.frames; ++f) {
+    world_transforms(clip.skeleton, clip.frame(f), clip.position_rule, &t);
+    for (int n = 0; n < out.nodes; ++n) {
+      const std::size_t i =
+          static_cast<std::size_t>(f) * static_cast<std::size_t>(out.nodes) + static_cast<std::size_t>(n);
+      out.p[i] = t[static_cast<std::size_t>(n)].translation;
+      out.rotation[i] = t[static_cast<std::size_t>(n)].rotation;
+    }
+  }
+  return out;
+}
+
+bool is_ancestor(const Skeleton& sk, int a, int n) {
+  for (; n >= 0; n = sk.nodes[static_cast<std::size_t>(n)].parent) {
+    if (n == a) return true;
+  }
+  return false;
+}
+
+int common_ancestor(const Skeleton& sk, int a, int b) {
+  for (; a >= 0; a = sk.nodes[static_cast<std::size_t>(a)].parent) {
+    if (is_ancestor(sk, a, b)) return a;
+  }
+  return -1;
+}
+
+// The length of the chain from node n up to its ancestor a (the OFFSETs' lengths).
+double chain_length(const Skeleton& sk, int n, int a) {
+  double len = 0;
+  for (; n >= 0 && n != a; n = sk.nodes[static_cast<std::size_t>(n)].parent) {
+    len += sk.nodes[static_cast<std::size_t>(n)].offset.norm();
+  }
+  return len;
+}
+
+Eigen::Vector3d horizontal(const Eigen::Vector3d& v) { return {v.x(), 0.0, v.z()}; }
+
+// The root's heading in frame f: its forward direction, horizontal, unit (+Z when it points up or down).
+Eigen::Vector3d heading(const Posed& s, const Roles& r, int f) {
+  const Eigen::Vector3d fwd =
+      s.rot(f, r.root) * Eigen::Vector3d(r.forward_local[0], r.forward_local[1], r.forward_local[2]);
+  const Eigen::Vector3d h = horizontal(fwd);
+  const double n = h.norm();
+  return n > 1e-9 ? Eigen::Vector3d(h / n) : Eigen::Vector3d(0, 0, 1);
+}
+
+// Up x heading: the character's left (Y up, right-handed axes, as BVH).
+Eigen::Vector3d left_of(const Eigen::Vector3d& h) { return {h.z(), 0.0, -h.x()}; }
+
+Status not_humanoid(const std::string& what) {
+  return Status(ErrorCode::kInvalidArgument,
+                "pose features need a head, two hands and two feet among the skeleton's chain ends: " + what);
+}
+
+StatusOr<Roles> roles_of(const Clip& clip, const Posed& s) {
+  const Skeleton& sk = clip.skeleton;
+  if (clip.frames <= 0) return not_humanoid("the clip has no frames");
+  std::vector<int> ends;
+  for (int n = 0; n < sk.node_count(); ++n) {
+    if (sk.nodes[static_cast<std::size_t>(n)].children.empty()) ends.push_back(n);
+  }
+  if (ends.size() < static_cast<std::size_t>(kEffectors)) {
+    return not_humanoid("it has " + std::to_string(ends.size()) + " chain ends");
+  }
+  // Mean height of each end over the clip: the highest is the head, the lowest a foot.
+  std::vector<double> height(static_cast<std::size_t>(sk.node_count()), 0.0);
+  for (int e : ends) {
+    double sum = 0;
+    for (int f = 0; f < s.frames; ++f) sum += s.at(f, e).y();
+    height[static_cast<std::size_t>(e)] = sum / s.frames;
+  }
+  auto by_height = [&](int a, int b) {
+    const double ha = height[static_cast<std::size_t>(a)];
+    const double hb = height[static_cast<std::size_t>(b)];
+    return ha != hb ? ha < hb : a < b;
+  };
+  std::vector<int> sorted = ends;
+  std::sort(sorted.begin(), sorted.end(), by_height);
+  const int head = sorted.back();
+  const int foot_a = sorted.front();
+  const int body_root = common_ancestor(sk, head, foot_a);
+  const double body = chain_length(sk, head, body_root) + chain_length(sk, foot_a, body_root);
+  if (!(body > 0)) return not_humanoid("its highest and lowest chain ends coincide");
+  // The other foot: the lowest end on another limb (their chains part far from the foot).
+  int foot_b = -1;
+  for (std::size_t i = 1; i + 1 < sorted.size() && foot_b < 0; ++i) {
+    const int e = sorted[i];
+    if (chain_length(sk, foot_a, common_ancestor(sk, e, foot_a)) >= kLimbShare * body) foot_b = e;
+  }
+  if (foot_b < 0) return not_humanoid("no second low chain end on another limb than the lowest");
+  Roles r;
+  r.root = common_ancestor(sk, body_root, foot_b);
+  r.height =
+      chain_length(sk, head, r.root) + 0.5 * (chain_length(sk, foot_a, r.root) + chain_length(sk, foot_b, r.root));
+  if (!(r.height > 0)) return not_humanoid("its chains have no length");
+  // Forward: the toes' direction (ankle to toe end), averaged in the root's frame.
+  auto ankle_of = [&](int foot) {
+    int a = foot;
+    while (sk.nodes[static_cast<std::size_t>(a)].parent >= 0 && a != r.root &&
+           chain_length(sk, foot, a) < kAnkleShare * r.height) {
+      a = sk.nodes[static_cast<std::size_t>(a)].parent;
+    }
+    return a;
+  };
+  const int ankle_a = ankle_of(foot_a);
+  const int ankle_b = ankle_of(foot_b);
+  Eigen::Vector3d local = Eigen::Vector3d::Zero();
+  for (int f = 0; f < s.frames; ++f) {
+    const Eigen::Vector3d toes = horizontal(s.at(f, foot_a) - s.at(f, ankle_a) + s.at(f, foot_b) - s.at(f, ankle_b));
+    const double n = toes.norm();
+    if (n > 1e-9) local += s.rot(f, r.root).transpose() * (toes / n);
+  }
+  if (local.norm() > 1e-9) local.normalize();
+  else local = Eigen::Vector3d(0, 0, 1);
+  for (int k = 0; k < 3; ++k) r.forward_local[k] = local[k];
+  // Sides: each end's mean lateral offset from the root, in the root's heading frame.
+  std::vector<double> side(static_cast<std::size_t>(sk.node_count()), 0.0);
+  for (int f = 0; f < s.frames; ++f) {
+    const Eigen::Vector3d left = left_of(heading(s, r, f));
+    for (int e : ends) side[static_cast<std::size_t>(e)] += left.dot(s.at(f, e) - s.at(f, r.root));
+  }
+  auto side_of = [&](int e) { return side[static_cast<std::size_t>(e)]; };
+  const bool a_left = side_of(foot_a) != side_of(foot_b) ? side_of(foot_a) > side_of(foot_b) : foot_a < foot_b;
+  // Hands: the ends farthest to either side, outside the legs and other than the head.
+  int left_hand = -1;
+  int right_hand = -1;
+  for (int e : ends) {
+    if (e == head || common_ancestor(sk, e, foot_a) != r.root || common_ancestor(sk, e, foot_b) != r.root) continue;
+    if (side_of(e) > 0 && (left_hand < 0 || side_of(e) > side_of(left_hand))) left_hand = e;
+    if (side_of(e) < 0 && (right_hand < 0 || side_of(e) < side_of(right_hand))) right_hand = e;
+  }
+  if (left_hand < 0 || right_hand < 0) return not_humanoid("no chain end on each side outside the legs (the hands)");
+  r.effector = {head, left_hand, right_hand, a_left ? foot_a : foot_b, a_left ? foot_b : foot_a};
+  return r;
+}
+
+std::int16_t quantise(double v) {
+  const double q = std::nearbyint(v);
+  return static_cast<std::int16_t>(std::clamp(q, -double{kMaxValue}, double{kMaxValue}));
+}
+
+std::uint32_t zigzag(std::int32_t v) {
+  return (static_cast<std::uint32_t>(v) << 1) ^ static_cast<std::uint32_t>(-(static_cast<std::int64_t>(v) < 0));
+}
+std::int32_t unzigzag(std::uint32_t u) {
+  return static_cast<std::int32_t>(u >> 1) ^ -static_cast<std::int32_t>(u & 1u);
+}
+
+// The prediction of value i of frame f from the frames before it.
+std::int32_t predict(const std::int16_t* q, int f, int i) {
+  auto v = [&](int g) {
+    return std::int32_t{q[static_cast<std::size_t>(g) * kPositionValues + static_cast<std::size_t>(i)]};
+  };
+  if (f == 0) return 0;
+  if (f == 1) return v(0);
+  return 2 * v(f - 1) - v(f - 2);
+}
+
+int bit_width(std::uint32_t v) {
+  int w = 0;
+  while (v) {
+    ++w;
+    v >>= 1;
+  }
+  return w;
+}
+
+}  // namespace
+
+const char* role_name(int role) { return kRoleNames[role]; }
+
+StatusOr<Roles> find_roles(const Clip& clip) { return roles_of(clip, pose_all(clip)); }
+
+StatusOr<Features> compute_features(const Clip& clip) {
+  const Posed s = pose_all(clip);
+  MOTION_ASSIGN_OR_RETURN(Roles r, roles_of(clip, s));
+  Features out;
+  out.roles = r;
+  out.frames = clip.frames;
+  out.frame_time = clip.frame_time;
+  out.q.resize(static_cast<std::size_t>(clip.frames) * kPositionValues);
+  const double scale = kStepsPerHeight / r.height;
+  for (int f = 0; f < clip.frames; ++f) {
+    const Eigen::Vector3d fwd = heading(s, r, f);
+    const Eigen::Vector3d left = left_of(fwd);
+    for (int e = 0; e < kEffectors; ++e) {
+      const Eigen::Vector3d d = s.at(f, r.effector[static_cast<std::size_t>(e)]) - s.at(f, r.root);
+      std::int16_t* o = out.q.data() + static_cast<std::size_t>(f) * kPositionValues + static_cast<std::size_t>(3 * e);
+      o[0] = quantise(left.dot(d) * scale);
+      o[1] = quantise(d.y() * scale);
+      o[2] = quantise(fwd.dot(d) * scale);
+    }
+  }
+  return out;
+}
+
+void expand_features(const std::int16_t* q, int frames, double frame_time, std::int16_t* out) {
+  const bool moving = frames > 1 && frame_time > 0 && std::isfinite(frame_time);
+  const double per_step = moving ? kVelocitySeconds / frame_time : 0.0;
+  for (int f = 0; f < frames; ++f) {
+    const int before = std::max(0, f - 1);
+    const int after = std::min(frames - 1, f + 1);
+    const double rate = after > before ? per_step / (after - before) : 0.0;
+    std::int16_t* o = out + static_cast<std::size_t>(f) * kLanes;
+    for (int i = 0; i < kPositionValues; ++i) {
+      const auto at = [&](int g) {
+        return q[static_cast<std::size_t>(g) * kPositionValues + static_cast<std::size_t>(i)];
+      };
+      o[i] = at(f);
+      o[kPositionValues + i] = quantise((at(after) - at(before)) * rate);
+    }
+    for (int i = 2 * kPositionValues; i < kLanes; ++i) o[i] = 0;
+  }
+}
+
+double reported_distance(std::int32_t squared) { return std::sqrt(static_cast<double>(squared)) / kStepsPerHeight; }
+
+std::vector<std::uint8_t> pack_features(const Features& f) {
+  std::vector<std::uint8_t> out;
+  out.push_back(kVersion);
+  auto u16 = [&](int v) {
+    out.push_back(static_cast<std::uint8_t>(v & 0xff));
+    out.push_back(static_cast<std::uint8_t>((v >> 8) & 0xff));
+  };
+  u16(f.roles.root);
+  for (int e : f.roles.effector) u16(e);
+  for (int i = 0; i < 4; ++i) out.push_back(static_cast<std::uint8_t>(static_cast<std::uint32_t>(f.frames) >> (8 * i)));
+  std::uint64_t acc = 0;
+  int bits = 0;
+  auto put = [&](std::uint32_t v, int w) {
+    acc |= std::uint64_t{v} << bits;
+    bits += w;
+    while (bits >= 8) {
+      out.push_back(static_cast<std::uint8_t>(acc & 0xff));
+      acc >>= 8;
+      bits -= 8;
+    }
+  };
+  for (int first = 0; first < f.frames; first += kBlock) {
+    const int end = std::min(f.frames, first + kBlock);
+    for (int i = 0; i < kPositionValues; ++i) {
+      std::uint32_t widest = 0;
+      for (int g = first; g < end; ++g) {
+        widest =
+            std::max(widest, zigzag(f.q[static_cast<std::size_t>(g) * kPositionValues + static_cast<std::size_t>(i)] -
+                                    predict(f.q.data(), g, i)));
+      }
+      const int w = bit_width(widest);
+      put(static_cast<std::uint32_t>(w), 8);
+      for (int g = first; g < end; ++g) {
+        put(zigzag(f.q[static_cast<std::size_t>(g) * kPositionValues + static_cast<std::size_t>(i)] -
+                   predict(f.q.data(), g, i)),
+            w);
+      }
+    }
+  }
+  if (bits > 0) out.push_back(static_cast<std::uint8_t>(acc & 0xff));
+  return out;
+}
+
+StatusOr<Features> unpack_features(const std::uint8_t* data, std::size_t size, double frame_time) {
+  auto corrupt = [](const std::string& what) {
+    return Status(ErrorCode::kCorrupt, "its pose features are damaged: " + what);
+  };
+  if (size < kPrefixBytes || data[0] != kVersion) return corrupt("not a pose feature BLOB of version 1");
+  auto u16 = [&](std::size_t at) { return static_cast<int>(data[at] | (data[at + 1] << 8)); };
+  Features f;
+  f.frame_time = frame_time;
+  f.roles.root = u16(1);
+  for (int e = 0; e < kEffectors; ++e)
+    f.roles.effector[static_cast<std::size_t>(e)] = u16(3 + 2 * static_cast<std::size_t>(e));
+  std::uint32_t frames = 0;
+  for (int i = 0; i < 4; ++i) frames |= std::uint32_t{data[kPrefixBytes - 4 + static_cast<std::size_t>(i)]} << (8 * i);
+  // Each block of 32 frames takes at least its 15 width bytes: a frame count beyond that is damage.
+  if (std::uint64_t{frames} > (size - kPrefixBytes) / kPositionValues * kBlock) {
+    return corrupt("a frame count of " + std::to_string(frames) + " in a BLOB of " + std::to_string(size) + " bytes");
+  }
+  f.frames = static_cast<int>(frames);
+  f.q.resize(static_cast<std::size_t>(frames) * kPositionValues);
+  std::size_t at = kPrefixBytes;
+  std::uint64_t acc = 0;
+  int bits = 0;
+  bool short_read = false;
+  auto get = [&](int w) -> std::uint32_t {
+    while (bits < w) {
+      if (at >= size) {
+        short_read = true;
+        return 0;
+      }
+      acc |= std::uint64_t{data[at++]} << bits;
+      bits += 8;
+    }
+    const auto v = static_cast<std::uint32_t>(acc & ((std::uint64_t{1} << w) - 1));
+    acc >>= w;
+    bits -= w;
+    return v;
+  };
+  for (int first = 0; first < f.frames; first += kBlock) {
+    const int end = std::min(f.frames, first + kBlock);
+    for (int i = 0; i < kPositionValues; ++i) {
+      const int w = static_cast<int>(get(8));
+      if (w > kMaxWidth) return corrupt("a bit width of " + std::to_string(w) + " at frame " + std::to_string(first));
+      for (int g = first; g < end; ++g) {
+        const std::int32_t v = predict(f.q.data(), g, i) + unzigzag(get(w));
+        if (short_read) return corrupt("it ends inside frame " + std::to_string(g));
+        if (v < -kMaxValue || v > kMaxValue) {
+          return corrupt("value " + std::to_string(v) + " at frame " + std::to_string(g) + " is out of range");
+        }
+        f.q[static_cast<std::size_t>(g) * kPositionValues + static_cast<std::size_t>(i)] = static_cast<std::int16_t>(v);
+      }
+    }
+  }
+  if (at != size) return corrupt(std::to_string(size - at) + " bytes after its last frame");
+  return f;
+}
+
+}  // namespace motion::sql::pose
