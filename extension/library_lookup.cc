@@ -14,12 +14,10 @@ StatusOr<std::string> library_table_arg(sqlite3* db, sqlite3_value* library, con
   }
   const std::string asked(reinterpret_cast<const char*>(sqlite3_value_text(library)),
                           static_cast<std::size_t>(sqlite3_value_bytes(library)));
-  sqlite3_stmt* s = nullptr;
-  if (sqlite3_prepare_v2(db,
-                         "SELECT name, sql FROM main.sqlite_master WHERE type = 'table' AND name = ?1 COLLATE NOCASE",
-                         -1, &s, nullptr) != SQLITE_OK) {
-    return Status(ErrorCode::kIo, std::string(fn) + ": " + sqlite3_errmsg(db));
-  }
+  Stmt st;
+  MOTION_RETURN_IF_ERROR(prepare_stmt(
+      db, "SELECT name, sql FROM main.sqlite_master WHERE type = 'table' AND name = ?1 COLLATE NOCASE", &st, fn));
+  sqlite3_stmt* s = st.s;
   sqlite3_bind_text(s, 1, asked.c_str(), static_cast<int>(asked.size()), SQLITE_TRANSIENT);
   std::string found;
   if (sqlite3_step(s) == SQLITE_ROW) {

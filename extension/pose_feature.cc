@@ -15,8 +15,10 @@ constexpr int kBlock = 32;     // frames per bit-packed block of the stored BLOB
 constexpr int kMaxWidth = 20;  // bits of a zigzag residual: |residual| <= 4 x kMaxValue
 constexpr std::uint8_t kVersion = 1;
 constexpr std::size_t kPrefixBytes = 1 + 2 * (kEffectors + 1) + 4;
-constexpr double kLimbShare = 0.25;   // two ends are on different limbs when they part this far (share of the body)
-constexpr double kAnkleShare = 0.04;  // a foot's toe vector starts this far up its chain (share of the height)
+constexpr double kLimbShare = 0.25;    // two ends are on different limbs when they part this far (share of the body)
+constexpr double kAnkleShare = 0.04;   // a foot's toe vector starts this far up its chain (share of the height)
+constexpr double kStanceShare = 0.03;  // a foot this near its lowest stands (share of the body)
+constexpr double kBaseShare = 0.02;    // a limb's base: its first node this far from its branch (share of the height)
 
 // The decoded clip's world positions and root rotations, frame-major.
 struct Posed {
@@ -104,7 +106,7 @@ StatusOr<Roles> roles_of(const Clip& clip, const Posed& s) {
   if (ends.size() < static_cast<std::size_t>(kEffectors)) {
     return not_humanoid("it has " + std::to_string(ends.size()) + " chain ends");
   }
-  // Mean height of each end over the clip: the highest is the head, the lowest a foot.
+  // Mean height of each end over the clip: the lowest is a foot.
   std::vector<double> height(static_cast<std::size_t>(sk.node_count()), 0.0);
   for (int e : ends) {
     double sum = 0;
@@ -118,10 +120,10 @@ StatusOr<Roles> roles_of(const Clip& clip, const Posed& s) {
   };
   std::vector<int> sorted = ends;
   std::sort(sorted.begin(), sorted.end(), by_height);
-  const int head = sorted.back();
+  const int top = sorted.back();
   const int foot_a = sorted.front();
-  const int body_root = common_ancestor(sk, head, foot_a);
-  const double body = chain_length(sk, head, body_root) + chain_length(sk, foot_a, body_root);
+  const int body_root = common_ancestor(sk, top, foot_a);
+  const double body = chain_length(sk, top, body_root) + chain_length(sk, foot_a, body_root);
   if (!(body > 0)) return not_humanoid("its highest and lowest chain ends coincide");
   // The other foot: the lowest end on another limb (their chains part far from the foot).
   int foot_b = -1;
@@ -131,47 +133,98 @@ StatusOr<Roles> roles_of(const Clip& clip, const Posed& s) {
   }
   if (foot_b < 0) return not_humanoid("no second low chain end on another limb than the lowest");
   Roles r;
-  r.root = common_ancestor(sk, body_root, foot_b);
-  r.height =
-      chain_length(sk, head, r.root) + 0.5 * (chain_length(sk, foot_a, r.root) + chain_length(sk, foot_b, r.root));
-  if (!(r.height > 0)) return not_humanoid("its chains have no length");
+  r.root = common_ancestor(sk, foot_a, foot_b);
   // Forward: the toes' direction (ankle to toe end), averaged in the root's frame.
   auto ankle_of = [&](int foot) {
     int a = foot;
     while (sk.nodes[static_cast<std::size_t>(a)].parent >= 0 && a != r.root &&
-           chain_length(sk, foot, a) < kAnkleShare * r.height) {
+           chain_length(sk, foot, a) < kAnkleShare * body) {
       a = sk.nodes[static_cast<std::size_t>(a)].parent;
     }
     return a;
   };
   const int ankle_a = ankle_of(foot_a);
   const int ankle_b = ankle_of(foot_b);
+  // Only frames where the foot is near its lowest (the stance: a foot swung
+  // back in a run points its toes behind the ankle).
+  auto lowest = [&](int foot) {
+    double low = s.at(0, foot).y();
+    for (int f = 1; f < s.frames; ++f) low = std::min(low, s.at(f, foot).y());
+    return low;
+  };
+  const double low_a = lowest(foot_a);
+  const double low_b = lowest(foot_b);
   Eigen::Vector3d local = Eigen::Vector3d::Zero();
   for (int f = 0; f < s.frames; ++f) {
-    const Eigen::Vector3d toes = horizontal(s.at(f, foot_a) - s.at(f, ankle_a) + s.at(f, foot_b) - s.at(f, ankle_b));
+    Eigen::Vector3d toes = Eigen::Vector3d::Zero();
+    if (s.at(f, foot_a).y() <= low_a + kStanceShare * body) toes += horizontal(s.at(f, foot_a) - s.at(f, ankle_a));
+    if (s.at(f, foot_b).y() <= low_b + kStanceShare * body) toes += horizontal(s.at(f, foot_b) - s.at(f, ankle_b));
     const double n = toes.norm();
     if (n > 1e-9) local += s.rot(f, r.root).transpose() * (toes / n);
   }
-  if (local.norm() > 1e-9) local.normalize();
-  else local = Eigen::Vector3d(0, 0, 1);
+  if (local.norm() > 1e-9) {
+    local.normalize();
+  } else {
+    local = Eigen::Vector3d(0, 0, 1);
+  }
   for (int k = 0; k < 3; ++k) r.forward_local[k] = local[k];
-  // Sides: each end's mean lateral offset from the root, in the root's heading frame.
-  std::vector<double> side(static_cast<std::size_t>(sk.node_count()), 0.0);
-  for (int f = 0; f < s.frames; ++f) {
-    const Eigen::Vector3d left = left_of(heading(s, r, f));
-    for (int e : ends) side[static_cast<std::size_t>(e)] += left.dot(s.at(f, e) - s.at(f, r.root));
-  }
-  auto side_of = [&](int e) { return side[static_cast<std::size_t>(e)]; };
-  const bool a_left = side_of(foot_a) != side_of(foot_b) ? side_of(foot_a) > side_of(foot_b) : foot_a < foot_b;
-  // Hands: the ends farthest to either side, outside the legs and other than the head.
-  int left_hand = -1;
-  int right_hand = -1;
+  // Sides: a limb's side is that of its base (its first node clear of the
+  // branch it leaves), as the mean lateral offset from the branch in the
+  // root's heading frame: a hand or a foot crossing over keeps its limb's side.
+  auto side_of = [&](int n, int branch) {
+    double sum = 0;
+    for (int f = 0; f < s.frames; ++f) sum += left_of(heading(s, r, f)).dot(s.at(f, n) - s.at(f, branch));
+    return sum / s.frames;
+  };
+  auto base_of = [&](int end, int branch) {
+    std::vector<int> chain;  // end .. the branch's child
+    for (int n = end; n >= 0 && n != branch; n = sk.nodes[static_cast<std::size_t>(n)].parent) chain.push_back(n);
+    for (auto it = chain.rbegin(); it != chain.rend(); ++it) {
+      if (chain_length(sk, *it, branch) >= kBaseShare * body) return *it;
+    }
+    return end;
+  };
+  const double side_a = side_of(base_of(foot_a, r.root), r.root);
+  const double side_b = side_of(base_of(foot_b, r.root), r.root);
+  const bool a_left = side_a != side_b ? side_a > side_b : foot_a < foot_b;
+  // The upper body: the ends outside both legs, and where their chains part.
+  std::vector<int> upper;
+  int branch = -1;
   for (int e : ends) {
-    if (e == head || common_ancestor(sk, e, foot_a) != r.root || common_ancestor(sk, e, foot_b) != r.root) continue;
-    if (side_of(e) > 0 && (left_hand < 0 || side_of(e) > side_of(left_hand))) left_hand = e;
-    if (side_of(e) < 0 && (right_hand < 0 || side_of(e) < side_of(right_hand))) right_hand = e;
+    if (common_ancestor(sk, e, foot_a) != r.root || common_ancestor(sk, e, foot_b) != r.root) continue;
+    upper.push_back(e);
+    branch = branch < 0 ? e : common_ancestor(sk, branch, e);
   }
-  if (left_hand < 0 || right_hand < 0) return not_humanoid("no chain end on each side outside the legs (the hands)");
+  // The limbs of the upper body (ends that share a base are one limb: the
+  // fingers of a hand), ordered by side: the left hand's is the leftmost, the
+  // right hand's the rightmost, the head's the one between them (a lean moves
+  // them all alike). On each, its longest chain from the branch.
+  struct Limb {
+    int base;
+    double side;
+    int end;  // the longest chain
+  };
+  std::vector<Limb> limbs;
+  for (int e : upper) {
+    const int base = base_of(e, branch);
+    auto it = std::find_if(limbs.begin(), limbs.end(), [&](const Limb& l) { return l.base == base; });
+    if (it == limbs.end()) {
+      limbs.push_back({base, side_of(base, branch), e});
+    } else if (chain_length(sk, e, branch) > chain_length(sk, it->end, branch)) {
+      it->end = e;
+    }
+  }
+  if (limbs.size() != 3) {
+    return not_humanoid(std::to_string(limbs.size()) + " limbs above the legs, not three (a head and two arms)");
+  }
+  std::sort(limbs.begin(), limbs.end(),
+            [](const Limb& a, const Limb& b) { return a.side != b.side ? a.side < b.side : a.base < b.base; });
+  const int head = limbs[1].end;
+  const int left_hand = limbs[2].end;
+  const int right_hand = limbs[0].end;
+  r.height =
+      chain_length(sk, head, r.root) + 0.5 * (chain_length(sk, foot_a, r.root) + chain_length(sk, foot_b, r.root));
+  if (!(r.height > 0)) return not_humanoid("its chains have no length");
   r.effector = {head, left_hand, right_hand, a_left ? foot_a : foot_b, a_left ? foot_b : foot_a};
   return r;
 }

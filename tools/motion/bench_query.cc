@@ -100,6 +100,47 @@ Status compare(LibraryDb& db, const char* what, const std::string& fast_sql, con
   return Status();
 }
 
+// motion_nearest on the library: warm (the connection's features cached), after a
+// write (the features read again from lib_pose), and, after lib_pose is dropped,
+// the brute force a table without it answers by (every stream decoded); the
+// rows must be identical.
+Status bench_nearest(LibraryDb& db) {
+  MOTION_ASSIGN_OR_RETURN(const std::string query, one(db, "SELECT name FROM lib ORDER BY rowid LIMIT 1"));
+  const std::string sql =
+      "SELECT name, frame, printf('%.17g', distance) FROM motion_nearest('lib', '" + query + "', 40, 10)";
+  MOTION_ASSIGN_OR_RETURN(const std::string pose_bytes, one(db, "SELECT sum(length(data)) FROM lib_pose"));
+  MOTION_ASSIGN_OR_RETURN(const std::string pose_table_bytes,
+                          one(db, "SELECT sum(pgsize) FROM dbstat WHERE name = 'lib_pose'"));
+  std::printf("pose_bytes,%s\npose_table_bytes,%s\n", pose_bytes.c_str(), pose_table_bytes.c_str());
+  MOTION_ASSIGN_OR_RETURN(Run warm, timed(db, sql));
+  // A write invalidates the cache: the next call reads lib_pose again.
+  double reload = 1e300;
+  for (int i = 0; i < 3; ++i) {
+    MOTION_RETURN_IF_ERROR(db.exec("UPDATE lib SET name = name WHERE rowid = 1"));
+    const Clock::time_point t0 = Clock::now();
+    MOTION_ASSIGN_OR_RETURN(const std::string first, one(db, sql));
+    reload = std::min(reload, std::chrono::duration<double>(Clock::now() - t0).count());
+  }
+  MOTION_RETURN_IF_ERROR(db.exec("DROP TABLE lib_pose"));
+  const Clock::time_point t0 = Clock::now();
+  MOTION_ASSIGN_OR_RETURN(auto s, db.prepare(sql));
+  std::vector<std::string> brute;
+  while (sqlite3_step(s.get()) == SQLITE_ROW) {
+    std::string line;
+    for (int c = 0; c < 3; ++c)
+      line += std::string(reinterpret_cast<const char*>(sqlite3_column_text(s.get(), c))) + "|";
+    brute.push_back(std::move(line));
+  }
+  const double brute_s = std::chrono::duration<double>(Clock::now() - t0).count();
+  if (brute != warm.rows) {
+    return Status(ErrorCode::kCorrupt,
+                  "motion_nearest: the features from lib_pose and from the streams give other rows");
+  }
+  std::printf("nearest,rows,warm_s,after_write_s,streams_s\nnearest top-10,%zu,%.6f,%.6f,%.3f\n", warm.rows.size(),
+              warm.seconds, reload, brute_s);
+  return Status();
+}
+
 Status run(const std::vector<std::string>& files) {
   std::vector<std::vector<std::uint8_t>> streams;
   double encode_seconds = 0;
@@ -165,6 +206,7 @@ Status run(const std::vector<std::string>& files) {
                                  "SELECT lib.name, a.frame FROM lib, motion_trajectory(lib.motion, " + joint +
                                      ") a, motion_trajectory(lib.motion, 'Head') b WHERE b.frame = a.frame AND a.y > " +
                                      y + " AND a.y > b.y ORDER BY 1, 2"));
+  MOTION_RETURN_IF_ERROR(bench_nearest(*db));
   return Status();
 }
 
