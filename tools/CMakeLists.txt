@@ -21,6 +21,9 @@ add_executable(motion
   motion/cmd_import.cc
   motion/cmd_ls.cc
   motion/cmd_export.cc
+  motion/cmd_search.cc
+  motion/cmd_nearest.cc
+  motion/query_output.cc
   motion/library_db.cc
   motion/library_import.cc
   motion/library_progress.cc

@@ -97,7 +97,10 @@ def import_cases(tmp):
     con = sqlite3.connect(db)
     check(con.execute("PRAGMA integrity_check").fetchone()[0] == "ok", "integrity_check")
     tables = sorted(r[0] for r in con.execute("SELECT name FROM sqlite_schema WHERE type = 'table'"))
-    check(tables == ["library", "library_chunk", "library_clip"], f"tables: {tables}")
+    # The stream rows, the spatial index (R*Tree and its own tables) and the pose features.
+    check(tables == ["library", "library_bbox", "library_bbox_node", "library_bbox_parent", "library_bbox_rowid",
+                     "library_boxclip", "library_chunk", "library_clip", "library_pose", "library_skeleton"],
+          f"tables: {tables}")
     con.close()
     return db, demo
 
@@ -146,6 +149,66 @@ def export_cases(tmp, db, demo):
     check(p.returncode == 2 and "at most one" in p.stderr, f"two modes: {p.returncode} {p.stderr}")
 
 
+def search_nearest_cases(db):
+    """motion search and motion nearest: the rows of motion_search / motion_nearest, as a table or JSON."""
+    shell = shutil.which("sqlite3")
+    extension = os.path.join(os.path.dirname(MOTION), "..", "lib", "motion")
+
+    def sql(query):
+        """The rows of `query` through the sqlite3 shell with the extension (None without a shell)."""
+        if not shell:
+            return None
+        p = subprocess.run([shell, "-json", db, ".load " + extension, query], capture_output=True, text=True)
+        check(p.returncode == 0, f"sqlite3 {query}: {p.stderr}")
+        return [tuple(r.values()) for r in json.loads(p.stdout or "[]")]
+
+    def same(got, want):
+        """Rows equal, numbers to 1e-12 (the shell prints 15 digits)."""
+        if want is None:
+            return True
+        return len(got) == len(want) and all(
+            len(a) == len(b) and all(abs(x - y) <= 1e-12 * max(1.0, abs(y)) if isinstance(y, float) else x == y
+                                     for x, y in zip(a, b)) for a, b in zip(got, want))
+
+    want = sql("SELECT name, frame, x, y, z FROM motion_search('library', 'Hips') "
+               "WHERE y >= 90 AND frame BETWEEN 10 AND 60 ORDER BY name, frame")
+    p = run("search", db, "Hips", "--y", "90..", "--frame", "10..60", "--json")
+    got = json.loads(p.stdout) if p.returncode == 0 else []
+    check(p.returncode == 0 and got and same([tuple(r.values()) for r in got], want), f"search --json: {p.stderr} {got[:2]}")
+    check(all(list(r) == ["name", "frame", "x", "y", "z"] for r in got), f"search --json keys: {got[:1]}")
+    p = run("search", db, "Hips", "--y", "90..", "--frame", "10..60")
+    lines = p.stdout.splitlines()
+    check(p.returncode == 0 and lines[0].split() == ["name", "frame", "x", "y", "z"] and len(lines) == len(got) + 1
+          and [ln.split()[:2] for ln in lines[1:]] == [[r["name"], str(r["frame"])] for r in got], f"search table: {lines[:3]}")
+    p = run("search", db, "0", "--clip", "walk_cmu", "--frame", "3")
+    check(p.returncode == 0 and len(p.stdout.splitlines()) == 2, f"search by node index: {p.stdout!r} {p.stderr}")
+    want = sql("SELECT name, frame, distance FROM motion_nearest('library', 'walk_cmu', 40, 5, 'clip')")
+    p = run("nearest", db, "walk_cmu", "40", "-k", "5", "--exclude", "clip", "--json")
+    got = json.loads(p.stdout) if p.returncode == 0 else []
+    check(p.returncode == 0 and len(got) == 5 and same([tuple(r.values()) for r in got], want)
+          and all(r["name"] != "walk_cmu" for r in got), f"nearest --json: {p.stderr} {got}")
+    p = run("nearest", db, "walk_cmu", "40")
+    lines = p.stdout.splitlines()
+    check(p.returncode == 0 and lines[0].split() == ["name", "frame", "distance"] and len(lines) == 11
+          and lines[1].split() == ["walk_cmu", "40", "0"], f"nearest table: {lines[:3]} {p.stderr}")
+    p = run("nearest", db, "walk_cmu", "40", "--exclude", "3", "--json")
+    got = json.loads(p.stdout) if p.returncode == 0 else []
+    check(p.returncode == 0 and not any(r["name"] == "walk_cmu" and abs(r["frame"] - 40) <= 3 for r in got),
+          f"nearest --exclude 3: {got}")
+    for args, message in (
+            (["nearest", db, "nope", "4"], "motion_nearest: clip: no clip named 'nope' in library"),
+            (["nearest", db, "walk_cmu", "4000"], "motion_nearest: frame 4000 is out of range"),
+            (["nearest", db, "walk_cmu", "4", "-k", "1001"], "motion_nearest: k must be 1..1000, not 1001"),
+            (["search", db, "Nojoint"], "motion_search: joint: no clip of library has a joint named 'Nojoint'"),
+            (["search", db, "Hips", "--table", "other"], "no table 'other'")):
+        p = run(*args)
+        check(p.returncode == 1 and message in p.stderr and p.stdout == "", f"{args}: {p.returncode} {p.stderr!r}")
+    for args in (["search", db, "Hips", "--y", "abc"], ["nearest", db, "walk_cmu", "x"], ["nearest", db, "walk_cmu"],
+                 ["nearest", db, "walk_cmu", "3", "--exclude", "own"], ["search", db, "Hips", "--x", ".."]):
+        p = run(*args)
+        check(p.returncode in (1, 2) and p.stderr.startswith("motion: ") and p.stdout == "", f"{args}: {p.returncode} {p.stderr!r}")
+
+
 def table_name_cases(tmp, demo):
     db = os.path.join(tmp, "named.db")
     p = run("import", db, os.path.join(demo, "walk_bandai.bvh"), "--table", "my lib", "--codec", "spblf", "--step", "0.5")
@@ -163,6 +226,7 @@ def main():
     with tempfile.TemporaryDirectory() as tmp:
         db, demo = import_cases(tmp)
         export_cases(tmp, db, demo)
+        search_nearest_cases(db)
         table_name_cases(tmp, demo)
     return checks.summary()
 

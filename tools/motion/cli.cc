@@ -327,17 +327,37 @@ bool check_view(const Args& args, const std::string& name, std::string* error) {
   return false;
 }
 
+bool check_range(const Args& args, const std::string& name, std::string* error) {
+  Range r;
+  return parse_range_option(args, name, &r, error);
+}
+
 const std::map<std::string, OptionCheck>& option_checks() {
   static const std::map<std::string, OptionCheck> checks = {
-      {"--from", check_frame},          {"--to", check_frame},
-      {"--level", check_frame},         {"--jobs", check_jobs},
-      {"--shell", check_number},        {"--step", check_number},
-      {"--steps", check_numbers},       {"--max-errors", check_numbers},
-      {"--precision", check_precision}, {"--position-rule", check_position_rule},
-      {"--codec", check_codec_list},    {"--table", check_name},
-      {"--poses", check_poses},         {"--width", check_pixels},
-      {"--height", check_pixels},       {"--view", check_view},
-      {"--port", check_port},           {"--host", check_name},
+      {"--from", check_frame},
+      {"--to", check_frame},
+      {"--level", check_frame},
+      {"--jobs", check_jobs},
+      {"--shell", check_number},
+      {"--step", check_number},
+      {"--steps", check_numbers},
+      {"--max-errors", check_numbers},
+      {"--precision", check_precision},
+      {"--position-rule", check_position_rule},
+      {"--codec", check_codec_list},
+      {"--table", check_name},
+      {"--poses", check_poses},
+      {"--width", check_pixels},
+      {"--height", check_pixels},
+      {"--view", check_view},
+      {"--port", check_port},
+      {"--host", check_name},
+      {"--x", check_range},
+      {"--y", check_range},
+      {"--z", check_range},
+      {"--frame", check_range},
+      {"--k", check_frame},
+      {"--clip", check_name},
   };
   return checks;
 }
@@ -362,6 +382,29 @@ Status check_option_values(const Command& cmd, const Args& args) {
     }
   }
   return Status();
+}
+
+bool parse_range_option(const Args& args, const std::string& name, Range* out, std::string* error) {
+  const std::string v = args.get(name);
+  const std::size_t dots = v.find("..");
+  auto number = [](const std::string& text, std::optional<double>* to) {
+    double x = 0;
+    auto [ptr, ec] = std::from_chars(text.data(), text.data() + text.size(), x);
+    if (text.empty() || ec != std::errc() || ptr != text.data() + text.size() || !std::isfinite(x)) return false;
+    *to = x;
+    return true;
+  };
+  bool ok = false;
+  if (dots == std::string::npos) {
+    ok = number(v, &out->lo);
+    out->hi = out->lo;
+  } else {
+    const std::string lo = v.substr(0, dots);
+    const std::string hi = v.substr(dots + 2);
+    ok = (!lo.empty() || !hi.empty()) && (lo.empty() || number(lo, &out->lo)) && (hi.empty() || number(hi, &out->hi));
+  }
+  if (!ok) *error = name + " takes a range LO..HI (either end may be left out) or one value, not '" + v + "'";
+  return ok;
 }
 
 Status parse_range(const Args& args, int frames, int* from, int* to) {

@@ -2,6 +2,7 @@
 #pragma once
 
 #include <map>
+#include <optional>
 #include <set>
 #include <string>
 #include <utility>
@@ -48,7 +49,7 @@ struct Command {
 
 // The short forms of the flags every command knows.
 inline constexpr const char* kShortFlags[][2] = {
-    {"-f", "--force"}, {"-q", "--quiet"}, {"-v", "--verbose"}, {"-h", "--help"}};
+    {"-f", "--force"}, {"-q", "--quiet"}, {"-v", "--verbose"}, {"-h", "--help"}, {"-k", "--k"}};
 
 // Parses argv[first..] for `cmd`; on a usage error prints it and returns false.
 // A lone "-" is a positional argument (stdin or stdout).
@@ -84,6 +85,13 @@ bool parse_frame_option(const Args& args, const std::string& name, int fallback,
 
 // Parses a finite number option (e.g. --step); false with a message when malformed.
 bool parse_number_option(const Args& args, const std::string& name, double* out, std::string* error);
+
+// A range option (motion search --x): LO..HI, LO.., ..HI or one value V (LO = HI = V).
+struct Range {
+  std::optional<double> lo;
+  std::optional<double> hi;
+};
+bool parse_range_option(const Args& args, const std::string& name, Range* out, std::string* error);
 // The comma-separated numbers of option `name` (or of `fallback` when it is
 // absent), each as parse_number_option takes them.
 bool parse_number_list(const Args& args, const std::string& name, const std::string& fallback, std::vector<double>* out,

@@ -44,6 +44,16 @@ const std::map<std::string, OptionDoc>& option_docs() {
       {"--joints", {"--joints", "thumbnail: also print where each joint was drawn, as CSV on stdout. Default: off."}},
       {"--host", {"--host H", "serve: the address to listen on. Default: 127.0.0.1 (this machine only)."}},
       {"--port", {"--port P", "serve: the TCP port; 0 takes a free one (printed). Default: 8470."}},
+      {"--x", {"--x R", "search: the x range, LO..HI, LO.., ..HI or one value (file units). Default: any."}},
+      {"--y", {"--y R", "search: the y range, as --x. Default: any."}},
+      {"--z", {"--z R", "search: the z range, as --x. Default: any."}},
+      {"--frame", {"--frame R", "search: the frame range, as --x (0-based, inclusive). Default: any."}},
+      {"--clip", {"--clip NAME", "search: this clip only. Default: every clip."}},
+      {"--json", {"--json", "Print a JSON array of objects instead of a table. Default: a table."}},
+      {"--k", {"-k K, --k K", "nearest: how many frames (1..1000). Default: 10."}},
+      {"--exclude",
+       {"--exclude clip|N",
+        "nearest: leave out the query's clip, or its frames within N of FRAME. Default: nothing left out."}},
   };
   return docs;
 }

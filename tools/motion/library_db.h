@@ -69,6 +69,8 @@ std::string column_text(sqlite3_stmt* s, int col);
 int run_import(const Args& args);
 int run_ls(const Args& args);
 int run_export(const Args& args);
+int run_search(const Args& args);   // cmd_search.cc
+int run_nearest(const Args& args);  // cmd_nearest.cc
 // `motion bench library PATH...`: the counting-VFS benchmark (bench_library.cc).
 int bench_library(const Args& args, const std::vector<std::string>& files);
 
