@@ -11,8 +11,10 @@ namespace motion::sql::pose {
 namespace {
 
 constexpr const char* kRoleNames[kEffectors] = {"head", "left_hand", "right_hand", "left_foot", "right_foot"};
-constexpr int kBlock = 32;     // frames per bit-packed block of the stored BLOB
-constexpr int kMaxWidth = 20;  // bits of a zigzag residual: |residual| <= 4 x kMaxValue
+constexpr int kBlock = 32;    // frames per bit-packed block of the stored BLOB
+constexpr int kMaxRice = 16;  // zigzag residuals are below 2^15 (|residual| <= 4 x kMaxValue)
+constexpr int kRiceBits = 5;  // the bits of a block's Rice parameter
+constexpr std::uint32_t kMaxQuotient = 1u << 16;
 constexpr std::uint8_t kVersion = 1;
 constexpr std::size_t kPrefixBytes = 1 + 2 * (kEffectors + 1) + 4;
 constexpr double kLimbShare = 0.25;    // two ends are on different limbs when they part this far (share of the body)
@@ -251,15 +253,6 @@ std::int32_t predict(const std::int16_t* q, int f, int i) {
   return 2 * v(f - 1) - v(f - 2);
 }
 
-int bit_width(std::uint32_t v) {
-  int w = 0;
-  while (v) {
-    ++w;
-    v >>= 1;
-  }
-  return w;
-}
-
 }  // namespace
 
 const char* role_name(int role) { return kRoleNames[role]; }
@@ -331,21 +324,32 @@ std::vector<std::uint8_t> pack_features(const Features& f) {
       bits -= 8;
     }
   };
+  std::vector<std::uint32_t> r(kBlock);
   for (int first = 0; first < f.frames; first += kBlock) {
     const int end = std::min(f.frames, first + kBlock);
     for (int i = 0; i < kPositionValues; ++i) {
-      std::uint32_t widest = 0;
       for (int g = first; g < end; ++g) {
-        widest =
-            std::max(widest, zigzag(f.q[static_cast<std::size_t>(g) * kPositionValues + static_cast<std::size_t>(i)] -
-                                    predict(f.q.data(), g, i)));
+        r[static_cast<std::size_t>(g - first)] =
+            zigzag(f.q[static_cast<std::size_t>(g) * kPositionValues + static_cast<std::size_t>(i)] -
+                   predict(f.q.data(), g, i));
       }
-      const int w = bit_width(widest);
-      put(static_cast<std::uint32_t>(w), 8);
-      for (int g = first; g < end; ++g) {
-        put(zigzag(f.q[static_cast<std::size_t>(g) * kPositionValues + static_cast<std::size_t>(i)] -
-                   predict(f.q.data(), g, i)),
-            w);
+      // The Rice parameter of the block: the k that codes its residuals in the fewest bits.
+      int best_k = 0;
+      std::uint64_t best_bits = UINT64_MAX;
+      for (int k = 0; k <= kMaxRice; ++k) {
+        std::uint64_t b = 0;
+        for (int g = 0; g < end - first; ++g) b += (r[static_cast<std::size_t>(g)] >> k) + 1 + static_cast<unsigned>(k);
+        if (b < best_bits) {
+          best_bits = b;
+          best_k = k;
+        }
+      }
+      put(static_cast<std::uint32_t>(best_k), kRiceBits);
+      for (int g = 0; g < end - first; ++g) {
+        const std::uint32_t v = r[static_cast<std::size_t>(g)];
+        for (std::uint32_t q = v >> best_k; q > 0; --q) put(1, 1);
+        put(0, 1);
+        put(v & ((1u << best_k) - 1), best_k);
       }
     }
   }
@@ -366,8 +370,8 @@ StatusOr<Features> unpack_features(const std::uint8_t* data, std::size_t size, d
     f.roles.effector[static_cast<std::size_t>(e)] = u16(3 + 2 * static_cast<std::size_t>(e));
   std::uint32_t frames = 0;
   for (int i = 0; i < 4; ++i) frames |= std::uint32_t{data[kPrefixBytes - 4 + static_cast<std::size_t>(i)]} << (8 * i);
-  // Each block of 32 frames takes at least its 15 width bytes: a frame count beyond that is damage.
-  if (std::uint64_t{frames} > (size - kPrefixBytes) / kPositionValues * kBlock) {
+  // Every value takes at least one bit: a frame count beyond that is damage.
+  if (std::uint64_t{frames} * kPositionValues > (size - kPrefixBytes) * 8) {
     return corrupt("a frame count of " + std::to_string(frames) + " in a BLOB of " + std::to_string(size) + " bytes");
   }
   f.frames = static_cast<int>(frames);
@@ -393,10 +397,16 @@ StatusOr<Features> unpack_features(const std::uint8_t* data, std::size_t size, d
   for (int first = 0; first < f.frames; first += kBlock) {
     const int end = std::min(f.frames, first + kBlock);
     for (int i = 0; i < kPositionValues; ++i) {
-      const int w = static_cast<int>(get(8));
-      if (w > kMaxWidth) return corrupt("a bit width of " + std::to_string(w) + " at frame " + std::to_string(first));
+      const int k = static_cast<int>(get(kRiceBits));
+      if (k > kMaxRice)
+        return corrupt("a Rice parameter of " + std::to_string(k) + " at frame " + std::to_string(first));
       for (int g = first; g < end; ++g) {
-        const std::int32_t v = predict(f.q.data(), g, i) + unzigzag(get(w));
+        std::uint32_t q = 0;
+        while (get(1) == 1 && !short_read) {
+          if (++q > kMaxQuotient) return corrupt("a residual too large at frame " + std::to_string(g));
+        }
+        const std::uint32_t u = (q << k) | get(k);
+        const std::int32_t v = predict(f.q.data(), g, i) + unzigzag(u);
         if (short_read) return corrupt("it ends inside frame " + std::to_string(g));
         if (v < -kMaxValue || v > kMaxValue) {
           return corrupt("value " + std::to_string(v) + " at frame " + std::to_string(g) + " is out of range");
@@ -405,6 +415,8 @@ StatusOr<Features> unpack_features(const std::uint8_t* data, std::size_t size, d
       }
     }
   }
+  // The last byte's unused bits are zero.
+  if (bits > 0 && acc != 0) return corrupt("bits set after its last frame");
   if (at != size) return corrupt(std::to_string(size - at) + " bytes after its last frame");
   return f;
 }

@@ -69,10 +69,11 @@ inline std::int32_t feature_distance(const std::int16_t* a, const std::int16_t* 
 // The distance motion_nearest reports: sqrt(squared) in skeleton heights.
 double reported_distance(std::int32_t squared);
 
-// The <table>_pose.data BLOB of a clip's features: a version byte, the five
-// effector node indices (u16 each), the frame count (u32), then per block of
-// 32 frames and per position value a bit width (u8) and the zigzag residuals
-// of a linear prediction from the two previous frames in that many bits each.
+// The <table>_pose.data BLOB of a clip's features: a version byte, the root's
+// and the five effectors' node indices (u16 each), the frame count (u32), then
+// per block of 32 frames and per position value a Rice parameter k (5 bits)
+// and the Rice codes (quotient in unary, k low bits) of the zigzag residuals of
+// a linear prediction from the two previous frames; bits LSB first.
 std::vector<std::uint8_t> pack_features(const Features& f);
 // Back: kCorrupt naming what is wrong for a BLOB that is not one.
 StatusOr<Features> unpack_features(const std::uint8_t* data, std::size_t size, double frame_time);

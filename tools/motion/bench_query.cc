@@ -4,7 +4,7 @@
 // encodes each BVH file once (the default bound), inserts the streams under
 // as many names as make >= 3,000 clips into bench_query.db in the current
 // directory (run it from build/), once into a table with the spatial index
-// and once into one without (its index tables dropped), and reports the
+// and the pose features and once into one without (their tables dropped), and reports the
 // insert times, the index's bytes against the streams' (dbstat), and, warm
 // (best of 3 after one run), the time and bytes read (counting VFS) of a
 // selective query (about 0.5 % of the frames), an unselective one and a
@@ -163,7 +163,7 @@ Status run(const std::vector<std::string>& files) {
   MOTION_RETURN_IF_ERROR(
       db->exec("CREATE VIRTUAL TABLE lib USING motion_library(name TEXT);"
                "CREATE VIRTUAL TABLE plain USING motion_library(name TEXT);"
-               "DROP TABLE plain_bbox; DROP TABLE plain_boxclip; DROP TABLE plain_skeleton;"));
+               "DROP TABLE plain_bbox; DROP TABLE plain_boxclip; DROP TABLE plain_skeleton; DROP TABLE plain_pose;"));
   MOTION_ASSIGN_OR_RETURN(const double plain_s, insert_all(*db, "plain", streams, copies));
   MOTION_ASSIGN_OR_RETURN(const double indexed_s, insert_all(*db, "lib", streams, copies));
   MOTION_RETURN_IF_ERROR(db->exec("DROP TABLE plain"));
