@@ -164,27 +164,16 @@ TEST(PoseRoles, NotAHumanoidSaysWhy) {
   EXPECT_EQ(db.exec("INSERT INTO lib(lib) VALUES('integrity-check')"), "");
 }
 
-// A library of synthetic clips of both skeletons, one of them twice (ties),
+// A library of the builtin synthetic clips (both skeletons), one of them twice (ties),
 // and, when the corpus is here, clips of it.
 void fill_library(Db& db, bool corpus) {
   ASSERT_EQ(
       db.exec("CREATE VIRTUAL TABLE lib USING motion_library(name TEXT, options='" + std::string(kLossless) + "')"),
       "");
-  using motion::SynthAction;
-  using motion::SynthStyle;
-  const struct {
-    const char* name;
-    SynthStyle style;
-    SynthAction action;
-    int frames;
-  } clips[] = {{"walk_cmu", SynthStyle::kCmu, SynthAction::kWalk, 90},
-               {"kick_bandai", SynthStyle::kBandai, SynthAction::kKick, 70},
-               {"dance_bandai", SynthStyle::kBandai, SynthAction::kDance, 45},
-               {"walk_bandai", SynthStyle::kBandai, SynthAction::kWalk, 33},
-               {"walk_bandai_copy", SynthStyle::kBandai, SynthAction::kWalk, 33}};
-  for (const auto& c : clips) {
-    db.rows("INSERT INTO lib(name, motion) VALUES(?1, ?2)",
-            {c.name, motion::format_bvh(motion::synth_clip(c.style, c.action, c.frames))});
+  for (const motion::SynthClip& c : motion::builtin_clips()) {
+    const std::string bvh = motion::format_bvh(c.clip);
+    db.rows("INSERT INTO lib(name, motion) VALUES(?1, ?2)", {c.name, bvh});
+    if (c.name == "walk_bandai") db.rows("INSERT INTO lib(name, motion) VALUES('walk_bandai_copy', ?1)", {bvh});
   }
   const fs::path dir = MOTION_CORPUS_DIR;
   if (!corpus || !fs::exists(dir)) return;
@@ -321,11 +310,21 @@ TEST(Nearest, SameAsBruteForceOverStoredFeatures) {
   Db db(temp_db("nearest_same"));
   fill_library(db, false);
   expect_same_as_brute_force(db, {"walk_cmu", "kick_bandai", "walk_bandai"});
-  // The copy ties with its original frame for frame: the original (by name) comes first.
-  const Rows r = nearest(db, "walk_bandai", 10, 2, "");
-  ASSERT_EQ(r.size(), 2u);
-  EXPECT_EQ(r[0], (std::vector<std::string>{"walk_bandai", "10", "0"}));
-  EXPECT_EQ(r[1], (std::vector<std::string>{"walk_bandai_copy", "10", "0"}));
+  // The copy ties with its original frame for frame (and the walk cycle repeats): the
+  // poses at distance 0 come by name, then frame, the copy's after the original's.
+  Rows zero;
+  for (const auto& row : nearest(db, "walk_bandai", 10, 50, "")) {
+    if (row[2] == "0") zero.push_back(row);
+  }
+  Rows sorted = zero;
+  std::sort(sorted.begin(), sorted.end(), [](const auto& a, const auto& b) {
+    return a[0] != b[0] ? a[0] < b[0] : std::stoi(a[1]) < std::stoi(b[1]);
+  });
+  EXPECT_EQ(zero, sorted);
+  ASSERT_GE(zero.size(), 2u);
+  EXPECT_EQ(zero.front(), (std::vector<std::string>{"walk_bandai", "10", "0"}));
+  EXPECT_NE(std::find(zero.begin(), zero.end(), std::vector<std::string>{"walk_bandai_copy", "10", "0"}), zero.end());
+  EXPECT_EQ(zero.size() % 2, 0u);  // each pose of the original once more in the copy
 }
 
 TEST(Nearest, CorpusSameAsBruteForce) {
@@ -416,8 +415,8 @@ TEST(Nearest, BadArgumentsNameTheArgument) {
       {"motion_nearest('lib', 'nope', 0)", "motion_nearest: clip: no clip named 'nope' in lib"},
       {"motion_nearest('lib', 3, 0)", "motion_nearest: clip must be a clip's name (TEXT) or a motion stream (BLOB)"},
       {"motion_nearest('lib', x'00', 0)", "motion_nearest: clip"},
-      {"motion_nearest('lib', 'walk_cmu', 90)",
-       "motion_nearest: frame 90 is out of range: clip 'walk_cmu' has frames 0..89"},
+      {"motion_nearest('lib', 'walk_cmu', 480)",
+       "motion_nearest: frame 480 is out of range: clip 'walk_cmu' has frames 0..479"},
       {"motion_nearest('lib', 'walk_cmu', -1)", "motion_nearest: frame -1 is out of range"},
       {"motion_nearest('lib', 'walk_cmu', 'a')", "motion_nearest: frame"},
       {"motion_nearest('lib', 'walk_cmu', 0, 0)", "motion_nearest: k must be 1..1000, not 0"},
