@@ -244,12 +244,14 @@ std::int32_t unzigzag(std::uint32_t u) {
 }
 
 // The prediction of value i of frame f from the frames before it.
-std::int32_t predict(const std::int16_t* q, int f, int i) {
+// The prediction of value i of frame f from the frames before it: the previous
+// value (order 1), or the line through the two previous (order 2).
+std::int32_t predict(const std::int16_t* q, int f, int i, int order) {
   auto v = [&](int g) {
     return std::int32_t{q[static_cast<std::size_t>(g) * kPositionValues + static_cast<std::size_t>(i)]};
   };
   if (f == 0) return 0;
-  if (f == 1) return v(0);
+  if (f == 1 || order == 1) return v(f - 1);
   return 2 * v(f - 1) - v(f - 2);
 }
 
@@ -328,22 +330,34 @@ std::vector<std::uint8_t> pack_features(const Features& f) {
   for (int first = 0; first < f.frames; first += kBlock) {
     const int end = std::min(f.frames, first + kBlock);
     for (int i = 0; i < kPositionValues; ++i) {
+      // The predictor and Rice parameter of the block: those that code it in the fewest bits.
+      int best_order = 2;
+      int best_k = 0;
+      std::uint64_t best_bits = UINT64_MAX;
+      for (int order = 1; order <= 2; ++order) {
+        for (int g = first; g < end; ++g) {
+          r[static_cast<std::size_t>(g - first)] =
+              zigzag(f.q[static_cast<std::size_t>(g) * kPositionValues + static_cast<std::size_t>(i)] -
+                     predict(f.q.data(), g, i, order));
+        }
+        for (int k = 0; k <= kMaxRice; ++k) {
+          std::uint64_t b = 0;
+          for (int g = 0; g < end - first; ++g) {
+            b += (r[static_cast<std::size_t>(g)] >> k) + 1 + static_cast<unsigned>(k);
+          }
+          if (b < best_bits) {
+            best_bits = b;
+            best_k = k;
+            best_order = order;
+          }
+        }
+      }
       for (int g = first; g < end; ++g) {
         r[static_cast<std::size_t>(g - first)] =
             zigzag(f.q[static_cast<std::size_t>(g) * kPositionValues + static_cast<std::size_t>(i)] -
-                   predict(f.q.data(), g, i));
+                   predict(f.q.data(), g, i, best_order));
       }
-      // The Rice parameter of the block: the k that codes its residuals in the fewest bits.
-      int best_k = 0;
-      std::uint64_t best_bits = UINT64_MAX;
-      for (int k = 0; k <= kMaxRice; ++k) {
-        std::uint64_t b = 0;
-        for (int g = 0; g < end - first; ++g) b += (r[static_cast<std::size_t>(g)] >> k) + 1 + static_cast<unsigned>(k);
-        if (b < best_bits) {
-          best_bits = b;
-          best_k = k;
-        }
-      }
+      put(static_cast<std::uint32_t>(best_order - 1), 1);
       put(static_cast<std::uint32_t>(best_k), kRiceBits);
       for (int g = 0; g < end - first; ++g) {
         const std::uint32_t v = r[static_cast<std::size_t>(g)];
@@ -397,6 +411,7 @@ StatusOr<Features> unpack_features(const std::uint8_t* data, std::size_t size, d
   for (int first = 0; first < f.frames; first += kBlock) {
     const int end = std::min(f.frames, first + kBlock);
     for (int i = 0; i < kPositionValues; ++i) {
+      const int order = 1 + static_cast<int>(get(1));
       const int k = static_cast<int>(get(kRiceBits));
       if (k > kMaxRice)
         return corrupt("a Rice parameter of " + std::to_string(k) + " at frame " + std::to_string(first));
@@ -406,7 +421,7 @@ StatusOr<Features> unpack_features(const std::uint8_t* data, std::size_t size, d
           if (++q > kMaxQuotient) return corrupt("a residual too large at frame " + std::to_string(g));
         }
         const std::uint32_t u = (q << k) | get(k);
-        const std::int32_t v = predict(f.q.data(), g, i) + unzigzag(u);
+        const std::int32_t v = predict(f.q.data(), g, i, order) + unzigzag(u);
         if (short_read) return corrupt("it ends inside frame " + std::to_string(g));
         if (v < -kMaxValue || v > kMaxValue) {
           return corrupt("value " + std::to_string(v) + " at frame " + std::to_string(g) + " is out of range");

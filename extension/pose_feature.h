@@ -71,9 +71,10 @@ double reported_distance(std::int32_t squared);
 
 // The <table>_pose.data BLOB of a clip's features: a version byte, the root's
 // and the five effectors' node indices (u16 each), the frame count (u32), then
-// per block of 32 frames and per position value a Rice parameter k (5 bits)
-// and the Rice codes (quotient in unary, k low bits) of the zigzag residuals of
-// a linear prediction from the two previous frames; bits LSB first.
+// per block of 32 frames and per position value the predictor (1 bit: the
+// previous frame, or the line through the two previous), a Rice parameter k
+// (5 bits) and the Rice codes (quotient in unary, k low bits) of the zigzag
+// residuals; bits LSB first.
 std::vector<std::uint8_t> pack_features(const Features& f);
 // Back: kCorrupt naming what is wrong for a BLOB that is not one.
 StatusOr<Features> unpack_features(const std::uint8_t* data, std::size_t size, double frame_time);
