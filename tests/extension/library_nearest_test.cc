@@ -403,6 +403,23 @@ TEST(Nearest, TableWithoutFeaturesAnswersByBruteForceUntilRebuilt) {
   EXPECT_EQ(db.exec("INSERT INTO lib(lib) VALUES('integrity-check')"), "");
 }
 
+// The library written before the digest and the indexes: answered from its streams, then the same from
+// <t>_pose once rebuilt (its pose rows bound through the header rows: it has no digest column).
+TEST(Nearest, GoldenLibraryAnswersBeforeAndAfterRebuild) {
+  const fs::path golden = fs::path(MOTION_SOURCE_DIR) / "tests" / "data" / "golden_library" / "library_v1.db";
+  const std::string copy = temp_db("nearest_golden");
+  fs::copy_file(golden, copy, fs::copy_options::overwrite_existing);
+  Db db(copy);
+  EXPECT_EQ(db.one("SELECT count(*) FROM sqlite_schema WHERE name = 'lib_pose'"), "0");
+  const std::string clip = db.one("SELECT name FROM lib ORDER BY rowid LIMIT 1");
+  const Rows before = nearest(db, clip, 2, 25, "");
+  ASSERT_FALSE(before.empty());
+  ASSERT_EQ(db.exec("INSERT INTO lib(lib) VALUES('rebuild')"), "");
+  EXPECT_EQ(db.exec("INSERT INTO lib(lib) VALUES('integrity-check')"), "");
+  EXPECT_EQ(nearest(db, clip, 2, 25, ""), before);
+  EXPECT_EQ(first_difference(before, brute(db, stored(db), clip, 2, 25, "")), "");
+}
+
 TEST(Nearest, BadArgumentsNameTheArgument) {
   Db db(temp_db("nearest_bad"));
   fill_library(db, false);
