@@ -58,10 +58,11 @@ void expand_features(const std::int16_t* q, int frames, double frame_time, std::
 
 // The squared distance of two expanded features (exact: int32 cannot overflow, kMaxValue).
 inline std::int32_t feature_distance(const std::int16_t* a, const std::int16_t* b) {
+  // |a - b| <= 2 x kMaxValue fits int16: g++ turns the sum of int16 products into pmaddwd.
   std::int32_t d = 0;
   for (int i = 0; i < kLanes; ++i) {
-    const std::int32_t x = std::int32_t{a[i]} - std::int32_t{b[i]};
-    d += x * x;
+    const auto x = static_cast<std::int16_t>(a[i] - b[i]);
+    d += std::int32_t{x} * std::int32_t{x};
   }
   return d;
 }
