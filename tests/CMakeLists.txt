@@ -61,7 +61,8 @@ foreach(src ${MOTION_LIBRARY_TESTS})
   add_dependencies(${name} motion_extension motion)
 endforeach()
 # The brute force of library_nearest_test reads the stored pose features with the extension's own reader.
-target_sources(library_nearest_test PRIVATE ${PROJECT_SOURCE_DIR}/extension/pose_feature.cc)
+target_sources(library_nearest_test PRIVATE ${PROJECT_SOURCE_DIR}/extension/pose_feature.cc
+                                           ${PROJECT_SOURCE_DIR}/extension/pose_blob.cc)
 add_test(NAME cli_library COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/cli/library_cli_tests.py
          $<TARGET_FILE:motion> ${MOTION_CORPUS_DIR})
 set_tests_properties(cli_library PROPERTIES LABELS cli)
