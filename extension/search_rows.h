@@ -41,7 +41,6 @@ struct SearchCache {
   std::map<std::string, sqlite3_stmt*> statements;
   std::unique_ptr<library::ClipStore> store;
   std::optional<bool> indexed;
-  std::map<std::string, std::string> tables;  // library argument -> the table it names
   std::map<std::tuple<std::int64_t, int, std::int64_t>, std::vector<Eigen::Vector3d>> blocks;
   std::map<std::int64_t, std::string> names;  // clip id -> name, of the clips whose header was read
   std::optional<bool> digest;                 // whether <table>_clip has the digest column

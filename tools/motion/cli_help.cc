@@ -62,6 +62,16 @@ const std::map<std::string, OptionDoc>& option_docs() {
        {"--compare DB2",
         "serve: a second library (same table) for the side-by-side mode: each clip against DB2's clip of the "
         "same name, with the per-frame error. Default: none."}},
+      {"--x", {"--x R", "search: the x range, LO..HI, LO.., ..HI or one value (file units). Default: any."}},
+      {"--y", {"--y R", "search: the y range, as --x. Default: any."}},
+      {"--z", {"--z R", "search: the z range, as --x. Default: any."}},
+      {"--frame", {"--frame R", "search: the frame range, as --x (0-based, inclusive). Default: any."}},
+      {"--clip", {"--clip NAME", "search: this clip only. Default: every clip."}},
+      {"--json", {"--json", "Print a JSON array of objects instead of a table. Default: a table."}},
+      {"--k", {"-k K, --k K", "nearest: how many frames (1..1000). Default: 10."}},
+      {"--exclude",
+       {"--exclude clip|N",
+        "nearest: leave out the query's clip, or its frames within N of FRAME. Default: nothing left out."}},
   };
   return docs;
 }
