@@ -74,6 +74,8 @@ motion_codec_layer(motion_codec ENCODER_SIDE USES motion_encoders motion_decoder
   src/api/encode_clip.cc
   src/api/decode_stream.cc
   src/api/print_precision.cc
+  src/api/subsample.cc
+  src/api/layer_errors.cc
   src/transcode/transcode.cc
   src/options/encode_option_table.cc
 )

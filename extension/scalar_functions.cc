@@ -3,6 +3,7 @@
 //   SELECT motion_encode(readfile('walk.bvh'), '{"codec":"ikbp","max_error":0.1}');
 //   SELECT motion_decode(m, 100, 199) FROM clips;          -- BVH text of frames 100..199
 //   SELECT motion_preview(m, 2) FROM clips;                -- a stream at 1/4 of the rate
+//   SELECT motion_preview(m, 3, 0) FROM clips;             -- 1/8 of the rate, quality layer 0
 //   SELECT motion_info(m), motion_frames(m), motion_duration(m) FROM clips;
 //
 // How it works: each function reads its motion BLOB straight from SQLite's
@@ -120,15 +121,26 @@ void motion_decode_func(sqlite3_context* ctx, int argc, sqlite3_value** argv) {
   });
 }
 
-// motion_preview(m, level) -> BLOB: the clip at 1/2^level of the frame rate.
-void motion_preview_func(sqlite3_context* ctx, int /*argc*/, sqlite3_value** argv) {
+// motion_preview(m, level [, layer]) -> BLOB: the clip at 1/2^level of the
+// frame rate (and, of a layered stream, its quality layers 0..layer only).
+void motion_preview_func(sqlite3_context* ctx, int argc, sqlite3_value** argv) {
   guarded(ctx, [&] {
     if (is_null(argv[0]) || is_null(argv[1])) return;
     StatusOr<Bytes> m = stream_arg(argv[0], "motion_preview: m");
     if (!m.ok()) return result_status(ctx, m.status());
     StatusOr<int> level = int_arg(argv[1], "motion_preview: level");
     if (!level.ok()) return result_status(ctx, level.status());
-    StatusOr<std::vector<std::uint8_t>> preview = preview_stream(m->data, m->size, *level);
+    int layer = kFullQuality;
+    if (argc > 2 && !is_null(argv[2])) {
+      StatusOr<int> given = int_arg(argv[2], "motion_preview: layer");
+      if (!given.ok()) return result_status(ctx, given.status());
+      if (*given < 0) {
+        return result_status(ctx, Status(ErrorCode::kInvalidArgument,
+                                         "motion_preview: layer must be 0 or more, not " + std::to_string(*given)));
+      }
+      layer = *given;
+    }
+    StatusOr<std::vector<std::uint8_t>> preview = preview_stream(m->data, m->size, *level, layer);
     if (!preview.ok()) return result_status(ctx, preview.status());
     result_blob(ctx, *preview);
   });
@@ -203,7 +215,7 @@ int create(sqlite3* db, const char* name, int min_args, int max_args, ScalarFunc
 int register_scalar_functions(sqlite3* db) {
   int rc = create(db, "motion_encode", 1, 2, motion_encode_func);
   if (rc == SQLITE_OK) rc = create(db, "motion_decode", 1, 4, motion_decode_func);
-  if (rc == SQLITE_OK) rc = create(db, "motion_preview", 2, 2, motion_preview_func);
+  if (rc == SQLITE_OK) rc = create(db, "motion_preview", 2, 3, motion_preview_func);
   if (rc == SQLITE_OK) rc = create(db, "motion_info", 1, 1, motion_info_func);
   for (const HeaderField& f : kHeaderFields) {
     if (rc == SQLITE_OK) rc = create(db, f.name, 1, 1, header_field_func, const_cast<HeaderField*>(&f));

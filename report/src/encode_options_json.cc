@@ -118,6 +118,11 @@ OptionValue option_value(const EncodeOption& option, const Json& v) {
         return v.get<std::vector<std::string>>();
       }
       break;
+    case OptionKind::kIntegers:
+      if (v.is_array() && std::all_of(v.begin(), v.end(), [](const Json& x) { return x.is_number(); })) {
+        return v.get<std::vector<double>>();
+      }
+      break;
     case OptionKind::kFrameRanges:
       if (v.is_array() && std::all_of(v.begin(), v.end(), is_frame_pair)) {
         std::vector<std::pair<double, double>> ranges;
@@ -146,6 +151,11 @@ Json to_json(const EncodeOption& option, const OptionValue& v) {
   if (const auto* b = std::get_if<bool>(&v)) return *b;
   if (const auto* s = std::get_if<std::string>(&v)) return *s;
   if (const auto* names = std::get_if<std::vector<std::string>>(&v)) return *names;
+  if (const auto* numbers = std::get_if<std::vector<double>>(&v)) {
+    Json out = Json::array();
+    for (double x : *numbers) out.push_back(static_cast<std::int64_t>(x));
+    return out;
+  }
   Json ranges = Json::array();
   if (const auto* r = std::get_if<std::vector<std::pair<double, double>>>(&v)) {
     for (const auto& [a, b] : *r) ranges.push_back({static_cast<std::int64_t>(a), static_cast<std::int64_t>(b)});

@@ -30,6 +30,29 @@ std::string stream_info_json(const StreamInfo& info) {
   j.key("level_bytes").begin_array();
   for (std::size_t b : info.level_bytes) j.value(static_cast<std::int64_t>(b));
   j.end_array();
+  j.key("layers").value(info.layers);
+  if (info.layers > 1 || !info.layer_max_error.empty()) {
+    j.key("layer_steps").begin_array();
+    for (int r : info.layer_steps) j.value(r);
+    j.end_array();
+    j.key("layer_bytes").begin_array();
+    for (const std::vector<std::size_t>& row : info.layer_bytes) {
+      j.begin_array();
+      for (std::size_t b : row) j.value(static_cast<std::int64_t>(b));
+      j.end_array();
+    }
+    j.end_array();
+    for (const auto& [name, table] : {std::pair{"layer_max_error", &info.layer_max_error},
+                                      std::pair{"layer_mean_error", &info.layer_mean_error}}) {
+      j.key(name).begin_array();
+      for (const std::vector<double>& row : *table) {
+        j.begin_array();
+        for (double e : row) j.value(e);
+        j.end_array();
+      }
+      j.end_array();
+    }
+  }
   j.key("position_channels").value(position_rule_name(info.position_rule));
   j.end_object();
   return j.str();

@@ -113,7 +113,8 @@ StatusOr<Clip> parse_bvh_text(const Args& args, const std::string& path, const s
   return parse_bvh(text, path, opt);
 }
 
-bool parse_frame_option(const Args& args, const std::string& name, int fallback, int* out, std::string* error) {
+bool parse_count_option(const Args& args, const std::string& name, const std::string& what, int fallback, int* out,
+                        std::string* error) {
   if (!args.has(name)) {
     *out = fallback;
     return true;
@@ -122,11 +123,15 @@ bool parse_frame_option(const Args& args, const std::string& name, int fallback,
   int x = 0;
   auto [ptr, ec] = std::from_chars(v.data(), v.data() + v.size(), x);
   if (ec != std::errc() || ptr != v.data() + v.size() || x < 0) {
-    *error = name + " takes a frame number (0 or more), not '" + v + "'";
+    *error = name + " takes " + what + " (0 or more), not '" + v + "'";
     return false;
   }
   *out = x;
   return true;
+}
+
+bool parse_frame_option(const Args& args, const std::string& name, int fallback, int* out, std::string* error) {
+  return parse_count_option(args, name, "a frame number", fallback, out, error);
 }
 
 namespace {

@@ -81,6 +81,9 @@ StatusOr<Clip> parse_bvh_text(const Args& args, const std::string& path, const s
 
 // Parses a non-negative integer option (e.g. --from); false with a message when malformed.
 bool parse_frame_option(const Args& args, const std::string& name, int fallback, int* out, std::string* error);
+// The same for another count: "--layer takes a layer number (0 or more), not 'x'" (`what`: "a layer number").
+bool parse_count_option(const Args& args, const std::string& name, const std::string& what, int fallback, int* out,
+                        std::string* error);
 
 // Parses a finite number option (e.g. --step); false with a message when malformed.
 bool parse_number_option(const Args& args, const std::string& name, double* out, std::string* error);

@@ -50,7 +50,17 @@ struct EncodeOptions {
   // FKBC, DWT (lossy): code every wavelet chunk with coder 1 (static-table
   // rANS, faster to decode) rather than the smaller of coder 0 and coder 1.
   bool favour_speed = false;
+  // FKBC, DWT (lossy): quality layers Q (1..16; 0: the default, 1) and their
+  // steps as multiples of the final step (strictly decreasing, the last 1;
+  // empty: kDefaultLayerSteps's last Q). Q > 1 writes a format version-2 stream.
+  int layers = 0;
+  std::vector<int> layer_steps;
 };
+
+// The default layer steps of Q layers: the last Q of these (docs/results.md, "Quality layers").
+inline constexpr int kDefaultLayerSteps[] = {4096, 1024, 256, 64, 16, 4, 1};
+// A layer beyond any stream's last: full quality.
+inline constexpr int kFullQuality = 0x7FFFFFFF;
 
 // Default wavelet levels of FKBC and DWT.
 inline constexpr int kDefaultWaveletLevels = 4;
@@ -93,6 +103,7 @@ struct ChunkInfo {
   std::size_t offset = 0;  // from the start of the stream
   std::size_t size = 0;
   int coder = 0;  // 0: the adaptive range coder; 1: static-table rANS (format version 2)
+  int layer = 0;  // quality layer (format version 2)
 };
 
 struct StreamInfo {
@@ -111,7 +122,19 @@ struct StreamInfo {
   double lambda = 0.0;
   int levels = 0;
   std::vector<std::size_t> level_bytes;  // [0..max(levels,0)]: stream bytes a decode at level L reads
-  std::vector<ChunkInfo> chunks;         // in stream order
+  // Quality layers (format version 2; 1 otherwise). layer_steps: each layer's
+  // step as a multiple of the final step ({1} without layers).
+  int layers = 1;
+  std::vector<int> layer_steps;
+  // [level][layer]: the stream bytes a decode at (level, layer) reads.
+  std::vector<std::vector<std::size_t>> layer_bytes;
+  // [level][layer]: the max and mean position error (joints, End Sites,
+  // virtual points) of a decode at (level, layer) against the original frames
+  // it stands for, as the encoder measured it; empty when the stream has no
+  // layer table.
+  std::vector<std::vector<double>> layer_max_error;
+  std::vector<std::vector<double>> layer_mean_error;
+  std::vector<ChunkInfo> chunks;  // in stream order
   PositionRule position_rule = PositionRule::kAdd;
   Skeleton skeleton;
 };
@@ -156,11 +179,13 @@ bool has_chunk_heads(CodecId codec, CodingMode mode);
 // has_chunk_heads). Reads and checks every chunk: `data` is the whole stream.
 StatusOr<std::vector<std::size_t>> chunk_head_sizes(const std::uint8_t* data, std::size_t size);
 
-// The chunks (indices into info.chunks) a decode at `level` of frames
-// [from, to] reads. Together with the header (info.header_bytes), these are
-// all the bytes that decode_stream_level needs: the other chunks' bytes may be
-// absent (any content) in the buffer passed to it.
-std::vector<int> needed_chunks(const StreamInfo& info, int level, int from, int to);
+// The chunks (indices into info.chunks) a decode at `level` and quality
+// layer `layer` (beyond the last: every layer; below 0: layer 0) of frames
+// [from, to] reads: those of levels >= `level` and layers <= `layer`. Together
+// with the header (info.header_bytes), these are all the bytes that
+// decode_stream_level needs: the other chunks' bytes may be absent (any
+// content) in the buffer passed to it.
+std::vector<int> needed_chunks(const StreamInfo& info, int level, int from, int to, int layer = kFullQuality);
 
 // Checks chunks `chunks` (indices into the chunk index) of a stream against
 // the header's index: each present in full and matching its CRC. `data` need
@@ -175,8 +200,10 @@ Status check_chunks(const std::uint8_t* data, std::size_t size, const std::vecto
 // clip with frame time x 2^level. Progressive codecs (FKBC, DWT) read their
 // approximation band and the detail bands above `level` only; the others
 // decode the covering segments and keep every 2^level-th frame.
-// `level` in 0..max_preview_level(info).
-StatusOr<Clip> decode_stream_level(const std::uint8_t* data, std::size_t size, int level, int from, int to);
+// `level` in 0..max_preview_level(info). `layer`: the quality layers 0..layer
+// only (a layer beyond the stream's last: full quality; negative: an error).
+StatusOr<Clip> decode_stream_level(const std::uint8_t* data, std::size_t size, int level, int from, int to,
+                                   int layer = kFullQuality);
 
 // The highest level decode_stream_level accepts: the stream's wavelet level
 // count for progressive codecs, otherwise floor(log2 frames).
@@ -188,8 +215,11 @@ int max_preview_level(const StreamInfo& info);
 // copied (no decoding). Others: decoded, subsampled and encoded again with the
 // same codec (lossless streams losslessly, max-error streams at the stream's
 // bound and shell, so within the bound of decode_stream_level's frames; step
-// streams at the stream's step).
-StatusOr<std::vector<std::uint8_t>> preview_stream(const std::uint8_t* data, std::size_t size, int level);
+// streams at the stream's step). `layer`: a progressive stream's quality
+// layers 0..layer only (beyond the last: all; negative: an error); other
+// streams have one layer.
+StatusOr<std::vector<std::uint8_t>> preview_stream(const std::uint8_t* data, std::size_t size, int level,
+                                                   int layer = kFullQuality);
 
 // "spblf", "ikbp", ... and back.
 const char* codec_name(CodecId codec);

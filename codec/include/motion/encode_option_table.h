@@ -42,6 +42,7 @@ enum class OptionKind {
   kInteger,      // a whole number in min..max
   kNames,        // a list of joint names; on the command line comma separated (a,b)
   kFrameRanges,  // a list of inclusive 0-based frame ranges; on the command line 10-40,100-120 (7 is 7-7)
+  kIntegers,     // a list of whole numbers in min..max; on the command line comma separated (8,2,1)
 };
 
 struct EncodeOption {
@@ -82,11 +83,12 @@ struct OptionError {
 };
 
 // A value as a caller read it: bool (kSwitch), double (kNumber, kInteger),
-// string (kCodec), names (kNames), [from, to] pairs (kFrameRanges); monostate
+// string (kCodec), names (kNames), [from, to] pairs (kFrameRanges), numbers
+// (kIntegers); monostate
 // for a value of no shape an option takes, which set() refuses with the
 // option's "must be ..." error.
 using OptionValue = std::variant<std::monostate, bool, double, std::string, std::vector<std::string>,
-                                 std::vector<std::pair<double, double>>>;
+                                 std::vector<std::pair<double, double>>, std::vector<double>>;
 
 // Sets options by name, each value checked against its option's kind and
 // range, and then checks them together (finish). Setting an option twice keeps

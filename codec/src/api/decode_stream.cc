@@ -4,6 +4,7 @@
 #include <limits>
 
 #include "api/codec_table.h"
+#include "api/subsample.h"
 #include "core/work_budget.h"
 #include "motion/codec.h"
 #include "motion/kinematics.h"
@@ -55,16 +56,23 @@ StatusOr<std::pair<const std::uint8_t*, std::size_t>> checked_chunk(const stream
 // stream order: the one rule for which chunks a read needs, over the header's
 // index (the decoders, trajectory_reads) and StreamInfo's (needed_chunks).
 template <typename Chunk>
-std::vector<std::size_t> chunks_meeting(const std::vector<Chunk>& chunks, int lowest, int highest, int from, int to) {
+std::vector<std::size_t> chunks_meeting(const std::vector<Chunk>& chunks, int lowest, int highest, int from, int to,
+                                        int layer = kFullQuality) {
   std::vector<std::size_t> out;
   for (std::size_t i = 0; i < chunks.size(); ++i) {
     const Chunk& c = chunks[i];
     const auto first = static_cast<std::int64_t>(c.first_frame);
     const std::int64_t last = first + static_cast<std::int64_t>(c.frames) - 1;
     const int level = static_cast<int>(c.level);
-    if (level >= lowest && level <= highest && last >= from && first <= to) out.push_back(i);
+    if (level >= lowest && level <= highest && static_cast<int>(c.layer) <= layer && last >= from && first <= to)
+      out.push_back(i);
   }
   return out;
+}
+
+Status check_layer(int layer) {
+  if (layer >= 0) return Status();
+  return Status(ErrorCode::kInvalidArgument, "layer " + std::to_string(layer) + " is negative");
 }
 
 // The chunks a full-rate decode of frames [from, to] reads, in stream order:
@@ -129,7 +137,7 @@ StatusOr<codecs::ProgressiveCodec> progressive_codec(const stream::StreamHeader&
 // Frames k x 2^level of [from, to] from the segments that cover them, reading
 // the chunks of levels >= `level` only.
 StatusOr<Clip> decode_progressive(const stream::StreamHeader& h, const std::uint8_t* data, std::size_t size, int level,
-                                  int from, int to) {
+                                  int from, int to, int layer = kFullQuality) {
   MOTION_ASSIGN_OR_RETURN(codecs::ProgressiveCodec codec, progressive_codec(h));
   const int stride = 1 << level;
   const int seg = static_cast<int>(h.segment_frames);
@@ -145,8 +153,8 @@ StatusOr<Clip> decode_progressive(const stream::StreamHeader& h, const std::uint
   for (int s = from / seg; s <= to / seg; ++s) {
     MOTION_RETURN_IF_ERROR(core::poll_interrupt(core::kPollEvery));
     MOTION_ASSIGN_OR_RETURN(std::vector<std::vector<double>> signals,
-                            codecs::decode_progressive_segment(h, codec.setup, s, level, [&](int l) {
-                              return checked_chunk(h, data, size, codecs::progressive_chunk(h, s, l));
+                            codecs::decode_progressive_segment(h, codec.setup, s, level, layer, [&](int l, int q) {
+                              return checked_chunk(h, data, size, codecs::progressive_chunk(h, s, l, q));
                             }));
     // Frames of this segment at `level`; a clip without channels has no signals to count them.
     const int n = signals.empty() ? (std::min(seg, static_cast<int>(h.frames) - s * seg) + stride - 1) / stride
@@ -196,8 +204,8 @@ StatusOr<StreamInfo> read_stream_info(const std::uint8_t* data, std::size_t size
   info.frames = static_cast<int>(h.frames);
   info.frame_time = h.frame_time;
   info.segment_frames = static_cast<int>(h.segment_frames);
-  info.segments = static_cast<int>(
-      std::count_if(h.chunks.begin(), h.chunks.end(), [](const stream::ChunkEntry& c) { return c.level == 0; }));
+  info.segments = static_cast<int>(std::count_if(
+      h.chunks.begin(), h.chunks.end(), [](const stream::ChunkEntry& c) { return c.level == 0 && c.layer == 0; }));
   info.header_bytes = h.header_size;
   info.bytes = h.header_size;
   for (const stream::ChunkEntry& c : h.chunks) info.bytes += c.size;
@@ -206,6 +214,19 @@ StatusOr<StreamInfo> read_stream_info(const std::uint8_t* data, std::size_t size
   info.shell = h.shell;
   info.lambda = h.lambda;
   info.levels = h.levels;
+  info.layers = h.layers;
+  for (std::int64_t r : codecs::layer_ratios(h)) info.layer_steps.push_back(static_cast<int>(r));
+  if (!h.layer_errors.empty()) {
+    info.layer_max_error.assign(std::size_t{h.levels} + 1, std::vector<double>(h.layers, 0.0));
+    info.layer_mean_error = info.layer_max_error;
+    for (int l = 0; l <= h.levels; ++l) {
+      for (int q = 0; q < h.layers; ++q) {
+        const std::size_t cell = stream::layer_cell(h, l, q) * 2;
+        info.layer_max_error[static_cast<std::size_t>(l)][static_cast<std::size_t>(q)] = h.layer_errors[cell];
+        info.layer_mean_error[static_cast<std::size_t>(l)][static_cast<std::size_t>(q)] = h.layer_errors[cell + 1];
+      }
+    }
+  }
   info.position_rule = h.position_rule;
   info.skeleton = std::move(h.skeleton);
   for (const stream::ChunkEntry& c : h.chunks) {
@@ -216,12 +237,19 @@ StatusOr<StreamInfo> read_stream_info(const std::uint8_t* data, std::size_t size
     ci.offset = static_cast<std::size_t>(c.offset);
     ci.size = c.size;
     ci.coder = c.coder;
+    ci.layer = c.layer;
     info.chunks.push_back(ci);
   }
   for (int level = 0; level <= info.levels; ++level) {
-    std::size_t bytes = info.header_bytes;
-    for (int i : needed_chunks(info, level, 0, info.frames - 1)) bytes += info.chunks[static_cast<std::size_t>(i)].size;
-    info.level_bytes.push_back(bytes);
+    std::vector<std::size_t> per_layer;
+    for (int q = 0; q < info.layers; ++q) {
+      std::size_t bytes = info.header_bytes;
+      for (int i : needed_chunks(info, level, 0, info.frames - 1, q))
+        bytes += info.chunks[static_cast<std::size_t>(i)].size;
+      per_layer.push_back(bytes);
+    }
+    info.level_bytes.push_back(per_layer.back());
+    info.layer_bytes.push_back(std::move(per_layer));
   }
   return info;
 }
@@ -238,10 +266,11 @@ Status check_chunks(const std::uint8_t* data, std::size_t size, const std::vecto
   return Status();
 }
 
-std::vector<int> needed_chunks(const StreamInfo& info, int level, int from, int to) {
+std::vector<int> needed_chunks(const StreamInfo& info, int level, int from, int to, int layer) {
   const int lowest = std::min(std::max(level, 0), info.levels);
   std::vector<int> out;
-  for (std::size_t i : chunks_meeting(info.chunks, lowest, std::numeric_limits<int>::max(), from, to)) {
+  for (std::size_t i :
+       chunks_meeting(info.chunks, lowest, std::numeric_limits<int>::max(), from, to, std::max(layer, 0))) {
     out.push_back(static_cast<int>(i));
   }
   return out;
@@ -312,21 +341,10 @@ StatusOr<Clip> decode_stream(const std::uint8_t* data, std::size_t size) {
 
 namespace {
 
-// Frames k x 2^level of a decoded [from, to] clip, as a clip of their own.
-Clip subsample(const Clip& clip, int from, int level) {
-  const int stride = 1 << level;
-  Clip out;
-  out.skeleton = clip.skeleton;
-  out.position_rule = clip.position_rule;
-  out.frame_time = clip.frame_time * stride;
-  const std::size_t channels = static_cast<std::size_t>(clip.channel_count());
-  const int first = (from + stride - 1) / stride * stride;
-  for (int f = first; f < from + clip.frames; f += stride) {
-    const auto row = clip.values.begin() + static_cast<std::ptrdiff_t>(static_cast<std::size_t>(f - from) * channels);
-    out.values.insert(out.values.end(), row, row + static_cast<std::ptrdiff_t>(channels));
-    ++out.frames;
-  }
-  return out;
+Status no_level_frame(int from, int to, int level) {
+  return Status(ErrorCode::kInvalidArgument, "frames " + std::to_string(from) + ".." + std::to_string(to) +
+                                                 " hold no frame of level " + std::to_string(level) +
+                                                 " (a multiple of " + std::to_string(1 << level) + ")");
 }
 
 Status check_level(const stream::StreamHeader& h, int level) {
@@ -345,26 +363,29 @@ Status check_level(const stream::StreamHeader& h, int level) {
 
 }  // namespace
 
-StatusOr<Clip> decode_stream_level(const std::uint8_t* data, std::size_t size, int level, int from, int to) {
+StatusOr<Clip> decode_stream_level(const std::uint8_t* data, std::size_t size, int level, int from, int to, int layer) {
   MOTION_ASSIGN_OR_RETURN(stream::StreamHeader h, stream::parse_stream_header(data, size));
   MOTION_RETURN_IF_ERROR(check_range(static_cast<int>(h.frames), from, to));
   MOTION_RETURN_IF_ERROR(check_level(h, level));
+  MOTION_RETURN_IF_ERROR(check_layer(layer));
+  if (codecs::is_progressive(h) && codecs::last_layer_read(h, layer) + 1 < h.layers) {
+    if ((from + (1 << level) - 1) / (1 << level) * (1 << level) > to) return no_level_frame(from, to, level);
+    return decode_progressive(h, data, size, level, from, to, layer);
+  }
   if (level == 0) return decode_range(h, data, size, from, to);
   const int stride = 1 << level;
-  if ((from + stride - 1) / stride * stride > to) {
-    return Status(ErrorCode::kInvalidArgument, "frames " + std::to_string(from) + ".." + std::to_string(to) +
-                                                   " hold no frame of level " + std::to_string(level) +
-                                                   " (a multiple of " + std::to_string(stride) + ")");
-  }
+  if ((from + stride - 1) / stride * stride > to) return no_level_frame(from, to, level);
   if (codecs::is_progressive(h)) return decode_progressive(h, data, size, level, from, to);
   MOTION_ASSIGN_OR_RETURN(Clip clip, decode_range(h, data, size, from, to));
-  return subsample(clip, from, level);
+  return subsample_clip(clip, from, level);
 }
 
-StatusOr<std::vector<std::uint8_t>> preview_stream(const std::uint8_t* data, std::size_t size, int level) {
+StatusOr<std::vector<std::uint8_t>> preview_stream(const std::uint8_t* data, std::size_t size, int level, int layer) {
   MOTION_ASSIGN_OR_RETURN(stream::StreamHeader h, stream::parse_stream_header(data, size));
   MOTION_RETURN_IF_ERROR(check_level(h, level));
-  if (level == 0) {
+  MOTION_RETURN_IF_ERROR(check_layer(layer));
+  const bool all_layers = !codecs::is_progressive(h) || codecs::last_layer_read(h, layer) + 1 >= h.layers;
+  if (level == 0 && all_layers) {
     // The stream itself, byte for byte (its declared bytes, every chunk checked).
     std::size_t bytes = h.header_size;
     for (std::size_t i = 0; i < h.chunks.size(); ++i) {
@@ -375,7 +396,7 @@ StatusOr<std::vector<std::uint8_t>> preview_stream(const std::uint8_t* data, std
   }
   if (codecs::is_progressive(h)) {
     MOTION_RETURN_IF_ERROR(codecs::check_progressive_index(h));
-    return codecs::progressive_preview(h, data, size, level);
+    return codecs::progressive_preview(h, data, size, level, layer);
   }
   MOTION_ASSIGN_OR_RETURN(Clip clip, decode_stream_level(data, size, level, 0, static_cast<int>(h.frames) - 1));
   return encode_clip(clip, codecs::reencode_options(h));

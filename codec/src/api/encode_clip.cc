@@ -6,6 +6,7 @@
 #include <optional>
 
 #include "api/codec_table.h"
+#include "api/layer_errors.h"
 #include "codecs/ikbp/ikbp_model.h"
 #include "core/work_budget.h"
 #include "entropy/symbol_entropy.h"
@@ -164,6 +165,15 @@ StatusOr<std::optional<Trial>> search_max_error(const Clip& clip, stream::Stream
   return best;
 }
 
+// The header's layer steps for the options (check_options has checked them):
+// none for one layer.
+std::vector<std::uint32_t> layer_steps(const EncodeOptions& o) {
+  const int layers = std::max(o.layers, 1);
+  if (layers == 1) return {};
+  if (!o.layer_steps.empty()) return std::vector<std::uint32_t>(o.layer_steps.begin(), o.layer_steps.end());
+  return std::vector<std::uint32_t>(std::end(kDefaultLayerSteps) - layers, std::end(kDefaultLayerSteps));
+}
+
 }  // namespace
 
 int default_segment_frames(double frame_time, bool wavelet, int levels) {
@@ -189,6 +199,7 @@ StatusOr<std::vector<std::uint8_t>> encode_clip(const Clip& clip, const EncodeOp
   const codecs::CodecEntry& codec = *codecs::find_codec(options.codec);  // check_options: known
   const bool wavelet = codec.wavelet && options.mode != CodingMode::kLossless;
   if (wavelet) header.levels = static_cast<std::uint8_t>(options.levels >= 0 ? options.levels : kDefaultWaveletLevels);
+  if (wavelet) header.layer_steps = layer_steps(options);
   header.segment_frames = static_cast<std::uint32_t>(
       options.segment > 0 ? options.segment : default_segment_frames(clip.frame_time, wavelet, header.levels));
   // check_options has refused a given segment that is not a multiple of 2^levels; the default is one.
@@ -222,12 +233,15 @@ StatusOr<std::vector<std::uint8_t>> encode_clip(const Clip& clip, const EncodeOp
     exact.version = 1;
     exact.step = 0;
     exact.levels = 0;
+    exact.layer_steps.clear();
     exact.segment_frames = static_cast<std::uint32_t>(
         options.segment > 0 ? options.segment : default_segment_frames(clip.frame_time, false, 0));
     trial = encode_once(clip, exact, extras);
     if (trial.ok() && best && best->bytes.size() < trial->bytes.size()) trial = std::move(*best);
   }
   if (!trial.ok()) return trial.status();
+  const double shell = header.shell > 0 ? header.shell : kDefaultShellFraction * scale;
+  MOTION_RETURN_IF_ERROR(measure_layer_errors(clip, shell, &trial->bytes));
   if (report) {
     *report = EncodeReport();
     report->bytes = trial->bytes.size();
@@ -235,7 +249,7 @@ StatusOr<std::vector<std::uint8_t>> encode_clip(const Clip& clip, const EncodeOp
     const double values = static_cast<double>(std::max<std::size_t>(report->values, 1));
     report->bits_per_value = 8.0 * static_cast<double>(report->bytes) / values;
     report->entropy_bits_per_value = entropy_bits(trial->log) / values;
-    report->shell = header.shell > 0 ? header.shell : kDefaultShellFraction * scale;
+    report->shell = shell;
     report->attempts = attempts;
     MOTION_ASSIGN_OR_RETURN(StreamInfo info, read_stream_info(trial->bytes.data(), trial->bytes.size()));
     report->step = info.step;

@@ -55,6 +55,12 @@ constexpr EncodeOption kOptions[] = {
     {"favour_speed", "--favour-speed", OptionKind::kSwitch, 0, 0, false, true, false, "", "false",
      "FKBC, DWT: code every wavelet chunk with the table-driven rANS coder, which decodes faster, instead of the "
      "smaller of it and the range coder"},
+    {"layers", "--layers", OptionKind::kInteger, 1, stream::kMaxLayers, false, false, false, "Q", "1",
+     "FKBC, DWT: quality layers; a decode at layer q < Q reads only layer_bytes[L][q] (writes a format version-2 "
+     "stream when Q > 1)"},
+    {"layer_steps", "--layer-steps", OptionKind::kIntegers, 1, stream::kMaxLayerStep, false, false, false, "R,...,1",
+     "4096,...,16,4,1 (the last Q)",
+     "FKBC, DWT: each layer's step as a multiple of the final step, one per layer, decreasing, the last 1"},
 };
 
 bool is(const EncodeOption& o, const char* name) { return std::string_view(o.name) == name; }
@@ -146,6 +152,10 @@ bool field_ok(const EncodeOption& o, const EncodeOptions& v) {
   if (is(o, "ikbp_revision")) return v.ikbp_revision == 0 || in_range(o, v.ikbp_revision);
   if (is(o, "ik_velocity")) return v.ik_velocity < 0 || in_range(o, v.ik_velocity);
   if (is(o, "ik_tip_velocity")) return v.ik_tip_velocity < 0 || in_range(o, v.ik_tip_velocity);
+  if (is(o, "layers")) return v.layers == 0 || in_range(o, v.layers);
+  if (is(o, "layer_steps")) {
+    return std::all_of(v.layer_steps.begin(), v.layer_steps.end(), [&](int r) { return in_range(o, r); });
+  }
   if (is(o, "roi_frames")) {
     for (const auto& [a, b] : v.roi_frames) {
       if (a < 0 || b < a) return false;
@@ -187,6 +197,11 @@ void store(const EncodeOption& o, const OptionValue& value, EncodeOptions* out) 
   }
   if (is(o, "fk_compensation")) out->fk_compensation = std::get<bool>(value);
   if (is(o, "favour_speed")) out->favour_speed = std::get<bool>(value);
+  if (is(o, "layers")) out->layers = static_cast<int>(std::get<double>(value));
+  if (is(o, "layer_steps")) {
+    out->layer_steps.clear();
+    for (double r : std::get<std::vector<double>>(value)) out->layer_steps.push_back(static_cast<int>(r));
+  }
 }
 
 // The variant alternative each kind takes.
@@ -198,6 +213,7 @@ std::size_t alternative(OptionKind kind) {
     case OptionKind::kCodec: return 3;
     case OptionKind::kNames: return 4;
     case OptionKind::kFrameRanges: return 5;
+    case OptionKind::kIntegers: return 6;
   }
   return 0;
 }
@@ -250,6 +266,9 @@ std::string option_values_text(const EncodeOption& o, OptionSyntax syntax) {
     case OptionKind::kFrameRanges:
       return json ? "an array of [from, to] frame pairs (0-based, inclusive, from <= to)"
                   : "frame ranges A-B,C-D (0-based, inclusive, A <= B; C alone is C-C)";
+    case OptionKind::kIntegers:
+      return std::string(json ? "an array of integers " : "integers a,b,... each ") + number_text(o.min) + ".." +
+             number_text(o.max);
   }
   return "";
 }
@@ -306,6 +325,11 @@ std::optional<OptionError> EncodeOptionSetter::set(const EncodeOption& o, const 
     case OptionKind::kFrameRanges:
       if (!ranges_ok(o, std::get<std::vector<std::pair<double, double>>>(value))) return must_be(o);
       break;
+    case OptionKind::kIntegers:
+      for (double x : std::get<std::vector<double>>(value)) {
+        if (!in_range(o, x)) return must_be(o, number_text(x));
+      }
+      break;
     case OptionKind::kSwitch:
     case OptionKind::kNames: break;
   }
@@ -330,6 +354,15 @@ std::optional<OptionError> EncodeOptionSetter::set_text(const EncodeOption& o, s
       return set(o, *x);
     }
     case OptionKind::kNames: return set(o, split_commas(text));
+    case OptionKind::kIntegers: {
+      std::vector<double> values;
+      for (const std::string& item : split_commas(text)) {
+        const std::optional<double> x = parse_number(item);
+        if (!x) return must_be(o, quoted(item));
+        values.push_back(*x);
+      }
+      return set(o, values);
+    }
     case OptionKind::kFrameRanges: {
       std::vector<std::pair<double, double>> ranges;
       for (const std::string& item : split_commas(text)) {
@@ -346,6 +379,33 @@ std::optional<OptionError> EncodeOptionSetter::set_text(const EncodeOption& o, s
   }
   return must_be(o);
 }
+
+namespace {
+
+// Layer steps: one per layer, strictly decreasing, the last 1; without them
+// the default has at most as many layers as kDefaultLayerSteps.
+std::optional<OptionError> check_layer_steps(const EncodeOptions& options) {
+  const int layers = std::max(options.layers, 1);
+  const std::vector<int>& r = options.layer_steps;
+  if (r.empty()) {
+    const int defaults = static_cast<int>(std::size(kDefaultLayerSteps));
+    if (layers > defaults) {
+      return OptionError{"{layers} above " + std::to_string(defaults) + " needs {layer_steps}"};
+    }
+    return std::nullopt;
+  }
+  if (static_cast<int>(r.size()) != layers) {
+    return OptionError{"{layer_steps} must give one step per layer: " + std::to_string(layers) + " ({layers}), not " +
+                       std::to_string(r.size())};
+  }
+  for (std::size_t j = 1; j < r.size(); ++j) {
+    if (r[j] >= r[j - 1]) return OptionError{"{layer_steps} must decrease from layer to layer"};
+  }
+  if (r.back() != 1) return OptionError{"{layer_steps} must end with 1 (the final step)"};
+  return std::nullopt;
+}
+
+}  // namespace
 
 std::optional<OptionError> EncodeOptionSetter::finish() const {
   if (modes_.size() > 1) {
@@ -370,6 +430,11 @@ std::optional<OptionError> check_encode_options(const EncodeOptions& options, co
   if (options.levels >= 0 && !wavelet) {
     return OptionError{"{levels} applies to the " + codecs_with(&codecs::CodecEntry::wavelet) + " codecs"};
   }
+  if ((options.layers > 1 || !options.layer_steps.empty()) && (!wavelet || options.mode == CodingMode::kLossless)) {
+    return OptionError{"{layers} and {layer_steps} apply to the lossy " + codecs_with(&codecs::CodecEntry::wavelet) +
+                       " codecs"};
+  }
+  if (std::optional<OptionError> e = check_layer_steps(options)) return e;
   if ((!options.roi_joints.empty() || !options.roi_frames.empty()) && !codec->roi) {
     return OptionError{"{roi_joints} and {roi_frames} apply to the " + codecs_with(&codecs::CodecEntry::roi) +
                        " codec"};
@@ -414,6 +479,9 @@ std::optional<OptionValue> encode_option_value(const EncodeOption& o, const Enco
   }
   if (is(o, "fk_compensation") && !v.fk_compensation) return false;
   if (is(o, "favour_speed") && v.favour_speed) return true;
+  if (is(o, "layers") && v.layers > 0) return static_cast<double>(v.layers);
+  if (is(o, "layer_steps") && !v.layer_steps.empty())
+    return std::vector<double>(v.layer_steps.begin(), v.layer_steps.end());
   return std::nullopt;
 }
 

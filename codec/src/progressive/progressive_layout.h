@@ -1,10 +1,17 @@
 // Internal: the segment and chunk structure of the progressive codecs (FKBC,
 // DWT) over wavelet/band_model.h.
 //
-// Chunk order in the stream: by level, coarsest first, then by segment:
-// index (K - l) x S + s holds level l of segment s (S segments, K levels). So
-// the bytes a decode at level L reads are a prefix of the stream: the header
-// and the first (K - L + 1) x S chunks.
+// Chunk order in the stream: by quality layer, then by level, coarsest first,
+// then by segment: index q x (K + 1) x S + (K - l) x S + s holds layer q of
+// level l of segment s (S segments, K levels, Q layers; Q = 1 without a layer
+// table). So the bytes a decode at level L and layer q reads are q + 1 runs of
+// adjacent chunks; with one layer a prefix of the stream.
+//
+// Quality layers (docs/format.md 15.3): a coefficient's final integer value v
+// is split into layer values d_0 .. d_(Q-1) with v = sum d_j x R_j (R_j the
+// header's layer steps, R_(Q-1) = 1): d_0 = round(v / R_0), and each later
+// layer codes its rounded share of what is left. A decode at layer q uses
+// sum_(j <= q) d_j x R_j: the coefficient at step R_q x the final step.
 //
 // Encoding runs track after track over each segment: the codec gives each
 // track's signal (it may depend on the tracks decoded before: FKBC's
@@ -51,17 +58,29 @@ struct ProgressiveSetup {
 // Segment-local parts of the ROI frame ranges.
 std::vector<std::pair<int, int>> local_roi(const std::vector<std::pair<int, int>>& frames, int first, int count);
 
-// The chunk index of level `level` of segment `segment`.
-std::size_t progressive_chunk(const stream::StreamHeader& h, int segment, int level);
+// The chunk index of layer `layer` of level `level` of segment `segment`.
+std::size_t progressive_chunk(const stream::StreamHeader& h, int segment, int level, int layer = 0);
+
+// The header's layer steps (R_j above): {1} for a stream without a layer table.
+std::vector<std::int64_t> layer_ratios(const stream::StreamHeader& h);
+
+// Splits final coefficients into layer values by `ratios` (above): out[j][t].
+std::vector<std::vector<std::vector<std::int64_t>>> split_layers(const std::vector<std::vector<std::int64_t>>& q,
+                                                                 const std::vector<std::int64_t>& ratios);
+
+// Adds layer values d x ratio to `sum` (the coefficients of the layers so far).
+void add_layer(std::vector<std::vector<std::int64_t>>& sum, const std::vector<std::vector<std::int64_t>>& d,
+               std::int64_t ratio);
 
 // Checks that the chunk index has the structure above.
 Status check_progressive_index(const stream::StreamHeader& h);
 
-// The stream of the clip at level `level` (< header.levels) of a progressive
-// stream: the header rewritten, the chunks of levels >= `level` copied, the
-// parameter block's geometry replaced (`codec_params` after the geometry
-// prefix are kept as they are).
+// The stream of the clip at level `level` (< header.levels) and layers 0..`layer`
+// of a progressive stream: the header rewritten (its layer table cut to those
+// layers and levels), the chunks of levels >= `level` and layers <= `layer`
+// copied, the parameter block's geometry replaced (`codec_params` after the
+// geometry prefix are kept as they are).
 StatusOr<std::vector<std::uint8_t>> progressive_preview(const stream::StreamHeader& h, const std::uint8_t* data,
-                                                        std::size_t size, int level);
+                                                        std::size_t size, int level, int layer);
 
 }  // namespace motion::codecs

@@ -24,6 +24,7 @@ class ByteReader {
   std::uint32_t u32() { return static_cast<std::uint32_t>(fixed(4, "a 32-bit field")); }
   std::uint64_t u64() { return fixed(8, "a 64-bit field"); }
   double f64() { return std::bit_cast<double>(fixed(8, "a double")); }
+  float f32() { return std::bit_cast<float>(static_cast<std::uint32_t>(fixed(4, "a float"))); }
   std::uint64_t varint() {
     std::uint64_t v = 0;
     for (int shift = 0; shift < 64; shift += 7) {

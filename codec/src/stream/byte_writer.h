@@ -16,6 +16,7 @@ class ByteWriter {
   void u32(std::uint32_t v) { fixed(v, 4); }
   void u64(std::uint64_t v) { fixed(v, 8); }
   void f64(double v) { u64(std::bit_cast<std::uint64_t>(v)); }
+  void f32(float v) { u32(std::bit_cast<std::uint32_t>(v)); }
   // LEB128: 7 bits per byte, low first, high bit = more.
   void varint(std::uint64_t v) {
     while (v >= 0x80) {

@@ -24,6 +24,41 @@ bool rans_allowed(const StreamHeader& h) {
   return (h.codec == CodecId::kFkbc || h.codec == CodecId::kDwt) && h.mode != CodingMode::kLossless;
 }
 
+// The layer table after `levels` (docs/format.md 15.3): layers, their steps, the error table.
+Status read_layer_table(ByteReader& r, StreamHeader* h) {
+  const std::size_t layers_at = r.offset();
+  h->layers = r.u8();
+  if (!r.ok()) return r.status();
+  if (h->layers < 1 || h->layers > kMaxLayers) {
+    return Status(ErrorCode::kCorrupt, at(layers_at) + "layer count " + std::to_string(h->layers) + " is outside 1.." +
+                                           std::to_string(kMaxLayers));
+  }
+  for (int q = 0; q < h->layers; ++q) {
+    const std::size_t step_at = r.offset();
+    const std::uint64_t step = r.count(kMaxLayerStep, "layer step");
+    if (!r.ok()) return r.status();
+    if (step < 1 || (q > 0 && step >= h->layer_steps.back())) {
+      return Status(ErrorCode::kCorrupt, at(step_at) + "layer " + std::to_string(q) + "'s step " +
+                                             std::to_string(step) + " is not below the previous layer's and >= 1");
+    }
+    h->layer_steps.push_back(static_cast<std::uint32_t>(step));
+  }
+  const std::size_t cells = (std::size_t{h->levels} + 1) * h->layers * 2;
+  if (r.remaining() < cells * 4) {
+    return Status(ErrorCode::kTruncated,
+                  at(r.offset()) + "truncated: the layer error table needs " + std::to_string(cells * 4) + " bytes");
+  }
+  for (std::size_t i = 0; i < cells; ++i) {
+    const std::size_t value_at = r.offset();
+    const float v = r.f32();
+    if (!std::isfinite(v) || v < 0) {
+      return Status(ErrorCode::kCorrupt, at(value_at) + "bad layer error " + std::to_string(v));
+    }
+    h->layer_errors.push_back(v);
+  }
+  return r.status();
+}
+
 }  // namespace
 
 std::vector<std::uint8_t> write_stream(StreamHeader& h, const std::vector<std::vector<std::uint8_t>>& chunks) {
@@ -34,12 +69,15 @@ std::vector<std::uint8_t> write_stream(StreamHeader& h, const std::vector<std::v
   for (const ChunkEntry& c : h.chunks) {
     if ((c.coder != kCoderRange || c.layer != 0) && h.version < 2) h.version = 2;
   }
+  const bool layered = !h.layer_steps.empty();
+  if (layered) h.layers = static_cast<std::uint8_t>(h.layer_steps.size());
+  if (layered && h.version < 2) h.version = 2;
   ByteWriter w;
   for (std::uint8_t b : kStreamMagic) w.u8(b);
   w.u8(h.version);
   w.u8(static_cast<std::uint8_t>(h.codec));
-  w.u16(0);  // flags, reserved
-  w.u32(0);  // header size, patched below
+  w.u16(layered ? kFlagLayers : 0);  // flags
+  w.u32(0);                          // header size, patched below
   w.u8(static_cast<std::uint8_t>(h.mode));
   w.u8(static_cast<std::uint8_t>(h.position_rule));
   w.f64(h.step);
@@ -50,6 +88,12 @@ std::vector<std::uint8_t> write_stream(StreamHeader& h, const std::vector<std::v
   w.f64(h.frame_time);
   w.varint(h.segment_frames);
   w.u8(h.levels);
+  if (layered) {
+    w.u8(h.layers);
+    for (std::uint32_t step : h.layer_steps) w.varint(step);
+    const std::size_t cells = (std::size_t{h.levels} + 1) * h.layers * 2;
+    for (std::size_t i = 0; i < cells; ++i) w.f32(h.layer_errors.size() == cells ? h.layer_errors[i] : 0.0f);
+  }
   const std::vector<std::uint8_t> skeleton = write_skeleton_blob(h.skeleton);
   w.varint(skeleton.size());
   w.bytes(skeleton);
@@ -111,7 +155,9 @@ StatusOr<StreamHeader> parse_stream_header(const std::uint8_t* data, std::size_t
   StreamHeader h;
   h.version = data[4];  // read_header_size checked 1..kFormatVersion
   h.codec = static_cast<CodecId>(data[5]);
-  if (data[6] != 0 || data[7] != 0) return Status(ErrorCode::kCorrupt, at(6) + "unknown header flags");
+  const std::uint16_t flags = static_cast<std::uint16_t>(data[6] | (data[7] << 8));
+  const std::uint16_t known = h.version >= 2 ? kFlagLayers : 0;
+  if ((flags & ~known) != 0) return Status(ErrorCode::kCorrupt, at(6) + "unknown header flags");
   ByteReader r(data + kPrefixSize, crc_at - kPrefixSize, kPrefixSize);
   const std::uint8_t mode = r.u8();
   const std::uint8_t rule = r.u8();
@@ -130,6 +176,12 @@ StatusOr<StreamHeader> parse_stream_header(const std::uint8_t* data, std::size_t
     return Status(ErrorCode::kCorrupt, at(kPrefixSize + 1) + "unknown position rule " + std::to_string(rule));
   h.mode = static_cast<CodingMode>(mode);
   h.position_rule = static_cast<PositionRule>(rule);
+  if ((flags & kFlagLayers) != 0) {
+    if (!rans_allowed(h)) {
+      return Status(ErrorCode::kCorrupt, at(6) + "quality layers are used only by lossy FKBC and DWT streams");
+    }
+    MOTION_RETURN_IF_ERROR(read_layer_table(r, &h));
+  }
   if (h.frames < 1) return Status(ErrorCode::kCorrupt, at(frames_at) + "a stream needs at least one frame");
   if (!(h.frame_time > 0) || !std::isfinite(h.frame_time))
     return Status(ErrorCode::kCorrupt, at(frames_at) + "bad frame time");
@@ -166,9 +218,10 @@ StatusOr<StreamHeader> parse_stream_header(const std::uint8_t* data, std::size_t
     c.layer = key & 0x0F;
     c.coder = static_cast<std::uint8_t>(key >> 4);
     const std::string index = "chunk " + std::to_string(&c - h.chunks.data());
-    if (c.layer != 0) {
+    if (c.layer >= h.layers) {
       return Status(ErrorCode::kCorrupt, at(key_at) + index + ": layer " + std::to_string(c.layer) +
-                                             ": quality layers are not supported by this reader");
+                                             " is beyond the stream's " + std::to_string(h.layers) + " layer" +
+                                             (h.layers == 1 ? "" : "s"));
     }
     if (c.coder > kCoderRans)
       return Status(ErrorCode::kCorrupt, at(key_at) + index + ": unknown coder id " + std::to_string(c.coder));
@@ -190,7 +243,8 @@ StatusOr<StreamHeader> parse_stream_header(const std::uint8_t* data, std::size_t
   // claims more values than its bytes can carry (a coded value takes at least
   // one binary decision, >= 0.011 bits), so no claim sizes an allocation by itself.
   const std::uint64_t per_frame = std::max<std::uint64_t>(1, static_cast<std::uint64_t>(h.skeleton.channel_count()));
-  std::vector<std::uint32_t> next(static_cast<std::size_t>(h.levels) + 1, 0);
+  // Per (level, layer): the next frame its chunks must start at.
+  std::vector<std::uint32_t> next((static_cast<std::size_t>(h.levels) + 1) * h.layers, 0);
   for (std::size_t i = 0; i < h.chunks.size(); ++i) {
     const ChunkEntry& c = h.chunks[i];
     if (std::uint64_t{c.frames} * per_frame > 728 * std::uint64_t{c.size} + 65536) {
@@ -198,17 +252,21 @@ StatusOr<StreamHeader> parse_stream_header(const std::uint8_t* data, std::size_t
                                              std::to_string(c.frames) + " frames, more than its " +
                                              std::to_string(c.size) + " bytes can hold");
     }
-    std::uint32_t& n = next[c.level];
+    std::uint32_t& n = next[layer_cell(h, c.level, c.layer)];
     if (c.first_frame != n) {
-      return Status(ErrorCode::kCorrupt, at(header_size) + "chunk " + std::to_string(i) + " (level " +
-                                             std::to_string(c.level) + ") starts at frame " +
-                                             std::to_string(c.first_frame) + ", expected " + std::to_string(n));
+      return Status(ErrorCode::kCorrupt,
+                    at(header_size) + "chunk " + std::to_string(i) + " (level " + std::to_string(c.level) +
+                        (h.layers > 1 ? ", layer " + std::to_string(c.layer) : "") + ") starts at frame " +
+                        std::to_string(c.first_frame) + ", expected " + std::to_string(n));
     }
     n = c.first_frame + c.frames;
   }
   for (std::size_t l = 0; l < next.size(); ++l) {
     if (next[l] != h.frames) {
-      return Status(ErrorCode::kCorrupt, at(header_size) + "the chunks of level " + std::to_string(l) +
+      const std::size_t level = l / h.layers;
+      const std::size_t layer = l % h.layers;
+      return Status(ErrorCode::kCorrupt, at(header_size) + "the chunks of level " + std::to_string(level) +
+                                             (h.layers > 1 ? ", layer " + std::to_string(layer) : "") +
                                              " cover frames 0.." + std::to_string(next[l]) + " of " +
                                              std::to_string(h.frames));
     }

@@ -25,12 +25,19 @@ inline constexpr std::uint32_t kMaxFrames = 0x7FFFFFFF;
 inline constexpr std::uint8_t kCoderRange = 0;  // the adaptive binary range coder (docs/format.md 5, 6)
 inline constexpr std::uint8_t kCoderRans = 1;   // static-table interleaved rANS (docs/format.md 15.2)
 
+// Version 2, the prefix's flags: bit 0, the header holds a layer table (docs/format.md 15.3).
+inline constexpr std::uint16_t kFlagLayers = 1;
+// Quality layers a stream may have: the chunk key's 4 layer bits.
+inline constexpr int kMaxLayers = 16;
+// The largest ratio of a layer's step to the final step.
+inline constexpr std::uint32_t kMaxLayerStep = 1u << 16;
+
 struct ChunkEntry {
   std::uint32_t first_frame = 0;
   std::uint32_t frames = 0;
   std::uint8_t level = 0;    // 0 for codecs without levels
   std::uint8_t coder = 0;    // version 2: the key's bits 4-7 (kCoderRange, kCoderRans)
-  std::uint8_t layer = 0;    // version 2: the key's bits 0-3, quality layer (issue 13); this reader reads 0 only
+  std::uint8_t layer = 0;    // version 2: the key's bits 0-3, quality layer (< the header's layers)
   std::uint32_t size = 0;    // bytes
   std::uint32_t crc = 0;     // CRC-32C of the chunk's bytes
   std::uint64_t offset = 0;  // from the start of the stream (derived, not stored)
@@ -49,6 +56,15 @@ struct StreamHeader {
   double frame_time = 0.0;
   std::uint32_t segment_frames = 0;
   std::uint8_t levels = 0;
+  // Quality layers (version 2, lossy FKBC and DWT; docs/format.md 15.3).
+  // layer_steps[q]: layer q's step as a multiple of the final step, strictly
+  // decreasing (an encoder's last is 1); empty: no layer table (one layer, of
+  // step 1). write_stream sets `layers` to their count. layer_errors: per
+  // (level L, layer q), at [(L x layers + q) x 2], the max and the mean
+  // position error of a decode at (L, q), measured by the encoder (0 if not).
+  std::uint8_t layers = 1;
+  std::vector<std::uint32_t> layer_steps;
+  std::vector<float> layer_errors;
   Skeleton skeleton;
   std::vector<std::uint8_t> params;  // codec-specific parameters
   std::vector<ChunkEntry> chunks;
@@ -57,8 +73,10 @@ struct StreamHeader {
 };
 
 // Serialises header and chunks; fills in sizes, CRCs and offsets. A chunk
-// with a coder other than kCoderRange needs version 2: the header's version is
-// raised to 2 then (a stream without one stays at the version it has).
+// with a coder other than kCoderRange or a layer, and a header with layers > 1,
+// need version 2: the header's version is raised to 2 then (a stream without
+// them stays at the version it has). layer_errors of the wrong size are written
+// as zeros.
 std::vector<std::uint8_t> write_stream(StreamHeader& header, const std::vector<std::vector<std::uint8_t>>& chunks);
 
 // The whole header's size from its first kPrefixSize bytes (checks magic and version).
@@ -76,6 +94,11 @@ ByteReader params_reader(const StreamHeader& header);
 // parameters: what", N taken from `what` when it starts with "stream offset N: "
 // (a ByteReader's message), else the block's start.
 Status params_error(const StreamHeader& header, const std::string& codec, const std::string& what);
+
+// The index of (level, layer) in layer_errors / 2: level x layers + layer.
+inline std::size_t layer_cell(const StreamHeader& h, int level, int layer) {
+  return static_cast<std::size_t>(level) * h.layers + static_cast<std::size_t>(layer);
+}
 
 // Checks a chunk's bytes against the index (size and CRC).
 Status verify_chunk(const StreamHeader& header, std::size_t index, const std::uint8_t* data, std::size_t size);

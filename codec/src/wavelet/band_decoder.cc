@@ -16,8 +16,6 @@ namespace {
 
 std::size_t at(int i) { return static_cast<std::size_t>(i); }
 
-constexpr std::int64_t kLimit = std::int64_t{1} << 50;  // coefficients are below 2^48, their differences below 2^49
-
 Status out_of_range(std::uint64_t offset, int level) {
   return Status(ErrorCode::kCorrupt, "stream offset " + std::to_string(offset) + ": chunk of level " +
                                          std::to_string(level) + " holds a coefficient out of range");
@@ -27,17 +25,18 @@ Status out_of_range(std::uint64_t offset, int level) {
 // returns one residual, or nullopt once the coder failed.
 template <typename Next>
 Status decode_band(const WaveletSegment& ws, int b, int level, const std::vector<WaveletTrack>& tracks,
-                   std::uint64_t offset, std::vector<std::vector<std::int64_t>>* q, Next next) {
+                   std::uint64_t offset, std::vector<std::vector<std::int64_t>>* q, bool refinement, std::int64_t limit,
+                   Next next) {
   for (std::size_t t = 0; t < tracks.size(); ++t) {
     int prev = 0;
     MOTION_RETURN_IF_ERROR(core::poll_interrupt(static_cast<std::uint64_t>(ws.band_size[at(b)])));
     std::vector<std::int64_t>& qt = (*q)[t];
     for (int k = 0; k < ws.band_size[at(b)]; ++k) {
       const std::optional<std::int64_t> r = next(t, k, prev);
-      if (!r || *r > kLimit || *r < -kLimit) return out_of_range(offset, level);
+      if (!r || *r > limit || *r < -limit) return out_of_range(offset, level);
       const std::size_t i = at(ws.band_start[at(b)] + k);
-      qt[i] = b == 0 && k > 0 ? qt[i - 1] + *r : *r;
-      if (qt[i] > kLimit || qt[i] < -kLimit) return out_of_range(offset, level);
+      qt[i] = b == 0 && k > 0 && !refinement ? qt[i - 1] + *r : *r;
+      if (qt[i] > limit || qt[i] < -limit) return out_of_range(offset, level);
       prev = entropy::residual_bucket(*r);
     }
   }
@@ -49,34 +48,43 @@ Status decode_band(const WaveletSegment& ws, int b, int level, const std::vector
 StatusOr<std::uint32_t> decode_wavelet_chunk(const WaveletSegment& ws, int level,
                                              const std::vector<WaveletTrack>& tracks, const std::uint8_t* data,
                                              std::size_t size, std::uint64_t offset, std::uint8_t coder,
-                                             std::vector<std::vector<std::int64_t>>* q) {
+                                             std::vector<std::vector<std::int64_t>>* q,
+                                             const std::vector<std::vector<std::int64_t>>* earlier,
+                                             std::int64_t limit) {
   if (size < 4)
     return Status(ErrorCode::kTruncated, "stream offset " + std::to_string(offset + size) + ": truncated chunk");
   const std::uint32_t crc = chunk_checksum(data);
   const int b = band_of_chunk(ws, level);
   if (b < 0) return crc;
+  // Whether coefficient k of band b of track t was non-zero in an earlier layer.
+  const auto significant = [&](int k, std::size_t t) { return (*earlier)[t][at(ws.band_start[at(b)] + k)] != 0; };
   if (coder == stream::kCoderRans) {
     entropy::RansDecoder rans;
     MOTION_RETURN_IF_ERROR(rans.open(data + 4, size - 4, static_cast<std::size_t>(offset) + 4, kWaveletRansContexts));
-    const Status s =
-        decode_band(ws, b, level, tracks, offset, q, [&](std::size_t t, int, int prev) -> std::optional<std::int64_t> {
-          const std::int64_t r = rans.decode(wavelet_rans_context(tracks[t].klass, prev));
-          if (rans.failed()) return std::nullopt;
-          return r;
-        });
+    const Status s = decode_band(ws, b, level, tracks, offset, q, earlier != nullptr, limit,
+                                 [&](std::size_t t, int k, int prev) -> std::optional<std::int64_t> {
+                                   const int klass = tracks[t].klass;
+                                   const std::int64_t r =
+                                       rans.decode(earlier ? wavelet_refine_rans_context(klass, prev, significant(k, t))
+                                                           : wavelet_rans_context(klass, prev));
+                                   if (rans.failed()) return std::nullopt;
+                                   return r;
+                                 });
     if (!s.ok() && !rans.failed()) return s;
     MOTION_RETURN_IF_ERROR(rans.finish());  // the coder's own reason when it failed
     return crc;
   }
   entropy::RangeDecoder rc(data + 4, size - 4);
   auto models = std::make_unique<WaveletModels>();
-  MOTION_RETURN_IF_ERROR(
-      decode_band(ws, b, level, tracks, offset, q, [&](std::size_t t, int k, int prev) -> std::optional<std::int64_t> {
-        const std::int64_t r =
-            entropy::decode_residual(rc, models->m[tracks[t].klass][prev][parent_class(ws, b, (*q)[t], k)]);
-        if (rc.overrun()) return std::nullopt;
-        return r;
-      }));
+  MOTION_RETURN_IF_ERROR(decode_band(ws, b, level, tracks, offset, q, earlier != nullptr, limit,
+                                     [&](std::size_t t, int k, int prev) -> std::optional<std::int64_t> {
+                                       const int third =
+                                           earlier ? (significant(k, t) ? 1 : 0) : parent_class(ws, b, (*q)[t], k);
+                                       const std::int64_t r =
+                                           entropy::decode_residual(rc, models->m[tracks[t].klass][prev][third]);
+                                       if (rc.overrun()) return std::nullopt;
+                                       return r;
+                                     }));
   return crc;
 }
 

@@ -31,7 +31,11 @@
 
 namespace motion::codecs {
 
-inline constexpr int kWaveletTrackClasses = 4;  // chosen by the codec: e.g. positions, Euler, directions, twists
+inline constexpr int kWaveletTrackClasses = 4;
+// The largest magnitude of a decoded coefficient and of a residual (coefficients
+// are below 2^48, their differences below 2^49).
+inline constexpr std::int64_t kWaveletCoefficientLimit =
+    std::int64_t{1} << 50;  // chosen by the codec: e.g. positions, Euler, directions, twists
 
 struct WaveletSegment {
   int frames = 0;
@@ -86,6 +90,15 @@ struct WaveletModels {
 inline constexpr int kWaveletRansContexts = kWaveletTrackClasses * 3;
 inline int wavelet_rans_context(int klass, int prev_bucket) {
   return klass * 3 + (prev_bucket == 0 ? 0 : (prev_bucket <= 2 ? 1 : 2));
+}
+
+// Refinement layers (quality layer q >= 1, docs/format.md 15.3): a chunk codes
+// each coefficient's layer value directly (no differences in the approximation
+// band), in a context of the track's class, the previous residual's bucket and
+// whether the coefficient was non-zero in an earlier layer ("significant"):
+// coder 0 models m[class][prev][significant], coder 1 these tables.
+inline int wavelet_refine_rans_context(int klass, int prev_bucket, bool significant) {
+  return klass * 3 + (significant ? 2 : (prev_bucket == 0 ? 0 : 1));
 }
 
 // The magnitude class (0..2) of detail coefficient k's parent: the coefficient

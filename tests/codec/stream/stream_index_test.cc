@@ -11,6 +11,7 @@
 #include "motion/codec.h"
 #include "motion/synth.h"
 #include "stream/stream_header.h"
+#include "stream_rewrite.h"
 
 namespace motion {
 namespace {
@@ -28,15 +29,7 @@ std::vector<std::uint8_t> lossless_stream(const Clip& clip, int segment) {
 // Re-serialises a stream after `edit` changes its header, with fresh checksums.
 template <typename Edit>
 std::vector<std::uint8_t> rewrite(const std::vector<std::uint8_t>& bytes, Edit edit) {
-  StatusOr<stream::StreamHeader> h = stream::parse_stream_header(bytes.data(), bytes.size());
-  EXPECT_TRUE(h.ok());
-  std::vector<std::vector<std::uint8_t>> chunks;
-  for (const stream::ChunkEntry& c : h->chunks) {
-    chunks.emplace_back(bytes.begin() + static_cast<std::ptrdiff_t>(c.offset),
-                        bytes.begin() + static_cast<std::ptrdiff_t>(c.offset + c.size));
-  }
-  edit(*h);
-  return stream::write_stream(*h, chunks);
+  return motion_test::rewrite_stream(bytes, [&](stream::StreamHeader& h, auto&) { edit(h); });
 }
 
 TEST(FormatVersion, AnEncodeWithoutVersion2FeaturesWritesVersion1) {
@@ -90,11 +83,11 @@ TEST(ChunkKey, AVersion2IndexRoundTripsItsKeys) {
   EXPECT_EQ(a->values, b->values);
 }
 
-TEST(ChunkKey, ANonZeroLayerIsRefused) {
+TEST(ChunkKey, ALayerBeyondTheHeadersCountIsRefused) {
   const std::vector<std::uint8_t> bytes = lossless_stream(synth_clip(SynthStyle::kCmu, SynthAction::kWalk, 60), 20);
   const std::vector<std::uint8_t> bad = rewrite(bytes, [](stream::StreamHeader& h) { h.chunks[1].layer = 3; });
   EXPECT_EQ(bad[4], 2);
-  EXPECT_TRUE(refused_at_key(bad, "chunk 1: layer 3: quality layers are not supported by this reader"));
+  EXPECT_TRUE(refused_at_key(bad, "chunk 1: layer 3 is beyond the stream's 1 layer"));
 }
 
 TEST(ChunkKey, AnUnknownCoderIdIsRefused) {
