@@ -65,7 +65,7 @@ StatusOr<std::uint32_t> decode_wavelet_chunk(const WaveletSegment& ws, int level
                                  [&](std::size_t t, int k, int prev) -> std::optional<std::int64_t> {
                                    const int klass = tracks[t].klass;
                                    const std::int64_t r =
-                                       rans.decode(earlier ? wavelet_refine_rans_context(klass, prev, significant(k, t))
+                                       rans.decode(earlier ? wavelet_refine_rans_context(klass, significant(k, t))
                                                            : wavelet_rans_context(klass, prev));
                                    if (rans.failed()) return std::nullopt;
                                    return r;
@@ -76,15 +76,14 @@ StatusOr<std::uint32_t> decode_wavelet_chunk(const WaveletSegment& ws, int level
   }
   entropy::RangeDecoder rc(data + 4, size - 4);
   auto models = std::make_unique<WaveletModels>();
-  MOTION_RETURN_IF_ERROR(decode_band(ws, b, level, tracks, offset, q, earlier != nullptr, limit,
-                                     [&](std::size_t t, int k, int prev) -> std::optional<std::int64_t> {
-                                       const int third =
-                                           earlier ? (significant(k, t) ? 1 : 0) : parent_class(ws, b, (*q)[t], k);
-                                       const std::int64_t r =
-                                           entropy::decode_residual(rc, models->m[tracks[t].klass][prev][third]);
-                                       if (rc.overrun()) return std::nullopt;
-                                       return r;
-                                     }));
+  MOTION_RETURN_IF_ERROR(decode_band(
+      ws, b, level, tracks, offset, q, earlier != nullptr, limit,
+      [&](std::size_t t, int k, int prev) -> std::optional<std::int64_t> {
+        const int third = earlier ? (significant(k, t) ? 1 : 0) : parent_class(ws, b, (*q)[t], k);
+        const std::int64_t r = entropy::decode_residual(rc, models->m[tracks[t].klass][earlier ? 0 : prev][third]);
+        if (rc.overrun()) return std::nullopt;
+        return r;
+      }));
   return crc;
 }
 

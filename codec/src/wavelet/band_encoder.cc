@@ -43,7 +43,7 @@ std::vector<std::uint8_t> range_coded(const WaveletSegment& ws, int b, const std
     auto models = std::make_unique<WaveletModels>();
     for_each_residual(ws, b, tracks, q, earlier != nullptr, [&](std::size_t t, int k, std::int64_t r, int prev) {
       const int third = earlier ? (significant(*earlier, t, ws, b, k) ? 1 : 0) : parent_class(ws, b, q[t], k);
-      entropy::encode_residual(rc, models->m[tracks[t].klass][prev][third], r);
+      entropy::encode_residual(rc, models->m[tracks[t].klass][earlier ? 0 : prev][third], r);
     });
   }
   return rc.finish();
@@ -54,7 +54,7 @@ std::vector<std::uint8_t> rans_coded(const WaveletSegment& ws, int b, const std:
   entropy::RansEncoder rans(kWaveletRansContexts);
   for_each_residual(ws, b, tracks, q, earlier != nullptr, [&](std::size_t t, int k, std::int64_t r, int prev) {
     const int klass = tracks[t].klass;
-    rans.encode(earlier ? wavelet_refine_rans_context(klass, prev, significant(*earlier, t, ws, b, k))
+    rans.encode(earlier ? wavelet_refine_rans_context(klass, significant(*earlier, t, ws, b, k))
                         : wavelet_rans_context(klass, prev),
                 r);
   });

@@ -94,12 +94,11 @@ inline int wavelet_rans_context(int klass, int prev_bucket) {
 
 // Refinement layers (quality layer q >= 1, docs/format.md 15.3): a chunk codes
 // each coefficient's layer value directly (no differences in the approximation
-// band), in a context of the track's class, the previous residual's bucket and
-// whether the coefficient was non-zero in an earlier layer ("significant"):
-// coder 0 models m[class][prev][significant], coder 1 these tables.
-inline int wavelet_refine_rans_context(int klass, int prev_bucket, bool significant) {
-  return klass * 3 + (significant ? 2 : (prev_bucket == 0 ? 0 : 1));
-}
+// band), in a context of the track's class and whether the coefficient was
+// non-zero in an earlier layer ("significant"); the previous residual's bucket
+// is not used (it cost 1.5 % on a Bandai walk, more models to learn per chunk):
+// coder 0 models m[class][0][significant], coder 1 these tables.
+inline int wavelet_refine_rans_context(int klass, bool significant) { return klass * 3 + (significant ? 1 : 0); }
 
 // The magnitude class (0..2) of detail coefficient k's parent: the coefficient
 // at the same time in the next coarser detail band (none for the coarsest).
