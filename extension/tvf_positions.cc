@@ -9,7 +9,6 @@
 // stream is decoded at 1/2^L of the frame rate: the rows are frames k x 2^L
 // within from..to, numbered as in the full clip. With `layer` Q, a layered
 // stream's quality layers 0..Q only (beyond the last: full quality).
-#include <algorithm>
 #include <vector>
 
 #include "motion/kinematics.h"
@@ -22,14 +21,15 @@ constexpr const char* kName = "motion_positions";
 
 class PositionRows : public TableRows {
  public:
-  PositionRows(Skeleton sk, std::vector<Eigen::Vector3d> p, int first, int level, int layer)
-      : sk_(std::move(sk)), p_(std::move(p)), first_(first), level_(level), layer_(std::min(layer, 16)) {}
+  PositionRows(Skeleton sk, std::vector<Eigen::Vector3d> p, int first, int level)
+      : sk_(std::move(sk)), p_(std::move(p)), first_(first), level_(level) {}
   std::int64_t count() const override { return static_cast<std::int64_t>(p_.size()); }
-  // layer x 2^53 + level x 2^48 + frame x nodes + node: the rows of two levels
-  // or layers differ (frames < 2^31, nodes < 2^17, levels <= 30, layers <= 16).
+  // level x 2^48 + frame x nodes + node: the rows of two levels differ (frames
+  // < 2^31, nodes < 2^17); those of two layers of a level do not (the bits from
+  // 53 up are the motion's ordinal, table_function.h).
   std::int64_t rowid(std::int64_t row) const override {
     const std::int64_t nodes = sk_.node_count();
-    return (std::int64_t{layer_} << 53) + (std::int64_t{level_} << 48) + frame(row) * nodes + row % nodes;
+    return (std::int64_t{level_} << 48) + frame(row) * nodes + row % nodes;
   }
   void column(sqlite3_context* ctx, std::int64_t row, int col) const override {
     const std::int64_t nodes = sk_.node_count();
@@ -51,7 +51,6 @@ class PositionRows : public TableRows {
   std::vector<Eigen::Vector3d> p_;  // frame-major
   int first_;
   int level_;
-  int layer_;
 };
 
 StatusOr<std::unique_ptr<TableRows>> fill(const TableArgs& args) {
@@ -77,13 +76,13 @@ StatusOr<std::unique_ptr<TableRows>> fill(const TableArgs& args) {
   const bool valid_level = level >= 0 && level <= 30;
   const std::int64_t step = std::int64_t{1} << (valid_level ? level : 0);
   if (empty || (args.narrowed() && valid_level && (from + step - 1) / step * step > to)) {
-    return std::unique_ptr<TableRows>(new PositionRows(s.info.skeleton, {}, from, 0, 0));
+    return std::unique_ptr<TableRows>(new PositionRows(s.info.skeleton, {}, from, 0));
   }
   MOTION_ASSIGN_OR_RETURN(Clip clip, decode_stream_level(s.bytes.data, s.bytes.size, level, from, to, layer));
   MOTION_ASSIGN_OR_RETURN(std::vector<Eigen::Vector3d> p, world_positions(clip, 0, clip.frames - 1));
   const int stride = 1 << level;
   const int first = (from + stride - 1) / stride * stride;
-  return std::unique_ptr<TableRows>(new PositionRows(std::move(clip.skeleton), std::move(p), first, level, layer));
+  return std::unique_ptr<TableRows>(new PositionRows(std::move(clip.skeleton), std::move(p), first, level));
 }
 
 const char* const kArgs[] = {"motion", "from_frame", "to_frame", "level", "layer"};

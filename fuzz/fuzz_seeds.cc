@@ -196,6 +196,7 @@ struct Mode {
   int segment;
   int levels;
   bool favour_speed = false;  // format version 2: wavelet chunks by coder 1
+  int layers = 0;             // format version 2: quality layers (the default steps)
 };
 
 const Mode kModes[] = {
@@ -214,6 +215,8 @@ const Mode kModes[] = {
     {"fkbc_step_rans", motion::CodecId::kFkbc, motion::CodingMode::kStep, 8, 2, true},
     {"fkbc_maxerr_rans", motion::CodecId::kFkbc, motion::CodingMode::kMaxError, 16, 3, true},
     {"dwt_step_rans", motion::CodecId::kDwt, motion::CodingMode::kStep, 8, 1, true},
+    {"fkbc_step_layers", motion::CodecId::kFkbc, motion::CodingMode::kStep, 8, 2, false, 3},
+    {"fkbc_maxerr_layers_rans", motion::CodecId::kFkbc, motion::CodingMode::kMaxError, 16, 3, true, 2},
     {"ibkf_lossless", motion::CodecId::kIbkf, motion::CodingMode::kLossless, 8, -1},
     {"ibkf_step", motion::CodecId::kIbkf, motion::CodingMode::kStep, 12, -1},
     {"ibkf_maxerr", motion::CodecId::kIbkf, motion::CodingMode::kMaxError, 12, -1},
@@ -227,6 +230,7 @@ Bytes encode(const motion::Clip& clip, const Mode& m) {
   o.segment = m.segment;
   o.levels = m.levels;
   o.favour_speed = m.favour_speed;
+  o.layers = m.layers;
   motion::StatusOr<Bytes> s = motion::encode_clip(clip, o);
   return s.ok() ? std::move(s).value() : Bytes();
 }
@@ -242,6 +246,7 @@ const char* const kOptions[] = {
     "{\"codec\":\"ibkf\",\"step\":1}",
     "{\"codec\":\"spblf\",\"step\":0.25}",
     "{\"codec\":\"fkbc\",\"step\":0.5,\"levels\":2,\"segment\":8,\"favour_speed\":true}",
+    "{\"codec\":\"fkbc\",\"step\":0.5,\"levels\":2,\"segment\":8,\"layers\":2,\"layer_steps\":[8,1]}",
 };
 
 }  // namespace

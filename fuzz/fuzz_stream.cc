@@ -7,7 +7,8 @@
 //   byte 1  bit 0: repair the header and chunk CRCs after mutation (fuzz_support.h)
 //   2..3    from (u16 little-endian, taken modulo frames + 2, minus 1: -1 .. frames)
 //   4..5    to   (likewise)
-//   6       level (modulo 10)
+//   6       level (modulo 10); quality layer (byte / 10, modulo 4: beyond a
+//           stream's last layer, full quality)
 //   7       node  (modulo nodes + 1)
 //
 // Checks, beyond no crash / hang / leak / UB: a decode that succeeds returns
@@ -59,6 +60,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   const int raw_from = data[2] | (data[3] << 8);
   const int raw_to = data[4] | (data[5] << 8);
   const int level = data[6] % 10;
+  const int layer = data[6] / 10 % 4;
   const int raw_node = data[7];
   std::vector<std::uint8_t> s(data + 8, data + size);
   if (repair) motion_fuzz::repair_checksums(&s);
@@ -95,13 +97,15 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
       range = std::move(r).value();
     }
   }
+  const bool full_quality = layer + 1 >= info->layers;  // a layer decode is the full one
   if (ops & 4) {
-    motion::StatusOr<motion::Clip> l = motion::decode_stream_level(s.data(), s.size(), level, from, to);
+    motion::StatusOr<motion::Clip> l = motion::decode_stream_level(s.data(), s.size(), level, from, to, layer);
     if (l.ok()) {
       check_clip(*info, *l);
-      if (level == 0 && range) MOTION_FUZZ_CHECK(same_values(*l, *range), "level 0 differs from the range decode");
+      if (level == 0 && full_quality && range)
+        MOTION_FUZZ_CHECK(same_values(*l, *range), "level 0 differs from the range decode");
       // The chunks needed_chunks leaves out are not read: zero them and decode again.
-      const std::vector<int> needed = motion::needed_chunks(*info, level, from, to);
+      const std::vector<int> needed = motion::needed_chunks(*info, level, from, to, layer);
       std::vector<std::uint8_t> sparse(s.size(), 0);
       std::memcpy(sparse.data(), s.data(), std::min(info->header_bytes, s.size()));
       for (int k : needed) {
@@ -110,13 +114,14 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
         if (c.offset < s.size())
           std::memcpy(sparse.data() + c.offset, s.data() + c.offset, std::min(c.size, s.size() - c.offset));
       }
-      motion::StatusOr<motion::Clip> l2 = motion::decode_stream_level(sparse.data(), sparse.size(), level, from, to);
+      motion::StatusOr<motion::Clip> l2 =
+          motion::decode_stream_level(sparse.data(), sparse.size(), level, from, to, layer);
       MOTION_FUZZ_CHECK(l2.ok(), "a level decode needs a chunk needed_chunks left out");
       MOTION_FUZZ_CHECK(same_values(*l, *l2), "a level decode differs without the chunks needed_chunks left out");
     }
   }
   if (ops & 8) {
-    motion::StatusOr<std::vector<std::uint8_t>> p = motion::preview_stream(s.data(), s.size(), level);
+    motion::StatusOr<std::vector<std::uint8_t>> p = motion::preview_stream(s.data(), s.size(), level, layer);
     if (p.ok()) {
       motion::StatusOr<motion::StreamInfo> pi = motion::read_stream_info(p->data(), p->size());
       MOTION_FUZZ_CHECK(pi.ok(), pi.status().message().c_str());
@@ -126,7 +131,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
       // undecoded, so both decode when the source does; the others are encoded afresh
       // and always decode.
       motion::StatusOr<motion::Clip> pd = motion::decode_stream(p->data(), p->size());
-      if (level == 0) {
+      if (level == 0 && full_quality) {
         MOTION_FUZZ_CHECK(p->size() <= s.size() && std::memcmp(p->data(), s.data(), p->size()) == 0,
                           "a level-0 preview is not the stream itself");
         if (whole) MOTION_FUZZ_CHECK(pd.ok(), pd.status().message().c_str());

@@ -76,11 +76,21 @@ class Stream:
         self.frame_time = r.take(8)
         self.segment = r.varint()
         self.levels = r.take(1)[0]
+        self.layer_table = b""  # version 2, flag bit 0: layers, their steps, the error table (15.3)
+        if self.version >= 2 and self.flags & 1:
+            start = r.pos
+            layers = r.take(1)[0]
+            for _ in range(layers):
+                r.varint()
+            r.take((self.levels + 1) * layers * 8)
+            self.layer_table = data[start:r.pos]
         self.skeleton = r.take(r.varint())
         self.params = r.take(r.varint())
-        self.index = []  # [first_frame, frames, level, size, crc]
+        self.index = []  # [first_frame, frames, level, size, crc, key]; key: version 2 only
         for _ in range(r.varint()):
-            self.index.append([r.varint(), r.varint(), r.take(1)[0], r.varint(), struct.unpack("<I", r.take(4))[0]])
+            first, frames, level = r.varint(), r.varint(), r.take(1)[0]
+            key = r.take(1)[0] if self.version >= 2 else None
+            self.index.append([first, frames, level, r.varint(), struct.unpack("<I", r.take(4))[0], key])
         assert r.pos == header_size - 4, "not a canonical stream"
         self.chunks = []
         at = header_size
@@ -93,12 +103,13 @@ class Stream:
 
     def body(self):
         b = bytearray([self.mode, self.rule]) + self.coding + varint(self.frames) + self.frame_time
-        b += varint(self.segment) + bytes([self.levels])
+        b += varint(self.segment) + bytes([self.levels]) + self.layer_table
         b += varint(len(self.skeleton) if self.skeleton_size is None else self.skeleton_size) + self.skeleton
         b += varint(len(self.params)) + self.params
         b += varint(len(self.index) if self.chunk_count is None else self.chunk_count)
-        for first, frames, level, size, crc in self.index:
-            b += varint(first) + varint(frames) + bytes([level]) + varint(size) + struct.pack("<I", crc)
+        for first, frames, level, size, crc, key in self.index:
+            b += varint(first) + varint(frames) + bytes([level]) + (b"" if key is None else bytes([key]))
+            b += varint(size) + struct.pack("<I", crc)
         return b + self.extra
 
     def repair_chunk_crcs(self):
@@ -178,7 +189,7 @@ def header_cases(spblf):
     # 2^31 - 1 frames claimed by a single chunk of a few hundred bytes.
     t = Stream(spblf)
     t.frames = 2 ** 31 - 1
-    t.index = [[0, 2 ** 31 - 1, 0, t.index[0][3], t.index[0][4]]]
+    t.index = [[0, 2 ** 31 - 1, 0, t.index[0][3], t.index[0][4], t.index[0][5]]]
     t.chunks = t.chunks[:1]
     out["frames_max_tiny_body"] = t.bytes()
     out["chunk_count_huge"] = changed(chunk_count=2 ** 40)
@@ -290,6 +301,27 @@ def progressive_cases(name, data):
     return out
 
 
+def layer_cases(data):
+    """The chunk keys of a layered FKBC stream (docs/format.md 15.3): 2 layers."""
+    out = {}
+    # A chunk of layer 5 in a stream of 2 layers.
+    t = Stream(data)
+    t.index[0][5] = (t.index[0][5] & 0xF0) | 5
+    out["fkbc_layer_beyond"] = t.bytes()
+    # A missing layer: the header says 3 layers (steps 64, 8, 1; errors 0), the chunks are those of 2.
+    t = Stream(data)
+    layers = t.layer_table[0]
+    t.layer_table = bytes([layers + 1]) + varint(64) + varint(8) + varint(1) + bytes((t.levels + 1) * (layers + 1) * 8)
+    out["fkbc_layer_missing"] = t.bytes()
+    # Layers out of order: layer 1's chunks first (each layer still covers the frames in order).
+    t = Stream(data)
+    n = len(t.index) // 2
+    t.index = t.index[n:] + t.index[:n]
+    t.chunks = t.chunks[n:] + t.chunks[:n]
+    out["fkbc_layer_order"] = t.bytes()
+    return out
+
+
 def main():
     if len(sys.argv) not in (2, 3):
         sys.exit(__doc__)
@@ -306,6 +338,8 @@ def main():
             "dwt": encode(motion, walk, tmp, "dwt", "--step", "0.5", "--levels", "2"),
             "ikbp": encode(motion, walk, tmp, "ikbp", "--step", "0.5"),
         }
+        layered = encode(motion, walk, tmp, "fkbc", "--step", "0.5", "--levels", "2", "--layers", "2",
+                         "--layer-steps", "8,1", "-f")
     files = {"stream_" + k: v for k, v in header_cases(streams["spblf"]).items()}
     for name, data in streams.items():
         files.update({"stream_" + k: v for k, v in chunk_cases(name, data).items()})
@@ -313,6 +347,7 @@ def main():
     files.update({"stream_" + k: v for k, v in ikbp_cases(streams["ikbp"]).items()})
     for name in ("fkbc", "dwt"):
         files.update({"stream_" + k: v for k, v in progressive_cases(name, streams[name]).items()})
+    files.update({"stream_" + k: v for k, v in layer_cases(layered).items()})
     for name, data in sorted(files.items()):
         with open(os.path.join(out_dir, name + ".mot"), "wb") as f:
             f.write(data)

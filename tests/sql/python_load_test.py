@@ -75,7 +75,7 @@ def distance(a, b):
 
 def check_surface(db):
     want = {("motion_version", 0), ("motion_encode", 1), ("motion_encode", 2), ("motion_decode", 1),
-            ("motion_decode", 2), ("motion_decode", 3), ("motion_preview", 2), ("motion_info", 1),
+            ("motion_decode", 2), ("motion_decode", 3), ("motion_preview", 2), ("motion_preview", 3), ("motion_info", 1),
             ("motion_frames", 1), ("motion_frame_time", 1), ("motion_duration", 1), ("motion_joint_count", 1),
             ("motion_codec", 1)}
     rows = db.execute("SELECT name, narg, flags FROM pragma_function_list WHERE name LIKE 'motion%'").fetchall()

@@ -6,13 +6,15 @@
 // decoder changed what an old stream means.
 //
 // tests/data/golden/v2/ holds the streams of format version 2 (coder-1
-// chunks, docs/format.md 15), with its own MANIFEST.
+// chunks, quality layers; docs/format.md 15), with its own MANIFEST. A layered
+// stream's line adds the hashes of its layer-0 decodes (whole, at level 1).
 //
 // New recipes are added to kRecipes (kRecipesV2); `MOTION_GOLDEN_WRITE=1
 // golden_test` writes the streams and manifest lines that are missing (never
 // replaces one).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <bit>
 #include <cstdlib>
 #include <filesystem>
@@ -49,7 +51,8 @@ struct Recipe {
   int segment;
   int levels;  // progressive codecs, -1 default
   bool favour_speed = false;
-  int ikbp_revision = 0;  // IKBP: 2 for revision 2's model (docs/format.md 10.7); 0 the default
+  int ikbp_revision = 0;              // IKBP: 2 for revision 2's model (docs/format.md 10.7); 0 the default
+  std::vector<int> layer_steps = {};  // FKBC, DWT: quality layers' steps (docs/format.md 15.3); empty: one layer
 };
 
 const Recipe kRecipes[] = {
@@ -86,6 +89,43 @@ const Recipe kRecipesV2[] = {
      32, -1, false, 2},
     {"ikbp_max_error_walk_cmu.mot", SynthStyle::kCmu, SynthAction::kWalk, 120, CodecId::kIkbp, CodingMode::kMaxError,
      0.2, 64, -1, false, 2},
+    // Quality layers (docs/format.md 15.3). The step recipe quantises as fkbc_step_walk_bandai.mot.
+    {"fkbc_step_walk_bandai_layers.mot",
+     SynthStyle::kBandai,
+     SynthAction::kWalk,
+     96,
+     CodecId::kFkbc,
+     CodingMode::kStep,
+     0.5,
+     64,
+     3,
+     false,
+     0,
+     {16, 4, 1}},
+    {"fkbc_max_error_dance_cmu_layers.mot",
+     SynthStyle::kCmu,
+     SynthAction::kDance,
+     300,
+     CodecId::kFkbc,
+     CodingMode::kMaxError,
+     0.2,
+     0,
+     -1,
+     false,
+     0,
+     {64, 1}},
+    {"dwt_step_kick_bandai_layers_rans.mot",
+     SynthStyle::kBandai,
+     SynthAction::kKick,
+     66,
+     CodecId::kDwt,
+     CodingMode::kStep,
+     0.5,
+     32,
+     2,
+     true,
+     0,
+     {8, 1}},
 };
 
 struct GoldenSet {
@@ -132,8 +172,14 @@ StatusOr<std::string> fingerprint(const std::vector<std::uint8_t>& bytes) {
                           decode_trajectory(bytes.data(), bytes.size(), trajectory_node(info.skeleton), 0, last));
   std::vector<double> xyz;
   for (const Eigen::Vector3d& p : path) xyz.insert(xyz.end(), {p.x(), p.y(), p.z()});
+  std::string layers;
+  if (info.layers > 1) {
+    MOTION_ASSIGN_OR_RETURN(Clip base, decode_stream_level(bytes.data(), bytes.size(), 0, 0, last, 0));
+    MOTION_ASSIGN_OR_RETURN(Clip base1, decode_stream_level(bytes.data(), bytes.size(), 1, 0, last, 0));
+    layers = " " + hex(hash_values(base.values)) + " " + hex(hash_values(base1.values));
+  }
   return std::to_string(info.frames) + " " + hex(hash_values(whole.values)) + " " + hex(hash_values(level1.values)) +
-         " " + hex(hash_values(xyz));
+         " " + hex(hash_values(xyz)) + layers;
 }
 
 // file -> fingerprint, from MANIFEST ("# ..." lines are comments).
@@ -161,6 +207,8 @@ StatusOr<std::vector<std::uint8_t>> encode_recipe(const Recipe& r) {
   o.levels = r.levels;
   o.favour_speed = r.favour_speed;
   o.ikbp_revision = r.ikbp_revision;
+  o.layers = static_cast<int>(std::max<std::size_t>(r.layer_steps.size(), 1));
+  o.layer_steps = r.layer_steps;
   return encode_clip(synth_clip(r.style, r.action, r.frames), o);
 }
 
@@ -215,6 +263,18 @@ TEST(Golden, Version2StreamsHoldRansChunks) {
     for (const ChunkInfo& c : info->chunks) rans += c.coder == 1 ? 1 : 0;
     EXPECT_GT(rans, 0) << r.file;
   }
+}
+
+// A layered stream at full quality decodes as its single-layer namesake (the
+// layers only split the same coefficients), and its layer 0 is coarser.
+TEST(Golden, LayeredStreamsDecodeAtFullQualityAsTheirSingleLayerNamesakes) {
+  const std::map<std::string, std::string> v1 = read_manifest(kDir);
+  const std::map<std::string, std::string> v2 = read_manifest(kDirV2);
+  ASSERT_TRUE(v1.count("fkbc_step_walk_bandai.mot") && v2.count("fkbc_step_walk_bandai_layers.mot"));
+  const std::string one = v1.at("fkbc_step_walk_bandai.mot");
+  const std::string layered = v2.at("fkbc_step_walk_bandai_layers.mot");
+  EXPECT_EQ(layered.substr(0, one.size()), one);
+  EXPECT_GT(layered.size(), one.size());
 }
 
 }  // namespace

@@ -1,0 +1,31 @@
+-- Quality layers (docs/format.md 15.3): motion_preview(m, level, layer) and
+-- motion_positions(m, from, to, level, layer) on a layered FKBC stream of the
+-- fixture's long clip; a layer beyond the last is full quality, a negative one
+-- an error naming the argument.
+.read fixtures/clips.sql
+.mode list
+CREATE TEMP TABLE s AS SELECT motion_encode(bvh, '{"codec":"fkbc","step":0.05,"levels":3,"segment":64,"layers":3,"layer_steps":[64,8,1]}') AS m
+FROM clip WHERE name = 'long';
+.print == motion_info: layers, their steps, bytes per [level][layer]
+SELECT json_extract(motion_info(m), '$.layers'), json_extract(motion_info(m), '$.layer_steps'),
+       json_array_length(json_extract(motion_info(m), '$.layer_bytes')),
+       json_array_length(json_extract(motion_info(m), '$.layer_max_error[3]')) FROM s;
+.print == a preview of fewer layers is smaller; beyond the last layer it is the full preview
+SELECT length(motion_preview(m, 2, 0)) < length(motion_preview(m, 2, 1)),
+       length(motion_preview(m, 2, 1)) < length(motion_preview(m, 2)),
+       motion_preview(m, 2, 2) = motion_preview(m, 2), motion_preview(m, 2, 99) = motion_preview(m, 2),
+       motion_preview(m, 2, NULL) = motion_preview(m, 2) FROM s;
+.print == motion_preview(m, 0, 0) decodes as layer 0 of the full-rate decode
+SELECT count(*) FROM motion_positions((SELECT motion_preview(m, 0, 0) FROM s)) AS p
+JOIN motion_positions((SELECT m FROM s), NULL, NULL, 0, 0) AS q USING (frame, joint)
+WHERE p.x = q.x AND p.y = q.y AND p.z = q.z;
+SELECT count(*) FROM motion_positions((SELECT m FROM s));
+.print == motion_positions at a level and layer: the level's frames, other values than full quality
+SELECT count(*), min(frame), max(frame) FROM motion_positions((SELECT m FROM s), NULL, NULL, 3, 0);
+SELECT count(*) FROM motion_positions((SELECT m FROM s), NULL, NULL, 3, 0) AS a
+JOIN motion_positions((SELECT m FROM s), NULL, NULL, 3) AS b USING (frame, joint) WHERE a.x <> b.x;
+SELECT count(*) FROM motion_positions((SELECT m FROM s), NULL, NULL, 3, 7) AS a
+JOIN motion_positions((SELECT m FROM s), NULL, NULL, 3) AS b USING (frame, joint) WHERE a.x <> b.x;
+.print == a negative layer names the argument
+SELECT motion_preview(m, 1, -1) FROM s;
+SELECT count(*) FROM motion_positions((SELECT m FROM s), NULL, NULL, 1, -2);
