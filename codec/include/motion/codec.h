@@ -58,7 +58,7 @@ struct EncodeOptions {
 };
 
 // The default layer steps of Q layers: the last Q of these (docs/results.md, "Quality layers").
-inline constexpr int kDefaultLayerSteps[] = {4096, 1024, 256, 64, 16, 4, 1};
+inline constexpr int kDefaultLayerSteps[] = {16384, 4096, 1024, 256, 64, 16, 1};
 // A layer beyond any stream's last: full quality.
 inline constexpr int kFullQuality = 0x7FFFFFFF;
 

@@ -59,7 +59,7 @@ constexpr EncodeOption kOptions[] = {
      "FKBC, DWT: quality layers; a decode at layer q < Q reads only layer_bytes[L][q] (writes a format version-2 "
      "stream when Q > 1)"},
     {"layer_steps", "--layer-steps", OptionKind::kIntegers, 1, stream::kMaxLayerStep, false, false, false, "R,...,1",
-     "4096,...,16,4,1 (the last Q)",
+     "16384,...,256,64,16,1 (the last Q)",
      "FKBC, DWT: each layer's step as a multiple of the final step, one per layer, decreasing, the last 1"},
 };
 

@@ -10,6 +10,27 @@ namespace {
 
 std::size_t at(int i) { return static_cast<std::size_t>(i); }
 
+// The levels below this one are coded whole in the last layer (their earlier
+// layers' values 0): a preview reads the coarse levels, and layering the fine
+// ones cost bytes (docs/results.md, "Quality layers").
+constexpr int kLayeredFromLevel = 3;
+
+// Moves the coefficients of the bands of chunk levels below `from` into the last layer.
+void fine_bands_in_last_layer(const WaveletSegment& ws, const std::vector<std::vector<std::int64_t>>& q, int from,
+                              std::vector<std::vector<std::vector<std::int64_t>>>& d) {
+  if (d.size() < 2) return;
+  for (std::size_t b = 0; b < ws.band_size.size(); ++b) {
+    if (ws.chunk_level(static_cast<int>(b)) >= from) continue;
+    for (int k = 0; k < ws.band_size[b]; ++k) {
+      const std::size_t i = at(ws.band_start[b] + k);
+      for (std::size_t t = 0; t < q.size(); ++t) {
+        for (auto& layer : d) layer[t][i] = 0;
+        d.back()[t][i] = q[t][i];
+      }
+    }
+  }
+}
+
 }  // namespace
 
 Status encode_progressive(int total_frames, const ProgressiveSetup& setup, stream::StreamHeader& header,
@@ -39,7 +60,8 @@ Status encode_progressive(int total_frames, const ProgressiveSetup& setup, strea
       source.decoded(static_cast<int>(t), recon[t][0]);
     }
     // Layer j's chunks: its values and the signals of layers 0..j (the last layer's are recon's).
-    const std::vector<std::vector<std::vector<std::int64_t>>> d = split_layers(q, ratios);
+    std::vector<std::vector<std::vector<std::int64_t>>> d = split_layers(q, ratios);
+    fine_bands_in_last_layer(ws, q, kLayeredFromLevel, d);
     std::vector<std::vector<std::int64_t>> sum(q.size(), std::vector<std::int64_t>(at(frames), 0));
     std::vector<std::vector<std::int64_t>> earlier;
     for (int j = 0; j < layers; ++j) {

@@ -56,17 +56,14 @@ StatusOr<std::uint32_t> decode_wavelet_chunk(const WaveletSegment& ws, int level
   const std::uint32_t crc = chunk_checksum(data);
   const int b = band_of_chunk(ws, level);
   if (b < 0) return crc;
-  // Whether coefficient k of band b of track t was non-zero in an earlier layer.
-  const auto significant = [&](int k, std::size_t t) { return (*earlier)[t][at(ws.band_start[at(b)] + k)] != 0; };
+  const auto earlier_of = [&](std::size_t t) { return earlier ? &(*earlier)[t] : nullptr; };
   if (coder == stream::kCoderRans) {
     entropy::RansDecoder rans;
     MOTION_RETURN_IF_ERROR(rans.open(data + 4, size - 4, static_cast<std::size_t>(offset) + 4, kWaveletRansContexts));
     const Status s = decode_band(ws, b, level, tracks, offset, q, earlier != nullptr, limit,
                                  [&](std::size_t t, int k, int prev) -> std::optional<std::int64_t> {
-                                   const int klass = tracks[t].klass;
-                                   const std::int64_t r =
-                                       rans.decode(earlier ? wavelet_refine_rans_context(klass, significant(k, t))
-                                                           : wavelet_rans_context(klass, prev));
+                                   const std::int64_t r = rans.decode(
+                                       wavelet_chunk_rans_context(ws, b, tracks[t].klass, earlier_of(t), k, prev));
                                    if (rans.failed()) return std::nullopt;
                                    return r;
                                  });
@@ -76,14 +73,15 @@ StatusOr<std::uint32_t> decode_wavelet_chunk(const WaveletSegment& ws, int level
   }
   entropy::RangeDecoder rc(data + 4, size - 4);
   auto models = std::make_unique<WaveletModels>();
-  MOTION_RETURN_IF_ERROR(decode_band(
-      ws, b, level, tracks, offset, q, earlier != nullptr, limit,
-      [&](std::size_t t, int k, int prev) -> std::optional<std::int64_t> {
-        const int third = earlier ? (significant(k, t) ? 1 : 0) : parent_class(ws, b, (*q)[t], k);
-        const std::int64_t r = entropy::decode_residual(rc, models->m[tracks[t].klass][earlier ? 0 : prev][third]);
-        if (rc.overrun()) return std::nullopt;
-        return r;
-      }));
+  MOTION_RETURN_IF_ERROR(decode_band(ws, b, level, tracks, offset, q, earlier != nullptr, limit,
+                                     [&](std::size_t t, int k, int prev) -> std::optional<std::int64_t> {
+                                       const auto [first, second] =
+                                           wavelet_range_model(ws, b, (*q)[t], earlier_of(t), k, prev);
+                                       const std::int64_t r =
+                                           entropy::decode_residual(rc, models->m[tracks[t].klass][first][second]);
+                                       if (rc.overrun()) return std::nullopt;
+                                       return r;
+                                     }));
   return crc;
 }
 

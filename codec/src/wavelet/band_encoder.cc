@@ -32,8 +32,8 @@ void for_each_residual(const WaveletSegment& ws, int b, const std::vector<Wavele
 
 using Layers = std::vector<std::vector<std::int64_t>>;
 
-bool significant(const Layers& earlier, std::size_t t, const WaveletSegment& ws, int b, int k) {
-  return earlier[t][at(ws.band_start[at(b)] + k)] != 0;
+const std::vector<std::int64_t>* track_of(const Layers* earlier, std::size_t t) {
+  return earlier ? &(*earlier)[t] : nullptr;
 }
 
 std::vector<std::uint8_t> range_coded(const WaveletSegment& ws, int b, const std::vector<WaveletTrack>& tracks,
@@ -42,8 +42,8 @@ std::vector<std::uint8_t> range_coded(const WaveletSegment& ws, int b, const std
   if (b >= 0) {
     auto models = std::make_unique<WaveletModels>();
     for_each_residual(ws, b, tracks, q, earlier != nullptr, [&](std::size_t t, int k, std::int64_t r, int prev) {
-      const int third = earlier ? (significant(*earlier, t, ws, b, k) ? 1 : 0) : parent_class(ws, b, q[t], k);
-      entropy::encode_residual(rc, models->m[tracks[t].klass][earlier ? 0 : prev][third], r);
+      const auto [first, second] = wavelet_range_model(ws, b, q[t], track_of(earlier, t), k, prev);
+      entropy::encode_residual(rc, models->m[tracks[t].klass][first][second], r);
     });
   }
   return rc.finish();
@@ -53,10 +53,7 @@ std::vector<std::uint8_t> rans_coded(const WaveletSegment& ws, int b, const std:
                                      const Layers& q, const Layers* earlier) {
   entropy::RansEncoder rans(kWaveletRansContexts);
   for_each_residual(ws, b, tracks, q, earlier != nullptr, [&](std::size_t t, int k, std::int64_t r, int prev) {
-    const int klass = tracks[t].klass;
-    rans.encode(earlier ? wavelet_refine_rans_context(klass, significant(*earlier, t, ws, b, k))
-                        : wavelet_rans_context(klass, prev),
-                r);
+    rans.encode(wavelet_chunk_rans_context(ws, b, tracks[t].klass, track_of(earlier, t), k, prev), r);
   });
   return rans.finish();
 }

@@ -20,6 +20,28 @@ int parent_class(const WaveletSegment& ws, int b, const std::vector<std::int64_t
   return std::min(entropy::residual_bucket(q[at(ws.band_start[at(b - 1)] + pk)]), kParentClasses - 1);
 }
 
+namespace {
+
+bool is_significant(const WaveletSegment& ws, int b, const std::vector<std::int64_t>& earlier, int k) {
+  return earlier[at(ws.band_start[at(b)] + k)] != 0;
+}
+
+}  // namespace
+
+std::pair<int, int> wavelet_range_model(const WaveletSegment& ws, int b, const std::vector<std::int64_t>& q,
+                                        const std::vector<std::int64_t>* earlier, int k, int prev) {
+  if (!earlier) return {prev, parent_class(ws, b, q, k)};
+  if (is_significant(ws, b, *earlier, k)) return {0, 2};
+  return {prev, std::min(parent_class(ws, b, q, k), 1)};
+}
+
+int wavelet_chunk_rans_context(const WaveletSegment& ws, int b, int klass, const std::vector<std::int64_t>* earlier,
+                               int k, int prev) {
+  if (!earlier) return wavelet_rans_context(klass, prev);
+  if (is_significant(ws, b, *earlier, k)) return klass * 3 + 2;
+  return klass * 3 + (prev == 0 ? 0 : 1);
+}
+
 // The band a chunk holds, or -1.
 int band_of_chunk(const WaveletSegment& ws, int level) {
   if (level == ws.stream_levels) return 0;

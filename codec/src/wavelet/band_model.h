@@ -94,11 +94,19 @@ inline int wavelet_rans_context(int klass, int prev_bucket) {
 
 // Refinement layers (quality layer q >= 1, docs/format.md 15.3): a chunk codes
 // each coefficient's layer value directly (no differences in the approximation
-// band), in a context of the track's class and whether the coefficient was
-// non-zero in an earlier layer ("significant"); the previous residual's bucket
-// is not used (it cost 1.5 % on a Bandai walk, more models to learn per chunk):
-// coder 0 models m[class][0][significant], coder 1 these tables.
-inline int wavelet_refine_rans_context(int klass, bool significant) { return klass * 3 + (significant ? 1 : 0); }
+// band). A coefficient non-zero in an earlier layer ("significant") is coded in
+// a context of its own per track class; the others as layer 0 codes its
+// coefficients, with the parent class (of this layer's values) cut to 0..1.
+
+// The coder-0 model of coefficient k of band b (m[class][first][second]):
+// layer 0 (earlier null) [prev][parent class]; a refinement layer [0][2] when
+// significant, else [prev][min(parent class, 1)]. q: this layer's values of the track.
+std::pair<int, int> wavelet_range_model(const WaveletSegment& ws, int b, const std::vector<std::int64_t>& q,
+                                        const std::vector<std::int64_t>* earlier, int k, int prev);
+// Coder 1's context of the same: layer 0 wavelet_rans_context; a refinement
+// layer class x 3 + 2 when significant, else class x 3 + (prev == 0 ? 0 : 1).
+int wavelet_chunk_rans_context(const WaveletSegment& ws, int b, int klass, const std::vector<std::int64_t>* earlier,
+                               int k, int prev);
 
 // The magnitude class (0..2) of detail coefficient k's parent: the coefficient
 // at the same time in the next coarser detail band (none for the coarsest).
