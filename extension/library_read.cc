@@ -36,6 +36,7 @@ struct LibraryCursor {
   sqlite3_stmt* rows = nullptr;
   bool eof = true;
   int level = 0;
+  int layer = kFullQuality;
   std::optional<int> from;
   std::optional<int> to;
   sqlite3_value* joint = nullptr;
@@ -86,6 +87,7 @@ struct LibraryCursor {
     joint = nullptr;
     eof = true;
     level = 0;
+    layer = kFullQuality;
     from.reset();
     to.reset();
   }
@@ -166,6 +168,16 @@ int x_filter(sqlite3_vtab_cursor* cur, int idx_num, const char*, int argc, sqlit
       c->joint = sqlite3_value_dup(v);
       if (!c->joint) return SQLITE_NOMEM;
     }
+    if (idx_num & kHasLayer) {
+      sqlite3_value* v = argv[arg++];
+      if (sqlite3_value_type(v) == SQLITE_NULL) {
+        null_parameter = true;
+      } else {
+        StatusOr<int> x = int_parameter(v, "layer");
+        if (!x.ok()) return fail(cur->pVtab, t->db, x.status());
+        c->layer = *x;
+      }
+    }
     (void)argc;
     if (null_parameter) {
       c->eof = true;
@@ -197,7 +209,8 @@ StatusOr<PartialStream> read_header(LibraryCursor* c) {
 StatusOr<PartialStream> read_for(LibraryCursor* c) {
   MOTION_ASSIGN_OR_RETURN(PartialStream s, read_header(c));
   const auto [from, to] = frame_range(c, s.info);
-  MOTION_RETURN_IF_ERROR(c->table()->store.read_chunks(c->clip_id(), needed_chunks(s.info, c->level, from, to), &s));
+  MOTION_RETURN_IF_ERROR(
+      c->table()->store.read_chunks(c->clip_id(), needed_chunks(s.info, c->level, from, to, c->layer), &s));
   return s;
 }
 
@@ -208,7 +221,7 @@ Status at_clip(const LibraryCursor* c, const Status& s) { return Status(s.code()
 Status column_clip(LibraryCursor* c, sqlite3_context* ctx) {
   MOTION_ASSIGN_OR_RETURN(PartialStream s, read_for(c));
   const auto [from, to] = frame_range(c, s.info);
-  StatusOr<std::vector<std::uint8_t>> p = encode_part(s.bytes.data(), s.bytes.size(), c->level, from, to);
+  StatusOr<std::vector<std::uint8_t>> p = encode_part(s.bytes.data(), s.bytes.size(), c->level, from, to, c->layer);
   if (!p.ok()) return at_clip(c, p.status());
   result_blob(ctx, *p);
   return Status();
@@ -217,7 +230,7 @@ Status column_clip(LibraryCursor* c, sqlite3_context* ctx) {
 Status column_bvh(LibraryCursor* c, sqlite3_context* ctx) {
   MOTION_ASSIGN_OR_RETURN(PartialStream s, read_for(c));
   const auto [from, to] = frame_range(c, s.info);
-  StatusOr<Clip> part = decode_stream_level(s.bytes.data(), s.bytes.size(), c->level, from, to);
+  StatusOr<Clip> part = decode_stream_level(s.bytes.data(), s.bytes.size(), c->level, from, to, c->layer);
   if (!part.ok()) return at_clip(c, part.status());
   result_text(ctx, format_bvh(*part, stream_precision(s.info, *part)));
   return Status();
@@ -286,6 +299,13 @@ Status column_hidden(LibraryCursor* c, sqlite3_context* ctx, Hidden h) {
     case Hidden::kBvh: return column_bvh(c, ctx);
     case Hidden::kTrajectory: return column_trajectory(c, ctx);
     case Hidden::kLevel: sqlite3_result_int(ctx, c->level); return Status();
+    case Hidden::kLayer:
+      if (c->layer == kFullQuality) {
+        sqlite3_result_null(ctx);
+      } else {
+        sqlite3_result_int(ctx, c->layer);
+      }
+      return Status();
     case Hidden::kFromFrame: sqlite3_result_int(ctx, c->from.value_or(0)); return Status();
     case Hidden::kToFrame: {
       if (c->to) {

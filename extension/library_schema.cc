@@ -10,13 +10,13 @@
 namespace motion::sql::library {
 namespace {
 
-constexpr const char* kHiddenNames[] = {"motion",     "clip",     "bvh",    "trajectory", "level",
-                                        "from_frame", "to_frame", "joint",  "frames",     "frame_time",
-                                        "codec",      "mode",     "levels", "bytes",      "hash"};
+constexpr const char* kHiddenNames[] = {"motion",   "clip",  "bvh",    "trajectory", "level", "from_frame",
+                                        "to_frame", "joint", "frames", "frame_time", "codec", "mode",
+                                        "levels",   "bytes", "hash",   "layer"};
 static_assert(sizeof(kHiddenNames) / sizeof(kHiddenNames[0]) == static_cast<std::size_t>(Hidden::kCount));
 
 constexpr const char* kHiddenTypes[] = {"BLOB",    "BLOB", "TEXT", "TEXT", "INTEGER", "INTEGER", "INTEGER", "ANY",
-                                        "INTEGER", "REAL", "TEXT", "TEXT", "INTEGER", "INTEGER", "INTEGER"};
+                                        "INTEGER", "REAL", "TEXT", "TEXT", "INTEGER", "INTEGER", "INTEGER", "INTEGER"};
 
 std::string trim(const std::string& s) {
   std::size_t a = 0;

@@ -45,7 +45,8 @@ enum class Hidden : int {
   kMode,
   kLevels,
   kBytes,
-  kHash,  // content hash (library_hash.h); may be given on INSERT
+  kHash,   // content hash (library_hash.h); may be given on INSERT
+  kLayer,  // parameter: quality layer of a layered stream (none given: full quality)
   kCount
 };
 const char* hidden_column_name(Hidden h);

@@ -45,6 +45,7 @@ enum IndexBits : int {
   kHasFrom = 16,
   kHasTo = 32,
   kHasJoint = 64,
+  kHasLayer = 128,
 };
 
 struct LibraryTable {

@@ -29,3 +29,10 @@ JOIN motion_positions((SELECT m FROM s), NULL, NULL, 3) AS b USING (frame, joint
 .print == a negative layer names the argument
 SELECT motion_preview(m, 1, -1) FROM s;
 SELECT count(*) FROM motion_positions((SELECT m FROM s), NULL, NULL, 1, -2);
+.print == the library table's layer parameter: the preview of those layers; none given: full quality
+CREATE VIRTUAL TABLE lib USING motion_library(name TEXT);
+INSERT INTO lib(name, motion) SELECT 'long', m FROM s;
+SELECT clip = (SELECT motion_preview(m, 3, 0) FROM s), layer FROM lib WHERE level = 3 AND layer = 0;
+SELECT clip = (SELECT motion_preview(m, 3) FROM s), layer IS NULL FROM lib WHERE level = 3;
+SELECT bvh = (SELECT motion_decode(motion_preview(m, 1, 1)) FROM s) FROM lib WHERE level = 1 AND layer = 1;
+SELECT count(*) FROM lib WHERE level = 3 AND layer = -1;

@@ -137,9 +137,10 @@ std::string example_text(const EncodeOption& o) {
     case OptionKind::kCodec: return "fkbc";
     case OptionKind::kSwitch: return "";
     case OptionKind::kNumber: return "0.5";
-    case OptionKind::kInteger: return o.max <= 8 ? std::to_string(std::min(3, static_cast<int>(o.max))) : "64";
+    case OptionKind::kInteger: return o.max <= 16 ? std::to_string(std::min(3, static_cast<int>(o.max))) : "64";
     case OptionKind::kNames: return test_clip().skeleton.nodes[1].name;
     case OptionKind::kFrameRanges: return "0-3,10";
+    case OptionKind::kIntegers: return "16,4,1";  // layer_steps of 3 layers (alone: 3 layers)
   }
   return "";
 }
@@ -312,7 +313,8 @@ TEST(EncodeOptionTable, OptionsJsonRoundTrips) {
             "\"ik_velocity\":0.5,\"ik_tip_velocity\":0.5,\"levels\":3,"
             "\"roi_joints\":[\"" +
                 test_clip().skeleton.nodes[1].name +
-                "\"],\"roi_frames\":[[0,3],[10,10]],\"fk_compensation\":false,\"favour_speed\":true}");
+                "\"],\"roi_frames\":[[0,3],[10,10]],\"fk_compensation\":false,\"favour_speed\":true,\"layers\":3,"
+                "\"layer_steps\":[16,4,1]}");
   motion::StatusOr<motion::EncodeOptions> back = motion::parse_encode_options_json(json);
   ASSERT_TRUE(back.ok()) << back.status().message();
   EXPECT_EQ(motion::encode_options_json(*back), json);

@@ -1,11 +1,12 @@
-// motion bench library PATH... [--codec C] [--max-errors E]
+// motion bench library PATH... [--codec C] [--max-errors E] [--layers Q]
 //
 // Builds a library table from the BVH files (lossless, or max-error E) in a
 // temporary database, then measures through a counting VFS, each query on a
 // fresh connection (a cold page cache), the bytes read from the database file
 // and the time of: (a) a level-3 preview of every clip, (b) frames 100-199 of
 // the longest clip, (c) one end effector's trajectory over that clip; each
-// against reading (and decoding) the clips whole. CSV on stdout.
+// against reading (and decoding) the clips whole; with --layers Q > 1 also (a)
+// at quality layer 0. CSV on stdout.
 #include <unistd.h>
 
 #include <chrono>
@@ -143,6 +144,7 @@ int bench_library(const Args& args, const std::vector<std::string>& paths) {
     return fail(Status(ErrorCode::kInvalidArgument, "unknown codec '" + codec + "'"));
   }
   settings.options.mode = CodingMode::kLossless;
+  if (args.has("--layers")) settings.options.layers = std::stoi(args.get("--layers"));  // checked: 1 or more
   if (args.has("--max-errors")) {
     std::string error;
     settings.options.mode = CodingMode::kMaxError;
@@ -186,6 +188,7 @@ int bench_library(const Args& args, const std::vector<std::string>& paths) {
   const int to = std::min(199, frames - 1);
 
   std::size_t level3_needed = 0;
+  std::size_t level3_layer0_needed = 0;
   {
     StatusOr<Statement> all = (*db)->prepare("SELECT motion FROM " + table);
     if (!all.ok()) return fail(all.status());
@@ -194,9 +197,14 @@ int bench_library(const Args& args, const std::vector<std::string>& paths) {
       StatusOr<StreamInfo> info = read_stream_info(data, static_cast<std::size_t>(sqlite3_column_bytes(all->get(), 0)));
       if (!info.ok()) return fail(info.status());
       level3_needed += info->level_bytes[static_cast<std::size_t>(std::min(3, info->levels))];
+      level3_layer0_needed += info->layer_bytes[static_cast<std::size_t>(std::min(3, info->levels))][0];
     }
   }
   std::printf("# level 3 of every clip needs %zu stream bytes (header + chunks of level >= 3)\n", level3_needed);
+  if (settings.options.layers > 1) {
+    std::printf("# level 3 layer 0 of every clip needs %zu stream bytes (header + chunks of level >= 3, layer 0)\n",
+                level3_layer0_needed);
+  }
   std::printf("query,rows,bytes_read,seconds,whole_bytes_read,whole_seconds,bytes_ratio,speedup\n");
   const Measure all = run("SELECT length(motion) FROM " + table, {});
   const Measure all_decoded = run("SELECT motion FROM " + table, {}, true);
@@ -205,6 +213,10 @@ int bench_library(const Args& args, const std::vector<std::string>& paths) {
   row("whole_library_decode", all_decoded, all);
   row("a_preview_level3_stream", run("SELECT length(clip) FROM " + table + " WHERE level = 3", {}), all_decoded);
   row("a_preview_level3_bvh", run("SELECT length(bvh) FROM " + table + " WHERE level = 3", {}), all_bvh);
+  if (settings.options.layers > 1) {
+    row("a_preview_level3_layer0_stream",
+        run("SELECT length(clip) FROM " + table + " WHERE level = 3 AND layer = 0", {}), all_decoded);
+  }
   const Measure one = run("SELECT length(motion) FROM " + table + " WHERE name = ?1", {clip});
   row("b_range_100_199_stream",
       run("SELECT length(clip) FROM " + table + " WHERE name = ?1 AND from_frame = " + std::to_string(from) +

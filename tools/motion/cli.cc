@@ -273,6 +273,12 @@ bool check_jobs(const Args& args, const std::string& name, std::string* error) {
   *error = name + " takes a number of threads (1 or more), not '" + args.get(name) + "'";
   return false;
 }
+bool check_layers(const Args& args, const std::string& name, std::string* error) {
+  int x = 0;
+  if (parse_count_option(args, name, "a layer count", 1, &x, error) && x >= 1 && x <= 16) return true;
+  *error = name + " takes a layer count (1..16), not '" + args.get(name) + "'";
+  return false;
+}
 bool check_number(const Args& args, const std::string& name, std::string* error) {
   double x = 0;
   return parse_number_option(args, name, &x, error);
@@ -336,6 +342,7 @@ const std::map<std::string, OptionCheck>& option_checks() {
   static const std::map<std::string, OptionCheck> checks = {
       {"--from", check_frame},          {"--to", check_frame},
       {"--level", check_frame},         {"--jobs", check_jobs},
+      {"--layer", check_frame},         {"--layers", check_layers},
       {"--shell", check_number},        {"--step", check_number},
       {"--steps", check_numbers},       {"--max-errors", check_numbers},
       {"--precision", check_precision}, {"--position-rule", check_position_rule},

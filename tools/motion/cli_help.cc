@@ -18,6 +18,14 @@ const std::map<std::string, OptionDoc>& option_docs() {
       {"--from", {"--from A", "First frame (0-based). Default: 0."}},
       {"--to", {"--to B", "Last frame (0-based, inclusive). Default: the last frame."}},
       {"--level", {"--level L", "Decode at 1/2^L of the frame rate (frames 0, 2^L, ...). Default: 0 (every frame)."}},
+      {"--layer",
+       {"--layer Q",
+        "Decode a layered stream from its quality layers 0..Q only (docs/format.md 15.3); beyond the last: full "
+        "quality. Default: full quality."}},
+      {"--layers",
+       {"--layers Q",
+        "bench library: encode with Q quality layers (the default layer steps) and also measure a "
+        "level-3 layer-0 preview. Default: 1."}},
       {"--position-rule",
        {"--position-rule replace|add",
         "How non-root position channels combine with OFFSET (docs/bvh.md). Default: detected from frame 0."}},

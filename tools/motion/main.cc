@@ -112,8 +112,9 @@ const Command kCommands[] = {
      2},
     {"bench",
      "motion bench rd|archive|library PATH... [--codec ikbp,fkbc,spblf,ibkf,dwt] [--steps S,...] "
-     "[--max-errors E,...] [--step S (archive)] [--position-rule replace|add] | motion bench plot CSV OUT.png",
-     {"--codec", "--steps", "--max-errors", "--step", "--position-rule"},
+     "[--max-errors E,...] [--step S (archive)] [--layers Q (library)] [--position-rule replace|add] | motion bench "
+     "plot CSV OUT.png",
+     {"--codec", "--steps", "--max-errors", "--step", "--layers", "--position-rule"},
      {},
      2,
      100000,

@@ -50,12 +50,20 @@ struct EncodeOptions {
   // FKBC, DWT (lossy): code every wavelet chunk with coder 1 (static-table
   // rANS, faster to decode) rather than the smaller of coder 0 and coder 1.
   bool favour_speed = false;
-  // FKBC, DWT (lossy): quality layers Q (1..16; 0: the default, 1) and their
-  // steps as multiples of the final step (strictly decreasing, the last 1;
-  // empty: kDefaultLayerSteps's last Q). Q > 1 writes a format version-2 stream.
+  // FKBC, DWT (lossy): quality layers Q (1..16; 0: as many as layer_steps
+  // gives, else 1) and their steps as multiples of the final step (strictly
+  // decreasing, the last 1; empty: kDefaultLayerSteps's last Q). Q > 1 writes a
+  // format version-2 stream.
   int layers = 0;
   std::vector<int> layer_steps;
 };
+
+// The quality layers the options ask for: `layers`, else as many as
+// `layer_steps` gives, else 1.
+inline int layer_count(const EncodeOptions& o) {
+  if (o.layers > 0) return o.layers;
+  return o.layer_steps.empty() ? 1 : static_cast<int>(o.layer_steps.size());
+}
 
 // The default layer steps of Q layers: the last Q of these (docs/results.md, "Quality layers").
 inline constexpr int kDefaultLayerSteps[] = {16384, 4096, 1024, 256, 64, 16, 1};

@@ -8,6 +8,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "motion/codec.h"
 #include "motion/export.h"
 #include "motion/status.h"
 
@@ -24,9 +25,10 @@ namespace motion {
 // source's own bytes at level 0, preview_stream at other levels. `stream`
 // needs the header and the chunks needed_chunks(info, level, from, to) only.
 // Fails as read_stream_info, decode_stream_level (range, level), preview_stream
-// and encode_clip do.
+// and encode_clip do. `layer`: a layered stream's quality layers 0..layer only
+// (beyond the last: all; the stream needs the chunks needed_chunks names for it).
 StatusOr<std::vector<std::uint8_t>> encode_part(const std::uint8_t* stream, std::size_t size, int level, int from,
-                                                int to);
+                                                int to, int layer = kFullQuality);
 
 }  // namespace motion
 MOTION_API_END

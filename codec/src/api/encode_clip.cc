@@ -168,7 +168,7 @@ StatusOr<std::optional<Trial>> search_max_error(const Clip& clip, stream::Stream
 // The header's layer steps for the options (check_options has checked them):
 // none for one layer.
 std::vector<std::uint32_t> layer_steps(const EncodeOptions& o) {
-  const int layers = std::max(o.layers, 1);
+  const int layers = layer_count(o);
   if (layers == 1) return {};
   if (!o.layer_steps.empty()) return std::vector<std::uint32_t>(o.layer_steps.begin(), o.layer_steps.end());
   return std::vector<std::uint32_t>(std::end(kDefaultLayerSteps) - layers, std::end(kDefaultLayerSteps));

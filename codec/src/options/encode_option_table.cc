@@ -383,9 +383,10 @@ std::optional<OptionError> EncodeOptionSetter::set_text(const EncodeOption& o, s
 namespace {
 
 // Layer steps: one per layer, strictly decreasing, the last 1; without them
-// the default has at most as many layers as kDefaultLayerSteps.
+// the default has at most as many layers as kDefaultLayerSteps. Steps alone
+// give the layer count.
 std::optional<OptionError> check_layer_steps(const EncodeOptions& options) {
-  const int layers = std::max(options.layers, 1);
+  const int layers = layer_count(options);
   const std::vector<int>& r = options.layer_steps;
   if (r.empty()) {
     const int defaults = static_cast<int>(std::size(kDefaultLayerSteps));

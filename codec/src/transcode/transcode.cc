@@ -8,13 +8,14 @@
 namespace motion {
 
 StatusOr<std::vector<std::uint8_t>> encode_part(const std::uint8_t* stream, std::size_t size, int level, int from,
-                                                int to) {
+                                                int to, int layer) {
   MOTION_ASSIGN_OR_RETURN(const stream::StreamHeader h, stream::parse_stream_header(stream, size));
   if (from == 0 && to == static_cast<int>(h.frames) - 1) {
-    if (level == 0) return std::vector<std::uint8_t>(stream, stream + size);
-    return preview_stream(stream, size, level);
+    // Every layer (a negative one is preview_stream's to refuse).
+    if (level == 0 && layer >= static_cast<int>(h.layers) - 1) return std::vector<std::uint8_t>(stream, stream + size);
+    return preview_stream(stream, size, level, layer);
   }
-  MOTION_ASSIGN_OR_RETURN(const Clip part, decode_stream_level(stream, size, level, from, to));
+  MOTION_ASSIGN_OR_RETURN(const Clip part, decode_stream_level(stream, size, level, from, to, layer));
   return encode_clip(part, codecs::reencode_options(h));
 }
 
