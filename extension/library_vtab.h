@@ -47,6 +47,7 @@ enum IndexBits : int {
   kHasFrom = 16,
   kHasTo = 32,
   kHasJoint = 64,
+  kHasLayer = 128,
 };
 
 struct LibraryTable {

@@ -1,12 +1,14 @@
-// motion_positions(m [, from, to [, level]]) -> (frame, joint, x, y, z)
+// motion_positions(m [, from, to [, level [, layer]]]) -> (frame, joint, x, y, z)
 //
 //   SELECT frame, joint, x, y, z FROM motion_positions(m, 0, 9) WHERE joint = 'Head';
 //   SELECT count(*) FROM motion_positions(m, NULL, NULL, 3);   -- frames 0, 8, 16, ...
+//   SELECT * FROM motion_positions(m, NULL, NULL, 3, 0);       -- and quality layer 0 only
 //
 // World positions of every node (joints and End Sites, in skeleton order) by
 // forward kinematics, frames from..to (0-based, inclusive). With `level` L the
 // stream is decoded at 1/2^L of the frame rate: the rows are frames k x 2^L
-// within from..to, numbered as in the full clip.
+// within from..to, numbered as in the full clip. With `layer` Q, a layered
+// stream's quality layers 0..Q only (beyond the last: full quality).
 #include <vector>
 
 #include "motion/kinematics.h"
@@ -23,7 +25,8 @@ class PositionRows : public TableRows {
       : sk_(std::move(sk)), p_(std::move(p)), first_(first), level_(level) {}
   std::int64_t count() const override { return static_cast<std::int64_t>(p_.size()); }
   // level x 2^48 + frame x nodes + node: the rows of two levels differ (frames
-  // < 2^31, nodes < 2^17).
+  // < 2^31, nodes < 2^17); those of two layers of a level do not (the bits from
+  // 53 up are the motion's ordinal, table_function.h).
   std::int64_t rowid(std::int64_t row) const override {
     const std::int64_t nodes = sk_.node_count();
     return (std::int64_t{level_} << 48) + frame(row) * nodes + row % nodes;
@@ -60,6 +63,14 @@ StatusOr<std::unique_ptr<TableRows>> fill(const TableArgs& args) {
   if (args.has(3)) {
     MOTION_ASSIGN_OR_RETURN(level, int_arg(args[3], "motion_positions: level"));
   }
+  int layer = kFullQuality;
+  if (args.has(4)) {
+    MOTION_ASSIGN_OR_RETURN(layer, int_arg(args[4], "motion_positions: layer"));
+    if (layer < 0) {
+      return Status(ErrorCode::kInvalidArgument,
+                    "motion_positions: layer must be 0 or more, not " + std::to_string(layer));
+    }
+  }
   // Nothing left by the constraints on `frame`, or no frame k x 2^level among
   // those left (a bad level is the codec's to report).
   const bool valid_level = level >= 0 && level <= 30;
@@ -67,19 +78,19 @@ StatusOr<std::unique_ptr<TableRows>> fill(const TableArgs& args) {
   if (empty || (args.narrowed() && valid_level && (from + step - 1) / step * step > to)) {
     return std::unique_ptr<TableRows>(new PositionRows(s.info.skeleton, {}, from, 0));
   }
-  MOTION_ASSIGN_OR_RETURN(Clip clip, decode_stream_level(s.bytes.data, s.bytes.size, level, from, to));
+  MOTION_ASSIGN_OR_RETURN(Clip clip, decode_stream_level(s.bytes.data, s.bytes.size, level, from, to, layer));
   MOTION_ASSIGN_OR_RETURN(std::vector<Eigen::Vector3d> p, world_positions(clip, 0, clip.frames - 1));
   const int stride = 1 << level;
   const int first = (from + stride - 1) / stride * stride;
   return std::unique_ptr<TableRows>(new PositionRows(std::move(clip.skeleton), std::move(p), first, level));
 }
 
-const char* const kArgs[] = {"motion", "from_frame", "to_frame", "level"};
+const char* const kArgs[] = {"motion", "from_frame", "to_frame", "level", "layer"};
 
 }  // namespace
 
 const TableFunction kPositionsFunction = {
-    kName, "frame INTEGER, joint TEXT, x REAL, y REAL, z REAL", 5,    kArgs, 4, 1, "",
-    0,     "motion_positions(m [, from, to [, level]])",        fill, 1};
+    kName, "frame INTEGER, joint TEXT, x REAL, y REAL, z REAL",    5,    kArgs, 5, 1, "",
+    0,     "motion_positions(m [, from, to [, level [, layer]]])", fill, 1};
 
 }  // namespace motion::sql

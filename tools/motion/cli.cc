@@ -115,7 +115,8 @@ StatusOr<Clip> parse_bvh_text(const Args& args, const std::string& path, const s
   return parse_bvh(text, path, opt);
 }
 
-bool parse_frame_option(const Args& args, const std::string& name, int fallback, int* out, std::string* error) {
+bool parse_count_option(const Args& args, const std::string& name, const std::string& what, int fallback, int* out,
+                        std::string* error) {
   if (!args.has(name)) {
     *out = fallback;
     return true;
@@ -124,11 +125,15 @@ bool parse_frame_option(const Args& args, const std::string& name, int fallback,
   int x = 0;
   auto [ptr, ec] = std::from_chars(v.data(), v.data() + v.size(), x);
   if (ec != std::errc() || ptr != v.data() + v.size() || x < 0) {
-    *error = name + " takes a frame number (0 or more), not '" + v + "'";
+    *error = name + " takes " + what + " (0 or more), not '" + v + "'";
     return false;
   }
   *out = x;
   return true;
+}
+
+bool parse_frame_option(const Args& args, const std::string& name, int fallback, int* out, std::string* error) {
+  return parse_count_option(args, name, "a frame number", fallback, out, error);
 }
 
 namespace {
@@ -270,6 +275,12 @@ bool check_jobs(const Args& args, const std::string& name, std::string* error) {
   *error = name + " takes a number of threads (1 or more), not '" + args.get(name) + "'";
   return false;
 }
+bool check_layers(const Args& args, const std::string& name, std::string* error) {
+  int x = 0;
+  if (parse_count_option(args, name, "a layer count", 1, &x, error) && x >= 1 && x <= 16) return true;
+  *error = name + " takes a layer count (1..16), not '" + args.get(name) + "'";
+  return false;
+}
 bool check_number(const Args& args, const std::string& name, std::string* error) {
   double x = 0;
   return parse_number_option(args, name, &x, error);
@@ -340,6 +351,8 @@ const std::map<std::string, OptionCheck>& option_checks() {
       {"--to", check_frame},
       {"--level", check_frame},
       {"--jobs", check_jobs},
+      {"--layer", check_frame},
+      {"--layers", check_layers},
       {"--shell", check_number},
       {"--step", check_number},
       {"--steps", check_numbers},

@@ -64,8 +64,8 @@ const Command kCommands[] = {
      "Encode a BVH file into a motion stream; a JSON report on stdout (on stderr when OUT is '-').",
      "motion encode walk.bvh walk.mot --codec ikbp --max-error 0.1", 1, true},
     {"decode",
-     "motion decode IN.mot OUT.bvh [--from A] [--to B] [--level L] [--precision N] [-f]",
-     {"--from", "--to", "--level", "--precision"},
+     "motion decode IN.mot OUT.bvh [--from A] [--to B] [--level L] [--layer Q] [--precision N] [-f]",
+     {"--from", "--to", "--level", "--layer", "--precision"},
      {"--force"},
      2,
      2,
@@ -146,8 +146,9 @@ const Command kCommands[] = {
      "motion nearest lib.db 01_01 40 -k 5 --exclude clip"},
     {"bench",
      "motion bench rd|archive|library PATH... [--codec ikbp,fkbc,spblf,ibkf,dwt] [--steps S,...] "
-     "[--max-errors E,...] [--step S (archive)] [--position-rule replace|add] | motion bench plot CSV OUT.png",
-     {"--codec", "--steps", "--max-errors", "--step", "--position-rule"},
+     "[--max-errors E,...] [--step S (archive)] [--layers Q (library)] [--position-rule replace|add] | motion bench "
+     "plot CSV OUT.png",
+     {"--codec", "--steps", "--max-errors", "--step", "--layers", "--position-rule"},
      {},
      2,
      100000,
