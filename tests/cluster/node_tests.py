@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """motion node and the --cluster clients on 127.0.0.1 (docs/cluster.md): starting, joining,
 a clean stop on SIGINT and SIGTERM, the errors for a bad address, a taken port, an id clash
-and an unreachable cluster; import, ls and export through the cluster agree with a local
+and an unreachable cluster; import, ls, export, search and nearest through the cluster agree with a local
 library; go-dqlite's `dqlite` shell runs the extension's SQL against the cluster.
 
 usage: node_tests.py MOTION EXTENSION
@@ -102,6 +102,15 @@ def clients(tmp):
             a = run("export", "--cluster", spec, "walk_cmu", "-", *extra)
             b = run("export", local, "walk_cmu", "-", *extra)
             check(a.returncode == 0 and a.stdout == b.stdout, f"export {extra} through the cluster: {a.stderr}")
+        # The content queries (issue 14) answer on the leader as on the file.
+        for args in (["search", "Hand_R", "--y", "0..", "--json"], ["search", "Head_end", "--frame", "0..9"],
+                     ["nearest", "walk_cmu", "40", "-k", "5"], ["nearest", "dance_bandai", "7", "--exclude", "clip",
+                                                               "--json"]):
+            a = run(args[0], "--cluster", spec, *args[1:])
+            b = run(args[0], local, *args[1:])
+            check(a.returncode == 0 and b.returncode == 0 and a.stdout == b.stdout and a.stdout.strip(),
+                  f"{' '.join(args)} through the cluster: {a.returncode} {a.stderr} {a.stdout[:200]!r} vs "
+                  f"{b.stdout[:200]!r}")
         p = run("export", "--cluster", spec, "nope", "-")
         check(p.returncode == 1 and f"cluster {spec}: no clip named 'nope' in library" in p.stderr, f"{p.stderr!r}")
         p = run("ls", "--cluster", "127.0.0.1:99999")

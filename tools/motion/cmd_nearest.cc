@@ -1,22 +1,22 @@
-// motion nearest DB CLIP FRAME [-k K] [--exclude clip|N] [--table T] [--json]
+// motion nearest DB|--cluster HOST:PORT,... CLIP FRAME [-k K] [--exclude clip|N] [--table T] [--json]
 //
 // The K frames of the library whose pose is nearest to frame FRAME of clip
 // CLIP, through motion_nearest (docs/sql.md, docs/pose.md): a table of name,
 // frame, distance (in skeleton heights) by default; --json an array of objects.
-#include "library_db.h"
 #include "query_output.h"
 
 namespace motion::cli {
 
 int run_nearest(const Args& args) {
   const std::string table = library_table(args);
-  const std::string& path = args.positional[0];
-  const std::string& clip = args.positional[1];
+  const std::vector<std::string> operands = library_operands(args);
+  if (operands.size() != 2) return usage_fail("nearest", "nearest takes a DB (or --cluster), a CLIP and a FRAME");
+  const std::string& clip = operands[0];
   int frame = 0;
   int k = 10;
   std::string error;
   Args frame_arg;
-  frame_arg.options["FRAME"] = args.positional[2];
+  frame_arg.options["FRAME"] = operands[1];
   if (!parse_frame_option(frame_arg, "FRAME", 0, &frame, &error) ||
       (args.has("--k") && !parse_frame_option(args, "--k", 10, &k, &error))) {
     return fail(Status(ErrorCode::kInvalidArgument, error));
@@ -27,22 +27,19 @@ int run_nearest(const Args& args) {
     return fail(
         Status(ErrorCode::kInvalidArgument, "--exclude takes 'clip' or a frame window N >= 0, not '" + exclude + "'"));
   }
-  StatusOr<std::unique_ptr<LibraryDb>> db = LibraryDb::open(path, false, true);
+  std::vector<SqlValue> params{SqlValue::of_text(table), SqlValue::of_text(clip), SqlValue::of_integer(frame),
+                               SqlValue::of_integer(k)};
+  params.push_back(exclude == "clip" ? SqlValue::of_text("clip")
+                   : window >= 0     ? SqlValue::of_integer(window)
+                                     : SqlValue::null_value());
+  std::unique_ptr<LibraryDb> local;
+  StatusOr<std::unique_ptr<LibrarySql>> db = open_library(args, false, true, &local);
   if (!db.ok()) return fail(db.status());
-  MOTION_RETURN_IF_ERROR_CLI((*db)->require_table(table));
-  StatusOr<Statement> s =
-      (*db)->prepare("SELECT name, frame, distance FROM motion_nearest(?1, ?2, ?3, ?4, ?5) ORDER BY distance");
-  if (!s.ok()) return fail(s.status());
-  sqlite3_bind_text(s->get(), 1, table.c_str(), -1, SQLITE_TRANSIENT);
-  sqlite3_bind_text(s->get(), 2, clip.c_str(), -1, SQLITE_TRANSIENT);
-  sqlite3_bind_int(s->get(), 3, frame);
-  sqlite3_bind_int(s->get(), 4, k);
-  if (exclude == "clip") {
-    sqlite3_bind_text(s->get(), 5, "clip", -1, SQLITE_STATIC);
-  } else if (window >= 0) {
-    sqlite3_bind_int(s->get(), 5, window);
-  }
-  MOTION_RETURN_IF_ERROR_CLI(print_rows((*db)->handle(), s->get(), args.has("--json"), path));
+  MOTION_RETURN_IF_ERROR_CLI(library_require_table(**db, table));
+  StatusOr<SqlRows> rows =
+      (*db)->query("SELECT name, frame, distance FROM motion_nearest(?1, ?2, ?3, ?4, ?5) ORDER BY distance", params);
+  if (!rows.ok()) return fail(rows.status());
+  MOTION_RETURN_IF_ERROR_CLI(print_rows(*rows, args.has("--json")));
   return 0;
 }
 

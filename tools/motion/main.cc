@@ -125,8 +125,9 @@ const Command kCommands[] = {
      "motion node --id 2 --address 127.0.0.1:9002 --data node2 --join 127.0.0.1:9001"},
 
     {"search",
-     "motion search DB JOINT [--x R] [--y R] [--z R] [--frame R] [--clip NAME] [--table T] [--json]",
-     {"--x", "--y", "--z", "--frame", "--clip", "--table"},
+     "motion search DB|--cluster HOST:PORT,... JOINT [--x R] [--y R] [--z R] [--frame R] [--clip NAME] [--table T] "
+     "[--json]",
+     {"--x", "--y", "--z", "--frame", "--clip", "--table", "--cluster"},
      {"--json"},
      2,
      2,
@@ -135,8 +136,8 @@ const Command kCommands[] = {
      "Frames where a joint is within ranges (LO..HI, LO.., ..HI), from the library's spatial index; a table.",
      "motion search lib.db Hand_R --y 170.. --frame 0..499"},
     {"nearest",
-     "motion nearest DB CLIP FRAME [-k K] [--exclude clip|N] [--table T] [--json]",
-     {"--k", "--exclude", "--table"},
+     "motion nearest DB|--cluster HOST:PORT,... CLIP FRAME [-k K] [--exclude clip|N] [--table T] [--json]",
+     {"--k", "--exclude", "--table", "--cluster"},
      {"--json"},
      3,
      3,

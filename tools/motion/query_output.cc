@@ -4,7 +4,6 @@
 #include <charconv>
 #include <vector>
 
-#include "library_db.h"
 #include "motion/json_writer.h"
 
 namespace motion::cli {
@@ -23,32 +22,32 @@ std::string number_text(double v) {
 
 }  // namespace
 
-Status print_rows(sqlite3* db, sqlite3_stmt* s, bool json, const std::string& what) {
-  const int columns = sqlite3_column_count(s);
+Status print_rows(const SqlRows& result, bool json) {
+  const std::size_t columns = result.columns.size();
   std::vector<std::vector<Cell>> rows;
   nlohmann::ordered_json array = nlohmann::ordered_json::array();
-  int rc;
-  while ((rc = sqlite3_step(s)) == SQLITE_ROW) {
+  for (const cluster::Row& r : result.rows) {
     std::vector<Cell> row;
     nlohmann::ordered_json object = nlohmann::ordered_json::object();
-    for (int c = 0; c < columns; ++c) {
-      const char* name = sqlite3_column_name(s, c);
-      switch (sqlite3_column_type(s, c)) {
-        case SQLITE_INTEGER:
-          row.push_back({std::to_string(sqlite3_column_int64(s, c)), true});
-          object[name] = sqlite3_column_int64(s, c);
+    for (std::size_t c = 0; c < columns && c < r.size(); ++c) {
+      const std::string& name = result.columns[c];
+      const SqlValue& v = r[c];
+      switch (v.type) {
+        case SqlValue::Type::kInteger:
+          row.push_back({std::to_string(v.integer), true});
+          object[name] = v.integer;
           break;
-        case SQLITE_FLOAT:
-          row.push_back({number_text(sqlite3_column_double(s, c)), true});
-          object[name] = sqlite3_column_double(s, c);
+        case SqlValue::Type::kFloat:
+          row.push_back({number_text(v.real), true});
+          object[name] = v.real;
           break;
-        case SQLITE_NULL:
+        case SqlValue::Type::kNull:
           row.push_back({"NULL", false});
           object[name] = nullptr;
           break;
         default:
-          row.push_back({column_text(s, c), false});
-          object[name] = column_text(s, c);
+          row.push_back({v.bytes, false});
+          object[name] = v.bytes;
           break;
       }
     }
@@ -58,10 +57,9 @@ Status print_rows(sqlite3* db, sqlite3_stmt* s, bool json, const std::string& wh
       rows.push_back(std::move(row));
     }
   }
-  if (rc != SQLITE_DONE) return Status(ErrorCode::kInvalidArgument, what + ": " + db_message(db));
   if (json) return write_stdout(json_text(array) + "\n");
-  std::vector<std::size_t> width(static_cast<std::size_t>(columns));
-  for (int c = 0; c < columns; ++c) width[static_cast<std::size_t>(c)] = std::string(sqlite3_column_name(s, c)).size();
+  std::vector<std::size_t> width(columns);
+  for (std::size_t c = 0; c < columns; ++c) width[c] = result.columns[c].size();
   for (const auto& row : rows) {
     for (std::size_t c = 0; c < row.size(); ++c) width[c] = std::max(width[c], row[c].text.size());
   }
@@ -75,9 +73,8 @@ Status print_rows(sqlite3* db, sqlite3_stmt* s, bool json, const std::string& wh
     return out + "\n";
   };
   std::vector<Cell> header;
-  for (int c = 0; c < columns; ++c)
-    header.push_back(
-        {sqlite3_column_name(s, c), c > 0 && !rows.empty() && rows[0][static_cast<std::size_t>(c)].number});
+  for (std::size_t c = 0; c < columns; ++c)
+    header.push_back({result.columns[c], c > 0 && !rows.empty() && c < rows[0].size() && rows[0][c].number});
   std::string out = line(header);
   for (const auto& row : rows) out += line(row);
   return write_stdout(out);

@@ -4,15 +4,13 @@
 // numbers, in the shortest form that reads back the same).
 #pragma once
 
-#include <sqlite3.h>
-
 #include <string>
 
-#include "cli.h"
+#include "library_sql.h"
 
 namespace motion::cli {
 
-// Steps `s` to its end and writes its rows to stdout; `what` names the query in errors.
-Status print_rows(sqlite3* db, sqlite3_stmt* s, bool json, const std::string& what);
+// Writes the rows of a query (from a database file or a cluster) to stdout.
+Status print_rows(const SqlRows& rows, bool json);
 
 }  // namespace motion::cli
