@@ -47,8 +47,8 @@ def parts(data):
     size = r.varint()
     p.section = r.take(size)
     p.chunks = [(e.first_frame, e.frames, e.level, s.chunk_bytes(i)) for i, e in enumerate(s.chunks)]
-    # Version 2: each chunk's key (coder id) goes with its bytes.
-    p.keys = {s.chunk_bytes(i): e.key for i, e in enumerate(s.chunks)}
+    # Version 2: each chunk's key (layer, coder id: section 15.1) goes with its bytes.
+    p.keys = {s.chunk_bytes(i): e.layer | (e.coder << 4) for i, e in enumerate(s.chunks)}
     return p
 
 
