@@ -3,6 +3,7 @@
 
 Usage:
   decode.py --golden DIR        decode every stream of DIR/MANIFEST and compare the three hashes
+                                (five for a layered stream: also its layer-0 decode, whole, level 1)
   decode.py FILE.mot [--level L] print header summary and the first rows
 """
 import argparse
@@ -16,18 +17,27 @@ from motion_ref import container, decoder  # noqa: E402
 from motion_ref.container import doubles_bytes, fnv1a64, FormatError  # noqa: E402
 
 
-def hashes(stream):
-    """Yield (name, hash-or-exception) of the three golden checks."""
+def hashes(stream, layered=False):
+    """Yield (name, hash-or-exception) of the three golden checks, and with `layered` the two of
+    a layered stream's layer-0 decode (whole, level 1; format.md 15.3)."""
+    def rows_hash(level=0, layer=None):
+        return fnv1a64(doubles_bytes(v for row in decoder.decode(stream, level=level, layer=layer)
+                                     for v in row))
+
     def whole():
-        return fnv1a64(doubles_bytes(v for row in decoder.decode(stream) for v in row))
+        return rows_hash()
 
     def level1():
-        return fnv1a64(doubles_bytes(v for row in decoder.decode(stream, level=1) for v in row))
+        return rows_hash(level=1)
 
     def traj():
         node = decoder.golden_node(stream.skeleton)
         return fnv1a64(doubles_bytes(v for p in decoder.trajectory(stream, node) for v in p))
-    for name, f in (("whole", whole), ("level1", level1), ("trajectory", traj)):
+    checks = [("whole", whole), ("level1", level1), ("trajectory", traj)]
+    if layered:
+        checks += [("layer0", lambda: rows_hash(layer=0)),
+                   ("layer0-l1", lambda: rows_hash(level=1, layer=0))]
+    for name, f in checks:
         try:
             yield name, f()
         except decoder.Unsupported as ex:
@@ -43,7 +53,7 @@ def run_golden(d):
         lines = [l.split() for l in fh if l.strip() and not l.startswith("#")]
     for parts in lines:
         fname, frames = parts[0], int(parts[1])
-        want = [int(h, 16) for h in parts[2:5]]
+        want = [int(h, 16) for h in parts[2:]]     # 3 hashes, 5 for a layered stream (15.3)
         t0 = time.time()
         with open(os.path.join(d, fname), "rb") as fh:
             data = fh.read()
@@ -60,7 +70,11 @@ def run_golden(d):
         if stream.frames != frames:
             print("%-32s %-10s MISMATCH (frames %d, manifest %d)" % (fname, "frames", stream.frames, frames))
             bad += 1
-        for (name, got), w in zip(hashes(stream), want):
+        if len(want) not in (3, 5):
+            print("%-32s %-10s MISMATCH (manifest: %d hashes)" % (fname, "manifest", len(want)))
+            bad += 1
+            continue
+        for (name, got), w in zip(hashes(stream, len(want) == 5), want):
             if isinstance(got, decoder.Unsupported):
                 print("%-32s %-10s unsupported (%s)" % (fname, name, got))
                 bad += 1
@@ -82,6 +96,7 @@ def main():
     ap.add_argument("--golden", metavar="DIR")
     ap.add_argument("file", nargs="?")
     ap.add_argument("--level", type=int, default=0)
+    ap.add_argument("--layer", type=int, default=None, help="quality layer (15.3); default: all")
     a = ap.parse_args()
     if a.golden:
         return run_golden(a.golden)
@@ -89,10 +104,10 @@ def main():
         ap.error("give --golden DIR or a FILE")
     with open(a.file, "rb") as fh:
         s = container.parse_stream(fh.read())
-    print("codec %s mode %d frames %d C %d segment_frames %d levels %d chunks %d" % (
+    print("codec %s mode %d frames %d C %d segment_frames %d levels %d layers %d chunks %d" % (
         container.CODEC_NAMES[s.codec], s.mode, s.frames, s.skeleton.C, s.segment_frames,
-        s.levels, len(s.chunks)))
-    rows = decoder.decode(s, level=a.level)
+        s.levels, s.layers, len(s.chunks)))
+    rows = decoder.decode(s, level=a.level, layer=a.layer)
     for row in rows[:3]:
         print(" ".join(repr(v) for v in row[:12]))
     return 0

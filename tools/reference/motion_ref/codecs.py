@@ -10,8 +10,9 @@ REGISTRY maps codec id -> dict with any of these keys, each value "module:functi
   "segment":     f(stream, chunk_index) -> rows          non-progressive codecs (SPBLF, IKBP, IBKF):
                  decode level-0 chunk `chunk_index` (one whole segment); rows = list of F lists of
                  C floats (frame-major). Must verify the chunk's value checksum (raise FormatError).
-  "progressive": f(stream, segment, level) -> rows        progressive codecs (FKBC, DWT): decode
-                 segment `segment` at level L (format 11.5, rows by 11.6/11.7); rows = the segment's
+  "progressive": f(stream, segment, level, layer) -> rows progressive codecs (FKBC, DWT): decode
+                 segment `segment` at level L from quality layers 0..layer (format 11.5, 15.3, rows
+                 by 11.6/11.7); rows = the segment's
                  level-L frames (k = 0.., original frame s*segment_frames + k*2^L), C floats each.
   "trajectory":  f(stream, node, first, last) -> list of (x, y, z) or None   optional override of
                  the trajectory (format 13: lossy IKBP tips from the chunk heads); return None to

@@ -7,7 +7,7 @@ API
   doubles_bytes(values) -> bytes                   little-endian f64 encoding of an iterable of floats
   fnv1a64(data: bytes) -> int                      FNV-1a 64 (basis 0xcbf29ce484222325, prime 0x100000001b3)
   class FormatError(Exception)                     every decode failure (carries a message)
-  class Unsupported(Exception)                     a feature this reader does not read (layers)
+  class Unsupported(Exception)                     a feature this reader does not read
   class ByteReader(data, pos=0, end=None)          .u8() .i8() .u16() .u32() .f64() .varint() .take(n)
                                                    .left() .pos .end ; raises FormatError on overrun
                                                    .count(what): varint <= left(), else FormatError(what)
@@ -22,11 +22,12 @@ API
                            rotation_channels(i) -> [(channel, axis)] of node i, channel order
                            is_position_channel(c) -> bool ; axis(c) -> int (id mod 3)
   parse_skeleton(raw: bytes) -> Skeleton           parse the decompressed R bytes (section 3)
-  class ChunkEntry fields: first_frame frames level layer coder (15.1; 0, 0 in version 1)
+  class ChunkEntry fields: first_frame frames level layer coder (15.1, 15.3; 0, 0 in version 1)
                           key_at (stream offset of the key byte, None in version 1) size crc
                           offset (absolute byte offset in the stream)
   class Stream    fields: data(bytes) version codec flags header_size mode position_rule step max_error
                           shell lam frames frame_time segment_frames levels skeleton(Skeleton)
+                          layers layer_steps layer_errors (15.3, layers.py; 1, [1], None without)
                           params(bytes) chunks(list[ChunkEntry]) cache(dict, free for codecs to memoise
                           parsed params etc.)
                   methods: chunk_bytes(i) -> bytes (checked against the entry's CRC, FormatError if not)
@@ -39,6 +40,8 @@ import struct
 
 import zstandard
 
+from . import layers
+
 SPBLF, IKBP, FKBC, IBKF, DWT = 1, 2, 3, 4, 5
 LOSSLESS, STEP, MAX_ERROR = 0, 1, 2
 CODEC_NAMES = {1: "SPBLF", 2: "IKBP", 3: "FKBC", 4: "IBKF", 5: "DWT"}
@@ -49,7 +52,7 @@ class FormatError(Exception):
 
 
 class Unsupported(Exception):
-    """A valid stream using a feature this reader does not read (e.g. quality layers)."""
+    """A valid stream using a feature this reader does not read."""
 
 
 # ---------------------------------------------------------------- CRC-32C
@@ -266,16 +269,14 @@ class Stream:
         return b
 
 
-def _read_key(r, i):
-    """The version-2 chunk key (15.1) of chunk i: (layer, coder id)."""
+def _read_key(r, s, i):
+    """The version-2 chunk key (15.1) of chunk i of stream s: (layer, coder id)."""
     at = r.pos
     key = r.u8()
     layer, coder = key & 0x0F, key >> 4
     if coder > 1:
         raise FormatError("stream offset %d: chunk %d: unknown coder id %d" % (at, i, coder))
-    if layer != 0:
-        raise Unsupported("stream offset %d: chunk %d: layer %d: quality layers are not "
-                          "supported by this reader" % (at, i, layer))
+    layers.check_key_layer(s, layer, at, i)
     return layer, coder
 
 
@@ -295,8 +296,7 @@ def parse_stream(data):
     if s.codec not in CODEC_NAMES:
         raise FormatError("stream offset 5: bad codec id")
     s.flags = struct.unpack("<H", data[6:8])[0]
-    if s.flags != 0:
-        raise FormatError("stream offset 6: flags must be 0")
+    has_table = layers.check_flags(s.version, s.flags)
     H = struct.unpack("<I", data[8:12])[0]
     if H < 16 or H > len(data):
         raise FormatError("stream offset 8: bad header size")
@@ -328,6 +328,11 @@ def parse_stream(data):
     if s.segment_frames > 2**31 - 1:
         raise FormatError("header: bad segment frames")
     s.levels = r.u8()
+    if has_table:                       # 15.3
+        layers.check_codec(s)
+        layers.read_table(r, s)
+    else:
+        layers.no_table(s)
     S = r.count("header: skeleton size")
     sk = ByteReader(data, r.pos, r.pos + S)
     r.pos += S
@@ -357,7 +362,7 @@ def parse_stream(data):
         e.frames = r.varint()
         e.level = r.u8()
         e.key_at = r.pos if s.version >= 2 else None
-        e.layer, e.coder = _read_key(r, len(s.chunks)) if s.version >= 2 else (0, 0)
+        e.layer, e.coder = _read_key(r, s, len(s.chunks)) if s.version >= 2 else (0, 0)
         if e.coder == 1 and not (s.mode != LOSSLESS and s.codec in (FKBC, DWT)):
             raise FormatError("stream offset %d: chunk %d: coder 1 outside a lossy FKBC or DWT "
                               "stream" % (e.key_at, len(s.chunks)))
@@ -374,14 +379,16 @@ def parse_stream(data):
         s.chunks.append(e)
     if r.left():
         raise FormatError("header: bytes after the chunk index")
-    # every level's chunks contiguous from frame 0 to the last frame
+    # every (level, layer) pair's chunks contiguous from frame 0 to the last frame (4, 15.3)
     for lv in range(s.levels + 1):
-        nxt = 0
-        for e in s.chunks:
-            if e.level == lv:
-                if e.first_frame != nxt:
-                    raise FormatError("chunk index: level %d not contiguous" % lv)
-                nxt = e.first_frame + e.frames
-        if nxt != s.frames:
-            raise FormatError("chunk index: level %d does not cover the frames" % lv)
+        for q in range(s.layers):
+            nxt = 0
+            for e in s.chunks:
+                if e.level == lv and e.layer == q:
+                    if e.first_frame != nxt:
+                        raise FormatError("chunk index: level %d, layer %d not contiguous" % (lv, q))
+                    nxt = e.first_frame + e.frames
+            if nxt != s.frames:
+                raise FormatError("chunk index: the chunks of level %d, layer %d cover frames "
+                                  "0..%d of %d" % (lv, q, nxt - 1, s.frames))
     return s

@@ -3,11 +3,13 @@
 API
   class Unsupported(Exception)                       no registered decoder for the stream's codec/mode
   allowed_levels(stream) -> range
-  decode(stream, first=0, last=None, level=0) -> list of rows (C floats each)
+  decode(stream, first=0, last=None, level=0, layer=None) -> list of rows (C floats each)
+                                                     layer: quality layer (15.3), None or beyond the
+                                                     last = full quality, negative: FormatError
   trajectory(stream, node, first=0, last=None) -> list of [x, y, z]
   golden_node(skel) -> node index   first end effector's first End-Site child (or itself)
 """
-from . import codecs
+from . import codecs, layers
 from .kinematics import node_position
 from .container import FormatError, Unsupported  # noqa: F401  (Unsupported: re-exported)
 
@@ -29,13 +31,14 @@ def allowed_levels(stream):
     return range(0, l + 1)
 
 
-def decode(stream, first=0, last=None, level=0):
+def decode(stream, first=0, last=None, level=0, layer=None):
     if last is None:
         last = stream.frames - 1
     if not (0 <= first <= last < stream.frames):
         raise FormatError("bad frame range")
     if level not in allowed_levels(stream):
         raise FormatError("level %d not allowed" % level)
+    layer = layers.decode_layer(stream, layer)
     step = 1 << level
     if -(-first // step) * step > last:
         raise FormatError("frames %d..%d hold no frame of level %d" % (first, last, level))
@@ -48,7 +51,7 @@ def decode(stream, first=0, last=None, level=0):
         Sg = -(-stream.frames // S)
         step = 1 << level
         for s in range(first // S, min(Sg - 1, last // S) + 1):
-            rows = fn(stream, s, level)
+            rows = fn(stream, s, level, layer)
             for k, row in enumerate(rows):
                 fr = s * S + k * step
                 if first <= fr <= last:

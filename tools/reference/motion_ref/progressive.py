@@ -1,4 +1,5 @@
-"""FKBC (codec 3) and DWT (codec 5), lossy: format.md section 11; coder-1 chunks 15.2."""
+"""FKBC (codec 3) and DWT (codec 5), lossy: format.md section 11; coder-1 chunks 15.2; quality
+layers 15.3 (layers.py: table, order, the sum of the layers)."""
 import math
 from types import SimpleNamespace
 
@@ -10,6 +11,7 @@ from .kinematics import RAD
 from .converted import read_layout, converted_to_rows
 from .wavelet import Bands, inverse_level
 from .rans import RansDecoder
+from . import layers
 
 LIMIT = 1 << 50
 CONTEXTS = 12          # coder-1 contexts of a wavelet chunk (15.2): 4 classes x 3 groups
@@ -39,7 +41,7 @@ def _build_params(stream):
         raise FormatError("progressive: step must be > 0")
     p.Kp = K + p.B
     p.Sg = -(-stream.frames // stream.segment_frames)
-    if len(stream.chunks) != (K + 1) * p.Sg:
+    if len(stream.chunks) != stream.layers * (K + 1) * p.Sg:
         raise FormatError("progressive: chunk count")
     step = stream.step
     # tracks: (class, sample-domain step); and the maps from tracks to values
@@ -162,6 +164,12 @@ class _Coder0:
     def residual(self, cls, prev, parent):
         return decode_residual(self.rc, self.models[cls][prev][parent])
 
+    def refinement(self, cls, prev, parent, significant):
+        """15.3: a value of a layer >= 1."""
+        if significant:
+            return decode_residual(self.rc, self.models[cls][0][2])
+        return decode_residual(self.rc, self.models[cls][prev][min(parent, 1)])
+
     def check(self):
         self.rc.check("(progressive)")
 
@@ -179,6 +187,10 @@ class _Coder1:
     def residual(self, cls, prev, parent):
         return self.dec.residual(3 * cls + self.GROUP[prev])
 
+    def refinement(self, cls, prev, parent, significant):
+        """15.3: a value of a layer >= 1."""
+        return self.dec.residual(3 * cls + (2 if significant else 0 if prev == 0 else 1))
+
     def check(self):
         pass
 
@@ -191,87 +203,99 @@ def _band_coder(coder, data):
     return _Coder1(data) if coder == 1 else _Coder0(data)
 
 
-def decode_signals(stream, s, L):
-    """Level-L signals of every track of segment s: list (track) of lists (frames)."""
+def _read_band(coder, bands, b, cls, d, earlier, layer):
+    """One track's values d of band b in a chunk of `layer` (11.4; 15.3 for layer >= 1);
+    earlier: the track's sum of its earlier layers' values times their steps."""
+    st = bands.starts[b]
+    sz = bands.sizes[b]
+    if b >= 2:
+        pst = bands.starts[b - 1]
+        psz = bands.sizes[b - 1]
+    prev = 0
+    for k in range(sz):
+        parent = 0 if b < 2 else min(bucket(d[pst + min(k // 2, psz - 1)]), 2)
+        i = st + k
+        if layer == 0:
+            r = coder.residual(cls, prev, parent)
+            v = d[i - 1] + r if b == 0 and k > 0 else r
+            if r > LIMIT or r < -LIMIT or v > LIMIT or v < -LIMIT:
+                raise FormatError("progressive: coefficient out of range")
+        else:
+            r = coder.refinement(cls, prev, parent, earlier[i] != 0)
+            v = r
+        coder.check()
+        d[i] = v
+        prev = bucket(r)
+
+
+def decode_signals(stream, s, L, layer=None):
+    """Level-L signals of every track of segment s, from layers 0..layer (15.3; None: all):
+    list (track) of lists (frames)."""
     p = get_params(stream)
     K = stream.levels
     if L < 0 or L > K:
         raise FormatError("progressive: level %d out of range" % L)
+    last = layers.decode_layer(stream, layer)
     seg_first = s * p.S0
     seg_last = min(p.N0, (s + 1) * p.S0) - 1
     n = seg_last - seg_first + 1
     bands = Bands(n, p.Kp)
     Ks = bands.Ks
     ntr = len(p.tracks)
-    q = [[0] * n for _ in range(ntr)]
-    have = [False] * len(bands.sizes)
-    c = [[0.0] * n for _ in range(ntr)]
+    cum = [[0] * n for _ in range(ntr)]      # sum of the layers read so far, times their steps
     steps = [_coef_steps(p, bands, t, seg_first, seg_last) for t in range(ntr)]
     B = p.B
     signal = None
-    for hl in range(K, L - 1, -1):
-        ci = (K - hl) * p.Sg + s
-        entry = stream.chunks[ci]
-        if entry.level != hl or entry.first_frame != s * stream.segment_frames:
-            raise FormatError("progressive: chunk %d out of order" % ci)
-        data = stream.chunk_bytes(ci)
-        if len(data) < 4:
-            raise FormatError("progressive: chunk too short")
-        checksum = int.from_bytes(data[0:4], "little")
-        tl = hl + B
-        b = bands.band_of_level(tl, p.Kp)
-        if b is not None:
-            coder = _band_coder(entry.coder, data)
-            st = bands.starts[b]
-            sz = bands.sizes[b]
-            if b >= 2:
-                pst = bands.starts[b - 1]
-                psz = bands.sizes[b - 1]
-            for t in range(ntr):
-                qt = q[t]
-                cls = p.tracks[t]
-                prev = 0
-                for k in range(sz):
-                    if b < 2:
-                        parent = 0
-                    else:
-                        parent = min(bucket(qt[pst + min(k // 2, psz - 1)]), 2)
-                    r = coder.residual(cls, prev, parent)
-                    i = st + k
-                    if b == 0 and k > 0:
-                        v = qt[i - 1] + r
-                    else:
-                        v = r
-                    if r > LIMIT or r < -LIMIT or v > LIMIT or v < -LIMIT:
-                        raise FormatError("progressive: coefficient out of range")
-                    coder.check()
-                    qt[i] = v
-                    prev = bucket(r)
-                stp = steps[t][b]
-                ct = c[t]
-                for k in range(sz):
-                    ct[st + k] = float(qt[st + k]) * stp[k]
-            coder.finish()
-            have[b] = True
-        # the signal at transform level tl
-        if tl >= Ks:
-            sstep = 1 << (tl - Ks)
-            signal = [c[t][0:bands.sizes[0]:sstep] for t in range(ntr)]
-        else:
-            ln = -(-n // (1 << tl))
-            for t in range(ntr):
-                inverse_level(c[t], ln)
-            signal = [c[t][0:ln] for t in range(ntr)]
-        crc = crc32c_doubles([x for sig in signal for x in sig])
-        if crc != checksum:
-            raise FormatError("stream offset %d: progressive value checksum mismatch (level %d)"
-                              % (entry.offset, hl))
+    for j in range(last + 1):
+        R = stream.layer_steps[j]
+        c = [[0.0] * n for _ in range(ntr)]  # 11.5 from layers 0..j, once per layer
+        vals = [[0] * n for _ in range(ntr)]   # this layer's values d_j
+        for hl in range(K, L - 1, -1):
+            ci = layers.chunk_index(stream, p.Sg, j, hl, s)
+            entry = stream.chunks[ci]
+            if (entry.level != hl or entry.layer != j
+                    or entry.first_frame != s * stream.segment_frames):
+                raise FormatError("progressive: chunk %d out of order" % ci)
+            data = stream.chunk_bytes(ci)
+            if len(data) < 4:
+                raise FormatError("progressive: chunk too short")
+            checksum = int.from_bytes(data[0:4], "little")
+            tl = hl + B
+            b = bands.band_of_level(tl, p.Kp)
+            if b is not None:
+                coder = _band_coder(entry.coder, data)
+                st = bands.starts[b]
+                sz = bands.sizes[b]
+                for t in range(ntr):
+                    d = vals[t]
+                    _read_band(coder, bands, b, p.tracks[t], d, cum[t], j)
+                    if j > 0 and any(x * R > LIMIT or x * R < -LIMIT for x in d[st:st + sz]):
+                        raise FormatError("progressive: layer %d value out of range" % j)
+                    layers.add_layer(cum[t], d, R, st, sz)
+                    ct = c[t]
+                    stp = steps[t][b]
+                    for k in range(sz):
+                        ct[st + k] = float(cum[t][st + k]) * stp[k]
+                coder.finish()
+            # the signal at transform level tl
+            if tl >= Ks:
+                sstep = 1 << (tl - Ks)
+                signal = [c[t][0:bands.sizes[0]:sstep] for t in range(ntr)]
+            else:
+                ln = -(-n // (1 << tl))
+                for t in range(ntr):
+                    inverse_level(c[t], ln)
+                signal = [c[t][0:ln] for t in range(ntr)]
+            crc = crc32c_doubles([x for sig in signal for x in sig])
+            if crc != checksum:
+                raise FormatError("stream offset %d: progressive value checksum mismatch (level "
+                                  "%d, layer %d)" % (entry.offset, hl, j))
     return signal
 
 
-def decode_level(stream, s, L):
+def decode_level(stream, s, L, layer=None):
     p = get_params(stream)
-    sig = decode_signals(stream, s, L)
+    sig = decode_signals(stream, s, L, layer)
     F = len(sig[0]) if sig else 0
     skel = p.skel
     if stream.codec == 5:
