@@ -9,25 +9,18 @@
 #include "library_schema.h"
 #include "motion/kinematics.h"
 #include "shared/library_hash.h"
+#include "sql_statement.h"
 
 namespace motion::sql::library {
 namespace {
 
 constexpr const char* kSuffixes[] = {"bbox", "boxclip", "skeleton"};
 
-struct Stmt {
-  sqlite3_stmt* s = nullptr;
-  ~Stmt() { sqlite3_finalize(s); }
-};
-
 Status sqlite_error(sqlite3* db, const std::string& what) {
   return Status(ErrorCode::kIo, what + ": " + sqlite3_errmsg(db));
 }
 
-Status prepare(sqlite3* db, const std::string& sql, Stmt* out) {
-  if (sqlite3_prepare_v2(db, sql.c_str(), -1, &out->s, nullptr) != SQLITE_OK) return sqlite_error(db, sql);
-  return Status();
-}
+Status prepare(sqlite3* db, const std::string& sql, Stmt* out) { return prepare_stmt(db, sql, out, sql); }
 
 Status step_done(sqlite3* db, sqlite3_stmt* s, const char* what) {
   if (sqlite3_step(s) != SQLITE_DONE) return sqlite_error(db, what);

@@ -11,20 +11,13 @@
 #include <utility>
 
 #include "library_vtab.h"
+#include "sql_statement.h"
 
 namespace motion::sql::library {
 namespace {
 
-struct Stmt {
-  sqlite3_stmt* s = nullptr;
-  ~Stmt() { sqlite3_finalize(s); }
-};
-
 Status prepare(sqlite3* db, const std::string& sql, Stmt* out) {
-  if (sqlite3_prepare_v2(db, sql.c_str(), -1, &out->s, nullptr) != SQLITE_OK) {
-    return Status(ErrorCode::kIo, sqlite3_errmsg(db));
-  }
-  return Status();
+  return prepare_stmt(db, sql, out, "a library command's statement");
 }
 
 // Calls `each(id, what, stream)` for every clip in rowid order with its whole

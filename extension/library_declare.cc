@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "library_vtab.h"
+#include "sql_statement.h"
 
 namespace motion::sql {
 namespace library {
@@ -26,16 +27,6 @@ int guarded_construct(char** err, Body&& body) noexcept {
   }
 }
 
-Status exec(sqlite3* db, const std::string& sql) {
-  char* err = nullptr;
-  if (sqlite3_exec(db, sql.c_str(), nullptr, nullptr, &err) != SQLITE_OK) {
-    Status s(ErrorCode::kIo, err ? err : sqlite3_errmsg(db));
-    sqlite3_free(err);
-    return s;
-  }
-  return Status();
-}
-
 int construct(sqlite3* db, int argc, const char* const* argv, sqlite3_vtab** out, char** err, bool create) {
   std::vector<std::string> args(argv + 3, argv + argc);
   StatusOr<TableSpec> spec = parse_table_arguments(args);
@@ -46,7 +37,7 @@ int construct(sqlite3* db, int argc, const char* const* argv, sqlite3_vtab** out
   const std::string schema = argv[1];
   const std::string name = argv[2];
   if (create) {
-    Status s = exec(db, create_shadow_tables_sql(schema, name, *spec));
+    Status s = exec_sql(db, create_shadow_tables_sql(schema, name, *spec));
     if (!s.ok()) {
       *err = sqlite3_mprintf("motion: %s", s.message().c_str());
       return SQLITE_ERROR;
@@ -82,8 +73,8 @@ int x_destroy(sqlite3_vtab* vt) {
     Status dropped = t->boxes.drop();
     if (dropped.ok()) dropped = t->poses.drop();
     if (!dropped.ok()) return fail(vt, t->db, dropped);
-    Status s = exec(t->db, "DROP TABLE IF EXISTS " + shadow_table(t->schema, t->name, "chunk") +
-                               "; DROP TABLE IF EXISTS " + t->clip_table() + ";");
+    Status s = exec_sql(t->db, "DROP TABLE IF EXISTS " + shadow_table(t->schema, t->name, "chunk") +
+                                   "; DROP TABLE IF EXISTS " + t->clip_table() + ";");
     if (!s.ok()) return fail(vt, t->db, s);
     delete t;
     return SQLITE_OK;
@@ -99,7 +90,7 @@ int x_rename(sqlite3_vtab* vt, const char* new_name) {
       sql += "ALTER TABLE " + shadow_table(t->schema, t->name, suffix) + " RENAME TO " +
              quote_identifier(std::string(new_name) + "_" + suffix) + ";";
     }
-    Status s = exec(t->db, sql);
+    Status s = exec_sql(t->db, sql);
     if (s.ok()) s = t->boxes.rename(new_name);
     if (s.ok()) s = t->poses.rename(new_name);
     if (!s.ok()) return fail(vt, t->db, s);
