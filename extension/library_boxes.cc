@@ -4,6 +4,7 @@
 #include <cfloat>
 #include <cmath>
 #include <cstring>
+#include <optional>
 #include <utility>
 
 #include "library_schema.h"
@@ -126,7 +127,8 @@ Box node_box(const Box& body, const std::uint8_t* nodes, int node, int bits) {
   return b;
 }
 
-StatusOr<std::vector<BlockBoxes>> stream_blocks(const std::uint8_t* data, std::size_t size, const StreamInfo& info) {
+StatusOr<std::vector<BlockBoxes>> stream_blocks(const std::uint8_t* data, std::size_t size, const StreamInfo& info,
+                                                const Clip* decoded) {
   const int nodes = info.skeleton.node_count();
   const int frames = info.frames;
   if (nodes > kMaxBoxNodes || (frames + kBoxFrames - 1) / kBoxFrames > kMaxBoxBlocks) {
@@ -137,8 +139,12 @@ StatusOr<std::vector<BlockBoxes>> stream_blocks(const std::uint8_t* data, std::s
   }
   std::vector<BlockBoxes> out;
   if (frames <= 0 || nodes <= 0) return out;
-  MOTION_ASSIGN_OR_RETURN(Clip clip, decode_stream(data, size));
-  MOTION_ASSIGN_OR_RETURN(std::vector<Eigen::Vector3d> all, world_positions(clip, 0, frames - 1));
+  std::optional<Clip> own;
+  if (decoded == nullptr) {
+    MOTION_ASSIGN_OR_RETURN(own, decode_stream(data, size));
+    decoded = &*own;
+  }
+  MOTION_ASSIGN_OR_RETURN(std::vector<Eigen::Vector3d> all, world_positions(*decoded, 0, frames - 1));
   const int blocks = (frames + kBoxFrames - 1) / kBoxFrames;
   // boxes[block * nodes + node]: each node's exact box in each block.
   std::vector<Box> boxes(static_cast<std::size_t>(blocks) * static_cast<std::size_t>(nodes));
@@ -303,8 +309,9 @@ StatusOr<std::int64_t> BoxIndex::skeleton_id(const Skeleton& sk) const {
   return static_cast<std::int64_t>(sqlite3_last_insert_rowid(db_));
 }
 
-Status BoxIndex::add(std::int64_t clip, const std::uint8_t* data, std::size_t size, const StreamInfo& info) const {
-  MOTION_ASSIGN_OR_RETURN(const std::vector<BlockBoxes> blocks, stream_blocks(data, size, info));
+Status BoxIndex::add(std::int64_t clip, const std::uint8_t* data, std::size_t size, const StreamInfo& info,
+                     const Clip* decoded) const {
+  MOTION_ASSIGN_OR_RETURN(const std::vector<BlockBoxes> blocks, stream_blocks(data, size, info, decoded));
   MOTION_ASSIGN_OR_RETURN(const std::int64_t skeleton, skeleton_id(info.skeleton));
   Stmt row;
   MOTION_RETURN_IF_ERROR(

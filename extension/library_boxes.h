@@ -63,7 +63,9 @@ bool box_holds(const Box& outer, const Box& inner);
 // The blocks of a whole stream (`data`, all of it), from every node's
 // positions as decode_trajectory gives them (the tips of lossy IKBP from the
 // tip streams, the others by forward kinematics of the decoded clip).
-StatusOr<std::vector<BlockBoxes>> stream_blocks(const std::uint8_t* data, std::size_t size, const StreamInfo& info);
+// `decoded`, when given, is decode_stream of `data` (so it is not decoded again).
+StatusOr<std::vector<BlockBoxes>> stream_blocks(const std::uint8_t* data, std::size_t size, const StreamInfo& info,
+                                                const Clip* decoded = nullptr);
 
 // The node names of a skeleton as stored in <table>_skeleton.names (each
 // name's length in 4 bytes little-endian, then its bytes), and back.
@@ -90,8 +92,9 @@ class BoxIndex {
   Status drop() const;
   Status rename(const std::string& to) const;
 
-  // Adds the boxes of clip `clip` (whole stream `data`).
-  Status add(std::int64_t clip, const std::uint8_t* data, std::size_t size, const StreamInfo& info) const;
+  // Adds the boxes of clip `clip` (whole stream `data`; `decoded`: its decode_stream, when the caller has it).
+  Status add(std::int64_t clip, const std::uint8_t* data, std::size_t size, const StreamInfo& info,
+             const Clip* decoded = nullptr) const;
   // Removes the clip's boxes (nothing when it has none).
   Status remove(std::int64_t clip) const;
   // Moves the clip's boxes to another clip id (a rowid change).

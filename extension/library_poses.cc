@@ -1,6 +1,7 @@
 #include "library_poses.h"
 
 #include <cstring>
+#include <optional>
 #include <utility>
 
 #include "library_boxes.h"
@@ -64,24 +65,30 @@ Status PoseIndex::rename(const std::string& to) const {
   return exec("ALTER TABLE " + table() + " RENAME TO " + quote_identifier(to + "_pose"));
 }
 
-StatusOr<PoseIndex::Row> PoseIndex::row_of(const std::uint8_t* data, std::size_t size, const StreamInfo& info) {
+StatusOr<PoseIndex::Row> PoseIndex::row_of(const std::uint8_t* data, std::size_t size, const StreamInfo& info,
+                                           const Clip* decoded) {
   Row r;
   r.frames = info.frames;
   r.frame_time = info.frame_time;
   r.header = header_hash(data, info);
   if (info.frames <= 0) return r;
-  MOTION_ASSIGN_OR_RETURN(const Clip clip, decode_stream(data, size));
-  StatusOr<pose::Features> f = pose::compute_features(clip);
+  std::optional<Clip> own;
+  if (decoded == nullptr) {
+    MOTION_ASSIGN_OR_RETURN(own, decode_stream(data, size));
+    decoded = &*own;
+  }
+  StatusOr<pose::Features> f = pose::compute_features(*decoded);
   if (!f.ok()) return r;  // not a humanoid: a row without features (motion_effectors says why)
   r.data = pose::pack_features(*f);
   r.has_data = true;
   return r;
 }
 
-Status PoseIndex::add(std::int64_t clip, const std::uint8_t* data, std::size_t size, const StreamInfo& info) const {
+Status PoseIndex::add(std::int64_t clip, const std::uint8_t* data, std::size_t size, const StreamInfo& info,
+                      const Clip* decoded) const {
   MOTION_ASSIGN_OR_RETURN(const bool has, present());
   if (!has) return Status();
-  MOTION_ASSIGN_OR_RETURN(const Row r, row_of(data, size, info));
+  MOTION_ASSIGN_OR_RETURN(const Row r, row_of(data, size, info, decoded));
   Stmt s;
   MOTION_RETURN_IF_ERROR(prepare(
       db_, "INSERT INTO " + table() + "(clip, frames, frame_time, header, digest, data) VALUES(?1, ?2, ?3, ?4, ?5, ?6)",

@@ -34,8 +34,9 @@ class PoseIndex {
   Status rename(const std::string& to) const;
 
   // The write hooks; each does nothing when the table has no <table>_pose.
-  // A new clip's row (whole stream `data`).
-  Status add(std::int64_t clip, const std::uint8_t* data, std::size_t size, const StreamInfo& info) const;
+  // A new clip's row (whole stream `data`; `decoded`: its decode_stream, when the caller has it).
+  Status add(std::int64_t clip, const std::uint8_t* data, std::size_t size, const StreamInfo& info,
+             const Clip* decoded = nullptr) const;
   // UPDATE: a rowid change moves the row; a new stream (data != nullptr) replaces it.
   Status update(std::int64_t old_id, std::int64_t new_id, const std::uint8_t* data, std::size_t size,
                 const StreamInfo* info) const;
@@ -58,7 +59,8 @@ class PoseIndex {
     std::vector<std::uint8_t> data;
     bool has_data = false;
   };
-  static StatusOr<Row> row_of(const std::uint8_t* data, std::size_t size, const StreamInfo& info);
+  static StatusOr<Row> row_of(const std::uint8_t* data, std::size_t size, const StreamInfo& info,
+                              const Clip* decoded = nullptr);
 
   sqlite3* db_;
   std::string schema_;

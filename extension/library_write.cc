@@ -31,6 +31,7 @@ struct NewStream {
   std::vector<std::size_t> heads;    // chunk_head_sizes
   std::vector<std::uint8_t> digest;  // of its rows (library_binding.h)
   std::int64_t hash = 0;             // of the value's bytes
+  std::optional<Clip> decoded;       // decode_stream of bytes, when the check made it (the indexes reuse it)
 };
 
 StatusOr<NewStream> stream_from_value(const LibraryTable* t, sqlite3_value* v, const std::string& what) {
@@ -65,6 +66,7 @@ StatusOr<NewStream> stream_from_value(const LibraryTable* t, sqlite3_value* v, c
     if (!crc.ok()) return Status(crc.code(), what + ": " + crc.message());
     StatusOr<Clip> check = decode_stream(out.bytes.data(), out.bytes.size());
     if (!check.ok()) return Status(check.status().code(), what + ": " + check.status().message());
+    out.decoded = std::move(check).value();
   }
   out.info = std::move(info).value();
   StatusOr<std::vector<std::size_t>> heads = chunk_head_sizes(out.bytes.data(), out.bytes.size());
@@ -210,8 +212,10 @@ Status insert_clip(LibraryTable* t, sqlite3_value* rowid, sqlite3_value** cols, 
   // Any failure from here on is undone by SQLite's statement rollback.
   MOTION_RETURN_IF_ERROR(t->store.write_stream(id, n.bytes, n.info, n.heads));
   MOTION_ASSIGN_OR_RETURN(const bool indexed, t->boxes.present());
-  if (indexed) MOTION_RETURN_IF_ERROR(with_clip(name, t->boxes.add(id, n.bytes.data(), n.bytes.size(), n.info)));
-  MOTION_RETURN_IF_ERROR(with_clip(name, t->poses.add(id, n.bytes.data(), n.bytes.size(), n.info)));
+  const Clip* decoded = n.decoded ? &*n.decoded : nullptr;
+  if (indexed)
+    MOTION_RETURN_IF_ERROR(with_clip(name, t->boxes.add(id, n.bytes.data(), n.bytes.size(), n.info, decoded)));
+  MOTION_RETURN_IF_ERROR(with_clip(name, t->poses.add(id, n.bytes.data(), n.bytes.size(), n.info, decoded)));
   *out_rowid = id;
   return Status();
 }
@@ -290,7 +294,8 @@ Status update_clip(LibraryTable* t, sqlite3_int64 old_id, sqlite3_value* new_row
     MOTION_RETURN_IF_ERROR(t->store.write_stream(new_id, n->bytes, n->info, n->heads));
     if (indexed) {
       MOTION_RETURN_IF_ERROR(t->boxes.remove(new_id));
-      MOTION_RETURN_IF_ERROR(with_clip(name, t->boxes.add(new_id, n->bytes.data(), n->bytes.size(), n->info)));
+      MOTION_RETURN_IF_ERROR(with_clip(
+          name, t->boxes.add(new_id, n->bytes.data(), n->bytes.size(), n->info, n->decoded ? &*n->decoded : nullptr)));
     }
   }
   MOTION_RETURN_IF_ERROR(with_clip(name, t->poses.update(old_id, new_id, n ? n->bytes.data() : nullptr,
