@@ -10,7 +10,6 @@
 #include <fstream>
 #include <iterator>
 #include <map>
-#include <regex>
 #include <string>
 #include <vector>
 
@@ -74,18 +73,28 @@ void expect_named_roles(const std::map<std::string, std::string>& r, const std::
 
 // The same BVH with every joint called j<k> (End Sites follow their joints' names).
 std::string renamed(const std::string& bvh, std::map<std::string, std::string>* names) {
-  const std::regex joint(R"((ROOT|JOINT)[ \t]+(\S+))");
+  // Line by line (not std::regex, whose inlined automaton trips g++ 12's -Wmaybe-uninitialized at -O2).
   std::string out;
-  auto it = std::sregex_iterator(bvh.begin(), bvh.end(), joint);
-  std::size_t at = 0;
   int k = 0;
-  for (; it != std::sregex_iterator(); ++it) {
-    const std::string fresh = "j" + std::to_string(k++);
-    (*names)[(*it)[2].str()] = fresh;
-    out += bvh.substr(at, static_cast<std::size_t>(it->position(2)) - at) + fresh;
-    at = static_cast<std::size_t>(it->position(2) + it->length(2));
+  for (std::size_t at = 0; at < bvh.size();) {
+    std::size_t end = bvh.find('\n', at);
+    end = end == std::string::npos ? bvh.size() : end + 1;
+    std::string line = bvh.substr(at, end - at);
+    at = end;
+    const std::size_t word = line.find_first_not_of(" \t");
+    for (const std::string key : {"ROOT", "JOINT"}) {
+      if (word == std::string::npos || line.compare(word, key.size(), key) != 0) continue;
+      const std::size_t name = line.find_first_not_of(" \t", word + key.size());
+      if (name == word + key.size() || name == std::string::npos || line[name] == '\r' || line[name] == '\n') break;
+      const std::size_t name_end = std::min(line.find_first_of(" \t\r\n", name), line.size());
+      const std::string fresh = "j" + std::to_string(k++);
+      (*names)[line.substr(name, name_end - name)] = fresh;
+      line = line.substr(0, name) + fresh + line.substr(name_end);
+      break;
+    }
+    out += line;
   }
-  return out + bvh.substr(at);
+  return out;
 }
 
 // The roles come from geometry: renaming every joint moves no role to another node.

@@ -222,8 +222,10 @@ StatusOr<StreamInfo> read_stream_info(const std::uint8_t* data, std::size_t size
     for (int l = 0; l <= h.levels; ++l) {
       for (int q = 0; q < h.layers; ++q) {
         const std::size_t cell = stream::layer_cell(h, l, q) * 2;
-        info.layer_max_error[static_cast<std::size_t>(l)][static_cast<std::size_t>(q)] = h.layer_errors[cell];
-        info.layer_mean_error[static_cast<std::size_t>(l)][static_cast<std::size_t>(q)] = h.layer_errors[cell + 1];
+        info.layer_max_error[static_cast<std::size_t>(l)][static_cast<std::size_t>(q)] =
+            static_cast<double>(h.layer_errors[cell]);
+        info.layer_mean_error[static_cast<std::size_t>(l)][static_cast<std::size_t>(q)] =
+            static_cast<double>(h.layer_errors[cell + 1]);
       }
     }
   }
