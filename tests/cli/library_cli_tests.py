@@ -154,11 +154,19 @@ def search_nearest_cases(db):
     shell = shutil.which("sqlite3")
     extension = os.path.join(os.path.dirname(MOTION), "..", "lib", "motion")
 
+    # A sanitized extension (the asan stage) needs the ASan and UBSan runtimes loaded first in the shell.
+    env = None
+    with open(extension + ".so", "rb") as f:
+        if b"libasan.so" in f.read():
+            runtimes = [subprocess.run(["gcc", f"-print-file-name={lib}"], capture_output=True, text=True).stdout.strip()
+                        for lib in ("libasan.so", "libubsan.so")]
+            env = dict(os.environ, LD_PRELOAD=" ".join(runtimes), ASAN_OPTIONS="detect_leaks=0:abort_on_error=1")
+
     def sql(query):
         """The rows of `query` through the sqlite3 shell with the extension (None without a shell)."""
         if not shell:
             return None
-        p = subprocess.run([shell, "-json", db, ".load " + extension, query], capture_output=True, text=True)
+        p = subprocess.run([shell, "-json", db, ".load " + extension, query], capture_output=True, text=True, env=env)
         check(p.returncode == 0, f"sqlite3 {query}: {p.stderr}")
         return [tuple(r.values()) for r in json.loads(p.stdout or "[]")]
 
