@@ -42,6 +42,7 @@ import time
 
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "support"))
 from checks import Checks, in_ci  # noqa: E402
+from sanitizer_runtimes import is_sanitized, runtime_preload  # noqa: E402
 
 # Fast (lossless IKBP) and with several chunks per clip, so that range reads fetch part of a stream.
 OPTIONS = ["--lossless", "--segment", "60"]
@@ -480,12 +481,10 @@ def with_sanitizer_runtimes(extension):
     Python (as scripts/test does for the SQL tests): re-runs this script with them preloaded and
     leak checks off (the interpreter's own allocations), keeping the caller's settings for the
     `motion` processes it starts. Returns only when nothing is to be done."""
-    if b"libasan.so" not in open(extension, "rb").read() or "MOTION_TEST_SAVED_ENV" in os.environ:
+    if not is_sanitized(extension) or "MOTION_TEST_SAVED_ENV" in os.environ:
         return
-    runtimes = [subprocess.run(["gcc", f"-print-file-name={lib}"], capture_output=True, text=True).stdout.strip()
-                for lib in ("libasan.so", "libubsan.so")]
     saved = {k: os.environ.get(k) for k in ("LD_PRELOAD", "ASAN_OPTIONS")}
-    env = dict(os.environ, LD_PRELOAD=" ".join(runtimes), ASAN_OPTIONS="detect_leaks=0:abort_on_error=1",
+    env = dict(os.environ, LD_PRELOAD=runtime_preload(), ASAN_OPTIONS="detect_leaks=0:abort_on_error=1",
                MOTION_TEST_SAVED_ENV=json.dumps(saved))
     os.execve(sys.executable, [sys.executable, *sys.argv], env)
 

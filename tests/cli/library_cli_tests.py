@@ -19,6 +19,7 @@ MOTION = sys.argv[1]
 
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "support"))
 from checks import Checks  # noqa: E402
+from sanitizer_runtimes import is_sanitized, runtime_preload  # noqa: E402
 
 checks = Checks()
 check = checks.check
@@ -156,11 +157,8 @@ def search_nearest_cases(db):
 
     # A sanitized extension (the asan stage) needs the ASan and UBSan runtimes loaded first in the shell.
     env = None
-    with open(extension + ".so", "rb") as f:
-        if b"libasan.so" in f.read():
-            runtimes = [subprocess.run(["gcc", f"-print-file-name={lib}"], capture_output=True, text=True).stdout.strip()
-                        for lib in ("libasan.so", "libubsan.so")]
-            env = dict(os.environ, LD_PRELOAD=" ".join(runtimes), ASAN_OPTIONS="detect_leaks=0:abort_on_error=1")
+    if is_sanitized(extension + ".so"):
+        env = dict(os.environ, LD_PRELOAD=runtime_preload(), ASAN_OPTIONS="detect_leaks=0:abort_on_error=1")
 
     def sql(query):
         """The rows of `query` through the sqlite3 shell with the extension (None without a shell)."""
