@@ -7,6 +7,7 @@
 // read is (CRCs, the clip row's facts and digest) before it is summarised.
 #include <cstring>
 #include <functional>
+#include <map>
 #include <string>
 #include <utility>
 
@@ -46,8 +47,11 @@ Status for_each_stream(LibraryTable* t,
 
 Status rebuild_poses(LibraryTable* t);
 Status check_poses(LibraryTable* t);
+Status check_models(LibraryTable* t);
+Status rebuild_models(LibraryTable* t);
 
 Status rebuild(LibraryTable* t) {
+  MOTION_RETURN_IF_ERROR(rebuild_models(t));
   MOTION_RETURN_IF_ERROR(rebuild_poses(t));
   MOTION_ASSIGN_OR_RETURN(const int present, t->boxes.tables_present());
   if (present == 3) {
@@ -130,6 +134,7 @@ StatusOr<std::int64_t> count_rows(LibraryTable* t, const char* suffix) {
 }
 
 Status integrity_check(LibraryTable* t) {
+  MOTION_RETURN_IF_ERROR(check_models(t));
   MOTION_RETURN_IF_ERROR(check_poses(t));
   MOTION_ASSIGN_OR_RETURN(const bool indexed, t->boxes.present());
   if (!indexed) return Status();  // a table made before the index: nothing to check (docs/library.md)
@@ -178,11 +183,90 @@ Status check_poses(LibraryTable* t) {
   return Status();
 }
 
+// The shared skeletons (library_models.h): the references the header rows
+// make, by model row. Every clip's header is read (and so checked) by
+// for_each_stream before this runs.
+using References = std::map<std::int64_t, std::int64_t>;  // model row -> header rows that refer to it
+
+StatusOr<References> count_references(LibraryTable* t) {
+  Stmt rows;
+  MOTION_RETURN_IF_ERROR(prepare(
+      t->db, "SELECT id, data FROM " + shadow_table(t->schema, t->name, "chunk") + " WHERE id BETWEEN ?1 AND ?2",
+      &rows));
+  sqlite3_bind_int64(rows.s, 1, header_key(1));
+  sqlite3_bind_int64(rows.s, 2, header_key(kMaxClipId));
+  References refs;
+  int rc;
+  while ((rc = sqlite3_step(rows.s)) == SQLITE_ROW) {
+    const std::string what = "the header row of clip row " + std::to_string(sqlite3_column_int64(rows.s, 0) >> 26);
+    StatusOr<ModelReference> ref =
+        read_model_reference(static_cast<const std::uint8_t*>(sqlite3_column_blob(rows.s, 1)),
+                             static_cast<std::size_t>(sqlite3_column_bytes(rows.s, 1)), what);
+    if (!ref.ok()) return damaged(t, ref.status().message());
+    ++refs[ref->model];
+  }
+  if (rc != SQLITE_DONE) return Status(ErrorCode::kIo, sqlite3_errmsg(t->db));
+  return refs;
+}
+
+Status check_models(LibraryTable* t) {
+  MOTION_ASSIGN_OR_RETURN(const bool shared, t->store.shares_skeletons());
+  if (!shared) return Status();  // a table made before the shared skeletons
+  MOTION_RETURN_IF_ERROR(for_each_stream(t, [](std::int64_t, const std::string&, const PartialStream&) {
+    return Status();  // each header is joined with its skeleton and checked by its CRC
+  }));
+  MOTION_ASSIGN_OR_RETURN(References refs, count_references(t));
+  Stmt rows;
+  MOTION_RETURN_IF_ERROR(
+      prepare(t->db, "SELECT id, refs FROM " + shadow_table(t->schema, t->name, "model") + " ORDER BY id", &rows));
+  int rc;
+  while ((rc = sqlite3_step(rows.s)) == SQLITE_ROW) {
+    const std::int64_t id = sqlite3_column_int64(rows.s, 0);
+    const std::int64_t stored = sqlite3_column_int64(rows.s, 1);
+    const auto made = refs.find(id);
+    const std::int64_t n = made == refs.end() ? 0 : made->second;
+    if (stored != n) {
+      return damaged(t, "shared skeleton " + std::to_string(id) + " counts " + std::to_string(stored) +
+                            " references, the header rows make " + std::to_string(n));
+    }
+    if (made != refs.end()) refs.erase(made);
+  }
+  if (rc != SQLITE_DONE) return Status(ErrorCode::kIo, sqlite3_errmsg(t->db));
+  if (!refs.empty()) {
+    return damaged(t, "shared skeleton " + std::to_string(refs.begin()->first) + " is missing (" +
+                          std::to_string(refs.begin()->second) + " header rows refer to it)");
+  }
+  return Status();
+}
+
+// Sets each shared skeleton's count to the references the header rows make
+// and removes the rows none refers to (a missing row cannot be made again:
+// for_each_stream's reads report its clips).
+Status rebuild_models(LibraryTable* t) {
+  MOTION_ASSIGN_OR_RETURN(const bool shared, t->store.shares_skeletons());
+  if (!shared) return Status();
+  MOTION_ASSIGN_OR_RETURN(const References refs, count_references(t));
+  const std::string table = shadow_table(t->schema, t->name, "model");
+  MOTION_RETURN_IF_ERROR(exec_sql(t->db, "UPDATE " + table + " SET refs = 0"));
+  Stmt set;
+  MOTION_RETURN_IF_ERROR(prepare(t->db, "UPDATE " + table + " SET refs = ?2 WHERE id = ?1", &set));
+  for (const auto& [id, n] : refs) {
+    sqlite3_reset(set.s);
+    sqlite3_bind_int64(set.s, 1, id);
+    sqlite3_bind_int64(set.s, 2, n);
+    if (sqlite3_step(set.s) != SQLITE_DONE) return Status(ErrorCode::kIo, sqlite3_errmsg(t->db));
+  }
+  MOTION_RETURN_IF_ERROR(exec_sql(t->db, "DELETE FROM " + table + " WHERE refs = 0"));
+  t->store.begin_reads();
+  return Status();
+}
+
 }  // namespace
 
 Status run_command(LibraryTable* t, sqlite3_value* command) {
   const unsigned char* text = sqlite3_value_text(command);
   const std::string c = text ? reinterpret_cast<const char*>(text) : "";
+  t->store.begin_reads();
   if (sqlite3_value_type(command) == SQLITE_TEXT && c == "rebuild") return rebuild(t);
   if (sqlite3_value_type(command) == SQLITE_TEXT && c == "integrity-check") return integrity_check(t);
   return Status(ErrorCode::kInvalidArgument, t->name + ": unknown command '" + c + "' (INSERT INTO " + t->name + "(" +

@@ -74,6 +74,7 @@ int x_destroy(sqlite3_vtab* vt) {
     if (dropped.ok()) dropped = t->poses.drop();
     if (!dropped.ok()) return fail(vt, t->db, dropped);
     Status s = exec_sql(t->db, "DROP TABLE IF EXISTS " + shadow_table(t->schema, t->name, "chunk") +
+                                   "; DROP TABLE IF EXISTS " + shadow_table(t->schema, t->name, "model") +
                                    "; DROP TABLE IF EXISTS " + t->clip_table() + ";");
     if (!s.ok()) return fail(vt, t->db, s);
     delete t;
@@ -84,9 +85,12 @@ int x_destroy(sqlite3_vtab* vt) {
 int x_rename(sqlite3_vtab* vt, const char* new_name) {
   return guarded_vtab(vt, as_table(vt)->db, [&] {
     LibraryTable* t = as_table(vt);
+    StatusOr<bool> shared = t->store.shares_skeletons();  // tables made before issue 13 have no _model
+    if (!shared.ok()) return fail(vt, t->db, shared.status());
     t->store.close();
     std::string sql;
-    for (const char* suffix : {"clip", "chunk"}) {
+    for (const char* suffix : {"clip", "chunk", "model"}) {
+      if (std::string(suffix) == "model" && !*shared) continue;
       sql += "ALTER TABLE " + shadow_table(t->schema, t->name, suffix) + " RENAME TO " +
              quote_identifier(std::string(new_name) + "_" + suffix) + ";";
     }

@@ -131,6 +131,7 @@ int x_filter(sqlite3_vtab_cursor* cur, int idx_num, const char*, int argc, sqlit
     LibraryCursor* c = as_cursor(cur);
     LibraryTable* t = c->table();
     c->reset();
+    t->store.begin_reads();
     c->id_and_name_only = (idx_num & kByName) != 0;
     StatusOr<std::string> columns = c->id_and_name_only ? StatusOr<std::string>("id, name") : clip_columns(t);
     if (!columns.ok()) return fail(cur->pVtab, t->db, columns.status());

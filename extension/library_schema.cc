@@ -6,6 +6,7 @@
 #include <utility>
 
 #include "library_boxes.h"
+#include "library_models.h"
 #include "library_poses.h"
 #include "motion/encode_options_json.h"
 
@@ -199,12 +200,13 @@ std::string create_shadow_tables_sql(const std::string& schema, const std::strin
   }
   sql += ", UNIQUE(hash, id));";
   sql += "CREATE TABLE " + shadow_table(schema, table, "chunk") + "(id INTEGER PRIMARY KEY, data BLOB NOT NULL);";
+  sql += create_model_table_sql(schema, table);
   return sql + create_box_tables_sql(schema, table) + create_pose_table_sql(schema, table);
 }
 
 bool is_shadow_suffix(const char* suffix) {
   const std::string s = suffix;
-  return s == "clip" || s == "chunk" || s == "bbox" || s == "boxclip" || s == "skeleton" || s == "pose";
+  return s == "clip" || s == "chunk" || s == "bbox" || s == "boxclip" || s == "skeleton" || s == "pose" || s == "model";
 }
 
 }  // namespace motion::sql::library

@@ -57,10 +57,10 @@ const char* hidden_column_name(Hidden h);
 std::string declare_vtab_sql(const TableSpec& spec, const std::string& table);
 bool has_command_column(const TableSpec& spec, const std::string& table);
 // CREATE TABLE statements of the shadow tables <table>_clip (with the digest
-// column, library_binding.h), <table>_chunk and the spatial index tables
-// (library_boxes.h).
+// column, library_binding.h), <table>_chunk, <table>_model (library_models.h)
+// and the index tables (library_boxes.h, library_poses.h).
 std::string create_shadow_tables_sql(const std::string& schema, const std::string& table, const TableSpec& spec);
-// True for the suffixes of the shadow tables ("clip", "chunk", "bbox", "boxclip", "skeleton").
+// True for the suffixes of the shadow tables ("clip", "chunk", "model", "bbox", "boxclip", "skeleton", "pose").
 bool is_shadow_suffix(const char* suffix);
 
 // "x" with inner quotes doubled, in double quotes.

@@ -8,7 +8,7 @@
 namespace motion::sql::library {
 namespace {
 
-enum Statement { kRead = 0, kInsert, kDelete, kMove };
+enum Statement { kRead = 0, kInsert, kDelete, kMove, kStatements };
 
 // SQLite refuses BLOBs above 1e9 bytes by default; a header claiming more is corrupt.
 constexpr std::size_t kMaxStreamBytes = std::size_t{1} << 31;
@@ -22,39 +22,38 @@ std::vector<int> all_chunks(const StreamInfo& info) {
 }
 
 ClipStore::ClipStore(sqlite3* db, std::string schema, std::string table)
-    : db_(db), schema_(std::move(schema)), table_(std::move(table)) {}
+    : db_(db), table_(table), stmts_(db, schema, table, "chunk", kStatements), models_(db, schema, table) {}
 
 ClipStore::~ClipStore() { close(); }
 
 void ClipStore::close() {
-  for (sqlite3_stmt*& s : stmts_) {
-    sqlite3_finalize(s);
-    s = nullptr;
-  }
+  stmts_.close();
+  models_.close();
 }
 
 void ClipStore::rename(std::string table) {
   close();
+  models_.rename(table);
+  stmts_.rename(table);
   table_ = std::move(table);
 }
 
-Status ClipStore::sqlite_error(const std::string& what) const {
-  return Status(ErrorCode::kIo, what + ": " + sqlite3_errmsg(db_));
-}
+Status ClipStore::sqlite_error(const std::string& what) const { return stmts_.error(what); }
 
 StatusOr<sqlite3_stmt*> ClipStore::statement(int which, const char* sql_format) {
-  sqlite3_stmt*& s = stmts_[which];
-  if (s == nullptr) {
-    std::string sql = sql_format;
-    sql.replace(sql.find("%T"), 2, shadow_table(schema_, table_, "chunk"));
-    if (sqlite3_prepare_v3(db_, sql.c_str(), -1, SQLITE_PREPARE_PERSISTENT, &s, nullptr) != SQLITE_OK) {
-      s = nullptr;
-      return sqlite_error("preparing '" + sql + "'");
-    }
-  }
-  sqlite3_reset(s);
-  sqlite3_clear_bindings(s);
-  return s;
+  return stmts_.get(which, sql_format);
+}
+
+Status ClipStore::join_shared_header(const std::uint8_t* row, std::size_t size, const ModelReference& ref,
+                                     const std::string& what, std::vector<std::uint8_t>* header, std::size_t* fetched) {
+  MOTION_ASSIGN_OR_RETURN(const std::vector<std::uint8_t>* section, models_.section(ref.model, what, fetched));
+  const std::uint8_t* rest = row + kModelPreface;
+  header->clear();
+  header->reserve(size - kModelPreface + section->size());
+  header->insert(header->end(), rest, rest + ref.offset);
+  header->insert(header->end(), section->begin(), section->end());
+  header->insert(header->end(), rest + ref.offset, row + size);
+  return Status();
 }
 
 StatusOr<PartialStream> ClipStore::read_header(std::int64_t clip, ClipBinding binding) {
@@ -64,8 +63,18 @@ StatusOr<PartialStream> ClipStore::read_header(std::int64_t clip, ClipBinding bi
   const int rc = sqlite3_step(s);
   if (rc == SQLITE_DONE) return Status(ErrorCode::kCorrupt, what + ": the stream header row is missing");
   if (rc != SQLITE_ROW) return sqlite_error(what + ": reading the stream header");
-  const auto* data = static_cast<const std::uint8_t*>(sqlite3_column_blob(s, 0));
-  const std::size_t size = static_cast<std::size_t>(sqlite3_column_bytes(s, 0));
+  const auto* row = static_cast<const std::uint8_t*>(sqlite3_column_blob(s, 0));
+  const std::size_t row_size = static_cast<std::size_t>(sqlite3_column_bytes(s, 0));
+  MOTION_ASSIGN_OR_RETURN(const bool shared, models_.present());
+  std::vector<std::uint8_t> joined;
+  std::size_t fetched = 0;
+  ModelReference ref;
+  if (shared) {
+    MOTION_ASSIGN_OR_RETURN(ref, read_model_reference(row, row_size, what));
+    MOTION_RETURN_IF_ERROR(join_shared_header(row, row_size, ref, what, &joined, &fetched));
+  }
+  const std::uint8_t* data = shared ? joined.data() : row;
+  const std::size_t size = shared ? joined.size() : row_size;
   StatusOr<StreamInfo> info = read_stream_info(data, size);
   if (!info.ok()) return Status(info.status().code(), what + ": " + info.status().message());
   // The claimed stream size sizes the buffer: refuse what this connection could not hold as one value.
@@ -79,11 +88,14 @@ StatusOr<PartialStream> ClipStore::read_header(std::int64_t clip, ClipBinding bi
                                            " bytes, its header " + std::to_string(info->header_bytes) + " (stream " +
                                            std::to_string(info->bytes) + ")");
   }
+  if (shared && (info->skeleton_offset != ref.offset || info->skeleton_bytes != size - (row_size - kModelPreface))) {
+    return Status(ErrorCode::kCorrupt, what + ": the stream header row's skeleton reference does not fit its header");
+  }
   MOTION_RETURN_IF_ERROR(check_header(binding, *info, data, size));
   PartialStream out;
   out.bytes.assign(info->bytes, 0);
   std::memcpy(out.bytes.data(), data, size);
-  out.bytes_read = size;
+  out.bytes_read = row_size + fetched;
   out.info = std::move(info).value();
   out.binding = std::move(binding);
   sqlite3_reset(s);
@@ -160,15 +172,18 @@ Status ClipStore::write_stream(std::int64_t clip, const std::vector<std::uint8_t
                                          " chunks is more than this table stores (" + std::to_string(kMaxChunks - 1) +
                                          ")");
   }
-  MOTION_ASSIGN_OR_RETURN(sqlite3_stmt * s, statement(kInsert, "INSERT INTO %T(id, data) VALUES(?1, ?2)"));
-  auto put = [&](std::int64_t key, std::size_t offset, std::size_t size) -> Status {
-    sqlite3_reset(s);
-    sqlite3_bind_int64(s, 1, key);
-    sqlite3_bind_blob64(s, 2, stream.data() + offset, size, SQLITE_STATIC);
-    if (sqlite3_step(s) != SQLITE_DONE) return sqlite_error("storing a chunk");
-    return Status();
+  auto put = [&](std::int64_t key, std::size_t offset, std::size_t size) {
+    return put_row(key, stream.data() + offset, size);
   };
-  MOTION_RETURN_IF_ERROR(put(header_key(clip), 0, info.header_bytes));
+  MOTION_ASSIGN_OR_RETURN(const bool shared, models_.present());
+  if (shared) {
+    MOTION_ASSIGN_OR_RETURN(const std::int64_t model,
+                            models_.acquire(stream.data() + info.skeleton_offset, info.skeleton_bytes));
+    const std::vector<std::uint8_t> row = shared_header_row(stream.data(), info, static_cast<std::uint32_t>(model));
+    MOTION_RETURN_IF_ERROR(put_row(header_key(clip), row.data(), row.size()));
+  } else {
+    MOTION_RETURN_IF_ERROR(put(header_key(clip), 0, info.header_bytes));
+  }
   for (std::size_t i = 0; i < info.chunks.size(); ++i) {
     const ChunkInfo& c = info.chunks[i];
     if (c.level > kMaxChunkLevel) {
@@ -180,8 +195,16 @@ Status ClipStore::write_stream(std::int64_t clip, const std::vector<std::uint8_t
     if (head > 0) MOTION_RETURN_IF_ERROR(put(head_key(clip, index), c.offset, head));
     MOTION_RETURN_IF_ERROR(put(chunk_key(clip, c.level, index), c.offset + head, c.size - head));
   }
-  sqlite3_reset(s);
   return Status();
+}
+
+Status ClipStore::put_row(std::int64_t key, const std::uint8_t* data, std::size_t size) {
+  MOTION_ASSIGN_OR_RETURN(sqlite3_stmt * s, statement(kInsert, "INSERT INTO %T(id, data) VALUES(?1, ?2)"));
+  sqlite3_bind_int64(s, 1, key);
+  sqlite3_bind_blob64(s, 2, data, size, SQLITE_STATIC);
+  const int rc = sqlite3_step(s);
+  sqlite3_reset(s);
+  return rc == SQLITE_DONE ? Status() : sqlite_error("storing a chunk");
 }
 
 // Runs `which` (with ?1 .. ?2 the key range of a clip in a slot, ?3 bound by the caller) for every slot.
@@ -199,6 +222,28 @@ Status ClipStore::for_each_slot(int which, const char* sql, std::int64_t clip, s
 }
 
 Status ClipStore::delete_stream(std::int64_t clip) {
+  MOTION_ASSIGN_OR_RETURN(const bool shared, models_.present());
+  if (shared) {
+    // The clip's reference to its shared skeleton goes with its header row.
+    MOTION_ASSIGN_OR_RETURN(sqlite3_stmt * s, statement(kRead, "SELECT data FROM %T WHERE id = ?1"));
+    sqlite3_bind_int64(s, 1, header_key(clip));
+    const int rc = sqlite3_step(s);
+    if (rc != SQLITE_ROW && rc != SQLITE_DONE) return sqlite_error("reading a clip's header row");
+    if (rc == SQLITE_ROW) {
+      const std::string what = "clip row " + std::to_string(clip);
+      StatusOr<ModelReference> ref = read_model_reference(static_cast<const std::uint8_t*>(sqlite3_column_blob(s, 0)),
+                                                          static_cast<std::size_t>(sqlite3_column_bytes(s, 0)), what);
+      sqlite3_reset(s);
+      // A damaged reference does not keep a clip from being deleted: its
+      // skeleton row's count is then off, which 'integrity-check' reports and
+      // 'rebuild' corrects (library_commands.cc).
+      if (ref.ok()) {
+        const Status released = models_.release(ref->model, what);
+        if (!released.ok() && released.code() != ErrorCode::kCorrupt) return released;
+      }
+    }
+    sqlite3_reset(s);
+  }
   return for_each_slot(kDelete, "DELETE FROM %T WHERE id BETWEEN ?1 AND ?2", clip, 0, "deleting a clip's chunks");
 }
 

@@ -8,7 +8,9 @@
 #include <vector>
 
 #include "library_binding.h"
+#include "library_models.h"
 #include "motion/codec.h"
+#include "shadow_statements.h"
 #include "sql_support.h"
 
 namespace motion::sql::library {
@@ -37,8 +39,13 @@ class ClipStore {
   // Finalizes the statements (before a rename, and at disconnect).
   void close();
   void rename(std::string table);
+  // Whether the table keeps shared skeletons in <table>_model (library_models.h).
+  StatusOr<bool> shares_skeletons() { return models_.present(); }
+  // At the start of a statement's reads: the shared skeletons are read afresh (library_models.h).
+  void begin_reads() { models_.forget(); }
 
-  // The header row of `clip`, parsed and checked against its clip row's `binding` (check_header).
+  // The header of `clip` (its header row, with its shared skeleton put back
+  // in tables that keep them: library_models.h), parsed and checked against its clip row's `binding` (check_header).
   StatusOr<PartialStream> read_header(std::int64_t clip, ClipBinding binding);
   // Fetches the chunks `chunks` (indices into info.chunks) into `s`, each checked against its CRC.
   Status read_chunks(std::int64_t clip, const std::vector<int>& chunks, PartialStream* s);
@@ -61,11 +68,15 @@ class ClipStore {
   StatusOr<std::size_t> fetch(std::int64_t key, std::size_t offset, std::size_t min_size, std::size_t max_size,
                               PartialStream* out, const std::string& what);
   Status for_each_slot(int which, const char* sql, std::int64_t clip, std::int64_t delta, const char* what);
+  Status put_row(std::int64_t key, const std::uint8_t* data, std::size_t size);
+  // The whole header of a shared header row (`row`, `size` bytes) into *header.
+  Status join_shared_header(const std::uint8_t* row, std::size_t size, const ModelReference& ref,
+                            const std::string& what, std::vector<std::uint8_t>* header, std::size_t* fetched);
 
   sqlite3* db_;
-  std::string schema_;
   std::string table_;
-  sqlite3_stmt* stmts_[5] = {nullptr, nullptr, nullptr, nullptr, nullptr};
+  ShadowStatements stmts_;  // of <table>_chunk
+  ModelRows models_;
 };
 
 }  // namespace motion::sql::library

@@ -98,9 +98,10 @@ def import_cases(tmp):
     con = sqlite3.connect(db)
     check(con.execute("PRAGMA integrity_check").fetchone()[0] == "ok", "integrity_check")
     tables = sorted(r[0] for r in con.execute("SELECT name FROM sqlite_schema WHERE type = 'table'"))
-    # The stream rows, the spatial index (R*Tree and its own tables) and the pose features.
+    # The stream rows, the shared skeletons, the spatial index (R*Tree and its own tables) and the pose features.
     check(tables == ["library", "library_bbox", "library_bbox_node", "library_bbox_parent", "library_bbox_rowid",
-                     "library_boxclip", "library_chunk", "library_clip", "library_pose", "library_skeleton"],
+                     "library_boxclip", "library_chunk", "library_clip", "library_model", "library_pose",
+                     "library_skeleton"],
           f"tables: {tables}")
     con.close()
     return db, demo

@@ -170,13 +170,15 @@ TEST(LibraryTable, RenameDropAndShadowProtection) {
   ASSERT_EQ(db.exec("ALTER TABLE lib RENAME TO lib2"), "");
   EXPECT_EQ(
       db.one("SELECT group_concat(name) FROM (SELECT name FROM sqlite_schema WHERE type = 'table' ORDER BY name)"),
-      "lib2,lib2_bbox,lib2_bbox_node,lib2_bbox_parent,lib2_bbox_rowid,lib2_boxclip,lib2_chunk,lib2_clip,lib2_pose,"
+      "lib2,lib2_bbox,lib2_bbox_node,lib2_bbox_parent,lib2_bbox_rowid,lib2_boxclip,lib2_chunk,lib2_clip,lib2_model,"
+      "lib2_pose,"
       "lib2_skeleton");
   EXPECT_EQ(db.one("SELECT frames FROM lib2 WHERE name = 'kick_bandai'"), "66");
   // With SQLITE_DBCONFIG_DEFENSIVE, ordinary SQL cannot write the shadow tables.
   sqlite3_db_config(db.get(), SQLITE_DBCONFIG_DEFENSIVE, 1, nullptr);
   EXPECT_NE(db.exec("DELETE FROM lib2_chunk"), "");
   EXPECT_NE(db.exec("DELETE FROM lib2_pose"), "");
+  EXPECT_NE(db.exec("DELETE FROM lib2_model"), "");
   EXPECT_EQ(db.exec("DELETE FROM lib2 WHERE name = 'kick_bandai'"), "");
   ASSERT_EQ(db.exec("DROP TABLE lib2"), "");
   EXPECT_EQ(db.one("SELECT count(*) FROM sqlite_schema"), "0");

@@ -83,6 +83,7 @@ struct Covering {
   std::size_t trajectory_bytes = 0;  // header + what a whole-clip trajectory of `joint` reads
   bool heads_only = false;           // ... the chunk heads alone
   std::string keys;                  // the <table>_chunk keys of the range's rows, comma-separated
+  std::int64_t model = 0;            // the <table>_model row its header row refers to (0: none)
 };
 
 StatusOr<Covering> covering(const std::string& db_path, const std::string& table, const std::string& clip, int level,
@@ -99,6 +100,19 @@ StatusOr<Covering> covering(const std::string& db_path, const std::string& table
   if (sqlite3_step(id.get()) != SQLITE_ROW) return db->error("reading the rowid of " + clip);
   const std::int64_t rowid = sqlite3_column_int64(id.get(), 0);
   Covering c;
+  // A table with shared skeletons (docs/library.md): its header row starts with the u32 id of its model row.
+  MOTION_ASSIGN_OR_RETURN(Statement shared, db->prepare("SELECT count(*) FROM sqlite_schema WHERE name = ?1"));
+  const std::string model_table = table + "_model";
+  sqlite3_bind_text(shared.get(), 1, model_table.c_str(), -1, SQLITE_TRANSIENT);
+  if (sqlite3_step(shared.get()) == SQLITE_ROW && sqlite3_column_int(shared.get(), 0) > 0) {
+    MOTION_ASSIGN_OR_RETURN(Statement row, db->prepare("SELECT substr(data, 1, 4) FROM " +
+                                                       sql_identifier(table + "_chunk") + " WHERE id = ?1"));
+    sqlite3_bind_int64(row.get(), 1, sql::library::header_key(rowid));
+    if (sqlite3_step(row.get()) == SQLITE_ROW && sqlite3_column_bytes(row.get(), 0) == 4) {
+      const auto* b = static_cast<const std::uint8_t*>(sqlite3_column_blob(row.get(), 0));
+      for (int k = 0; k < 4; ++k) c.model |= std::int64_t{b[k]} << (8 * k);
+    }
+  }
   c.bytes = info.header_bytes;
   c.keys = std::to_string(sql::library::header_key(rowid));
   for (int i : needed_chunks(info, level, from, to)) {
@@ -239,12 +253,16 @@ int bench_library(const Args& args, const std::vector<std::string>& paths) {
       one);
   StatusOr<Covering> cover = covering(db_path, settings.table, clip, 0, from, to);
   if (!cover.ok()) return fail(cover.status());
-  // The floor for (b): exactly the rows that range needs (the header's and the
-  // covering chunks', with their heads), read straight from the shadow table
+  // The floor for (b): exactly the rows that range needs (the header's, its
+  // shared skeleton's and the covering chunks', with their heads), read straight from the shadow table
   // after the same warm-up; the library's read minus this is its overhead.
   row("b_range_100_199_rows_alone_warm",
       run("SELECT length(data || x'') FROM " + sql_identifier(settings.table + "_chunk") + " WHERE id IN (" +
-              cover->keys + ")",
+              cover->keys + ")" +
+              (cover->model
+                   ? " UNION ALL SELECT length(data || x'') FROM " + sql_identifier(settings.table + "_model") +
+                         " WHERE id = " + std::to_string(cover->model)
+                   : std::string()),
           {}, false, warm),
       one);
   row("c_trajectory",

@@ -124,6 +124,11 @@ struct StreamInfo {
   int segments = 0;
   std::size_t bytes = 0;  // the whole stream
   std::size_t header_bytes = 0;
+  // The header's skeleton section, its size varint included (docs/format.md
+  // 2, 3): bytes [skeleton_offset, skeleton_offset + skeleton_bytes). The
+  // library keeps one copy of each distinct section (docs/library.md).
+  std::size_t skeleton_offset = 0;
+  std::size_t skeleton_bytes = 0;
   double step = 0.0;
   double max_error = 0.0;
   double shell = 0.0;

@@ -207,6 +207,8 @@ StatusOr<StreamInfo> read_stream_info(const std::uint8_t* data, std::size_t size
   info.segments = static_cast<int>(std::count_if(
       h.chunks.begin(), h.chunks.end(), [](const stream::ChunkEntry& c) { return c.level == 0 && c.layer == 0; }));
   info.header_bytes = h.header_size;
+  info.skeleton_offset = h.skeleton_section_offset;
+  info.skeleton_bytes = h.skeleton_section_bytes;
   info.bytes = h.header_size;
   for (const stream::ChunkEntry& c : h.chunks) info.bytes += c.size;
   info.step = h.step;

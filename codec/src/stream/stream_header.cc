@@ -188,12 +188,14 @@ StatusOr<StreamHeader> parse_stream_header(const std::uint8_t* data, std::size_t
   for (double v : {h.step, h.max_error, h.shell, h.lambda}) {
     if (!std::isfinite(v) || v < 0) return Status(ErrorCode::kCorrupt, at(kPrefixSize + 2) + "bad coding parameter");
   }
+  h.skeleton_section_offset = r.offset();
   const std::uint64_t skeleton_size = r.count(r.remaining(), "skeleton section size");
   const std::size_t skeleton_at = r.offset();  // the section's first byte: its offsets count from here
   const std::uint8_t* skeleton = r.skip(static_cast<std::size_t>(skeleton_size), "the skeleton section");
   if (!r.ok()) return r.status();
   MOTION_ASSIGN_OR_RETURN(h.skeleton,
                           read_skeleton_blob(skeleton, static_cast<std::size_t>(skeleton_size), skeleton_at));
+  h.skeleton_section_bytes = r.offset() - h.skeleton_section_offset;
   const std::uint64_t params_size = r.count(std::min<std::uint64_t>(r.remaining(), kMaxParams), "parameter block size");
   h.params_offset = r.offset();
   const std::uint8_t* params = r.skip(static_cast<std::size_t>(params_size), "the parameter block");

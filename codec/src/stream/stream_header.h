@@ -70,6 +70,9 @@ struct StreamHeader {
   std::vector<ChunkEntry> chunks;
   std::size_t header_size = 0;    // derived: bytes before chunk 0
   std::size_t params_offset = 0;  // derived: where the parameter block starts in the stream
+  // derived: the skeleton section with its size varint, [skeleton_section_offset, params size varint)
+  std::size_t skeleton_section_offset = 0;
+  std::size_t skeleton_section_bytes = 0;
 };
 
 // Serialises header and chunks; fills in sizes, CRCs and offsets. A chunk
