@@ -35,7 +35,10 @@ namespace fs = std::filesystem;
 using motion_test::Db;
 
 const fs::path kDir = fs::path(MOTION_SOURCE_DIR) / "tests" / "data" / "golden_library";
+// library_v1.db: written at commit 690e3f0, before the digest column (issue 19)
+// and the shared skeletons (issue 13); library_v2.db: with both (commit 6d0c376).
 const char* const kFile = "library_v1.db";
+const char* const kFiles[] = {"library_v1.db", "library_v2.db"};
 
 // The clips of library_v1.db: a stream BLOB per codec and mode (motion_encode
 // with `options`), and one BVH text inserted with the table's options (options nullptr).
@@ -177,8 +180,8 @@ void reencode_holds_the_bound(sqlite3* db, const std::string& q, const std::stri
   EXPECT_LE(e->max_shell_error, src->max_error) << what << ": " << q;
 }
 
-// query -> hash, from MANIFEST's lines "library_v1.db HASH QUERY".
-std::map<std::string, std::string> manifest() {
+// query -> hash, from MANIFEST's lines "FILE HASH QUERY" of `file`.
+std::map<std::string, std::string> manifest(const std::string& want = kFile) {
   std::map<std::string, std::string> out;
   std::ifstream in(kDir / "MANIFEST");
   std::string line;
@@ -187,9 +190,10 @@ std::map<std::string, std::string> manifest() {
     std::istringstream fields(line);
     std::string file, hash;
     fields >> file >> hash;
+    const std::string& wanted = want;
     std::string query;
     std::getline(fields >> std::ws, query);
-    if (file == kFile) out[query] = hash;
+    if (file == wanted) out[query] = hash;
   }
   return out;
 }
@@ -212,22 +216,25 @@ void write_library(const fs::path& path) {
   ASSERT_EQ(db.exec("VACUUM"), "");
 }
 
-// A scratch copy of the golden file: reads never touch the repository's.
-std::string golden_copy(const std::string& name) {
+// A scratch copy of a golden file: reads never touch the repository's.
+std::string golden_copy(const std::string& name, const std::string& file = kFile) {
   const std::string copy = motion_test::temp_db(name);
-  fs::copy_file(kDir / kFile, copy, fs::copy_options::overwrite_existing);
+  fs::copy_file(kDir / file, copy, fs::copy_options::overwrite_existing);
   return copy;
 }
 
-TEST(LibraryGolden, OldLibraryAnswersEveryQueryAsItDid) {
+class LibraryGoldenFile : public ::testing::TestWithParam<const char*> {};
+
+TEST_P(LibraryGoldenFile, AnswersEveryQueryAsItDid) {
+  const std::string file = GetParam();
   const bool write = std::getenv("MOTION_GOLDEN_WRITE") != nullptr;
-  if (write && !fs::exists(kDir / kFile)) {
+  if (write && !fs::exists(kDir / file)) {
     fs::create_directories(kDir);
-    write_library(kDir / kFile);
+    write_library(kDir / file);
   }
-  ASSERT_TRUE(fs::exists(kDir / kFile)) << (kDir / kFile) << " is missing (MOTION_GOLDEN_WRITE=1 writes it)";
-  std::map<std::string, std::string> expected = manifest();
-  Db db(golden_copy("golden"));
+  ASSERT_TRUE(fs::exists(kDir / file)) << (kDir / file) << " is missing (MOTION_GOLDEN_WRITE=1 writes it)";
+  std::map<std::string, std::string> expected = manifest(file);
+  Db db(golden_copy("golden", file));
   std::ofstream add;
   if (write) add.open(kDir / "MANIFEST", std::ios::app);
   int checked = 0;
@@ -244,7 +251,7 @@ TEST(LibraryGolden, OldLibraryAnswersEveryQueryAsItDid) {
     const auto it = expected.find(q);
     if (it == expected.end()) {
       if (write && error.empty()) {
-        add << kFile << " " << hash << " " << q << "\n";
+        add << file << " " << hash << " " << q << "\n";
         ++added;
         continue;
       }
@@ -258,6 +265,19 @@ TEST(LibraryGolden, OldLibraryAnswersEveryQueryAsItDid) {
   // Every line of the manifest is a query of this test: none is dropped silently.
   for (const auto& [q, hash] : expected) ADD_FAILURE() << "MANIFEST line without its query: " << q;
   EXPECT_GT(checked + added, 100);
+}
+
+INSTANTIATE_TEST_SUITE_P(LibraryGolden, LibraryGoldenFile, ::testing::ValuesIn(kFiles),
+                         [](const ::testing::TestParamInfo<const char*>& param) {
+                           std::string name = param.param;
+                           return name.substr(0, name.find('.'));
+                         });
+
+// library_v2.db keeps its skeletons shared: two rows for its eight clips (CMU- and Bandai-style).
+TEST(LibraryGolden, SharedSkeletonLibraryKeepsOneRowPerSkeleton) {
+  Db db(golden_copy("golden-v2", "library_v2.db"));
+  EXPECT_EQ(db.one("SELECT group_concat(refs) FROM (SELECT refs FROM lib_model ORDER BY refs)"), "2,6");
+  EXPECT_EQ(db.exec("INSERT INTO lib(lib) VALUES('integrity-check')"), "");
 }
 
 // Each MANIFEST answer from `db` (the golden file or a copy of its clips).
