@@ -42,6 +42,8 @@ add_executable(motion
   motion/serve_api.cc
   motion/serve_static.cc
   motion/serve_compare.cc
+  motion/serve_params.cc
+  motion/serve_search.cc
   # motion bench query (issue 14): content queries against brute force.
   motion/bench_query.cc
 )

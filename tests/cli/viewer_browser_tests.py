@@ -10,7 +10,16 @@ positions request carries fewer bytes than the full one; the screenshot (kept as
 ARTIFACT_DIR/viewer.png) is not blank. The server runs with --compare, a lossless library
 of the same clips: the page shows the clip's lossless original beside it at once, draws its
 joints at motion_positions of the original, and shows the per-frame error /api/error
-gives. Prints the time from the click to the first frame.
+gives. Content search: "similar poses" (other clips only) lists the rows motion_nearest
+gives for the frame shown, and clicking the first opens that clip at that frame (its joints
+drawn there equal motion_positions); the box form (Head at a height or more) lists the
+frames motion_search gives, and clicking the first run opens its clip at its first frame.
+Prints the time from the click to the first frame.
+
+With MOTION_BROWSER_LIBRARY=DB (for example a library of the bandai1 corpus) it also clicks
+the clips named by MOTION_BROWSER_CLIPS (comma-separated; default the first, the longest and
+the shortest) of DB in turn and prints the times from each click to its first frame and to
+its full clip (no threshold: docs/viewer.md keeps the figures).
 Skips (77) without Chromium or puppeteer-core (bash scripts/setup installs both); fails
 instead under CI.
 """
@@ -35,6 +44,77 @@ checks = Checks()
 check = checks.check
 
 
+def drive(server, *args, timeout=300):
+    """Runs viewer_page.mjs on the server's page with `args`, then stops the server; what the
+    page saw (None when the driver failed), its console errors checked."""
+    try:
+        p = subprocess.run(["node", os.path.join(BROWSER_DIR, "viewer_page.mjs"), server.url + "/", *args],
+                           capture_output=True, text=True, timeout=timeout)
+    finally:
+        server.stop()
+    check(p.returncode == 0, f"viewer_page.mjs {args[0]}: exit {p.returncode}: {p.stderr[-2000:]}")
+    if p.returncode != 0:
+        return None
+    seen = json.loads(p.stdout.strip().splitlines()[-1])
+    check(not seen["consoleErrors"], f"console errors: {seen['consoleErrors']}")
+    return seen
+
+
+def drawn_check(sql, what, opened, height):
+    """The joints the page draws after opening a result equal motion_positions of its clip at its frame."""
+    ref = [v for row in sql.execute("SELECT x, y, z FROM motion_positions((SELECT motion FROM library WHERE name = ?),"
+                                    " ?, ?)", (opened["name"], opened["frame"], opened["frame"])) for v in row]
+    drawn = opened["drawn"]
+    worst = max(abs(a - b) for a, b in zip(drawn, ref)) if len(drawn) == len(ref) and ref else float("inf")
+    check(opened["timeline"] == opened["frame"] and worst <= 1e-4 * height,
+          f"{what}: {opened['name']} opened at timeline {opened['timeline']}, want frame {opened['frame']}; drawn "
+          f"joints off motion_positions by {worst}")
+
+
+def search_checks(sql, seen, clip, mid, height):
+    s = seen.get("similar") or {}
+    asked = s.get("asked") or {}
+    want = [list(r) for r in sql.execute("SELECT name, frame FROM motion_nearest('library', ?, ?, 10, 'clip')"
+                                         " ORDER BY distance", (clip, mid))]
+    got = [[r["name"], r["frame"]] for r in asked.get("rows", [])]
+    check(asked.get("name") == clip and asked.get("frame") == mid and asked.get("exclude") == "clip" and
+          got == want and s.get("shown") == want and want,
+          f"similar poses of {clip} frame {mid}: asked {asked.get('name')} {asked.get('frame')}, listed "
+          f"{s.get('shown')}, motion_nearest gives {want}")
+    if s.get("opened"):
+        check([s["opened"]["name"], s["opened"]["frame"]] == want[0], f"similar: opened {s['opened']['name']}")
+        drawn_check(sql, "similar poses", s["opened"], height)
+    f = seen.get("found") or {}
+    want = [list(r) for r in sql.execute("SELECT name, frame FROM motion_search('library', ?) WHERE y >= ? LIMIT 5000",
+                                         (f.get("joint"), f.get("y0")))]
+    check(f.get("rows") == want and want and f.get("truncated") is False and f.get("links", 0) >= 1,
+          f"the box form ({f.get('joint')} y >= {f.get('y0')}): {len(f.get('rows') or [])} frames listed, "
+          f"motion_search gives {len(want)}")
+    if f.get("opened"):
+        check([f["opened"]["name"], f["opened"]["frame"]] == want[0], f"box: opened {f['opened']['name']}")
+        drawn_check(sql, "the box form", f["opened"], height)
+
+
+def timing_run():
+    """MOTION_BROWSER_LIBRARY: clicks on clips of that library, timed."""
+    db = os.environ.get("MOTION_BROWSER_LIBRARY")
+    if not db:
+        return
+    sql = connect(EXTENSION, db)
+    names = os.environ.get("MOTION_BROWSER_CLIPS", "")
+    if names:
+        clips = names.split(",")
+    else:
+        clips = [r[0] for r in sql.execute("SELECT name FROM (SELECT name FROM library ORDER BY name LIMIT 1) UNION ALL "
+                                           "SELECT name FROM (SELECT name FROM library ORDER BY frames DESC LIMIT 1) "
+                                           "UNION ALL SELECT name FROM (SELECT name FROM library ORDER BY frames LIMIT 1)")]
+    seen = drive(MotionServer(MOTION, db), "--timing", ",".join(clips), timeout=600)
+    for t in seen["timing"] if seen else []:
+        print(f"{os.path.basename(db)} {t['name']} ({t['frames']} frames): click to first frame "
+              f"{t['clickToFirstFrameMs']} ms (page: {t['firstFrameMs']:.0f} ms), click to full clip "
+              f"{t['clickToFullMs']} ms (page: {t['fullMs']:.0f} ms); stream bytes {t['bytes']}")
+
+
 def main():
     missing = [p for p in ("/usr/bin/chromium", os.path.join(BROWSER_DIR, "node_modules", "puppeteer-core"))
                if not os.path.exists(p)]
@@ -56,21 +136,15 @@ def main():
         lossless = os.path.join(demo, "lossless.db")
         check(checks.run(MOTION, "import", lossless, *bvhs, "--lossless", "-q", timeout=300).returncode == 0,
               "import of the demo clips, lossless")
+        heads = sorted(r[0] for r in sql.execute("SELECT y FROM motion_search('library', 'Head')"))
+        head_y = heads[len(heads) * 9 // 10]
         server = MotionServer(MOTION, db, "--compare", lossless)
         _, _, body = server.get(f"/api/error?name={clip}")
         want_error = json.loads(body)
         shot = os.path.join(ARTIFACTS, "viewer.png")
-        try:
-            p = subprocess.run(["node", os.path.join(BROWSER_DIR, "viewer_page.mjs"), server.url + "/", clip,
-                                ",".join(map(str, frames)), shot, "compare"], capture_output=True, text=True,
-                               timeout=300)
-        finally:
-            server.stop()
-        check(p.returncode == 0, f"viewer_page.mjs: exit {p.returncode}: {p.stderr[-2000:]}")
-        if p.returncode != 0:
+        seen = drive(server, clip, ",".join(map(str, frames)), shot, "compare", f"search=Head:{head_y!r}")
+        if not seen:
             return
-        seen = json.loads(p.stdout.strip().splitlines()[-1])
-        check(not seen["consoleErrors"], f"console errors: {seen['consoleErrors']}")
         check(sorted(seen["listed"]) == sorted(clips), f"listed {seen['listed']}, want {clips}")
         check(seen["state"]["playing"] == "full", f"plays {seen['state']['playing']} at the end, want full")
         want = sql.execute("SELECT frame, x, y, z FROM motion_positions((SELECT motion FROM library WHERE name = ?))",
@@ -108,6 +182,7 @@ def main():
         levels = sorted(req, key=int)
         check(len(levels) == 2 and req[levels[-1]] < req["0"],
               f"positions request bytes by level {req}: the preview should carry fewer than the full clip")
+        search_checks(sql, seen, clip, frames_total // 2, height)
         img = read_png(shot)
         s = stats(img)
         check(s["stddev"] > 5 and s["non_background"] > 0.05, f"screenshot blank: {s}")
@@ -115,6 +190,7 @@ def main():
               f"click to full clip {seen['clickToFullMs']} ms; positions bytes {req}; {seen['state']['status']}")
     finally:
         shutil.rmtree(tmp, ignore_errors=True)
+    timing_run()
 
 
 main()

@@ -11,7 +11,12 @@ clip; 1,000 malformed requests each get a 4xx (a JSON error from the API) and th
 server keeps serving. The side-by-side mode (--compare, a lossless library of the same
 clips): the per-frame error equals the largest node distance between the two streams'
 motion_positions, within the stored clip's bound; bad comparisons are 4xx errors. The
-thumbnails are kept in ARTIFACT_DIR.
+thumbnails are kept in ARTIFACT_DIR. Content search: /api/search and /api/nearest give the
+rows motion_search and motion_nearest give on the same library (bounds, limits, excludes),
+and bad parameters are 4xx JSON errors naming them. Quality layers (a library imported with
+--layers 3): positions at layer=Q equal motion_positions(m, from, to, level, Q), layer 0
+differs from full quality, a layer past the last is full quality, and a negative or
+non-integer layer is a 400 naming it.
 """
 import json
 import math
@@ -134,10 +139,142 @@ def api_cases(server, db, clips):
         st, _, body = server.get(path)
         msg = json.loads(body).get("error", "")
         check(st == status and what in msg, f"{path}: {st} {msg!r}, want {status} naming {what!r}")
+    search_cases(server, sql, clips)
+    nearest_cases(server, sql, clips)
     st, h, page = server.get("/")
     check(st == 200 and b"viewer.js" in page, f"page: {st}")
     st, h, three = server.get("/three.module.js")
     check(st == 200 and b"WebGLRenderer" in three, f"three.module.js: {st} (scripts/setup installs it)")
+
+
+def get_json(server, path):
+    st, _, body = server.get(path)
+    return st, json.loads(body)
+
+
+def check_errors(server, cases):
+    """Each (path, status, text): the answer is that status with a JSON error containing text."""
+    for path, status, what in cases:
+        st, body = get_json(server, path)
+        msg = body.get("error", "") if isinstance(body, dict) else ""
+        check(st == status and what in msg, f"{path}: {st} {msg!r}, want {status} naming {what!r}")
+
+
+SEARCH_BOUNDS = (("x0", "x", ">="), ("x1", "x", "<="), ("y0", "y", ">="), ("y1", "y", "<="), ("z0", "z", ">="),
+                 ("z1", "z", "<="), ("frame0", "frame", ">="), ("frame1", "frame", "<="))
+
+
+def search_cases(server, sql, clips):
+    """/api/search against motion_search with the same bounds, in its order, and the limit."""
+    heads = [r[0] for r in sql.execute("SELECT y FROM motion_search('library', 'Head')")]
+    mid = sorted(heads)[len(heads) // 2]
+    cases = [({"joint": "Head", "y0": mid}, 20000), ({"joint": "Head", "y0": mid, "limit": 7}, 7),
+             ({"joint": "Head_end", "y0": mid - 10, "y1": mid + 10, "x0": -1e3, "x1": 1e3, "frame1": 60}, 1000),
+             ({"joint": "Hips", "name": clips[1], "frame0": 5, "frame1": 30}, 1000),
+             ({"joint": "0", "z0": -1e9}, 50), ({"joint": "Head", "y0": 1e9}, 1000)]
+    for params, limit in cases:
+        query = "&".join(f"{k}={v}" for k, v in params.items())
+        if "limit" not in params:
+            query += f"&limit={min(limit, 10000)}"
+        st, body = get_json(server, "/api/search?" + query)
+        where = [f"{col} {op} ?" for k, col, op in SEARCH_BOUNDS if k in params]
+        args = [params[k] for k, _, _ in SEARCH_BOUNDS if k in params]
+        if "name" in params:
+            where.append("name = ?")
+            args.append(params["name"])
+        joint = int(params["joint"]) if params["joint"].isdigit() else params["joint"]
+        want = sql.execute("SELECT name, frame, x, y, z FROM motion_search('library', ?)" +
+                           (" WHERE " + " AND ".join(where) if where else ""), [joint, *args]).fetchall()
+        got = [(r["name"], r["frame"], r["x"], r["y"], r["z"]) for r in body.get("rows", [])]
+        n = min(limit, 10000)
+        check(st == 200 and got == want[:n] and body["truncated"] == (len(want) > n),
+              f"search {query}: {st}, {len(got)} rows (truncated {body.get('truncated')}), motion_search gives "
+              f"{len(want)}; the first {n} equal: {got == want[:n]}")
+    check(len(heads) > 20, f"search: Head in {len(heads)} frames")
+    check_errors(server, (("/api/search", 400, "joint is required"), ("/api/search?joint=Tail", 400, "Tail"),
+                          ("/api/search?joint=Head&y0=abc", 400, "y0"), ("/api/search?joint=Head&x0=2&x1=1", 400, "x0"),
+                          ("/api/search?joint=Head&z1=inf", 400, "z1"), ("/api/search?joint=Head&limit=0", 400, "limit"),
+                          ("/api/search?joint=Head&frame0=-1", 400, "frame0"),
+                          ("/api/search?joint=Head&frame0=9&frame1=3", 400, "frame1"),
+                          ("/api/search?joint=Head&name=", 400, "name"),
+                          ("/api/search?joint=Head&source=compare", 400, "--compare")))
+
+
+def nearest_cases(server, sql, clips):
+    """/api/nearest against motion_nearest, nearest first, with each kind of exclude."""
+    frames = dict(sql.execute("SELECT name, frames FROM library"))
+    for name, frame, k, exclude in ((clips[0], 0, None, None), (clips[1], frames[clips[1]] - 1, 5, "clip"),
+                                    (clips[2], frames[clips[2]] // 2, 25, 10), (clips[0], 3, 1000, 0)):
+        query = f"name={name}&frame={frame}" + (f"&k={k}" if k else "") + (f"&exclude={exclude}" if exclude is not None
+                                                                          else "")
+        st, body = get_json(server, "/api/nearest?" + query)
+        want = sql.execute("SELECT name, frame, distance FROM motion_nearest('library', ?, ?, ?, ?) ORDER BY distance",
+                           (name, frame, k or 10, exclude)).fetchall()
+        got = [(r["name"], r["frame"], r["distance"]) for r in body.get("rows", [])]
+        check(st == 200 and got == want and 0 < len(got) <= (k or 10) and body["exclude"] == exclude,
+              f"nearest {query}: {st}, {len(got)} rows, motion_nearest gives {len(want)}; equal: {got == want}")
+        if exclude == "clip":
+            check(all(g[0] != name for g in got), f"nearest {query}: a frame of {name} though excluded")
+    check_errors(server, (("/api/nearest?frame=1", 400, "name is required"),
+                          (f"/api/nearest?name={clips[0]}", 400, "frame is required"),
+                          (f"/api/nearest?name={clips[0]}&frame=-1", 400, "frame"),
+                          (f"/api/nearest?name={clips[0]}&frame={frames[clips[0]]}", 400, "frame"),
+                          (f"/api/nearest?name={clips[0]}&frame=1.5", 400, "frame"),
+                          (f"/api/nearest?name={clips[0]}&frame=1&k=0", 400, "k must be"),
+                          (f"/api/nearest?name={clips[0]}&frame=1&k=1001", 400, "k must be"),
+                          (f"/api/nearest?name={clips[0]}&frame=1&exclude=all", 400, "exclude"),
+                          (f"/api/nearest?name={clips[0]}&frame=1&exclude=-2", 400, "exclude"),
+                          ("/api/nearest?name=nope&frame=1", 404, "no clip")))
+
+
+def layer_cases(demo):
+    """motion serve of a library imported with --layers 3: positions at each layer."""
+    layered = os.path.join(demo, "layered.db")
+    bvhs = sorted(os.path.join(demo, f) for f in os.listdir(demo) if f.endswith(".bvh"))
+    p = run("import", layered, *bvhs, "--codec", "fkbc", "--layers", "3", "-q")
+    check(p.returncode == 0, f"import with --layers 3: {p.returncode} {p.stderr}")
+    sql = connect(EXTENSION, layered)
+    name = sql.execute("SELECT name FROM library ORDER BY frames DESC").fetchone()[0]
+    server = MotionServer(MOTION, layered)
+    try:
+        st, clip = get_json(server, f"/api/clip?name={name}")
+        check(st == 200 and clip["layers"] == 3, f"clip {name}: layers {clip.get('layers')}, want 3")
+        full = None
+        for level, lo, hi in ((0, 0, clip["frames"] - 1), (0, 7, 50), (2, 1, 40)):
+            ys = None
+            stream_bytes = []
+            for layer in (0, 1, 2, 99, None):
+                q = f"/api/positions?name={name}&level={level}&from={lo}&to={hi}" + (
+                    "" if layer is None else f"&layer={layer}")
+                st, h, data = server.get(q)
+                got = struct.unpack(f"<{len(data) // 4}f", data)
+                want = sql.execute("SELECT x, y, z FROM motion_positions((SELECT motion FROM library WHERE name = ?),"
+                                   " ?, ?, ?, ?)", (name, lo, hi, level, layer)).fetchall()
+                ys = ys or [w[1] for w in want]
+                height = max(ys) - min(ys)
+                flat = [v for w in want for v in w]
+                worst = max(abs(a - b) for a, b in zip(got, flat)) if len(got) == len(flat) else float("inf")
+                check(st == 200 and worst <= 1e-4 * height, f"{q}: {st}, off motion_positions at layer {layer} by {worst}")
+                check(h.get("X-Motion-Layer") == str(min(2 if layer is None else layer, 2)),
+                      f"{q}: X-Motion-Layer {h.get('X-Motion-Layer')}")
+                stream_bytes.append(int(h["X-Motion-Stream-Bytes"]))
+                if layer == 0:
+                    coarse = got
+                if layer is None:
+                    full = got
+            apart = max(abs(a - b) for a, b in zip(coarse, full))
+            check(apart > 1e-4 * height, f"level {level}: layer 0 equals full quality ({apart}): the layer is ignored")
+            check(stream_bytes[0] < stream_bytes[1] < stream_bytes[2] == stream_bytes[3] == stream_bytes[4],
+                  f"level {level}: stream bytes by layer {stream_bytes}, want growing to full at layer 2")
+        st, h, png = server.get(f"/api/thumbnail?name={name}&layer=0&width=200&height=50")
+        check(st == 200 and read_png(png)[:2] == (200, 50), f"thumbnail at layer 0: {st}")
+        check_errors(server, ((f"/api/positions?name={name}&layer=-1", 400, "layer"),
+                              (f"/api/positions?name={name}&layer=1.5", 400, "layer"),
+                              (f"/api/positions?name={name}&layer=", 400, "layer"),
+                              (f"/api/positions?name={name}&layer=abc", 400, "layer"),
+                              (f"/api/thumbnail?name={name}&layer=-3", 400, "layer")))
+    finally:
+        server.stop()
 
 
 def positions_by_frame(sql, table_ref, name):
@@ -222,6 +359,14 @@ def malformed(rng, name):
         f"/api/clips?limit=0", "/api/clips?limit=1e9", f"/api/clip?name={name}%00x",
         f"/api/positions?name={name}&from=%ff%fe", f"/api/error?name={name}", f"/api/error?name={long}",
         f"/api/error?name={name}&source=%00", f"/api/clips?source={long}",
+        f"/api/positions?name={name}&layer=-1", f"/api/positions?name={name}&layer=0.5",
+        f"/api/thumbnail?name={name}&layer=x", "/api/search", "/api/search?joint=%00", f"/api/search?joint={long}",
+        "/api/search?joint=Head&y0=1e999", "/api/search?joint=Head&x0=nan", "/api/search?joint=Head&limit=99999",
+        "/api/search?joint=Head&frame0=%ff", "/api/search?joint=Head&name=", "/api/search?joint=-1",
+        "/api/search?joint=99999999999", "/api/search?joint=%27%29%3B%20DROP%20TABLE%20library%3B--",
+        f"/api/nearest?name={name}", f"/api/nearest?name={name}&frame=-1", f"/api/nearest?name={name}&frame=1&k=0",
+        f"/api/nearest?name={name}&frame=1&exclude=%00", f"/api/nearest?name={long}&frame=1",
+        "/api/nearest?name=../../etc/passwd&frame=0", f"/api/nearest?name={name}&frame=99999999999999999999",
     ]
     other = ["/../../etc/passwd", "/%2e%2e/%2e%2e/etc/passwd", "/node_modules/three/package.json", "/viewer.js/..",
              "/index.html%00.js", "/" + long]
@@ -289,6 +434,7 @@ def main():
         finally:
             server.stop()
         compare_cases(demo, os.path.join(demo, "library.db"), clips)
+        layer_cases(demo)
         p = run("serve", os.path.join(demo, "missing.db"))
         check(p.returncode == 1 and "missing.db" in p.stderr, f"serve of a missing database: {p.stderr!r}")
     finally:

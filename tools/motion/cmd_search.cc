@@ -22,9 +22,7 @@ int run_search(const Args& args) {
   const std::string& joint = operands[0];
   std::string sql = "SELECT name, frame, x, y, z FROM motion_search(?1, ?2) WHERE 1";
   std::vector<SqlValue> params{SqlValue::of_text(table)};
-  // A joint of digits alone is a node index (motion_joints' id), as in SQL.
-  const bool index = !joint.empty() && joint.find_first_not_of("0123456789") == std::string::npos && joint.size() < 10;
-  params.push_back(index ? SqlValue::of_integer(std::stoll(joint)) : SqlValue::of_text(joint));
+  params.push_back(joint_is_index(joint) ? SqlValue::of_integer(std::stoll(joint)) : SqlValue::of_text(joint));
   for (int i = 0; i < 4; ++i) {
     if (!args.has(kRangeOptions[i])) continue;
     Range r;

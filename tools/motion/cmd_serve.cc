@@ -72,6 +72,8 @@ int run_serve(const Args& args) {
   route(svr, "/api/positions", &LibraryApi::positions, api->get());
   route(svr, "/api/thumbnail", &LibraryApi::thumbnail, api->get());
   route(svr, "/api/error", &LibraryApi::error, api->get());
+  route(svr, "/api/search", &LibraryApi::search, api->get());
+  route(svr, "/api/nearest", &LibraryApi::nearest, api->get());
   svr.Get(".*", serve_page);
   const auto not_allowed = [](const httplib::Request&, httplib::Response& res) {
     send(api_error(405, "read-only: only GET is served"), res);

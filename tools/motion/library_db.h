@@ -64,6 +64,11 @@ std::string library_table(const Args& args);
 std::string db_message(sqlite3* db);
 // A text column of the current row ("" for NULL).
 std::string column_text(sqlite3_stmt* s, int col);
+// Whether a joint as a user gives it is a node index (digits alone, as motion_joints' id)
+// rather than a name: motion_search takes either.
+inline bool joint_is_index(const std::string& joint) {
+  return !joint.empty() && joint.size() < 10 && joint.find_first_not_of("0123456789") == std::string::npos;
+}
 
 // The commands.
 int run_import(const Args& args);

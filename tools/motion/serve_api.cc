@@ -1,12 +1,13 @@
 // The API of `motion serve` (serve_api.h).
 #include "serve_api.h"
 
-#include <charconv>
+#include <algorithm>
 #include <cstring>
 #include <nlohmann/json.hpp>
 
 #include "filmstrip.h"
 #include "motion/codec.h"
+#include "serve_params.h"
 
 namespace motion::cli {
 
@@ -24,35 +25,6 @@ namespace {
 
 const char* const kFactColumns[] = {"frames", "frame_time", "codec", "mode", "levels", "bytes"};
 
-// Parameter `key` as an integer in lo..hi (`fallback` when absent); false with `error` set otherwise.
-bool int_param(const ApiParams& p, const std::string& key, long lo, long hi, long fallback, long* out,
-               ApiResponse* error) {
-  auto it = p.find(key);
-  if (it == p.end()) {
-    *out = fallback;
-    return true;
-  }
-  const std::string& s = it->second;
-  long v = 0;
-  auto r = std::from_chars(s.data(), s.data() + s.size(), v);
-  if (s.empty() || r.ec != std::errc() || r.ptr != s.data() + s.size() || v < lo || v > hi) {
-    *error = api_error(400, key + " must be an integer " + std::to_string(lo) + ".." + std::to_string(hi));
-    return false;
-  }
-  *out = v;
-  return true;
-}
-
-bool name_param(const ApiParams& p, std::string* out, ApiResponse* error) {
-  auto it = p.find("name");
-  if (it == p.end() || it->second.empty()) {
-    *error = api_error(400, "name is required");
-    return false;
-  }
-  *out = it->second;
-  return true;
-}
-
 json column_json(sqlite3_stmt* s, int c) {
   switch (sqlite3_column_type(s, c)) {
     case SQLITE_INTEGER: return sqlite3_column_int64(s, c);
@@ -69,12 +41,6 @@ int max_level(const std::string& codec, int levels, int frames) {
   int l = 0;
   while (l < 30 && (2 << l) <= frames) ++l;
   return l;
-}
-
-ApiResponse json_response(const json& j) {
-  ApiResponse r;
-  r.body = j.dump(-1, ' ', false, json::error_handler_t::replace);
-  return r;
 }
 
 // The level the page starts from and the thumbnails are drawn from: 1/8 of the rate.
@@ -205,15 +171,24 @@ bool LibraryApi::find(Library& lib, const std::string& name, Facts* out, ApiResp
   return true;
 }
 
-bool LibraryApi::read_clip(Library& lib, const std::string& name, int level, std::string* stream, ApiResponse* error) {
+bool LibraryApi::frame_count(Library& lib, const std::string& name, int* frames, ApiResponse* error) {
+  Facts facts;
+  if (!find(lib, name, &facts, error)) return false;
+  *frames = facts.frames;
+  return true;
+}
+
+bool LibraryApi::read_clip(Library& lib, const std::string& name, int level, int layer, std::string* stream,
+                           ApiResponse* error) {
   StatusOr<Statement> s =
-      lib.db->prepare("SELECT clip FROM " + sql_identifier(table_) + " WHERE name = ?1 AND level = ?2");
+      lib.db->prepare("SELECT clip FROM " + sql_identifier(table_) + " WHERE name = ?1 AND level = ?2 AND layer = ?3");
   if (!s.ok()) {
     *error = api_error(500, s.status().message());
     return false;
   }
   sqlite3_bind_text(s->get(), 1, name.data(), static_cast<int>(name.size()), SQLITE_TRANSIENT);
   sqlite3_bind_int(s->get(), 2, level);
+  sqlite3_bind_int(s->get(), 3, layer);
   const int rc = sqlite3_step(s->get());
   if (rc != SQLITE_ROW) {
     *error = rc == SQLITE_DONE ? api_error(404, "no clip named that") : api_error(500, db_message(lib.db->handle()));
@@ -229,19 +204,20 @@ ApiResponse LibraryApi::clip(const ApiParams& p) {
   ApiResponse error;
   Library* lib = nullptr;
   if (!source(p, "self", &lib, &error)) return error;
-  if (!name_param(p, &name, &error)) return error;
+  if (!text_param(p, "name", &name, &error)) return error;
   std::lock_guard<std::mutex> lock(mutex_);
   Facts facts;
   if (!find(*lib, name, &facts, &error)) return error;
   // The skeleton from the smallest stream: the coarsest preview.
   std::string stream;
-  if (!read_clip(*lib, name, facts.max_level, &stream, &error)) return error;
+  if (!read_clip(*lib, name, facts.max_level, kFullQuality, &stream, &error)) return error;
   StatusOr<StreamInfo> info = read_stream_info(reinterpret_cast<const std::uint8_t*>(stream.data()), stream.size());
   if (!info.ok()) return api_error(500, info.status().message());
   json joints = json::array();
   for (const Node& n : info->skeleton.nodes)
     joints.push_back(json{{"name", n.name}, {"parent", n.parent}, {"end_site", n.is_end_site}});
   facts.row["joints"] = joints;
+  facts.row["layers"] = info->layers;
   return json_response(facts.row);
 }
 
@@ -250,9 +226,12 @@ ApiResponse LibraryApi::positions(const ApiParams& p) {
   ApiResponse error;
   Library* lib = nullptr;
   if (!source(p, "self", &lib, &error)) return error;
-  if (!name_param(p, &name, &error)) return error;
+  if (!text_param(p, "name", &name, &error)) return error;
   long level = 0;
-  if (!int_param(p, "level", 0, 30, 0, &level, &error)) return error;
+  long layer = 0;
+  if (!int_param(p, "level", 0, 30, 0, &level, &error) ||
+      !int_param(p, "layer", 0, kFullQuality, kFullQuality, &layer, &error))
+    return error;
   std::lock_guard<std::mutex> lock(mutex_);
   Facts facts;
   if (!find(*lib, name, &facts, &error)) return error;
@@ -262,10 +241,11 @@ ApiResponse LibraryApi::positions(const ApiParams& p) {
   if (!int_param(p, "from", 0, facts.frames - 1, 0, &from, &error) ||
       !int_param(p, "to", from, facts.frames - 1, facts.frames - 1, &to, &error))
     return error;
-  // The whole clip at `level` (for progressive codecs only the chunks of that level are
-  // read), then the rows of frames from..to of it through motion_positions.
+  // The whole clip at `level` and quality layers 0..`layer` (for progressive codecs only
+  // the chunks of that level and those layers are read), then the rows of frames from..to
+  // of it through motion_positions (at that layer: the stream read has no others).
   std::string stream;
-  if (!read_clip(*lib, name, static_cast<int>(level), &stream, &error)) return error;
+  if (!read_clip(*lib, name, static_cast<int>(level), static_cast<int>(layer), &stream, &error)) return error;
   const long step = 1L << level;
   const long first = (from + step - 1) / step;
   const long last = to / step;
@@ -276,11 +256,12 @@ ApiResponse LibraryApi::positions(const ApiParams& p) {
   const std::size_t count = static_cast<std::size_t>(last - first + 1) * nodes * 3;
   if (count * sizeof(float) > kMaxPositionBytes)
     return api_error(413, "the range is too long: at most " + std::to_string(kMaxPositionBytes) + " bytes per request");
-  StatusOr<Statement> s = lib->db->prepare("SELECT x, y, z FROM motion_positions(?1, ?2, ?3)");
+  StatusOr<Statement> s = lib->db->prepare("SELECT x, y, z FROM motion_positions(?1, ?2, ?3, 0, ?4)");
   if (!s.ok()) return api_error(500, s.status().message());
   sqlite3_bind_blob(s->get(), 1, stream.data(), static_cast<int>(stream.size()), SQLITE_STATIC);
   sqlite3_bind_int64(s->get(), 2, first);
   sqlite3_bind_int64(s->get(), 3, last);
+  sqlite3_bind_int64(s->get(), 4, layer);
   std::vector<float> out;
   out.reserve(count);
   int rc;
@@ -297,6 +278,7 @@ ApiResponse LibraryApi::positions(const ApiParams& p) {
   r.headers["X-Motion-First-Frame"] = std::to_string(first * step);
   r.headers["X-Motion-Frame-Step"] = std::to_string(step);
   r.headers["X-Motion-Level"] = std::to_string(level);
+  r.headers["X-Motion-Layer"] = std::to_string(std::min<long>(layer, info->layers - 1));
   r.headers["X-Motion-Stream-Bytes"] = std::to_string(stream.size());
   return r;
 }
@@ -306,12 +288,14 @@ ApiResponse LibraryApi::thumbnail(const ApiParams& p) {
   ApiResponse error;
   Library* lib = nullptr;
   if (!source(p, "self", &lib, &error)) return error;
-  if (!name_param(p, &name, &error)) return error;
+  if (!text_param(p, "name", &name, &error)) return error;
   FilmstripOptions o;
   long poses = 0;
   long width = 0;
   long height = 0;
-  if (!int_param(p, "poses", 1, kMaxFilmstripPoses, 6, &poses, &error) ||
+  long layer = 0;
+  if (!int_param(p, "layer", 0, kFullQuality, kFullQuality, &layer, &error) ||
+      !int_param(p, "poses", 1, kMaxFilmstripPoses, 6, &poses, &error) ||
       !int_param(p, "width", 16, 1024, 480, &width, &error) || !int_param(p, "height", 16, 1024, 96, &height, &error))
     return error;
   auto v = p.find("view");
@@ -330,7 +314,7 @@ ApiResponse LibraryApi::thumbnail(const ApiParams& p) {
     if (!find(*lib, name, &facts, &error)) return error;
     key = std::string(lib == &self_ ? "self\n" : "compare\n") + name + '\n' + facts.hash + '\n' +
           std::to_string(poses) + 'x' + std::to_string(width) + 'x' + std::to_string(height) + 'x' +
-          std::to_string(static_cast<int>(o.view));
+          std::to_string(static_cast<int>(o.view)) + 'x' + std::to_string(layer);
     {
       std::lock_guard<std::mutex> cached(cache_mutex_);
       auto it = thumbnails_.find(key);
@@ -339,7 +323,7 @@ ApiResponse LibraryApi::thumbnail(const ApiParams& p) {
         return r;
       }
     }
-    if (!read_clip(*lib, name, preview_level(facts.max_level), &stream, &error)) return error;
+    if (!read_clip(*lib, name, preview_level(facts.max_level), static_cast<int>(layer), &stream, &error)) return error;
   }
   StatusOr<Clip> clip = decode_stream(reinterpret_cast<const std::uint8_t*>(stream.data()), stream.size());
   if (!clip.ok()) return api_error(500, clip.status().message());

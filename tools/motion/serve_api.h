@@ -29,6 +29,12 @@ inline constexpr std::size_t kMaxPositionBytes = 64u << 20;
 inline constexpr int kMaxClipList = 10000;
 inline constexpr std::size_t kMaxParamLength = 1024;
 inline constexpr std::size_t kMaxCachedThumbnails = 1024;
+// Content search: the most rows /api/search gives (default kDefaultSearchRows), and
+// /api/nearest's k (motion_nearest's own limit) and its frame window for `exclude`.
+inline constexpr int kMaxSearchRows = 10000;
+inline constexpr int kDefaultSearchRows = 1000;
+inline constexpr int kMaxNearestK = 1000;
+inline constexpr long kMaxExcludeWindow = 1L << 30;
 
 // A JSON error response.
 ApiResponse api_error(int status, const std::string& message);
@@ -50,13 +56,23 @@ class LibraryApi {
   // GET /api/positions?name=N[&level=L][&from=A][&to=B]: world positions of every node
   // for the frames k x 2^L in A..B, float32 little endian, frame-major (x, y, z).
   ApiResponse positions(const ApiParams& p);
-  // GET /api/thumbnail?name=N[&poses=K][&width=W][&height=H][&view=V]: a PNG filmstrip
-  // drawn from the clip's coarse preview.
+  // GET /api/positions also takes layer=Q: the quality layers 0..Q of a layered stream
+  // (beyond the last: full quality), passed to motion_positions.
+  // GET /api/thumbnail?name=N[&poses=K][&width=W][&height=H][&view=V][&layer=Q]: a PNG
+  // filmstrip drawn from the clip's coarse preview.
   ApiResponse thumbnail(const ApiParams& p);
   // GET /api/error?name=N[&with=M][&source=S]: the side-by-side mode's per-frame position
   // error of clip N (this library, full quality) against clip M (default N) of library S
   // (default: compare when there is one, else self), as JSON (serve_compare.cc).
   ApiResponse error(const ApiParams& p);
+  // Content search (serve_search.cc), through the SQL functions of docs/sql.md:
+  // GET /api/search?joint=J[&x0=..][&x1=..][&y0=..][&y1=..][&z0=..][&z1=..][&frame0=A][&frame1=B]
+  // [&name=N][&limit=L]: the rows of motion_search(table, J) inside the box (bounds
+  // inclusive, each optional), in its order (clip rowid, frame), at most L.
+  ApiResponse search(const ApiParams& p);
+  // GET /api/nearest?name=N&frame=F[&k=K][&exclude=clip|W]: motion_nearest(table, N, F, K,
+  // exclude), nearest first.
+  ApiResponse nearest(const ApiParams& p);
 
  private:
   // One library: its connection, the user columns of its table and a label for the page.
@@ -72,7 +88,10 @@ class LibraryApi {
   // The library the `source` parameter names (`fallback` when absent); false with a 400 otherwise.
   bool source(const ApiParams& p, const char* fallback, Library** out, ApiResponse* error);
   bool find(Library& lib, const std::string& name, Facts* out, ApiResponse* error);
-  bool read_clip(Library& lib, const std::string& name, int level, std::string* stream, ApiResponse* error);
+  // The clip's frame count; false with a 404 (or 500) when there is no such clip.
+  bool frame_count(Library& lib, const std::string& name, int* frames, ApiResponse* error);
+  // The clip's stream at `level` with quality layers 0..`layer` (kFullQuality: all), as `clip` reads it.
+  bool read_clip(Library& lib, const std::string& name, int level, int layer, std::string* stream, ApiResponse* error);
 
   std::mutex mutex_;  // one request at a time (both connections)
   // Filmstrips drawn so far, by clip name, content hash and options (at most kMaxCachedThumbnails).

@@ -5,6 +5,7 @@
 #include "motion/codec.h"
 #include "motion/metrics.h"
 #include "serve_api.h"
+#include "serve_params.h"
 
 namespace motion::cli {
 
@@ -12,9 +13,8 @@ using nlohmann::json;
 
 ApiResponse LibraryApi::error(const ApiParams& p) {
   ApiResponse failure;
-  auto name_it = p.find("name");
-  if (name_it == p.end() || name_it->second.empty()) return api_error(400, "name is required");
-  const std::string name = name_it->second;
+  std::string name;
+  if (!text_param(p, "name", &name, &failure)) return failure;
   auto with_it = p.find("with");
   const std::string with = with_it == p.end() || with_it->second.empty() ? name : with_it->second;
   Library* other = nullptr;
@@ -25,9 +25,9 @@ ApiResponse LibraryApi::error(const ApiParams& p) {
   std::string b;
   {
     std::lock_guard<std::mutex> lock(mutex_);
-    if (!read_clip(self_, name, 0, &a, &failure)) return failure;
+    if (!read_clip(self_, name, 0, kFullQuality, &a, &failure)) return failure;
     ApiResponse missing;
-    if (!read_clip(*other, with, 0, &b, &missing))
+    if (!read_clip(*other, with, 0, kFullQuality, &b, &missing))
       return missing.status == 404 ? api_error(404, "no clip named '" + with + "' in " + other->label) : missing;
   }
   StatusOr<Clip> stored = decode_stream(reinterpret_cast<const std::uint8_t*>(a.data()), a.size());
@@ -52,9 +52,7 @@ ApiResponse LibraryApi::error(const ApiParams& p) {
            {"frame_max_position_error", r->frame_max_position_error},
            {"frame_mean_position_error", r->frame_mean_position_error},
            {"stream_bytes", {{"self", a.size()}, {"with", b.size()}}}};
-  ApiResponse res;
-  res.body = out.dump(-1, ' ', false, json::error_handler_t::replace);
-  return res;
+  return json_response(out);
 }
 
 }  // namespace motion::cli

@@ -1,13 +1,15 @@
 // The page of `motion serve` (docs/viewer.md): the clip list with filmstrips and
 // search, and the player, which starts from the coarse preview and refines to the
 // full clip; the side-by-side mode draws a second stream of the clip beside it with
-// the per-frame error. window.viewerState exposes what it plays (for the browser test).
+// the per-frame error; content search lists the poses nearest the frame shown and the
+// frames where a joint is inside a box. window.viewerState exposes what it plays (for the
+// browser test).
 import { Player, Track } from '/player.js';
 
 const $ = (id) => document.getElementById(id);
 const player = new Player($('view'));
 const state = { clips: [], clip: null, playing: null, bytes: {}, firstFrameMs: null, player, sources: null,
-                candidates: [], compare: null };
+                candidates: [], compare: null, layer: null, similar: null, found: null };
 window.viewerState = state;
 let request = 0;  // the latest clip chosen; answers for earlier ones are dropped
 let compareRequest = 0;  // the same for the side-by-side stream
@@ -19,8 +21,10 @@ async function getJson(url) {
   return body;
 }
 
-async function getTrack(name, level, source = 'self') {
-  const r = await fetch(`/api/positions?name=${encodeURIComponent(name)}&level=${level}&source=${source}`);
+// `layer`: the quality layers 0..layer of a layered stream (null: all).
+async function getTrack(name, level, source = 'self', layer = null) {
+  const q = layer === null ? '' : `&layer=${layer}`;
+  const r = await fetch(`/api/positions?name=${encodeURIComponent(name)}&level=${level}&source=${source}${q}`);
   if (!r.ok) throw new Error((await r.json()).error || r.statusText);
   const h = (k) => Number(r.headers.get(k));
   const data = new Float32Array(await r.arrayBuffer());
@@ -38,7 +42,8 @@ function showStatus() {
   const b = state.bytes;
   const parts = [`${c.name}: playing ${state.playing}`];
   if (b.preview !== undefined) parts.push(`preview (level ${c.preview_level}) ${fmtBytes(b.preview)}`);
-  if (b.full !== undefined) parts.push(`full (level 0) ${fmtBytes(b.full)}`);
+  const layers = state.layer === null ? '' : `, layers 0..${state.layer} of ${c.layers}`;
+  if (b.full !== undefined) parts.push(`full (level 0${layers}) ${fmtBytes(b.full)}`);
   else parts.push('full clip loading');
   const m = state.compare;
   if (m && m.error) parts.push(`beside ${m.name} (${m.label}): max error ${fmtLength(m.error.max_position_error)} at frame ${m.error.max_frame} (${m.error.max_node}), mean ${fmtLength(m.error.mean_position_error)}`);
@@ -114,23 +119,25 @@ async function loadCandidates() {
   state.candidates = (await getJson(`/api/clips?source=${source}`)).clips.map((c) => ({ ...c, source }));
 }
 
-async function openClip(name) {
+// Opens a clip at full-rate frame `frame` (the first by default).
+async function openClip(name, frame = 0) {
   const mine = ++request;
   const t0 = performance.now();
   state.playing = null;
   state.bytes = {};
   state.firstFrameMs = null;
+  state.layer = null;
   for (const li of $('clips').children) li.classList.toggle('selected', li.dataset.name === name);
   pauseThumbnails(true);
   try {
-    await showFirstFrame(name, mine, t0);
+    await showFirstFrame(name, mine, t0, frame);
   } finally {
     if (mine === request) pauseThumbnails(false);
   }
 }
 
 // The clip's coarse preview on screen, then (not awaited by the caller's pause) the full clip.
-async function showFirstFrame(name, mine, t0) {
+async function showFirstFrame(name, mine, t0, frame) {
   const clip = await getJson(`/api/clip?name=${encodeURIComponent(name)}`);
   if (mine !== request) return;
   state.clip = clip;
@@ -141,8 +148,7 @@ async function showFirstFrame(name, mine, t0) {
   state.bytes.preview = preview.bytes;
   state.playing = clip.preview_level > 0 ? 'preview' : 'full';
   player.load(parents, preview);
-  setupControls(clip);
-  player.show(0);
+  setupControls(clip, Math.min(Math.max(frame, 0), clip.frames - 1));
   state.firstFrameMs = performance.now() - t0;
   showStatus();
   refineLater(full, mine, t0).catch(report);
@@ -233,12 +239,12 @@ function drawErrorGraph() {
   $('frame-error').textContent = `error at this frame: max ${fmtLength(e.frame_max_position_error[f])}, mean ${fmtLength(e.frame_mean_position_error[f])} (graph top: ${fmtLength(top)})`;
 }
 
-function setupControls(clip) {
+function setupControls(clip, frame) {
   const tl = $('timeline');
   tl.max = clip.frames - 1;
-  tl.value = 0;
   tl.disabled = false;
   $('play').disabled = false;
+  $('similar').disabled = false;
   const sel = $('trail-joint');
   sel.replaceChildren();
   clip.joints.forEach((j, n) => {
@@ -249,7 +255,13 @@ function setupControls(clip) {
     sel.append(o);
   });
   player.setTrail($('trail').checked ? Number(sel.value) : -1);
-  showFrame(0);
+  $('box-joints').replaceChildren(...clip.joints.map((j) => new Option(j.name)));
+  const layers = $('layer');
+  layers.replaceChildren(new Option('all layers', ''));
+  for (let q = 0; q + 1 < clip.layers; ++q) layers.append(new Option(`layers 0..${q}`, String(q)));
+  $('layer-choice').hidden = !(clip.layers > 1);
+  position = frame;
+  showFrame(frame);
   setupCompare(clip).catch(report);
 }
 
@@ -280,6 +292,77 @@ $('trail').addEventListener('change', (e) => player.setTrail(e.target.checked ? 
 $('trail-joint').addEventListener('change', (e) => { if ($('trail').checked) player.setTrail(Number(e.target.value)); });
 $('search').addEventListener('input', () => loadList().catch(report));
 $('compare-with').addEventListener('change', (e) => openCompare(e.target.value).catch(report));
+$('layer').addEventListener('change', (e) => setLayer(e.target.value === '' ? null : Number(e.target.value)).catch(report));
+$('similar').addEventListener('click', () => findSimilar().catch(report));
+$('box').addEventListener('submit', (e) => { e.preventDefault(); findInBox().catch(report); });
+
+// The full-rate track at quality layers 0..layer (null: all) in place of the current one.
+async function setLayer(layer) {
+  const mine = request, clip = state.clip;
+  if (!clip) return;
+  const track = await getTrack(clip.name, 0, 'self', layer);
+  if (mine !== request) return;
+  state.layer = layer;
+  state.bytes.full = track.bytes;
+  state.playing = 'full';
+  player.refine(track);
+  showStatus();
+}
+
+// A clickable entry of the results: opens `name` at `frame`.
+function resultLink(tag, text, name, frame) {
+  const e = document.createElement(tag);
+  e.textContent = text;
+  Object.assign(e.dataset, { name, frame });
+  e.addEventListener('click', () => openClip(name, frame).catch(report));
+  return e;
+}
+
+function clearResults(title) {
+  $('results-title').textContent = title;
+  $('similar-list').replaceChildren();
+  $('found').replaceChildren();
+}
+
+// The poses of the library nearest the frame shown (/api/nearest: motion_nearest), nearest
+// first; without "other clips only", the frames within half a second of it are left out.
+async function findSimilar() {
+  const clip = state.clip, frame = player.frame;
+  const near = Math.max(1, Math.round(0.5 / clip.frame_time));
+  const exclude = $('similar-other').checked ? 'clip' : String(near);
+  const body = await getJson(`/api/nearest?name=${encodeURIComponent(clip.name)}&frame=${frame}&k=10&exclude=${exclude}`);
+  state.similar = { name: clip.name, frame, exclude, rows: body.rows };
+  clearResults(`poses nearest ${clip.name} frame ${frame} (distance in skeleton heights):`);
+  if (!body.rows.length) $('results-title').textContent += ' none';
+  for (const r of body.rows)
+    $('similar-list').append(resultLink('li', `${r.name} · frame ${r.frame} · ${r.distance.toFixed(4)}`, r.name, r.frame));
+}
+
+// The frames where a joint is inside the box (/api/search: motion_search), by clip, as
+// runs of consecutive frames; a run opens its clip at its first frame.
+async function findInBox() {
+  const q = new URLSearchParams({ joint: $('box-joint').value.trim() });
+  for (const k of ['x0', 'x1', 'y0', 'y1', 'z0', 'z1']) {
+    const v = $('box-' + k).value.trim();
+    if (v !== '') q.set(k, v);
+  }
+  const body = await getJson(`/api/search?${q}&limit=5000`);
+  const clips = new Map();
+  for (const r of body.rows) {
+    const runs = clips.get(r.name) || [];
+    const last = runs[runs.length - 1];
+    if (last && last[1] + 1 === r.frame) last[1] = r.frame; else runs.push([r.frame, r.frame]);
+    clips.set(r.name, runs);
+  }
+  state.found = { joint: body.joint, rows: body.rows, truncated: body.truncated, clips: Object.fromEntries(clips) };
+  clearResults(`${body.rows.length}${body.truncated ? '+ (the first ' + body.limit + ')' : ''} frames in ${clips.size} clips where ${body.joint} is in the box:`);
+  for (const [name, runs] of clips) {
+    const li = document.createElement('li');
+    li.append(`${name}: `);
+    for (const [a, b] of runs) li.append(resultLink('a', a === b ? `${a}` : `${a}-${b}`, name, a));
+    $('found').append(li);
+  }
+}
 
 // Shows the frame the test asks for and returns what is drawn.
 state.showFrame = (f) => { showFrame(f); return player.drawnJoints(); };
