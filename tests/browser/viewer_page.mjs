@@ -47,7 +47,7 @@ async function playAndSearch(page) {
   Object.assign(out, await clickClip(page, clip));
   out.state = await page.evaluate(() => {
     const s = window.viewerState;
-    return { firstFrameMs: s.firstFrameMs, fullMs: s.fullMs, bytes: s.bytes, playing: s.playing, status: document.getElementById('status').textContent };
+    return { firstFrameMs: s.firstFrameMs, fullMs: s.fullMs, marks: s.marks, bytes: s.bytes, playing: s.playing, status: document.getElementById('status').textContent };
   });
   out.drawn = {};
   for (const f of frames) out.drawn[f] = await page.evaluate((g) => window.viewerState.showFrame(g), f);
@@ -93,7 +93,8 @@ async function clickEach(page, names) {
   for (const name of names) {
     const t = await clickClip(page, name);
     const s = await page.evaluate(() => ({ firstFrameMs: window.viewerState.firstFrameMs, fullMs: window.viewerState.fullMs,
-                                          bytes: window.viewerState.bytes, frames: window.viewerState.clip.frames }));
+                                          marks: window.viewerState.marks, bytes: window.viewerState.bytes,
+                                          frames: window.viewerState.clip.frames }));
     times.push({ name, ...t, ...s });
   }
   return times;

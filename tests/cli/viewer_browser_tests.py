@@ -14,7 +14,8 @@ gives. Content search: "similar poses" (other clips only) lists the rows motion_
 gives for the frame shown, and clicking the first opens that clip at that frame (its joints
 drawn there equal motion_positions); the box form (Head at a height or more) lists the
 frames motion_search gives, and clicking the first run opens its clip at its first frame.
-Prints the time from the click to the first frame.
+Prints the time from the click to the first frame (by the driver's clock, and the page's
+own steps: clip facts, preview positions, drawn, painted at the next frame, full, refined).
 
 With MOTION_BROWSER_LIBRARY=DB (for example a library of the bandai1 corpus) it also clicks
 the clips named by MOTION_BROWSER_CLIPS (comma-separated; default the first, the longest and
@@ -112,7 +113,8 @@ def timing_run():
     for t in seen["timing"] if seen else []:
         print(f"{os.path.basename(db)} {t['name']} ({t['frames']} frames): click to first frame "
               f"{t['clickToFirstFrameMs']} ms (page: {t['firstFrameMs']:.0f} ms), click to full clip "
-              f"{t['clickToFullMs']} ms (page: {t['fullMs']:.0f} ms); stream bytes {t['bytes']}")
+              f"{t['clickToFullMs']} ms (page: {t['fullMs']:.0f} ms); page's steps (ms): "
+              f"{ {k: round(v) for k, v in t['marks'].items()} }; stream bytes {t['bytes']}")
 
 
 def main():
@@ -187,7 +189,8 @@ def main():
         s = stats(img)
         check(s["stddev"] > 5 and s["non_background"] > 0.05, f"screenshot blank: {s}")
         print(f"click to first frame {seen['clickToFirstFrameMs']} ms (page: {seen['state']['firstFrameMs']:.0f} ms), "
-              f"click to full clip {seen['clickToFullMs']} ms; positions bytes {req}; {seen['state']['status']}")
+              f"click to full clip {seen['clickToFullMs']} ms; page's steps from the click (ms): "
+              f"{ {k: round(v) for k, v in seen['state']['marks'].items()} }; positions bytes {req}; {seen['state']['status']}")
     finally:
         shutil.rmtree(tmp, ignore_errors=True)
     timing_run()

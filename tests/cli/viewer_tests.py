@@ -227,6 +227,51 @@ def nearest_cases(server, sql, clips):
                           ("/api/nearest?name=nope&frame=1", 404, "no clip")))
 
 
+def positions_against_sql(server, sql, name, level, lo, hi, layer=None):
+    """/api/positions of frames lo..hi at `level` (and `layer`) against motion_positions(m, lo, hi,
+    level, layer) of the stored stream: the answer's path, status, headers, floats, the largest
+    difference and the height of the clip's positions there."""
+    q = f"/api/positions?name={name}&level={level}&from={lo}&to={hi}" + ("" if layer is None else f"&layer={layer}")
+    st, h, data = server.get(q)
+    got = struct.unpack(f"<{len(data) // 4}f", data) if st == 200 else ()
+    want = sql.execute("SELECT x, y, z FROM motion_positions((SELECT motion FROM library WHERE name = ?), ?, ?, ?, ?)",
+                       (name, lo, hi, level, layer)).fetchall()
+    height = max(w[1] for w in want) - min(w[1] for w in want)
+    flat = [v for w in want for v in w]
+    worst = max(abs(a - b) for a, b in zip(got, flat)) if len(got) == len(flat) else float("inf")
+    return q, st, h, got, worst, height
+
+
+def other_codec_cases(demo):
+    """A library of the default codec (IKBP, not progressive: its previews are decoded and
+    encoded again): positions at each level equal motion_positions at that level of the
+    stored stream, read whole; the clip's skeleton and its filmstrip."""
+    db = os.path.join(demo, "ikbp.db")
+    bvhs = sorted(os.path.join(demo, f) for f in os.listdir(demo) if f.endswith(".bvh"))
+    p = run("import", db, *bvhs, "-q")
+    check(p.returncode == 0, f"import with the default codec: {p.returncode} {p.stderr}")
+    sql = connect(EXTENSION, db)
+    rows = sql.execute("SELECT name, frames, codec, bytes FROM library").fetchall()
+    check(rows and all(r[2] == "ikbp" for r in rows), f"the default codec: {[r[2] for r in rows]}, want ikbp")
+    server = MotionServer(MOTION, db)
+    try:
+        for name, frames, _, stored in rows[:2]:
+            st, clip = get_json(server, f"/api/clip?name={name}")
+            joints = sql.execute("SELECT count(*) FROM motion_joints((SELECT motion FROM library WHERE name = ?))",
+                                 (name,)).fetchone()[0]
+            check(st == 200 and len(clip["joints"]) == joints and clip["layers"] == 1, f"clip {name}: {st}")
+            for level, lo, hi in ((0, 0, frames - 1), (clip["preview_level"], 0, frames - 1), (2, 3, 41), (3, 9, 9 + 8)):
+                q, st, h, _, worst, height = positions_against_sql(server, sql, name, level, lo, hi)
+                check(st == 200 and worst <= 1e-4 * height and int(h["X-Motion-Stream-Bytes"]) == stored,
+                      f"{q}: {st}, off motion_positions by {worst}; stream bytes {h.get('X-Motion-Stream-Bytes')}, "
+                      f"stored {stored}")
+            st, h, png = server.get(f"/api/thumbnail?name={name}&width=200&height=50")
+            check(st == 200 and read_png(png)[:2] == (200, 50) and stats(read_png(png))["stddev"] > 5,
+                  f"thumbnail of {name}: {st}")
+    finally:
+        server.stop()
+
+
 def layer_cases(demo):
     """motion serve of a library imported with --layers 3: positions at each layer."""
     layered = os.path.join(demo, "layered.db")
@@ -241,19 +286,9 @@ def layer_cases(demo):
         check(st == 200 and clip["layers"] == 3, f"clip {name}: layers {clip.get('layers')}, want 3")
         full = None
         for level, lo, hi in ((0, 0, clip["frames"] - 1), (0, 7, 50), (2, 1, 40)):
-            ys = None
             stream_bytes = []
             for layer in (0, 1, 2, 99, None):
-                q = f"/api/positions?name={name}&level={level}&from={lo}&to={hi}" + (
-                    "" if layer is None else f"&layer={layer}")
-                st, h, data = server.get(q)
-                got = struct.unpack(f"<{len(data) // 4}f", data)
-                want = sql.execute("SELECT x, y, z FROM motion_positions((SELECT motion FROM library WHERE name = ?),"
-                                   " ?, ?, ?, ?)", (name, lo, hi, level, layer)).fetchall()
-                ys = ys or [w[1] for w in want]
-                height = max(ys) - min(ys)
-                flat = [v for w in want for v in w]
-                worst = max(abs(a - b) for a, b in zip(got, flat)) if len(got) == len(flat) else float("inf")
+                q, st, h, got, worst, height = positions_against_sql(server, sql, name, level, lo, hi, layer)
                 check(st == 200 and worst <= 1e-4 * height, f"{q}: {st}, off motion_positions at layer {layer} by {worst}")
                 check(h.get("X-Motion-Layer") == str(min(2 if layer is None else layer, 2)),
                       f"{q}: X-Motion-Layer {h.get('X-Motion-Layer')}")
@@ -435,6 +470,7 @@ def main():
             server.stop()
         compare_cases(demo, os.path.join(demo, "library.db"), clips)
         layer_cases(demo)
+        other_codec_cases(demo)
         p = run("serve", os.path.join(demo, "missing.db"))
         check(p.returncode == 1 and "missing.db" in p.stderr, f"serve of a missing database: {p.stderr!r}")
     finally:

@@ -18,7 +18,8 @@ struct LibraryApi::Facts {
   json row;  // name, frames, frame_time, codec, mode, levels, bytes and the user columns
   int frames = 0;
   int max_level = 0;
-  std::string hash;  // the clip's content hash: a thumbnail cache key
+  bool progressive = false;  // FKBC, DWT: a preview is a copy of some of the chunks
+  std::string hash;          // the clip's content hash: a thumbnail cache key
 };
 
 namespace {
@@ -35,9 +36,11 @@ json column_json(sqlite3_stmt* s, int c) {
   }
 }
 
+bool is_progressive(const std::string& codec) { return codec == "fkbc" || codec == "dwt"; }
+
 // The highest wavelet level a clip can be read at, and the coarse preview level the page starts with.
 int max_level(const std::string& codec, int levels, int frames) {
-  if (codec == "fkbc" || codec == "dwt") return levels;
+  if (is_progressive(codec)) return levels;
   int l = 0;
   while (l < 30 && (2 << l) <= frames) ++l;
   return l;
@@ -165,6 +168,7 @@ bool LibraryApi::find(Library& lib, const std::string& name, Facts* out, ApiResp
   out->row["user"] = user;
   out->hash = column_text(s->get(), static_cast<int>(lib.user_columns.size()) + 7);
   out->frames = sqlite3_column_int(s->get(), 1);
+  out->progressive = is_progressive(column_text(s->get(), 3));
   out->max_level = max_level(column_text(s->get(), 3), sqlite3_column_int(s->get(), 5), out->frames);
   out->row["max_level"] = out->max_level;
   out->row["preview_level"] = preview_level(out->max_level);
@@ -176,6 +180,13 @@ bool LibraryApi::frame_count(Library& lib, const std::string& name, int* frames,
   if (!find(lib, name, &facts, error)) return false;
   *frames = facts.frames;
   return true;
+}
+
+bool LibraryApi::read_for_level(Library& lib, const Facts& facts, int level, int layer, std::string* stream, int* left,
+                                ApiResponse* error) {
+  const int read_level = facts.progressive ? level : 0;
+  *left = level - read_level;
+  return read_clip(lib, facts.row["name"].get<std::string>(), read_level, layer, stream, error);
 }
 
 bool LibraryApi::read_clip(Library& lib, const std::string& name, int level, int layer, std::string* stream,
@@ -208,9 +219,11 @@ ApiResponse LibraryApi::clip(const ApiParams& p) {
   std::lock_guard<std::mutex> lock(mutex_);
   Facts facts;
   if (!find(*lib, name, &facts, &error)) return error;
-  // The skeleton from the smallest stream: the coarsest preview.
+  // The skeleton from the smallest stream read as it is stored: the coarsest preview of a
+  // progressive codec, the stored stream of the others.
   std::string stream;
-  if (!read_clip(*lib, name, facts.max_level, kFullQuality, &stream, &error)) return error;
+  int left = 0;
+  if (!read_for_level(*lib, facts, facts.max_level, kFullQuality, &stream, &left, &error)) return error;
   StatusOr<StreamInfo> info = read_stream_info(reinterpret_cast<const std::uint8_t*>(stream.data()), stream.size());
   if (!info.ok()) return api_error(500, info.status().message());
   json joints = json::array();
@@ -241,27 +254,31 @@ ApiResponse LibraryApi::positions(const ApiParams& p) {
   if (!int_param(p, "from", 0, facts.frames - 1, 0, &from, &error) ||
       !int_param(p, "to", from, facts.frames - 1, facts.frames - 1, &to, &error))
     return error;
-  // The whole clip at `level` and quality layers 0..`layer` (for progressive codecs only
-  // the chunks of that level and those layers are read), then the rows of frames from..to
-  // of it through motion_positions (at that layer: the stream read has no others).
+  // The whole clip at quality layers 0..`layer`, as read_for_level reads it (progressive
+  // codecs: only the chunks of `level` and those layers), then the rows of the frames
+  // k x 2^level in from..to through motion_positions at the level still to apply and the layer.
   std::string stream;
-  if (!read_clip(*lib, name, static_cast<int>(level), static_cast<int>(layer), &stream, &error)) return error;
+  int left = 0;
+  if (!read_for_level(*lib, facts, static_cast<int>(level), static_cast<int>(layer), &stream, &left, &error))
+    return error;
   const long step = 1L << level;
-  const long first = (from + step - 1) / step;
+  const long first = (from + step - 1) / step;  // k of the first frame k x 2^level and of the last
   const long last = to / step;
   if (first > last) return api_error(400, "no frame k x 2^level lies in from..to");
+  const int shift = static_cast<int>(level) - left;  // frames of the stream read are full-rate frames >> shift
   StatusOr<StreamInfo> info = read_stream_info(reinterpret_cast<const std::uint8_t*>(stream.data()), stream.size());
   if (!info.ok()) return api_error(500, info.status().message());
   const std::size_t nodes = static_cast<std::size_t>(info->skeleton.node_count());
   const std::size_t count = static_cast<std::size_t>(last - first + 1) * nodes * 3;
   if (count * sizeof(float) > kMaxPositionBytes)
     return api_error(413, "the range is too long: at most " + std::to_string(kMaxPositionBytes) + " bytes per request");
-  StatusOr<Statement> s = lib->db->prepare("SELECT x, y, z FROM motion_positions(?1, ?2, ?3, 0, ?4)");
+  StatusOr<Statement> s = lib->db->prepare("SELECT x, y, z FROM motion_positions(?1, ?2, ?3, ?4, ?5)");
   if (!s.ok()) return api_error(500, s.status().message());
   sqlite3_bind_blob(s->get(), 1, stream.data(), static_cast<int>(stream.size()), SQLITE_STATIC);
-  sqlite3_bind_int64(s->get(), 2, first);
-  sqlite3_bind_int64(s->get(), 3, last);
-  sqlite3_bind_int64(s->get(), 4, layer);
+  sqlite3_bind_int64(s->get(), 2, (first * step) >> shift);
+  sqlite3_bind_int64(s->get(), 3, (last * step) >> shift);
+  sqlite3_bind_int(s->get(), 4, left);
+  sqlite3_bind_int64(s->get(), 5, layer);
   std::vector<float> out;
   out.reserve(count);
   int rc;
@@ -305,6 +322,7 @@ ApiResponse LibraryApi::thumbnail(const ApiParams& p) {
   o.width = static_cast<int>(width);
   o.height = static_cast<int>(height);
   std::string stream;
+  int left = 0;
   std::string key;
   ApiResponse r;
   r.content_type = "image/png";
@@ -323,9 +341,13 @@ ApiResponse LibraryApi::thumbnail(const ApiParams& p) {
         return r;
       }
     }
-    if (!read_clip(*lib, name, preview_level(facts.max_level), static_cast<int>(layer), &stream, &error)) return error;
+    if (!read_for_level(*lib, facts, preview_level(facts.max_level), static_cast<int>(layer), &stream, &left, &error))
+      return error;
   }
-  StatusOr<Clip> clip = decode_stream(reinterpret_cast<const std::uint8_t*>(stream.data()), stream.size());
+  const auto* data = reinterpret_cast<const std::uint8_t*>(stream.data());
+  StatusOr<StreamInfo> info = read_stream_info(data, stream.size());
+  if (!info.ok()) return api_error(500, info.status().message());
+  StatusOr<Clip> clip = decode_stream_level(data, stream.size(), left, 0, info->frames - 1, static_cast<int>(layer));
   if (!clip.ok()) return api_error(500, clip.status().message());
   StatusOr<std::vector<std::uint8_t>> png = draw_filmstrip(*clip, o);
   if (!png.ok()) return api_error(400, png.status().message());

@@ -90,6 +90,12 @@ class LibraryApi {
   bool find(Library& lib, const std::string& name, Facts* out, ApiResponse* error);
   // The clip's frame count; false with a 404 (or 500) when there is no such clip.
   bool frame_count(Library& lib, const std::string& name, int* frames, ApiResponse* error);
+  // The stream to decode the clip from at `level` and quality layers 0..`layer`: the `clip`
+  // column at level `level` for progressive codecs (only those chunks are read: a preview
+  // copies them), at level 0 (the stored stream) for the others (their previews are decoded
+  // and encoded again, slowly); *left is the level still to apply when decoding it.
+  bool read_for_level(Library& lib, const Facts& facts, int level, int layer, std::string* stream, int* left,
+                      ApiResponse* error);
   // The clip's stream at `level` with quality layers 0..`layer` (kFullQuality: all), as `clip` reads it.
   bool read_clip(Library& lib, const std::string& name, int level, int layer, std::string* stream, ApiResponse* error);
 

@@ -61,6 +61,11 @@ export class Player {
     this.scene.add(this.trail);
     this.frame = 0;
     this.trailNode = -1;
+    this.pending = null;  // the animation frame that will render, and the callbacks waiting for it
+    this.rendered = [];
+    // The shaders compiled now, while the page loads, not on a clip's first draw (SwiftShader
+    // takes tens of milliseconds for them).
+    this.renderer.compile(this.scene, this.camera);
     new ResizeObserver(() => this.resize()).observe(container);
     this.resize();
   }
@@ -144,5 +149,18 @@ export class Player {
     if (!this.compareTrack) return null;
     return this.second.drawn().map((v, i) => v - this.offset[i % 3]);
   }
-  render() { this.renderer.render(this.scene, this.camera); }
+  // Renders at the browser's next frame, once however many changes come before it: each
+  // render is queued to the GPU process, and (with SwiftShader) drawn on the same CPU cores.
+  render() {
+    if (this.pending === null) this.pending = requestAnimationFrame(() => this.renderNow());
+  }
+  renderNow() {
+    this.pending = null;
+    this.renderer.render(this.scene, this.camera);
+    const done = this.rendered;
+    this.rendered = [];
+    for (const f of done) f();
+  }
+  // Calls f once the scene as it is now has been rendered (at the next frame).
+  afterRender(f) { this.rendered.push(f); this.render(); }
 }

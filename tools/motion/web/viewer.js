@@ -126,6 +126,8 @@ async function openClip(name, frame = 0) {
   state.playing = null;
   state.bytes = {};
   state.firstFrameMs = null;
+  state.fullMs = null;
+  state.marks = {};
   state.layer = null;
   for (const li of $('clips').children) li.classList.toggle('selected', li.dataset.name === name);
   pauseThumbnails(true);
@@ -137,30 +139,40 @@ async function openClip(name, frame = 0) {
 }
 
 // The clip's coarse preview on screen, then (not awaited by the caller's pause) the full clip.
+// state.marks: the milliseconds from the click to each step (clip, preview, drawn, painted,
+// full, refined), for the browser test's profile of the first frame.
 async function showFirstFrame(name, mine, t0, frame) {
+  const mark = (k) => { state.marks[k] = performance.now() - t0; };
   const clip = await getJson(`/api/clip?name=${encodeURIComponent(name)}`);
+  mark('clip');
   if (mine !== request) return;
   state.clip = clip;
   const parents = clip.joints.map((j) => j.parent);
-  const full = getTrack(name, 0);  // asked for at once, arrives later
+  // The full clip is asked for once the preview is here: the server answers one request at
+  // a time, and the full clip's, taken first, would hold the preview back.
   const preview = await getTrack(name, clip.preview_level);
+  mark('preview');
   if (mine !== request) return;
+  const full = getTrack(name, 0);
   state.bytes.preview = preview.bytes;
   state.playing = clip.preview_level > 0 ? 'preview' : 'full';
   player.load(parents, preview);
   setupControls(clip, Math.min(Math.max(frame, 0), clip.frames - 1));
-  state.firstFrameMs = performance.now() - t0;
+  mark('drawn');
   showStatus();
+  // On screen: rendered at the browser's next frame.
+  player.afterRender(() => { if (mine === request) { mark('painted'); state.firstFrameMs = state.marks.painted; } });
   refineLater(full, mine, t0).catch(report);
 }
 
 async function refineLater(full, mine, t0) {
   const track = await full;
   if (mine !== request) return;
+  state.marks.full = performance.now() - t0;
   state.bytes.full = track.bytes;
-  state.playing = 'full';
-  state.fullMs = performance.now() - t0;
   player.refine(track);
+  state.fullMs = state.marks.refined = performance.now() - t0;
+  state.playing = 'full';
   showStatus();
 }
 
