@@ -138,7 +138,8 @@ async function openClip(name, frame = 0) {
   }
 }
 
-// The clip's coarse preview on screen, then (not awaited by the caller's pause) the full clip.
+// The clip's coarse preview on screen, then (not awaited by the caller's pause of the
+// filmstrips) the full clip.
 // state.marks: the milliseconds from the click to each step (clip, preview, drawn, painted,
 // full, refined), for the browser test's profile of the first frame.
 async function showFirstFrame(name, mine, t0, frame) {
@@ -148,21 +149,23 @@ async function showFirstFrame(name, mine, t0, frame) {
   if (mine !== request) return;
   state.clip = clip;
   const parents = clip.joints.map((j) => j.parent);
-  // The full clip is asked for once the preview is here: the server answers one request at
-  // a time, and the full clip's, taken first, would hold the preview back.
   const preview = await getTrack(name, clip.preview_level);
   mark('preview');
   if (mine !== request) return;
-  const full = getTrack(name, 0);
   state.bytes.preview = preview.bytes;
   state.playing = clip.preview_level > 0 ? 'preview' : 'full';
   player.load(parents, preview);
   setupControls(clip, Math.min(Math.max(frame, 0), clip.frames - 1));
   mark('drawn');
   showStatus();
-  // On screen: rendered at the browser's next frame.
-  player.afterRender(() => { if (mine === request) { mark('painted'); state.firstFrameMs = state.marks.painted; } });
-  refineLater(full, mine, t0).catch(report);
+  // On screen: rendered at the browser's next frame. Only then is the full clip asked for:
+  // the server answers one request at a time, and the full clip's decoding, on the same
+  // cores as the browser, would hold the preview back or delay that frame.
+  await new Promise((resolve) => player.afterRender(resolve));
+  if (mine !== request) return;
+  mark('painted');
+  state.firstFrameMs = state.marks.painted;
+  refineLater(getTrack(name, 0), mine, t0).catch(report);
 }
 
 async function refineLater(full, mine, t0) {
