@@ -1,12 +1,13 @@
 // The API of `motion serve` (serve_api.h).
 #include "serve_api.h"
 
-#include <charconv>
+#include <algorithm>
 #include <cstring>
 #include <nlohmann/json.hpp>
 
 #include "filmstrip.h"
 #include "motion/codec.h"
+#include "serve_params.h"
 
 namespace motion::cli {
 
@@ -17,41 +18,13 @@ struct LibraryApi::Facts {
   json row;  // name, frames, frame_time, codec, mode, levels, bytes and the user columns
   int frames = 0;
   int max_level = 0;
-  std::string hash;  // the clip's content hash: a thumbnail cache key
+  bool progressive = false;  // FKBC, DWT: a preview is a copy of some of the chunks
+  std::string hash;          // the clip's content hash: a thumbnail cache key
 };
 
 namespace {
 
 const char* const kFactColumns[] = {"frames", "frame_time", "codec", "mode", "levels", "bytes"};
-
-// Parameter `key` as an integer in lo..hi (`fallback` when absent); false with `error` set otherwise.
-bool int_param(const ApiParams& p, const std::string& key, long lo, long hi, long fallback, long* out,
-               ApiResponse* error) {
-  auto it = p.find(key);
-  if (it == p.end()) {
-    *out = fallback;
-    return true;
-  }
-  const std::string& s = it->second;
-  long v = 0;
-  auto r = std::from_chars(s.data(), s.data() + s.size(), v);
-  if (s.empty() || r.ec != std::errc() || r.ptr != s.data() + s.size() || v < lo || v > hi) {
-    *error = api_error(400, key + " must be an integer " + std::to_string(lo) + ".." + std::to_string(hi));
-    return false;
-  }
-  *out = v;
-  return true;
-}
-
-bool name_param(const ApiParams& p, std::string* out, ApiResponse* error) {
-  auto it = p.find("name");
-  if (it == p.end() || it->second.empty()) {
-    *error = api_error(400, "name is required");
-    return false;
-  }
-  *out = it->second;
-  return true;
-}
 
 json column_json(sqlite3_stmt* s, int c) {
   switch (sqlite3_column_type(s, c)) {
@@ -63,18 +36,14 @@ json column_json(sqlite3_stmt* s, int c) {
   }
 }
 
+bool is_progressive(const std::string& codec) { return codec == "fkbc" || codec == "dwt"; }
+
 // The highest wavelet level a clip can be read at, and the coarse preview level the page starts with.
 int max_level(const std::string& codec, int levels, int frames) {
-  if (codec == "fkbc" || codec == "dwt") return levels;
+  if (is_progressive(codec)) return levels;
   int l = 0;
   while (l < 30 && (2 << l) <= frames) ++l;
   return l;
-}
-
-ApiResponse json_response(const json& j) {
-  ApiResponse r;
-  r.body = j.dump(-1, ' ', false, json::error_handler_t::replace);
-  return r;
 }
 
 // The level the page starts from and the thumbnails are drawn from: 1/8 of the rate.
@@ -199,21 +168,38 @@ bool LibraryApi::find(Library& lib, const std::string& name, Facts* out, ApiResp
   out->row["user"] = user;
   out->hash = column_text(s->get(), static_cast<int>(lib.user_columns.size()) + 7);
   out->frames = sqlite3_column_int(s->get(), 1);
+  out->progressive = is_progressive(column_text(s->get(), 3));
   out->max_level = max_level(column_text(s->get(), 3), sqlite3_column_int(s->get(), 5), out->frames);
   out->row["max_level"] = out->max_level;
   out->row["preview_level"] = preview_level(out->max_level);
   return true;
 }
 
-bool LibraryApi::read_clip(Library& lib, const std::string& name, int level, std::string* stream, ApiResponse* error) {
+bool LibraryApi::frame_count(Library& lib, const std::string& name, int* frames, ApiResponse* error) {
+  Facts facts;
+  if (!find(lib, name, &facts, error)) return false;
+  *frames = facts.frames;
+  return true;
+}
+
+bool LibraryApi::read_for_level(Library& lib, const Facts& facts, int level, int layer, std::string* stream, int* left,
+                                ApiResponse* error) {
+  const int read_level = facts.progressive ? level : 0;
+  *left = level - read_level;
+  return read_clip(lib, facts.row["name"].get<std::string>(), read_level, layer, stream, error);
+}
+
+bool LibraryApi::read_clip(Library& lib, const std::string& name, int level, int layer, std::string* stream,
+                           ApiResponse* error) {
   StatusOr<Statement> s =
-      lib.db->prepare("SELECT clip FROM " + sql_identifier(table_) + " WHERE name = ?1 AND level = ?2");
+      lib.db->prepare("SELECT clip FROM " + sql_identifier(table_) + " WHERE name = ?1 AND level = ?2 AND layer = ?3");
   if (!s.ok()) {
     *error = api_error(500, s.status().message());
     return false;
   }
   sqlite3_bind_text(s->get(), 1, name.data(), static_cast<int>(name.size()), SQLITE_TRANSIENT);
   sqlite3_bind_int(s->get(), 2, level);
+  sqlite3_bind_int(s->get(), 3, layer);
   const int rc = sqlite3_step(s->get());
   if (rc != SQLITE_ROW) {
     *error = rc == SQLITE_DONE ? api_error(404, "no clip named that") : api_error(500, db_message(lib.db->handle()));
@@ -229,19 +215,22 @@ ApiResponse LibraryApi::clip(const ApiParams& p) {
   ApiResponse error;
   Library* lib = nullptr;
   if (!source(p, "self", &lib, &error)) return error;
-  if (!name_param(p, &name, &error)) return error;
+  if (!text_param(p, "name", &name, &error)) return error;
   std::lock_guard<std::mutex> lock(mutex_);
   Facts facts;
   if (!find(*lib, name, &facts, &error)) return error;
-  // The skeleton from the smallest stream: the coarsest preview.
+  // The skeleton from the smallest stream read as it is stored: the coarsest preview of a
+  // progressive codec, the stored stream of the others.
   std::string stream;
-  if (!read_clip(*lib, name, facts.max_level, &stream, &error)) return error;
+  int left = 0;
+  if (!read_for_level(*lib, facts, facts.max_level, kFullQuality, &stream, &left, &error)) return error;
   StatusOr<StreamInfo> info = read_stream_info(reinterpret_cast<const std::uint8_t*>(stream.data()), stream.size());
   if (!info.ok()) return api_error(500, info.status().message());
   json joints = json::array();
   for (const Node& n : info->skeleton.nodes)
     joints.push_back(json{{"name", n.name}, {"parent", n.parent}, {"end_site", n.is_end_site}});
   facts.row["joints"] = joints;
+  facts.row["layers"] = info->layers;
   return json_response(facts.row);
 }
 
@@ -250,9 +239,12 @@ ApiResponse LibraryApi::positions(const ApiParams& p) {
   ApiResponse error;
   Library* lib = nullptr;
   if (!source(p, "self", &lib, &error)) return error;
-  if (!name_param(p, &name, &error)) return error;
+  if (!text_param(p, "name", &name, &error)) return error;
   long level = 0;
-  if (!int_param(p, "level", 0, 30, 0, &level, &error)) return error;
+  long layer = 0;
+  if (!int_param(p, "level", 0, 30, 0, &level, &error) ||
+      !int_param(p, "layer", 0, kFullQuality, kFullQuality, &layer, &error))
+    return error;
   std::lock_guard<std::mutex> lock(mutex_);
   Facts facts;
   if (!find(*lib, name, &facts, &error)) return error;
@@ -262,25 +254,31 @@ ApiResponse LibraryApi::positions(const ApiParams& p) {
   if (!int_param(p, "from", 0, facts.frames - 1, 0, &from, &error) ||
       !int_param(p, "to", from, facts.frames - 1, facts.frames - 1, &to, &error))
     return error;
-  // The whole clip at `level` (for progressive codecs only the chunks of that level are
-  // read), then the rows of frames from..to of it through motion_positions.
+  // The whole clip at quality layers 0..`layer`, as read_for_level reads it (progressive
+  // codecs: only the chunks of `level` and those layers), then the rows of the frames
+  // k x 2^level in from..to through motion_positions at the level still to apply and the layer.
   std::string stream;
-  if (!read_clip(*lib, name, static_cast<int>(level), &stream, &error)) return error;
+  int left = 0;
+  if (!read_for_level(*lib, facts, static_cast<int>(level), static_cast<int>(layer), &stream, &left, &error))
+    return error;
   const long step = 1L << level;
-  const long first = (from + step - 1) / step;
+  const long first = (from + step - 1) / step;  // k of the first frame k x 2^level and of the last
   const long last = to / step;
   if (first > last) return api_error(400, "no frame k x 2^level lies in from..to");
+  const int shift = static_cast<int>(level) - left;  // frames of the stream read are full-rate frames >> shift
   StatusOr<StreamInfo> info = read_stream_info(reinterpret_cast<const std::uint8_t*>(stream.data()), stream.size());
   if (!info.ok()) return api_error(500, info.status().message());
   const std::size_t nodes = static_cast<std::size_t>(info->skeleton.node_count());
   const std::size_t count = static_cast<std::size_t>(last - first + 1) * nodes * 3;
   if (count * sizeof(float) > kMaxPositionBytes)
     return api_error(413, "the range is too long: at most " + std::to_string(kMaxPositionBytes) + " bytes per request");
-  StatusOr<Statement> s = lib->db->prepare("SELECT x, y, z FROM motion_positions(?1, ?2, ?3)");
+  StatusOr<Statement> s = lib->db->prepare("SELECT x, y, z FROM motion_positions(?1, ?2, ?3, ?4, ?5)");
   if (!s.ok()) return api_error(500, s.status().message());
   sqlite3_bind_blob(s->get(), 1, stream.data(), static_cast<int>(stream.size()), SQLITE_STATIC);
-  sqlite3_bind_int64(s->get(), 2, first);
-  sqlite3_bind_int64(s->get(), 3, last);
+  sqlite3_bind_int64(s->get(), 2, (first * step) >> shift);
+  sqlite3_bind_int64(s->get(), 3, (last * step) >> shift);
+  sqlite3_bind_int(s->get(), 4, left);
+  sqlite3_bind_int64(s->get(), 5, layer);
   std::vector<float> out;
   out.reserve(count);
   int rc;
@@ -297,6 +295,7 @@ ApiResponse LibraryApi::positions(const ApiParams& p) {
   r.headers["X-Motion-First-Frame"] = std::to_string(first * step);
   r.headers["X-Motion-Frame-Step"] = std::to_string(step);
   r.headers["X-Motion-Level"] = std::to_string(level);
+  r.headers["X-Motion-Layer"] = std::to_string(std::min<long>(layer, info->layers - 1));
   r.headers["X-Motion-Stream-Bytes"] = std::to_string(stream.size());
   return r;
 }
@@ -306,12 +305,14 @@ ApiResponse LibraryApi::thumbnail(const ApiParams& p) {
   ApiResponse error;
   Library* lib = nullptr;
   if (!source(p, "self", &lib, &error)) return error;
-  if (!name_param(p, &name, &error)) return error;
+  if (!text_param(p, "name", &name, &error)) return error;
   FilmstripOptions o;
   long poses = 0;
   long width = 0;
   long height = 0;
-  if (!int_param(p, "poses", 1, kMaxFilmstripPoses, 6, &poses, &error) ||
+  long layer = 0;
+  if (!int_param(p, "layer", 0, kFullQuality, kFullQuality, &layer, &error) ||
+      !int_param(p, "poses", 1, kMaxFilmstripPoses, 6, &poses, &error) ||
       !int_param(p, "width", 16, 1024, 480, &width, &error) || !int_param(p, "height", 16, 1024, 96, &height, &error))
     return error;
   auto v = p.find("view");
@@ -321,6 +322,7 @@ ApiResponse LibraryApi::thumbnail(const ApiParams& p) {
   o.width = static_cast<int>(width);
   o.height = static_cast<int>(height);
   std::string stream;
+  int left = 0;
   std::string key;
   ApiResponse r;
   r.content_type = "image/png";
@@ -330,7 +332,7 @@ ApiResponse LibraryApi::thumbnail(const ApiParams& p) {
     if (!find(*lib, name, &facts, &error)) return error;
     key = std::string(lib == &self_ ? "self\n" : "compare\n") + name + '\n' + facts.hash + '\n' +
           std::to_string(poses) + 'x' + std::to_string(width) + 'x' + std::to_string(height) + 'x' +
-          std::to_string(static_cast<int>(o.view));
+          std::to_string(static_cast<int>(o.view)) + 'x' + std::to_string(layer);
     {
       std::lock_guard<std::mutex> cached(cache_mutex_);
       auto it = thumbnails_.find(key);
@@ -339,9 +341,13 @@ ApiResponse LibraryApi::thumbnail(const ApiParams& p) {
         return r;
       }
     }
-    if (!read_clip(*lib, name, preview_level(facts.max_level), &stream, &error)) return error;
+    if (!read_for_level(*lib, facts, preview_level(facts.max_level), static_cast<int>(layer), &stream, &left, &error))
+      return error;
   }
-  StatusOr<Clip> clip = decode_stream(reinterpret_cast<const std::uint8_t*>(stream.data()), stream.size());
+  const auto* data = reinterpret_cast<const std::uint8_t*>(stream.data());
+  StatusOr<StreamInfo> info = read_stream_info(data, stream.size());
+  if (!info.ok()) return api_error(500, info.status().message());
+  StatusOr<Clip> clip = decode_stream_level(data, stream.size(), left, 0, info->frames - 1, static_cast<int>(layer));
   if (!clip.ok()) return api_error(500, clip.status().message());
   StatusOr<std::vector<std::uint8_t>> png = draw_filmstrip(*clip, o);
   if (!png.ok()) return api_error(400, png.status().message());
