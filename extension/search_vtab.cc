@@ -12,10 +12,10 @@
 // whose boxes can match and decodes only those; SQLite still checks each row.
 // Rows come by clip rowid, then frame; a rowid is clip x 2^31 + frame.
 #include <memory>
-#include <new>
 #include <string>
 #include <vector>
 
+#include "held_rows_vtab.h"
 #include "search_rows.h"
 
 namespace motion::sql {
@@ -33,6 +33,9 @@ constexpr const char* kUsage = "motion_search(library, joint)";
 constexpr int kMaxConstraints = 16;
 
 struct SearchVtab : sqlite3_vtab {
+  static constexpr const char* kSchema =
+      "CREATE TABLE x(name TEXT, frame INTEGER, x REAL, y REAL, z REAL, library HIDDEN, joint HIDDEN)";
+  static constexpr const char* kFunction = "motion_search";
   sqlite3* db = nullptr;
 };
 
@@ -40,38 +43,14 @@ struct SearchCursor : sqlite3_vtab_cursor {
   search::SearchResult result;
   search::SearchCache cache;
   std::size_t row = 0;
-  sqlite3_value* args[2] = {nullptr, nullptr};  // library, joint, for reads of those columns
-  void clear_args() {
-    for (sqlite3_value*& v : args) {
-      sqlite3_value_free(v);
-      v = nullptr;
-    }
-  }
+  HeldArgs<2> args;  // library, joint, for reads of those columns
+  std::size_t count() const { return result.rows.size(); }
 };
 
 bool usable_op(int column, unsigned char op) {
   if (column == kName) return op == SQLITE_INDEX_CONSTRAINT_EQ;
   return op == SQLITE_INDEX_CONSTRAINT_EQ || op == SQLITE_INDEX_CONSTRAINT_GT || op == SQLITE_INDEX_CONSTRAINT_GE ||
          op == SQLITE_INDEX_CONSTRAINT_LT || op == SQLITE_INDEX_CONSTRAINT_LE;
-}
-
-int x_connect(sqlite3* db, void*, int, const char* const*, sqlite3_vtab** out, char** err) {
-  const int rc = sqlite3_declare_vtab(
-      db, "CREATE TABLE x(name TEXT, frame INTEGER, x REAL, y REAL, z REAL, library HIDDEN, joint HIDDEN)");
-  if (rc != SQLITE_OK) {
-    *err = sqlite3_mprintf("motion: motion_search: cannot declare its columns");
-    return rc;
-  }
-  auto* t = new (std::nothrow) SearchVtab();
-  if (!t) return SQLITE_NOMEM;
-  t->db = db;
-  *out = t;
-  return SQLITE_OK;
-}
-
-int x_disconnect(sqlite3_vtab* vt) {
-  delete static_cast<SearchVtab*>(vt);
-  return SQLITE_OK;
 }
 
 // idxNum: bit 0 library given, bit 1 joint given. idxStr: per further
@@ -121,31 +100,16 @@ int x_best_index(sqlite3_vtab* vt, sqlite3_index_info* info) {
   return SQLITE_OK;
 }
 
-int x_open(sqlite3_vtab*, sqlite3_vtab_cursor** out) {
-  auto* c = new (std::nothrow) SearchCursor();
-  if (!c) return SQLITE_NOMEM;
-  *out = c;
-  return SQLITE_OK;
-}
-
-int x_close(sqlite3_vtab_cursor* cur) {
-  auto* c = static_cast<SearchCursor*>(cur);
-  c->clear_args();
-  delete c;
-  return SQLITE_OK;
-}
-
 int x_filter(sqlite3_vtab_cursor* cur, int, const char* idx_str, int argc, sqlite3_value** argv) {
   auto* c = static_cast<SearchCursor*>(cur);
   auto* t = static_cast<SearchVtab*>(cur->pVtab);
   return guarded_vtab(cur->pVtab, t->db, [&]() -> int {
     c->result = search::SearchResult();
     c->row = 0;
-    c->clear_args();
+    c->args.clear();
     if (argc < 2) return SQLITE_OK;
     for (int a = 0; a < 2; ++a) {
-      c->args[a] = sqlite3_value_dup(argv[a]);
-      if (!c->args[a]) return SQLITE_NOMEM;
+      if (c->args.keep(a, argv[a]) != SQLITE_OK) return SQLITE_NOMEM;
     }
     Bounds bounds;
     const std::string plan = idx_str ? idx_str : "";
@@ -157,16 +121,6 @@ int x_filter(sqlite3_vtab_cursor* cur, int, const char* idx_str, int argc, sqlit
     c->result = std::move(r).value();
     return SQLITE_OK;
   });
-}
-
-int x_next(sqlite3_vtab_cursor* cur) {
-  ++static_cast<SearchCursor*>(cur)->row;
-  return SQLITE_OK;
-}
-
-int x_eof(sqlite3_vtab_cursor* cur) {
-  const auto* c = static_cast<SearchCursor*>(cur);
-  return c->row >= c->result.rows.size() ? 1 : 0;
 }
 
 int x_column(sqlite3_vtab_cursor* cur, sqlite3_context* ctx, int col) {
@@ -193,22 +147,7 @@ int x_rowid(sqlite3_vtab_cursor* cur, sqlite3_int64* rowid) {
   return SQLITE_OK;
 }
 
-sqlite3_module make_module() {
-  sqlite3_module m{};
-  m.xConnect = x_connect;
-  m.xBestIndex = x_best_index;
-  m.xDisconnect = x_disconnect;
-  m.xOpen = x_open;
-  m.xClose = x_close;
-  m.xFilter = x_filter;
-  m.xNext = x_next;
-  m.xEof = x_eof;
-  m.xColumn = x_column;
-  m.xRowid = x_rowid;
-  return m;
-}
-
-const sqlite3_module kModule = make_module();
+const sqlite3_module kModule = held_rows_module<SearchVtab, SearchCursor>(x_best_index, x_filter, x_column, x_rowid);
 
 }  // namespace
 

@@ -12,9 +12,9 @@
 // `WHERE k = 5`). Also here: motion_effectors(motion), the JSON of which
 // node plays which role.
 #include <cstdio>
-#include <new>
 #include <string>
 
+#include "held_rows_vtab.h"
 #include "motion/codec.h"
 #include "nearest_query.h"
 
@@ -27,6 +27,10 @@ constexpr int kRequired = 3;
 constexpr const char* kArgNames[kArgs] = {"library", "clip", "frame", "k", "exclude"};
 
 struct NearestVtab : sqlite3_vtab {
+  static constexpr const char* kSchema =
+      "CREATE TABLE x(name TEXT, frame INTEGER, distance REAL, library HIDDEN, clip HIDDEN, query_frame HIDDEN, k "
+      "HIDDEN, exclude HIDDEN)";
+  static constexpr const char* kFunction = "motion_nearest";
   sqlite3* db = nullptr;
   nearest::Cache cache;  // the connection's features, kept between statements
 };
@@ -34,34 +38,9 @@ struct NearestVtab : sqlite3_vtab {
 struct NearestCursor : sqlite3_vtab_cursor {
   nearest::Result result;
   std::size_t row = 0;
-  sqlite3_value* args[kArgs] = {};
-  void clear_args() {
-    for (sqlite3_value*& v : args) {
-      sqlite3_value_free(v);
-      v = nullptr;
-    }
-  }
+  HeldArgs<kArgs> args;
+  std::size_t count() const { return result.hits.size(); }
 };
-
-int x_connect(sqlite3* db, void*, int, const char* const*, sqlite3_vtab** out, char** err) {
-  const int rc = sqlite3_declare_vtab(db,
-                                      "CREATE TABLE x(name TEXT, frame INTEGER, distance REAL, library HIDDEN, clip "
-                                      "HIDDEN, query_frame HIDDEN, k HIDDEN, exclude HIDDEN)");
-  if (rc != SQLITE_OK) {
-    *err = sqlite3_mprintf("motion: motion_nearest: cannot declare its columns");
-    return rc;
-  }
-  auto* t = new (std::nothrow) NearestVtab();
-  if (!t) return SQLITE_NOMEM;
-  t->db = db;
-  *out = t;
-  return SQLITE_OK;
-}
-
-int x_disconnect(sqlite3_vtab* vt) {
-  delete static_cast<NearestVtab*>(vt);
-  return SQLITE_OK;
-}
 
 // idxNum: bit a set when argument a is given; argv holds the given ones in argument order.
 int x_best_index(sqlite3_vtab* vt, sqlite3_index_info* info) {
@@ -107,32 +86,17 @@ int x_best_index(sqlite3_vtab* vt, sqlite3_index_info* info) {
   return SQLITE_OK;
 }
 
-int x_open(sqlite3_vtab*, sqlite3_vtab_cursor** out) {
-  auto* c = new (std::nothrow) NearestCursor();
-  if (!c) return SQLITE_NOMEM;
-  *out = c;
-  return SQLITE_OK;
-}
-
-int x_close(sqlite3_vtab_cursor* cur) {
-  auto* c = static_cast<NearestCursor*>(cur);
-  c->clear_args();
-  delete c;
-  return SQLITE_OK;
-}
-
 int x_filter(sqlite3_vtab_cursor* cur, int mask, const char*, int argc, sqlite3_value** argv) {
   auto* c = static_cast<NearestCursor*>(cur);
   auto* t = static_cast<NearestVtab*>(cur->pVtab);
   return guarded_vtab(cur->pVtab, t->db, [&]() -> int {
     c->result = nearest::Result();
     c->row = 0;
-    c->clear_args();
+    c->args.clear();
     int next = 0;
     for (int a = 0; a < kArgs; ++a) {
       if (!(mask & (1 << a)) || next >= argc) continue;
-      c->args[a] = sqlite3_value_dup(argv[next++]);
-      if (!c->args[a]) return SQLITE_NOMEM;
+      if (c->args.keep(a, argv[next++]) != SQLITE_OK) return SQLITE_NOMEM;
     }
     if (!c->args[0] || !c->args[1] || !c->args[2]) return SQLITE_OK;
     StatusOr<nearest::Result> r =
@@ -141,16 +105,6 @@ int x_filter(sqlite3_vtab_cursor* cur, int mask, const char*, int argc, sqlite3_
     c->result = std::move(r).value();
     return SQLITE_OK;
   });
-}
-
-int x_next(sqlite3_vtab_cursor* cur) {
-  ++static_cast<NearestCursor*>(cur)->row;
-  return SQLITE_OK;
-}
-
-int x_eof(sqlite3_vtab_cursor* cur) {
-  const auto* c = static_cast<NearestCursor*>(cur);
-  return c->row >= c->result.hits.size() ? 1 : 0;
 }
 
 int x_column(sqlite3_vtab_cursor* cur, sqlite3_context* ctx, int col) {
@@ -180,22 +134,7 @@ int x_rowid(sqlite3_vtab_cursor* cur, sqlite3_int64* rowid) {
   return SQLITE_OK;
 }
 
-sqlite3_module make_module() {
-  sqlite3_module m{};
-  m.xConnect = x_connect;
-  m.xBestIndex = x_best_index;
-  m.xDisconnect = x_disconnect;
-  m.xOpen = x_open;
-  m.xClose = x_close;
-  m.xFilter = x_filter;
-  m.xNext = x_next;
-  m.xEof = x_eof;
-  m.xColumn = x_column;
-  m.xRowid = x_rowid;
-  return m;
-}
-
-const sqlite3_module kModule = make_module();
+const sqlite3_module kModule = held_rows_module<NearestVtab, NearestCursor>(x_best_index, x_filter, x_column, x_rowid);
 
 // motion_effectors(motion): {"root": "Hips", "head": "Head_end", ...}, or an error saying why a skeleton has none.
 void effectors_func(sqlite3_context* ctx, int, sqlite3_value** argv) {
