@@ -377,10 +377,15 @@ class Searcher {
         ++run;
         continue;
       }
-      // Consecutive blocks not decoded yet: one decode.
-      auto stop = std::next(run);
-      while (stop != c.blocks.end() && stop->first == std::prev(stop)->first + 1 && !cached(stop->first)) ++stop;
+      // Blocks not decoded yet, consecutive or with gaps shorter than a segment (no chunk lies wholly
+      // in a gap: the decode reads no chunk more): one decode. A tip's decode stops at the last.
       MOTION_RETURN_IF_ERROR(open());
+      const std::int64_t segment = std::max(1, s->info.segment_frames);
+      auto stop = std::next(run);
+      while (stop != c.blocks.end() && !cached(stop->first) &&
+             (stop->first - std::prev(stop)->first - 1) * c.block_frames < segment) {
+        ++stop;
+      }
       const int first = static_cast<int>(run->first * c.block_frames);
       const int last =
           static_cast<int>(std::min<std::int64_t>(c.frames, (std::prev(stop)->first + 1) * c.block_frames) - 1);

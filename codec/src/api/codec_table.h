@@ -41,8 +41,9 @@ struct TipOps {
   StatusOr<std::vector<int>> (*nodes)(const stream::StreamHeader& h);
   StatusOr<std::size_t> (*head_size)(const stream::StreamHeader& h, std::size_t index, const std::uint8_t* data,
                                      std::size_t size);
+  // The first `frames` frames of chunk `index` (decode_ikbp_tips).
   StatusOr<std::vector<std::vector<Eigen::Vector3d>>> (*decode)(const stream::StreamHeader& h, std::size_t index,
-                                                                const std::uint8_t* data, std::size_t size);
+                                                                const std::uint8_t* data, std::size_t size, int frames);
 };
 
 struct CodecEntry {

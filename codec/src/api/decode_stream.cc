@@ -115,9 +115,10 @@ StatusOr<std::vector<Eigen::Vector3d>> tip_trajectory(const stream::StreamHeader
     const stream::ChunkEntry& c = h.chunks[i];
     MOTION_RETURN_IF_ERROR(chunk_starts_inside(h, size, i));
     const std::size_t available = std::min<std::size_t>(c.size, size - static_cast<std::size_t>(c.offset));
-    MOTION_ASSIGN_OR_RETURN(const std::vector<std::vector<Eigen::Vector3d>> tips,
-                            codecs::stream_tips(h)->decode(h, i, data + c.offset, available));
     const int first = static_cast<int>(c.first_frame);
+    // The tips are decoded in frame order: those after `to` are not needed.
+    MOTION_ASSIGN_OR_RETURN(const std::vector<std::vector<Eigen::Vector3d>> tips,
+                            codecs::stream_tips(h)->decode(h, i, data + c.offset, available, to - first + 1));
     for (int f = std::max(first, from); f <= std::min(first + static_cast<int>(c.frames) - 1, to); ++f) {
       out.push_back(tips[static_cast<std::size_t>(f - first)][static_cast<std::size_t>(tip)]);
     }

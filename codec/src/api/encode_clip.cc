@@ -90,7 +90,7 @@ Status fold_tip_errors(const Clip& clip, const std::vector<std::uint8_t>& bytes,
   for (std::size_t i = 0; i < h.chunks.size(); ++i) {
     const stream::ChunkEntry& c = h.chunks[i];
     MOTION_ASSIGN_OR_RETURN(const std::vector<std::vector<Eigen::Vector3d>> coded,
-                            ops->decode(h, i, bytes.data() + c.offset, c.size));
+                            ops->decode(h, i, bytes.data() + c.offset, c.size, static_cast<int>(c.frames)));
     for (std::size_t k = 0; k < coded.size(); ++k) {
       world_transforms(clip.skeleton, clip.frame(static_cast<int>(c.first_frame + k)), clip.position_rule, &world);
       for (std::size_t t = 0; t < tips.size(); ++t) {

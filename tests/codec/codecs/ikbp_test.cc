@@ -138,6 +138,30 @@ TEST(Ikbp, CorruptedSegmentIsDetected) {
 }
 
 // A tip's trajectory comes from the chunk heads alone, each checked by its own CRC.
+// A tip's decode stops at the read's last frame (decode_ikbp_tips): a range
+// ending anywhere in a chunk gives the same positions as the whole trajectory.
+TEST(Ikbp, TipTrajectoryEndingInsideAChunkIsTheSliceOfTheWhole) {
+  Clip clip = synth_clip(SynthStyle::kCmu, SynthAction::kWalk, 150);
+  EncodeOptions o = ikbp(CodingMode::kMaxError, 0.1);
+  o.segment = 64;
+  StatusOr<std::vector<std::uint8_t>> bytes = encode_clip(clip, o);
+  ASSERT_TRUE(bytes.ok());
+  const int tip = clip.skeleton.find("RightFingerBase_end");
+  ASSERT_GE(tip, 0);
+  StatusOr<TrajectoryReads> reads = trajectory_reads(bytes->data(), bytes->size(), tip, 0, 149);
+  ASSERT_TRUE(reads.ok());
+  ASSERT_TRUE(reads->heads_only);
+  StatusOr<std::vector<Eigen::Vector3d>> whole = decode_trajectory(bytes->data(), bytes->size(), tip, 0, 149);
+  ASSERT_TRUE(whole.ok());
+  for (const auto& [from, to] :
+       std::vector<std::pair<int, int>>{{0, 0}, {0, 1}, {3, 40}, {0, 63}, {63, 64}, {70, 100}, {10, 130}, {128, 149}}) {
+    StatusOr<std::vector<Eigen::Vector3d>> part = decode_trajectory(bytes->data(), bytes->size(), tip, from, to);
+    ASSERT_TRUE(part.ok()) << part.status().message();
+    const std::vector<Eigen::Vector3d> slice(whole->begin() + from, whole->begin() + to + 1);
+    EXPECT_EQ(*part, slice) << from << ".." << to;
+  }
+}
+
 TEST(Ikbp, TipTrajectoryReadsOnlyTheCheckedChunkHeads) {
   Clip clip = synth_clip(SynthStyle::kCmu, SynthAction::kWalk, 200);
   EncodeOptions o = ikbp(CodingMode::kMaxError, 0.1);

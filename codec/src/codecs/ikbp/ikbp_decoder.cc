@@ -1,6 +1,8 @@
 // IKBP decoding: the closed loop with residuals read from the chunk.
 #include "codecs/ikbp/ikbp_decoder.h"
 
+#include <algorithm>
+
 #include "codecs/ikbp/ikbp_loop.h"
 #include "codecs/ikbp/ikbp_model.h"
 #include "codecs/ikbp/ikbp_model_v2.h"
@@ -125,12 +127,14 @@ StatusOr<std::size_t> ikbp_chunk_head_size(const stream::StreamHeader& h, std::s
 }
 
 StatusOr<std::vector<std::vector<Eigen::Vector3d>>> decode_ikbp_tips(const stream::StreamHeader& h, std::size_t index,
-                                                                     const std::uint8_t* data, std::size_t size) {
+                                                                     const std::uint8_t* data, std::size_t size,
+                                                                     int frames) {
   const stream::ChunkEntry& c = h.chunks[index];
   MOTION_ASSIGN_OR_RETURN(Decoding d, decoding_for(h));
   MOTION_ASSIGN_OR_RETURN(Streams s, split_chunk(c, data, size));
   DecoderIO io(d.model, s.tips, s.tip_size, nullptr, 0);
-  std::vector<std::vector<Eigen::Vector3d>> tips = run_ikbp_tips(d.model, d.steps, static_cast<int>(c.frames), io);
+  const int n = std::clamp(frames, 0, static_cast<int>(c.frames));
+  std::vector<std::vector<Eigen::Vector3d>> tips = run_ikbp_tips(d.model, d.steps, n, io);
   if (io.tips_overrun()) {
     return Status(ErrorCode::kTruncated,
                   "stream offset " + std::to_string(c.offset) + ": truncated: the tip stream ends early");
@@ -138,14 +142,6 @@ StatusOr<std::vector<std::vector<Eigen::Vector3d>>> decode_ikbp_tips(const strea
   if (io.bad())
     return Status(ErrorCode::kCorrupt, "stream offset " + std::to_string(c.offset) + ": residual out of range");
   return tips;
-}
-
-StatusOr<std::vector<Eigen::Vector3d>> decode_ikbp_tip(const stream::StreamHeader& h, std::size_t index, int tip,
-                                                       const std::uint8_t* data, std::size_t size) {
-  MOTION_ASSIGN_OR_RETURN(const std::vector<std::vector<Eigen::Vector3d>> tips, decode_ikbp_tips(h, index, data, size));
-  std::vector<Eigen::Vector3d> out;
-  for (const auto& frame : tips) out.push_back(frame[static_cast<std::size_t>(tip)]);
-  return out;
 }
 
 Status decode_ikbp_chunk(const stream::StreamHeader& h, std::size_t index, const std::uint8_t* data, std::size_t size,

@@ -24,15 +24,14 @@ StatusOr<int> ikbp_tip_index(const stream::StreamHeader& header, int node);
 StatusOr<std::size_t> ikbp_chunk_head_size(const stream::StreamHeader& header, std::size_t index,
                                            const std::uint8_t* data, std::size_t size);
 
-// The decoded positions of every tip over chunk `index`'s frames ([frame][tip]),
-// from its head alone (the bytes after it may be absent). Checks the head's CRC.
+// The decoded positions of every tip over the first `frames` frames of chunk
+// `index` ([frame][tip]; all of them when `frames` is at least the chunk's),
+// from its head alone (the bytes after it may be absent). Each frame's tips
+// depend on the frames before it only, so a read that ends early stops the
+// decode there. Checks the head's CRC.
 StatusOr<std::vector<std::vector<Eigen::Vector3d>>> decode_ikbp_tips(const stream::StreamHeader& header,
                                                                      std::size_t index, const std::uint8_t* data,
-                                                                     std::size_t size);
-
-// decode_ikbp_tips of one tip.
-StatusOr<std::vector<Eigen::Vector3d>> decode_ikbp_tip(const stream::StreamHeader& header, std::size_t index, int tip,
-                                                       const std::uint8_t* data, std::size_t size);
+                                                                     std::size_t size, int frames);
 
 Status decode_ikbp_chunk(const stream::StreamHeader& header, std::size_t index, const std::uint8_t* data,
                          std::size_t size, double* rows);
