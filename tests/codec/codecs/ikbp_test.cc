@@ -113,11 +113,16 @@ TEST(Ikbp, LosslessIsExact) {
   }
 }
 
+// A CMU walk of `frames` frames in segments of 64.
+StatusOr<std::vector<std::uint8_t>> walk_in_segments(int frames, CodingMode mode) {
+  EncodeOptions o = ikbp(mode, 0.1);
+  o.segment = 64;
+  return encode_clip(synth_clip(SynthStyle::kCmu, SynthAction::kWalk, frames), o);
+}
+
 TEST(Ikbp, RangeEqualsTheSliceOfTheWholeDecode) {
   Clip clip = synth_clip(SynthStyle::kCmu, SynthAction::kWalk, 400);
-  EncodeOptions o = ikbp(CodingMode::kStep, 0.1);
-  o.segment = 64;
-  StatusOr<std::vector<std::uint8_t>> bytes = encode_clip(clip, o);
+  StatusOr<std::vector<std::uint8_t>> bytes = walk_in_segments(400, CodingMode::kStep);
   ASSERT_TRUE(bytes.ok());
   StatusOr<Clip> whole = decode_stream(bytes->data(), bytes->size());
   StatusOr<Clip> range = decode_stream_range(bytes->data(), bytes->size(), 130, 259);
@@ -137,14 +142,11 @@ TEST(Ikbp, CorruptedSegmentIsDetected) {
   }
 }
 
-// A tip's trajectory comes from the chunk heads alone, each checked by its own CRC.
 // A tip's decode stops at the read's last frame (decode_ikbp_tips): a range
 // ending anywhere in a chunk gives the same positions as the whole trajectory.
 TEST(Ikbp, TipTrajectoryEndingInsideAChunkIsTheSliceOfTheWhole) {
   Clip clip = synth_clip(SynthStyle::kCmu, SynthAction::kWalk, 150);
-  EncodeOptions o = ikbp(CodingMode::kMaxError, 0.1);
-  o.segment = 64;
-  StatusOr<std::vector<std::uint8_t>> bytes = encode_clip(clip, o);
+  StatusOr<std::vector<std::uint8_t>> bytes = walk_in_segments(150, CodingMode::kMaxError);
   ASSERT_TRUE(bytes.ok());
   const int tip = clip.skeleton.find("RightFingerBase_end");
   ASSERT_GE(tip, 0);
@@ -162,11 +164,10 @@ TEST(Ikbp, TipTrajectoryEndingInsideAChunkIsTheSliceOfTheWhole) {
   }
 }
 
+// A tip's trajectory comes from the chunk heads alone, each checked by its own CRC.
 TEST(Ikbp, TipTrajectoryReadsOnlyTheCheckedChunkHeads) {
   Clip clip = synth_clip(SynthStyle::kCmu, SynthAction::kWalk, 200);
-  EncodeOptions o = ikbp(CodingMode::kMaxError, 0.1);
-  o.segment = 64;
-  StatusOr<std::vector<std::uint8_t>> bytes = encode_clip(clip, o);
+  StatusOr<std::vector<std::uint8_t>> bytes = walk_in_segments(200, CodingMode::kMaxError);
   ASSERT_TRUE(bytes.ok());
   StatusOr<StreamInfo> info = read_stream_info(bytes->data(), bytes->size());
   StatusOr<std::vector<std::size_t>> heads = chunk_head_sizes(bytes->data(), bytes->size());
