@@ -1,5 +1,6 @@
 #include "library_poses.h"
 
+#include <cstdlib>
 #include <cstring>
 #include <optional>
 #include <utility>
@@ -122,6 +123,27 @@ Status PoseIndex::remove(std::int64_t clip) const {
   return run(db_, "DELETE FROM " + table() + " WHERE clip = ?1", {clip}, "deleting a clip's pose features");
 }
 
+// A row of the first format (positions to 1/1024 of the height), read as it
+// is until 'rebuild': its digest must fit its bytes, and each value lie within
+// the rounding of the 1/256 the stream now gives (2 units).
+std::string PoseIndex::check_version_1(sqlite3_stmt* s, const Row& want) {
+  const auto* stored = static_cast<const std::uint8_t*>(sqlite3_column_blob(s, 4));
+  const auto bytes = static_cast<std::size_t>(sqlite3_column_bytes(s, 4));
+  if (sqlite3_column_int64(s, 3) != ::motion::library::content_hash_sql(stored, bytes)) {
+    return "its pose row does not describe its stream";
+  }
+  StatusOr<pose::Features> got = pose::unpack_features(stored, bytes, want.frame_time);
+  StatusOr<pose::Features> now = pose::unpack_features(want.data.data(), want.data.size(), want.frame_time);
+  if (!got.ok() || !now.ok() || got->frames != now->frames || got->roles.root != now->roles.root ||
+      got->roles.effector != now->roles.effector) {
+    return "its pose features differ from the stream";
+  }
+  for (std::size_t i = 0; i < got->q.size(); ++i) {
+    if (std::abs(got->q[i] - now->q[i]) > pose::kStoredStep / 2) return "its pose features differ from the stream";
+  }
+  return "";
+}
+
 StatusOr<std::string> PoseIndex::check(std::int64_t clip, const std::uint8_t* data, std::size_t size,
                                        const StreamInfo& info) const {
   MOTION_ASSIGN_OR_RETURN(const Row want, row_of(data, size, info));
@@ -130,15 +152,19 @@ StatusOr<std::string> PoseIndex::check(std::int64_t clip, const std::uint8_t* da
       prepare(db_, "SELECT frames, frame_time, header, digest, data FROM " + table() + " WHERE clip = ?1", &s));
   sqlite3_bind_int64(s.s, 1, clip);
   if (sqlite3_step(s.s) != SQLITE_ROW) return std::string("its pose row is missing");
+  const auto* stored = static_cast<const std::uint8_t*>(sqlite3_column_blob(s.s, 4));
+  const auto bytes = static_cast<std::size_t>(sqlite3_column_bytes(s.s, 4));
   if (sqlite3_column_int64(s.s, 0) != want.frames || sqlite3_column_double(s.s, 1) != want.frame_time ||
-      sqlite3_column_int64(s.s, 2) != want.header ||
-      sqlite3_column_int64(s.s, 3) != ::motion::library::content_hash_sql(want.data.data(), want.data.size())) {
+      sqlite3_column_int64(s.s, 2) != want.header) {
+    return std::string("its pose row does not describe its stream");
+  }
+  if (want.has_data && pose::features_version(stored, bytes) == 1) return check_version_1(s.s, want);
+  if (sqlite3_column_int64(s.s, 3) != ::motion::library::content_hash_sql(want.data.data(), want.data.size())) {
     return std::string("its pose row does not describe its stream");
   }
   const bool null = sqlite3_column_type(s.s, 4) == SQLITE_NULL;
-  const auto bytes = static_cast<std::size_t>(sqlite3_column_bytes(s.s, 4));
   if (null != !want.has_data || bytes != want.data.size() ||
-      (bytes > 0 && std::memcmp(sqlite3_column_blob(s.s, 4), want.data.data(), bytes) != 0)) {
+      (bytes > 0 && std::memcmp(stored, want.data.data(), bytes) != 0)) {
     return std::string("its pose features differ from the stream");
   }
   return std::string();

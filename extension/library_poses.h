@@ -61,6 +61,8 @@ class PoseIndex {
   };
   static StatusOr<Row> row_of(const std::uint8_t* data, std::size_t size, const StreamInfo& info,
                               const Clip* decoded = nullptr);
+  // check() of a row whose BLOB has version 1 (`s` at the row: frames, frame_time, header, digest, data).
+  static std::string check_version_1(sqlite3_stmt* s, const Row& want);
 
   sqlite3* db_;
   std::string schema_;

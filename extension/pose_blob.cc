@@ -8,12 +8,19 @@
 namespace motion::sql::pose {
 namespace {
 
-constexpr int kBlock = 32;    // frames per bit-packed block of the stored BLOB
 constexpr int kMaxRice = 16;  // zigzag residuals are below 2^15 (|residual| <= 4 x kMaxValue)
 constexpr int kRiceBits = 5;  // the bits of a block's Rice parameter
 constexpr std::uint32_t kMaxQuotient = 1u << 16;
-constexpr std::uint8_t kVersion = 1;
+constexpr std::uint8_t kVersion = 2;
 constexpr std::size_t kPrefixBytes = 1 + 2 * (kEffectors + 1) + 4;
+
+// What a version fixes: frames per bit-packed block, units per coded step, the largest coded value.
+struct Layout {
+  int block;
+  int step;
+  int max_coded;
+};
+constexpr Layout kLayouts[] = {{32, 1, kMaxValue}, {64, kStoredStep, kMaxStored}};  // versions 1, 2
 
 std::uint32_t zigzag(std::int32_t v) {
   return (static_cast<std::uint32_t>(v) << 1) ^ static_cast<std::uint32_t>(-(static_cast<std::int64_t>(v) < 0));
@@ -56,9 +63,14 @@ std::vector<std::uint8_t> pack_features(const Features& f) {
       bits -= 8;
     }
   };
-  std::vector<std::uint32_t> r(kBlock);
-  for (int first = 0; first < f.frames; first += kBlock) {
-    const int end = std::min(f.frames, first + kBlock);
+  const Layout& layout = kLayouts[kVersion - 1];
+  const int block = layout.block;
+  // The values in coded steps (compute_features' are multiples of kStoredStep).
+  std::vector<std::int16_t> coded(f.q.size());
+  for (std::size_t i = 0; i < f.q.size(); ++i) coded[i] = static_cast<std::int16_t>(f.q[i] / layout.step);
+  std::vector<std::uint32_t> r(static_cast<std::size_t>(block));
+  for (int first = 0; first < f.frames; first += block) {
+    const int end = std::min(f.frames, first + block);
     for (int i = 0; i < kPositionValues; ++i) {
       // The predictor and Rice parameter of the block: those that code it in the fewest bits.
       int best_order = 2;
@@ -67,8 +79,8 @@ std::vector<std::uint8_t> pack_features(const Features& f) {
       for (int order = 1; order <= 2; ++order) {
         for (int g = first; g < end; ++g) {
           r[static_cast<std::size_t>(g - first)] =
-              zigzag(f.q[static_cast<std::size_t>(g) * kPositionValues + static_cast<std::size_t>(i)] -
-                     predict(f.q.data(), g, i, order));
+              zigzag(coded[static_cast<std::size_t>(g) * kPositionValues + static_cast<std::size_t>(i)] -
+                     predict(coded.data(), g, i, order));
         }
         for (int k = 0; k <= kMaxRice; ++k) {
           std::uint64_t b = 0;
@@ -84,8 +96,8 @@ std::vector<std::uint8_t> pack_features(const Features& f) {
       }
       for (int g = first; g < end; ++g) {
         r[static_cast<std::size_t>(g - first)] =
-            zigzag(f.q[static_cast<std::size_t>(g) * kPositionValues + static_cast<std::size_t>(i)] -
-                   predict(f.q.data(), g, i, best_order));
+            zigzag(coded[static_cast<std::size_t>(g) * kPositionValues + static_cast<std::size_t>(i)] -
+                   predict(coded.data(), g, i, best_order));
       }
       put(static_cast<std::uint32_t>(best_order - 1), 1);
       put(static_cast<std::uint32_t>(best_k), kRiceBits);
@@ -105,7 +117,10 @@ StatusOr<Features> unpack_features(const std::uint8_t* data, std::size_t size, d
   auto corrupt = [](const std::string& what) {
     return Status(ErrorCode::kCorrupt, "its pose features are damaged: " + what);
   };
-  if (size < kPrefixBytes || data[0] != kVersion) return corrupt("not a pose feature BLOB of version 1");
+  if (size < kPrefixBytes || data[0] < 1 || data[0] > kVersion)
+    return corrupt("not a pose feature BLOB of version 1 or 2");
+  const Layout& layout = kLayouts[data[0] - 1];
+  const int block = layout.block;
   auto u16 = [&](std::size_t at) { return static_cast<int>(data[at] | (data[at + 1] << 8)); };
   Features f;
   f.frame_time = frame_time;
@@ -138,8 +153,8 @@ StatusOr<Features> unpack_features(const std::uint8_t* data, std::size_t size, d
     bits -= w;
     return v;
   };
-  for (int first = 0; first < f.frames; first += kBlock) {
-    const int end = std::min(f.frames, first + kBlock);
+  for (int first = 0; first < f.frames; first += block) {
+    const int end = std::min(f.frames, first + block);
     for (int i = 0; i < kPositionValues; ++i) {
       const int order = 1 + static_cast<int>(get(1));
       const int k = static_cast<int>(get(kRiceBits));
@@ -153,7 +168,7 @@ StatusOr<Features> unpack_features(const std::uint8_t* data, std::size_t size, d
         const std::uint32_t u = (q << k) | get(k);
         const std::int32_t v = predict(f.q.data(), g, i, order) + unzigzag(u);
         if (short_read) return corrupt("it ends inside frame " + std::to_string(g));
-        if (v < -kMaxValue || v > kMaxValue) {
+        if (v < -layout.max_coded || v > layout.max_coded) {
           return corrupt("value " + std::to_string(v) + " at frame " + std::to_string(g) + " is out of range");
         }
         f.q[static_cast<std::size_t>(g) * kPositionValues + static_cast<std::size_t>(i)] = static_cast<std::int16_t>(v);
@@ -163,7 +178,11 @@ StatusOr<Features> unpack_features(const std::uint8_t* data, std::size_t size, d
   // The last byte's unused bits are zero.
   if (bits > 0 && acc != 0) return corrupt("bits set after its last frame");
   if (at != size) return corrupt(std::to_string(size - at) + " bytes after its last frame");
+  // Decoded in coded steps (the predictions too): to units.
+  for (std::int16_t& v : f.q) v = static_cast<std::int16_t>(v * layout.step);
   return f;
 }
+
+int features_version(const std::uint8_t* data, std::size_t size) { return size > 0 ? data[0] : 0; }
 
 }  // namespace motion::sql::pose

@@ -230,6 +230,12 @@ std::int16_t quantise(double v) {
   return static_cast<std::int16_t>(std::clamp(q, -double{kMaxValue}, double{kMaxValue}));
 }
 
+// A position in units, quantised to kStoredStep of them.
+std::int16_t quantise_position(double v) {
+  const double q = std::clamp(std::nearbyint(v / kStoredStep), -double{kMaxStored}, double{kMaxStored});
+  return static_cast<std::int16_t>(q * kStoredStep);
+}
+
 }  // namespace
 
 const char* role_name(int role) { return kRoleNames[role]; }
@@ -251,9 +257,9 @@ StatusOr<Features> compute_features(const Clip& clip) {
     for (int e = 0; e < kEffectors; ++e) {
       const Eigen::Vector3d d = s.at(f, r.effector[static_cast<std::size_t>(e)]) - s.at(f, r.root);
       std::int16_t* o = out.q.data() + static_cast<std::size_t>(f) * kPositionValues + static_cast<std::size_t>(3 * e);
-      o[0] = quantise(left.dot(d) * scale);
-      o[1] = quantise(d.y() * scale);
-      o[2] = quantise(fwd.dot(d) * scale);
+      o[0] = quantise_position(left.dot(d) * scale);
+      o[1] = quantise_position(d.y() * scale);
+      o[2] = quantise_position(fwd.dot(d) * scale);
     }
   }
   return out;
@@ -262,9 +268,10 @@ StatusOr<Features> compute_features(const Clip& clip) {
 void expand_features(const std::int16_t* q, int frames, double frame_time, std::int16_t* out) {
   const bool moving = frames > 1 && frame_time > 0 && std::isfinite(frame_time);
   const double per_step = moving ? kVelocitySeconds / frame_time : 0.0;
+  const int reach = moving ? static_cast<int>(std::clamp(std::nearbyint(kVelocityReach / frame_time), 1.0, 64.0)) : 1;
   for (int f = 0; f < frames; ++f) {
-    const int before = std::max(0, f - 1);
-    const int after = std::min(frames - 1, f + 1);
+    const int before = std::max(0, f - reach);
+    const int after = std::min(frames - 1, f + reach);
     const double rate = after > before ? per_step / (after - before) : 0.0;
     std::int16_t* o = out + static_cast<std::size_t>(f) * kLanes;
     for (int i = 0; i < kPositionValues; ++i) {

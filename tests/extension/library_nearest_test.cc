@@ -15,6 +15,7 @@
 
 #include "library_test_db.h"
 #include "pose_feature.h"
+#include "shared/library_hash.h"
 
 namespace {
 
@@ -427,6 +428,62 @@ TEST(Nearest, GoldenLibraryAnswersBeforeAndAfterRebuild) {
   EXPECT_EQ(db.exec("INSERT INTO lib(lib) VALUES('integrity-check')"), "");
   EXPECT_EQ(nearest(db, clip, 2, 25, ""), before);
   EXPECT_EQ(first_difference(before, brute(db, stored(db), clip, 2, 25, "")), "");
+}
+
+// A library whose <t>_pose holds BLOBs of version 1 (1/1024 of the height; made by
+// `motion import pose_v1.db walk_cmu.bvh kick_bandai.bvh dance_bandai.bvh --table lib`
+// of `motion demo`'s clips, commit 4ea8870): read as they are, checked, and
+// rebuilt into version 2 by 'rebuild', answering the same as brute force before and after.
+TEST(Nearest, PoseVersion1LibraryAnswersAndIsRebuilt) {
+  const fs::path golden = fs::path(MOTION_SOURCE_DIR) / "tests" / "data" / "golden_library" / "pose_v1.db";
+  const std::string copy = temp_db("nearest_pose_v1");
+  fs::copy_file(golden, copy, fs::copy_options::overwrite_existing);
+  Db db(copy);
+  EXPECT_EQ(db.one("SELECT group_concat(DISTINCT hex(substr(data, 1, 1))) FROM lib_pose"), "01");
+  EXPECT_EQ(db.exec("INSERT INTO lib(lib) VALUES('integrity-check')"), "");
+  for (const std::string clip : {"walk_cmu", "kick_bandai"}) {
+    EXPECT_EQ(first_difference(nearest(db, clip, 20, 30, ""), brute(db, stored(db), clip, 20, 30, "")), "") << clip;
+  }
+  const std::vector<Stored> old = stored(db);
+  // A changed byte, its digest made to fit: integrity-check still finds that the features are not the stream's.
+  {
+    EXPECT_EQ(db.exec("SAVEPOINT s"), "");
+    sqlite3_stmt* st = nullptr;
+    ASSERT_EQ(sqlite3_prepare_v2(db.get(), "SELECT data FROM lib_pose WHERE clip = 1", -1, &st, nullptr), SQLITE_OK);
+    ASSERT_EQ(sqlite3_step(st), SQLITE_ROW);
+    const auto* b = static_cast<const std::uint8_t*>(sqlite3_column_blob(st, 0));
+    std::vector<std::uint8_t> data(b, b + sqlite3_column_bytes(st, 0));
+    sqlite3_finalize(st);
+    data[40] ^= 0x55;
+    ASSERT_EQ(
+        sqlite3_prepare_v2(db.get(), "UPDATE lib_pose SET data = ?1, digest = ?2 WHERE clip = 1", -1, &st, nullptr),
+        SQLITE_OK);
+    sqlite3_bind_blob(st, 1, data.data(), static_cast<int>(data.size()), SQLITE_STATIC);
+    sqlite3_bind_int64(st, 2, motion::library::content_hash_sql(data.data(), data.size()));
+    EXPECT_EQ(sqlite3_step(st), SQLITE_DONE);
+    sqlite3_finalize(st);
+    EXPECT_NE(
+        db.exec("INSERT INTO lib(lib) VALUES('integrity-check')").find("its pose features differ from the stream"),
+        std::string::npos);
+    EXPECT_EQ(db.exec("ROLLBACK TO s; RELEASE s"), "");
+  }
+  ASSERT_EQ(db.exec("INSERT INTO lib(lib) VALUES('rebuild')"), "");
+  EXPECT_EQ(db.one("SELECT group_concat(DISTINCT hex(substr(data, 1, 1))) FROM lib_pose"), "02");
+  EXPECT_EQ(db.exec("INSERT INTO lib(lib) VALUES('integrity-check')"), "");
+  for (const std::string clip : {"walk_cmu", "kick_bandai"}) {
+    EXPECT_EQ(first_difference(nearest(db, clip, 20, 30, ""), brute(db, stored(db), clip, 20, 30, "")), "") << clip;
+  }
+  // Each position of version 2 is that of version 1 to the rounding of 1/256 of the height.
+  const std::vector<Stored> now = stored(db);
+  ASSERT_EQ(now.size(), old.size());
+  for (std::size_t c = 0; c < now.size(); ++c) {
+    ASSERT_EQ(now[c].lanes.size(), old[c].lanes.size());
+    for (std::size_t i = 0; i < now[c].lanes.size(); ++i) {
+      if (i % pose::kLanes >= static_cast<std::size_t>(pose::kPositionValues)) continue;
+      ASSERT_LE(std::abs(now[c].lanes[i] - old[c].lanes[i]), pose::kStoredStep / 2) << now[c].name << " " << i;
+      ASSERT_EQ(now[c].lanes[i] % pose::kStoredStep, 0);
+    }
+  }
 }
 
 TEST(Nearest, BadArgumentsNameTheArgument) {
