@@ -189,11 +189,14 @@ std::vector<std::vector<Eigen::Vector3d>> run_ikbp_tips(const TrackModel& m, con
                                                  std::vector<Eigen::Vector3d>(m.tips.size(), Eigen::Vector3d::Zero()));
   auto contexts = std::make_unique<TrackContexts>();
   std::vector<int> prev_bucket(m.tracks.size(), 0);
+  std::vector<std::size_t> tip_tracks;  // in track order
+  for (std::size_t i = 0; i < m.tracks.size(); ++i) {
+    if (m.tracks[i].kind == kTrackTip) tip_tracks.push_back(i);
+  }
   for (int f = 0; f < frames; ++f) {
     int frame_bucket = 0;  // previous tip residual in this frame
-    for (std::size_t i = 0; i < m.tracks.size(); ++i) {
+    for (const std::size_t i : tip_tracks) {
       const Track& t = m.tracks[i];
-      if (t.kind != kTrackTip) continue;
       double pred = 0.0;
       if (f == 1) pred = tips[at(f - 1)][at(t.tip)][t.component];
       if (f > 1) {
