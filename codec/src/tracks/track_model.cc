@@ -4,6 +4,7 @@
 #include <cmath>
 #include <numbers>
 
+#include "motion/kinematics.h"
 #include "quant/step_hierarchy.h"
 
 namespace motion::codecs {
@@ -42,10 +43,30 @@ void finish_tracks(TrackModel* m) {
   }
 }
 
-std::vector<int> default_track_exponents(const TrackModel& m, double shell) {
+std::vector<double> clip_link_lengths(const Clip& clip) {
+  const Skeleton& sk = clip.skeleton;
+  std::vector<double> links(at(sk.node_count()), 0.0);
+  std::vector<Transform> world;
+  for (int f = 0; f < clip.frames; ++f) {
+    world_transforms(sk, clip.frame(f), clip.position_rule, &world);
+    for (int n = 0; n < sk.node_count(); ++n) {
+      const int p = sk.nodes[at(n)].parent;
+      if (p >= 0) links[at(n)] = std::max(links[at(n)], (world[at(n)].translation - world[at(p)].translation).norm());
+    }
+  }
+  return links;
+}
+
+std::vector<int> default_track_exponents(const TrackModel& m, double shell, const std::vector<double>* links) {
   const Skeleton& sk = m.skeleton;
   const std::vector<double> reach = node_reaches(sk);
   const double ref = reference_arm(sk, reach);
+  // The arm of a link ending at node c.
+  auto link = [&](int c) {
+    const double rigid = sk.nodes[at(c)].offset.norm();
+    const double animated = links ? (*links)[at(c)] : 0.0;
+    return animated > 1.05 * rigid ? animated : rigid;  // within 5 %: the OFFSET, as without `links`
+  };
   std::vector<int> e;
   for (const Track& t : m.tracks) {
     const JointAngleSpec* s = t.joint >= 0 ? &m.layout.joints[at(t.joint)] : nullptr;
@@ -58,12 +79,14 @@ std::vector<int> default_track_exponents(const TrackModel& m, double shell) {
         const Node& n = sk.nodes[at(s->node)];
         for (int c : n.children) {
           const Eigen::Vector3d o = sk.nodes[at(c)].offset;
-          arm = std::max(arm, (o - o.dot(s->u0) * s->u0).norm() + 0.25 * reach[at(c)]);
+          // A link that moves well beyond its OFFSET (animated) may point anywhere: all of it is lever.
+          const double perpendicular = link(c) > 1.05 * o.norm() ? link(c) : (o - o.dot(s->u0) * s->u0).norm();
+          arm = std::max(arm, perpendicular + 0.25 * reach[at(c)]);
         }
         e.push_back(step_exponent(ref, arm));
         break;
       }
-      default: e.push_back(step_exponent(ref, sk.nodes[at(s->primary_child)].offset.norm())); break;
+      default: e.push_back(step_exponent(ref, link(s->primary_child))); break;
     }
   }
   return e;

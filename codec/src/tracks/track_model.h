@@ -75,8 +75,19 @@ TrackModel make_track_base(const Skeleton& sk, const AngleLayout& layout, Positi
 // Sets position_tracks and last_track from the tracks.
 void finish_tracks(TrackModel* m);
 
-// Default per-track step exponents (step = unit * 2^(e / 4)).
-std::vector<int> default_track_exponents(const TrackModel& model, double shell);
+// Default per-track step exponents (step = unit * 2^(e / 4)). A joint's
+// angles get the step of their arm: its primary child's OFFSET, or with
+// `links` (clip_link_lengths) the longest the link is over the clip.
+std::vector<int> default_track_exponents(const TrackModel& model, double shell,
+                                         const std::vector<double>* links = nullptr);
+
+// Per node, the longest distance from its parent over the clip's frames
+// (world positions; 0 for roots): its OFFSET's length for a rigid link, but
+// where position channels replace the OFFSET (a root's child that carries the
+// actor's position) the animated translation, which a rotation of the parent
+// swings by its whole length (issue 21: a root at (0, 0, 0) whose child walks
+// 1,000 units away).
+std::vector<double> clip_link_lengths(const Clip& clip);
 
 // kUnsupported naming the joint when a joint has more than 3 rotation channels
 // (the converted-angle codecs, `codec` "IKBP" or "FKBC", code at most 3).

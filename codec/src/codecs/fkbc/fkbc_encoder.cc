@@ -163,7 +163,8 @@ class FkbcSource {
 
 StepPlan fkbc_step_plan(const Clip& clip, double shell) {
   const TrackModel m = make_fkbc_model(clip.skeleton, choose_angle_layout(clip), clip.position_rule);
-  return StepPlan{default_track_exponents(m, shell), track_owners(m)};
+  const std::vector<double> links = clip_link_lengths(clip);
+  return StepPlan{default_track_exponents(m, shell, &links), track_owners(m)};
 }
 
 StatusOr<EncodedStream> encode_fkbc(const Clip& clip, stream::StreamHeader header, const RoiSpec& roi,
@@ -171,7 +172,8 @@ StatusOr<EncodedStream> encode_fkbc(const Clip& clip, stream::StreamHeader heade
   MOTION_RETURN_IF_ERROR(check_rotation_channels(clip.skeleton, "FKBC"));
   const AngleLayout layout = choose_angle_layout(clip);
   const TrackModel model = make_fkbc_model(clip.skeleton, layout, clip.position_rule);
-  const std::vector<int> exponents = given ? *given : default_track_exponents(model, header.shell);
+  const std::vector<double> links = clip_link_lengths(clip);
+  const std::vector<int> exponents = given ? *given : default_track_exponents(model, header.shell, &links);
   const ProgressiveSetup setup = fkbc_setup(model, track_steps(model, header.step, exponents), roi);
   MOTION_ASSIGN_OR_RETURN(ConvertedClip target, to_converted(clip, layout));
   std::vector<std::vector<Transform>> world(at(clip.frames));

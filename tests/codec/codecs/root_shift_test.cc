@@ -8,6 +8,15 @@
 // mode (its step search is a noisy function of the step; the mean error
 // within 10 %), the bound held.
 // Revision 1 moved 12.6 % in bytes and 265 % in mean error on that walk.
+//
+// FKBC likewise: its joint_Root, whose child Hips carries the actor's position,
+// had the step of Hips' OFFSET (94 cm) for its angles, whose error the
+// position (about 400 cm away on that walk, 1,160 shifted) swings by its whole
+// length; the angles' steps now come from the link's longest length over the
+// clip (clip_link_lengths). Before, the shift moved FKBC's mean error by 57 %
+// at step 0.5 and its bytes by 8.7 % at E = 0.1 on the walk. What is left is
+// the quarter-octave rounding of the exponents (19 % steps): step mode within
+// 0.5 % in bytes and 10 % in mean error, max-error mode within 3 % in bytes.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -65,28 +74,49 @@ void expect_invariant(const Clip& clip, const std::string& root, const EncodeOpt
   }
 }
 
-EncodeOptions revision2(CodingMode mode, double value) {
+// Tolerances of the ratios shifted / not shifted: bytes and mean error, in step mode (step 0.5) and max-error mode (E
+// 0.1).
+struct Tolerances {
+  double step_bytes, step_error, bound_bytes, bound_error;
+};
+
+// `codec` (IKBP: revision 2) on `clip` and on it shifted, at step 0.5 and at E = 0.1.
+void expect_codec_invariant(const Clip& clip, CodecId codec, const Tolerances& t, const std::string& what) {
   EncodeOptions o;
-  o.codec = CodecId::kIkbp;
-  o.mode = mode;
-  o.step = value;
-  o.max_error = value;
-  o.ikbp_revision = 2;
-  return o;
+  o.codec = codec;
+  if (codec == CodecId::kIkbp) o.ikbp_revision = 2;
+  o.mode = CodingMode::kStep;
+  o.step = 0.5;
+  expect_invariant(clip, "Hips", o, t.step_bytes, t.step_error, what + ", step 0.5");
+  o.mode = CodingMode::kMaxError;
+  o.max_error = 0.1;
+  expect_invariant(clip, "Hips", o, t.bound_bytes, t.bound_error, what + ", E 0.1");
+}
+
+Clip bandai_walk() {
+  StatusOr<Clip> walk = read_bvh_file(std::string(MOTION_CORPUS_DIR) + "/bandai1/dataset-1_walk_normal_001.bvh");
+  EXPECT_TRUE(walk.ok()) << walk.status().message();
+  return walk.ok() ? *walk : Clip();
 }
 
 TEST(IkbpRootShift, SyntheticWalkCodesTheSame) {
-  const Clip walk = synth_clip(SynthStyle::kBandai, SynthAction::kWalk, 240);
-  expect_invariant(walk, "Hips", revision2(CodingMode::kStep, 0.5), 0.01, 0.01, "synthetic bandai walk, step 0.5");
-  expect_invariant(walk, "Hips", revision2(CodingMode::kMaxError, 0.1), 0.03, 0.1, "synthetic bandai walk, E 0.1");
+  expect_codec_invariant(synth_clip(SynthStyle::kBandai, SynthAction::kWalk, 240), CodecId::kIkbp,
+                         {0.01, 0.01, 0.03, 0.1}, "synthetic bandai walk");
 }
 
 TEST(IkbpRootShift, BandaiWalkCodesTheSame) {
   MOTION_REQUIRE_CORPUS();
-  StatusOr<Clip> walk = read_bvh_file(std::string(MOTION_CORPUS_DIR) + "/bandai1/dataset-1_walk_normal_001.bvh");
-  ASSERT_TRUE(walk.ok()) << walk.status().message();
-  expect_invariant(*walk, "Hips", revision2(CodingMode::kStep, 0.5), 0.005, 0.01, "bandai walk, step 0.5");
-  expect_invariant(*walk, "Hips", revision2(CodingMode::kMaxError, 0.1), 0.03, 0.1, "bandai walk, E 0.1");
+  expect_codec_invariant(bandai_walk(), CodecId::kIkbp, {0.005, 0.01, 0.03, 0.1}, "bandai walk");
+}
+
+TEST(FkbcRootShift, SyntheticWalkCodesTheSame) {
+  expect_codec_invariant(synth_clip(SynthStyle::kBandai, SynthAction::kWalk, 240), CodecId::kFkbc,
+                         {0.005, 0.1, 0.03, 0.15}, "synthetic bandai walk, FKBC");
+}
+
+TEST(FkbcRootShift, BandaiWalkCodesTheSame) {
+  MOTION_REQUIRE_CORPUS();
+  expect_codec_invariant(bandai_walk(), CodecId::kFkbc, {0.005, 0.1, 0.03, 0.15}, "bandai walk, FKBC");
 }
 
 }  // namespace
