@@ -272,6 +272,22 @@ def other_codec_cases(demo):
         server.stop()
 
 
+def unindexed_cases(tmp):
+    """A library made before the spatial index (the golden tests/data/golden_library/library_v1.db):
+    /api/search is a 409 that says how to make the index (a search would decode every clip under
+    the server's lock); the clip list and positions still work."""
+    db = os.path.join(tmp, "library_v1.db")
+    here = os.path.dirname(os.path.abspath(__file__))
+    shutil.copyfile(os.path.join(here, "..", "data", "golden_library", "library_v1.db"), db)
+    server = MotionServer(MOTION, db, "--table", "lib")
+    try:
+        check_errors(server, [("/api/search?joint=Head&y0=0", 409, "VALUES('rebuild')")])
+        st, clips = get_json(server, "/api/clips")
+        check(st == 200 and len(clips["clips"]) == 8, f"clips of an unindexed library: {st}")
+    finally:
+        server.stop()
+
+
 def layer_cases(demo):
     """motion serve of a library imported with --layers 3: positions at each layer."""
     layered = os.path.join(demo, "layered.db")
@@ -471,6 +487,7 @@ def main():
         compare_cases(demo, os.path.join(demo, "library.db"), clips)
         layer_cases(demo)
         other_codec_cases(demo)
+        unindexed_cases(tmp)
         p = run("serve", os.path.join(demo, "missing.db"))
         check(p.returncode == 1 and "missing.db" in p.stderr, f"serve of a missing database: {p.stderr!r}")
     finally:

@@ -81,12 +81,24 @@ ApiResponse LibraryApi::search(const ApiParams& p) {
     return error;
   auto clip = p.find("name");
   if (clip != p.end() && clip->second.empty()) return api_error(400, "name must not be empty");
+  std::lock_guard<std::mutex> lock(mutex_);
+  // A library made before the spatial index answers motion_search by decoding every clip
+  // (docs/library.md): too slow to run under the server's lock, so it is refused.
+  StatusOr<Statement> indexed = lib->db->prepare("SELECT count(*) FROM sqlite_schema WHERE name = ?1");
+  if (!indexed.ok()) return api_error(500, indexed.status().message());
+  const std::string bbox = table_ + "_bbox";
+  bind_text(indexed->get(), 1, bbox);
+  if (sqlite3_step(indexed->get()) != SQLITE_ROW || sqlite3_column_int(indexed->get(), 0) == 0) {
+    return api_error(409,
+                     "the library has no spatial index (it was made before it), so a search would decode "
+                     "every clip; INSERT INTO " +
+                         table_ + "(" + table_ + ") VALUES('rebuild') makes it");
+  }
   std::string sql = "SELECT name, frame, x, y, z FROM motion_search(?1, ?2) WHERE 1";
   int n = 2;
   for (const Bound& b : bounds) sql += b.condition + std::to_string(++n);
   if (clip != p.end()) sql += " AND name = ?" + std::to_string(++n);
   sql += " LIMIT ?" + std::to_string(++n);  // one row more than the limit: whether there are more
-  std::lock_guard<std::mutex> lock(mutex_);
   StatusOr<Statement> s = lib->db->prepare(sql);
   if (!s.ok()) return api_error(500, s.status().message());
   sqlite3_stmt* st = s->get();
