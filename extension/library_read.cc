@@ -13,6 +13,7 @@
 #include "motion/bvh.h"
 #include "motion/bvh_precision.h"
 #include "motion/json_writer.h"
+#include "motion/kinematics.h"
 #include "motion/transcode.h"
 
 namespace motion::sql::library {
@@ -258,18 +259,33 @@ Status column_trajectory(LibraryCursor* c, sqlite3_context* ctx) {
                    Status(ErrorCode::kInvalidArgument, std::string("no joint named '") + (shown ? shown : "") + "'"));
   }
   const auto [from, to] = frame_range(c, s.info);
-  StatusOr<TrajectoryReads> reads = trajectory_reads(s.bytes.data(), s.info.header_bytes, node, from, to);
-  if (!reads.ok()) return at_clip(c, reads.status());
-  // The heads alone when the clip row's digest binds each to this clip; in a
-  // table made before the digest, whole chunks, which their CRCs in the header bind.
-  const bool heads_alone = reads->heads_only && s.binding.digest;
-  MOTION_RETURN_IF_ERROR(heads_alone ? store.read_heads(c->clip_id(), reads->chunks, &s)
-                                     : store.read_chunks(c->clip_id(), reads->chunks, &s));
-  StatusOr<std::vector<Eigen::Vector3d>> points = decode_trajectory(s.bytes.data(), s.bytes.size(), node, from, to);
-  if (!points.ok()) return at_clip(c, points.status());
+  std::vector<Eigen::Vector3d> points;
+  if (c->layer != kFullQuality && c->layer < s.info.layers - 1) {
+    // A quality layer below the last (docs/format.md 15.3): forward kinematics
+    // of the full-rate decode at that layer, from its layers' chunks alone.
+    MOTION_RETURN_IF_ERROR(store.read_chunks(c->clip_id(), needed_chunks(s.info, 0, from, to, c->layer), &s));
+    StatusOr<Clip> part = decode_stream_level(s.bytes.data(), s.bytes.size(), 0, from, to, c->layer);
+    if (!part.ok()) return at_clip(c, part.status());
+    std::vector<Transform> world;
+    for (int f = 0; f < part->frames; ++f) {
+      world_transforms(part->skeleton, part->frame(f), part->position_rule, &world);
+      points.push_back(world[static_cast<std::size_t>(node)].translation);
+    }
+  } else {
+    StatusOr<TrajectoryReads> reads = trajectory_reads(s.bytes.data(), s.info.header_bytes, node, from, to);
+    if (!reads.ok()) return at_clip(c, reads.status());
+    // The heads alone when the clip row's digest binds each to this clip; in a
+    // table made before the digest, whole chunks, which their CRCs in the header bind.
+    const bool heads_alone = reads->heads_only && s.binding.digest;
+    MOTION_RETURN_IF_ERROR(heads_alone ? store.read_heads(c->clip_id(), reads->chunks, &s)
+                                       : store.read_chunks(c->clip_id(), reads->chunks, &s));
+    StatusOr<std::vector<Eigen::Vector3d>> tip = decode_trajectory(s.bytes.data(), s.bytes.size(), node, from, to);
+    if (!tip.ok()) return at_clip(c, tip.status());
+    points = std::move(tip).value();
+  }
   JsonWriter j;
   j.begin_array();
-  for (const Eigen::Vector3d& p : *points) j.begin_array().value(p.x()).value(p.y()).value(p.z()).end_array();
+  for (const Eigen::Vector3d& p : points) j.begin_array().value(p.x()).value(p.y()).value(p.z()).end_array();
   j.end_array();
   result_text(ctx, j.str());
   return Status();

@@ -36,3 +36,14 @@ SELECT clip = (SELECT motion_preview(m, 3, 0) FROM s), layer FROM lib WHERE leve
 SELECT clip = (SELECT motion_preview(m, 3) FROM s), layer IS NULL FROM lib WHERE level = 3;
 SELECT bvh = (SELECT motion_decode(motion_preview(m, 1, 1)) FROM s) FROM lib WHERE level = 1 AND layer = 1;
 SELECT count(*) FROM lib WHERE level = 3 AND layer = -1;
+.print == trajectory at a layer: forward kinematics of that layer's decode; full quality beyond the last or without one
+SELECT count(*), sum(abs(json_extract(t.value, '$[0]') - p.x) + abs(json_extract(t.value, '$[1]') - p.y) +
+                     abs(json_extract(t.value, '$[2]') - p.z) < 1e-9)
+FROM json_each((SELECT trajectory FROM lib WHERE joint = 3 AND layer = 0)) AS t
+JOIN motion_positions((SELECT m FROM s), NULL, NULL, 0, 0) AS p ON p.frame = t.key
+WHERE p.joint = (SELECT name FROM motion_joints((SELECT m FROM s)) LIMIT 1 OFFSET 3);
+SELECT (SELECT trajectory FROM lib WHERE joint = 3 AND layer = 0) <> (SELECT trajectory FROM lib WHERE joint = 3),
+       (SELECT trajectory FROM lib WHERE joint = 3 AND layer = 2) = (SELECT trajectory FROM lib WHERE joint = 3),
+       (SELECT trajectory FROM lib WHERE joint = 3 AND layer = 1 AND from_frame = 5 AND to_frame = 9) =
+       (SELECT json_group_array(json(v.value)) FROM json_each((SELECT trajectory FROM lib WHERE joint = 3 AND layer = 1)) AS v
+        WHERE v.key BETWEEN 5 AND 9);
