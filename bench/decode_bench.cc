@@ -8,7 +8,9 @@
 // Sets: bandai1 (every MOTION_BENCH_STRIDE-th clip, default 6, sorted by name)
 // and cmu/01_01. Streams are encoded once at start-up: FKBC and DWT at their
 // default bound, each chunk by the smaller coder ("smaller") and by coder 1
-// ("rans", --favour-speed); SPBLF lossless (coder 0 only) for reference.
+// ("rans", --favour-speed); SPBLF lossless the same two ways (docs/format.md
+// 15.4). MOTION_BENCH_ONLY=text encodes (and registers) only the configs whose
+// name holds the text, since encoding every set at start-up takes minutes.
 // zstd: ZSTD_decompress of each clip's text compressed at level 19.
 #include <benchmark/benchmark.h>
 #include <zstd.h>
@@ -128,7 +130,8 @@ const Config kConfigs[] = {
     {"fkbc_max_error/rans", motion::CodecId::kFkbc, motion::CodingMode::kMaxError, true},
     {"dwt_max_error/smaller", motion::CodecId::kDwt, motion::CodingMode::kMaxError, false},
     {"dwt_max_error/rans", motion::CodecId::kDwt, motion::CodingMode::kMaxError, true},
-    {"spblf_lossless/range", motion::CodecId::kSpblf, motion::CodingMode::kLossless, false},
+    {"spblf_lossless/smaller", motion::CodecId::kSpblf, motion::CodingMode::kLossless, false},
+    {"spblf_lossless/rans", motion::CodecId::kSpblf, motion::CodingMode::kLossless, true},
 };
 
 }  // namespace
@@ -142,8 +145,10 @@ int main(int argc, char** argv) {
   }
   static std::vector<std::vector<Stream>> keep;
   keep.reserve(sets.size() * (std::size(kConfigs) + 1));
+  const char* only = std::getenv("MOTION_BENCH_ONLY");
   for (const Set& set : sets) {
     for (const Config& c : kConfigs) {
+      if (only != nullptr && std::string(c.name).find(only) == std::string::npos) continue;
       std::vector<Stream> streams;
       for (const motion::Clip& clip : set.clips) {
         motion::EncodeOptions o;

@@ -55,7 +55,7 @@ def main():
         ("dwt_step_kick_bandai_rans.mot", None, None, 0, " ok "),
         ("dwt_step_kick_bandai_rans.mot", "key", 0x11, 1, "layer 1 is beyond the stream's 1 layers"),
         ("dwt_step_kick_bandai_rans.mot", "key", 0x20, 1, "unknown coder id 2"),
-        ("ikbp_step_walk_bandai.mot", "key", 0x10, 1, "coder 1 outside a lossy FKBC or DWT"),
+        ("ikbp_step_walk_bandai.mot", "key", 0x10, 1, "coder 1 outside a lossless, FKBC or DWT"),
         (layered, None, None, 0, "layer0-l1  ok "),
         (layered, "key", 0x12, 1, "layer 2 is beyond the stream's 2 layers"),
         ("ikbp_step_walk_bandai.mot", "flags", 1, 1, "used only by lossy FKBC and DWT streams"),

@@ -5,10 +5,13 @@
 #include <string>
 #include <vector>
 
+#include "channels/lossless_contexts.h"
 #include "core/work_budget.h"
 #include "entropy/range_decoder.h"
+#include "entropy/rans_decoder.h"
 #include "entropy/residual_decoder.h"
 #include "quant/decimal.h"
+#include "stream/stream_header.h"
 
 namespace motion::codecs {
 namespace {
@@ -30,16 +33,62 @@ Status finish(const RangeDecoder& rc, std::size_t base, std::size_t size) {
   return Status();
 }
 
-Status decode_lossless(const ChannelSetup& setup, const std::uint8_t* data, std::size_t size, std::size_t base,
-                       int frames, int stride, double* rows) {
+// The decisions of 7.2 from coder 0: the adaptive models of ChannelModels.
+class RangeSource {
+ public:
+  RangeSource(const std::uint8_t* data, std::size_t size, std::size_t base)
+      : rc_(data, size), models_(std::make_unique<ChannelModels>()), base_(base), size_(size) {}
+  int plan_mode() { return rc_.decode_bit(models_->plan_mode); }
+  std::int64_t plan_scale() { return entropy::decode_residual(rc_, models_->plan_scale); }
+  int plan_order(int i) { return rc_.decode_bit(models_->plan_order[i]); }
+  std::int64_t exceptions() { return entropy::decode_residual(rc_, models_->exceptions); }
+  std::uint64_t word() { return rc_.decode_direct(32); }
+  std::int64_t scale(int cls) { return entropy::decode_residual(rc_, models_->scale[cls]); }
+  std::int64_t value(int cls, int b_prev, int b_left) {
+    return entropy::decode_residual(rc_, models_->value[cls][b_prev][b_left]);
+  }
+  int negative_zero(int cls) { return rc_.decode_bit(models_->negative_zero[cls]); }
+  // True once the data is known to be bad; end() says why.
+  bool bad() const { return rc_.overrun(); }
+  Status end() const { return finish(rc_, base_, size_); }
+
+ private:
+  RangeDecoder rc_;
+  std::unique_ptr<ChannelModels> models_;
+  std::size_t base_;
+  std::size_t size_;
+};
+
+// The same decisions from coder 1 (docs/format.md 15.4).
+class RansSource {
+ public:
+  Status open(const std::uint8_t* data, std::size_t size, std::size_t base) {
+    return rans_.open(data, size, base, kLosslessRansContexts, entropy::kRansLengthAlphabet, lossless_symbol_limits());
+  }
+  int plan_mode() { return rans_.symbol(kLosslessPlanMode) == 1; }
+  std::int64_t plan_scale() { return rans_.length_residual(kLosslessPlanScale); }
+  int plan_order(int i) { return rans_.symbol(kLosslessPlanOrder + i) == 1; }
+  std::int64_t exceptions() { return rans_.length_residual(kLosslessExceptions); }
+  std::uint64_t word() { return rans_.raw_bits(32); }
+  std::int64_t scale(int cls) { return rans_.length_residual(kLosslessScale + cls); }
+  std::int64_t value(int cls, int b_prev, int) { return rans_.length_residual(lossless_value_context(cls, b_prev)); }
+  int negative_zero(int cls) { return rans_.symbol(kLosslessNegativeZero + cls) == 1; }
+  bool bad() const { return rans_.failed(); }
+  Status end() const { return rans_.finish(); }
+
+ private:
+  entropy::RansDecoder rans_;
+};
+
+template <typename Source>
+Status decode_lossless(Source& src, const ChannelSetup& setup, std::size_t size, std::size_t base, int frames,
+                       int stride, double* rows) {
   const int channels = setup.channels();
-  auto models = std::make_unique<ChannelModels>();
-  RangeDecoder rc(data, size);
   std::vector<LosslessPlan> plans(static_cast<std::size_t>(channels));
   std::int64_t prev_scale = 0;
   for (LosslessPlan& p : plans) {
-    p.mode = rc.decode_bit(models->plan_mode) ? DecimalMode::kRelative : DecimalMode::kFixed;
-    const std::int64_t ds = entropy::decode_residual(rc, models->plan_scale);
+    p.mode = src.plan_mode() ? DecimalMode::kRelative : DecimalMode::kFixed;
+    const std::int64_t ds = src.plan_scale();
     if (ds < -64 || ds > 64) return corrupt(base, "channel plan scale step " + std::to_string(ds) + " out of range");
     const std::int64_t scale = prev_scale + ds;
     const std::int64_t limit = p.mode == DecimalMode::kFixed ? quant::kMaxScale : 17;
@@ -48,11 +97,11 @@ Status decode_lossless(const ChannelSetup& setup, const std::uint8_t* data, std:
     }
     prev_scale = scale;
     p.scale = static_cast<int>(scale);
-    p.order = rc.decode_bit(models->plan_order[0]);
-    if (p.order == 1) p.order += rc.decode_bit(models->plan_order[1]);
+    p.order = src.plan_order(0);
+    if (p.order == 1) p.order += src.plan_order(1);
     const std::size_t c = static_cast<std::size_t>(&p - plans.data());
-    if (p.order == 2 && setup.triple_of[c] >= 0) p.order += rc.decode_bit(models->plan_order[2]);
-    if (rc.overrun()) return finish(rc, base, size);
+    if (p.order == 2 && setup.triple_of[c] >= 0) p.order += src.plan_order(2);
+    if (src.bad()) return src.end();
   }
   std::vector<bool> wanted(setup.triples.size(), false);
   for (std::size_t c = 0; c < plans.size(); ++c) {
@@ -60,7 +109,7 @@ Status decode_lossless(const ChannelSetup& setup, const std::uint8_t* data, std:
   }
   std::vector<std::optional<RotationPredictor>> predictors;
   const std::int64_t total = static_cast<std::int64_t>(frames) * channels;
-  const std::int64_t count = entropy::decode_residual(rc, models->exceptions);
+  const std::int64_t count = src.exceptions();
   if (count < 0 || count > total) return corrupt(base, "exception count " + std::to_string(count) + " out of range");
   // An exception costs at least 64 coded bits: a count the chunk cannot hold is corrupt.
   if (static_cast<std::uint64_t>(count) > size / 8 + 1) return corrupt(base, "exception count exceeds the chunk");
@@ -68,14 +117,14 @@ Status decode_lossless(const ChannelSetup& setup, const std::uint8_t* data, std:
   std::vector<double> ex_value(static_cast<std::size_t>(count));
   std::int64_t last = -1;
   for (std::int64_t i = 0; i < count; ++i) {
-    const std::int64_t gap = entropy::decode_residual(rc, models->exceptions);
+    const std::int64_t gap = src.exceptions();
     if (gap < 0 || gap > total - last - 2) return corrupt(base, "exception index out of range");
     last += gap + 1;
     ex_index[static_cast<std::size_t>(i)] = last;
-    const std::uint64_t hi = rc.decode_direct(32);
-    const std::uint64_t lo = rc.decode_direct(32);
+    const std::uint64_t hi = src.word();
+    const std::uint64_t lo = src.word();
     ex_value[static_cast<std::size_t>(i)] = std::bit_cast<double>((hi << 32) | lo);
-    if (rc.overrun()) return finish(rc, base, size);
+    if (src.bad()) return src.end();
   }
   std::vector<History> hist(static_cast<std::size_t>(channels));
   std::vector<int> prev_bucket(static_cast<std::size_t>(channels), 0);
@@ -101,29 +150,29 @@ Status decode_lossless(const ChannelSetup& setup, const std::uint8_t* data, std:
       const int cls = setup.classes[cu];
       int k = pl.scale;
       if (pl.mode == DecimalMode::kRelative) {
-        const std::int64_t dk = entropy::decode_residual(rc, models->scale[cls]);
+        const std::int64_t dk = src.scale(cls);
         if (dk < -64 || dk > 64) return corrupt(base, "decimal scale step " + std::to_string(dk) + " out of range");
         const std::int64_t kk = h.last_scale + dk;
         if (kk < 0 || kk > quant::kMaxScale)
           return corrupt(base, "decimal scale " + std::to_string(kk) + " out of range");
         k = static_cast<int>(kk);
       }
-      const std::int64_t r = entropy::decode_residual(rc, models->value[cls][prev_bucket[cu]][frame_bucket]);
+      const std::int64_t r = src.value(cls, prev_bucket[cu], frame_bucket);
       if (r > kResidualLimit || r < -kResidualLimit) return corrupt(base, "residual out of range");
       double rotation = 0.0;
       if (f >= 2 && pl.order == kRotationOrder) rotation = triple_prediction(setup, predictors, c, row);
       const std::int64_t n = predict_value(h, k, pl.order, f >= 2 ? &rotation : nullptr) + r;
       if (n >= quant::kMaxExact || n <= -quant::kMaxExact) return corrupt(base, "decoded value out of range");
       row[cu] = quant::from_scaled(n, k);
-      if (n == 0 && rc.decode_bit(models->negative_zero[cls])) row[cu] = -0.0;
+      if (n == 0 && src.negative_zero(cls)) row[cu] = -0.0;
       prev_bucket[cu] = entropy::residual_bucket(r);
       frame_bucket = prev_bucket[cu];
       h.push(n, k);
     }
-    if (rc.overrun()) return finish(rc, base, size);
+    if (src.bad()) return src.end();
     MOTION_RETURN_IF_ERROR(core::poll_interrupt(static_cast<std::uint64_t>(channels)));
   }
-  return finish(rc, base, size);
+  return src.end();
 }
 
 Status decode_quantised(const ChannelSetup& setup, const std::uint8_t* data, std::size_t size, std::size_t base,
@@ -158,13 +207,22 @@ Status decode_quantised(const ChannelSetup& setup, const std::uint8_t* data, std
 }  // namespace
 
 Status decode_channel_segment(const ChannelSetup& setup, const std::uint8_t* data, std::size_t size, std::size_t base,
-                              int frames, int stride, double* rows) {
+                              int frames, int stride, double* rows, std::uint8_t coder) {
   if (size < 4)
     return Status(ErrorCode::kTruncated, "stream offset " + std::to_string(base + size) + ": truncated segment");
   const std::uint32_t expected = chunk_checksum(data);
-  Status s = setup.mode == CodingMode::kLossless
-                 ? decode_lossless(setup, data + 4, size - 4, base + 4, frames, stride, rows)
-                 : decode_quantised(setup, data + 4, size - 4, base + 4, frames, stride, rows);
+  Status s;
+  if (setup.mode != CodingMode::kLossless) {
+    s = decode_quantised(setup, data + 4, size - 4, base + 4, frames, stride, rows);
+  } else if (coder == stream::kCoderRans) {
+    RansSource src;
+    s = src.open(data + 4, size - 4, base + 4);
+    if (s.ok()) s = decode_lossless(src, setup, size - 4, base + 4, frames, stride, rows);
+    if (!s.ok() && src.bad()) s = src.end();  // the coder's own reason
+  } else {
+    RangeSource src(data + 4, size - 4, base + 4);
+    s = decode_lossless(src, setup, size - 4, base + 4, frames, stride, rows);
+  }
   MOTION_RETURN_IF_ERROR(s);
   if (values_checksum(rows, frames, setup.channels(), stride) != expected) {
     return Status(ErrorCode::kChecksum, "stream offset " + std::to_string(base) +

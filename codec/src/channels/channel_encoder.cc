@@ -4,10 +4,14 @@
 #include <cmath>
 #include <memory>
 
+#include "channels/lossless_contexts.h"
+#include "codecs/encoded_stream.h"
 #include "entropy/range_encoder.h"
+#include "entropy/rans_encoder.h"
 #include "entropy/residual_encoder.h"
 #include "quant/decimal.h"
 #include "quant/step_too_fine.h"
+#include "stream/stream_header.h"
 
 namespace motion::codecs {
 namespace {
@@ -126,92 +130,176 @@ ChannelPlanChoice choose_plan(const double* rows, int frames, int stride, int c,
 // Context bucket of a residual.
 int bucket(std::int64_t r) { return entropy::residual_bucket(r); }
 
-StatusOr<std::vector<std::uint8_t>> encode_lossless(const ChannelSetup& setup, const double* rows, int frames,
-                                                    int stride, SymbolLog* log) {
+// The decisions of 7.2 to coder 0: the adaptive models of ChannelModels.
+class RangeSink {
+ public:
+  RangeSink() : models_(std::make_unique<ChannelModels>()) {}
+  void plan_mode(int bit) { rc_.encode_bit(models_->plan_mode, bit); }
+  void plan_scale(std::int64_t r) { entropy::encode_residual(rc_, models_->plan_scale, r); }
+  void plan_order(int i, int bit) { rc_.encode_bit(models_->plan_order[i], bit); }
+  void exceptions(std::int64_t r) { entropy::encode_residual(rc_, models_->exceptions, r); }
+  void word(std::uint32_t w) { rc_.encode_direct(w, 32); }
+  void scale(int cls, std::int64_t r) { entropy::encode_residual(rc_, models_->scale[cls], r); }
+  void value(int cls, int b_prev, int b_left, std::int64_t r) {
+    entropy::encode_residual(rc_, models_->value[cls][b_prev][b_left], r);
+  }
+  void negative_zero(int cls, int bit) { rc_.encode_bit(models_->negative_zero[cls], bit); }
+  std::vector<std::uint8_t> finish() { return rc_.finish(); }
+
+ private:
+  RangeEncoder rc_;
+  std::unique_ptr<ChannelModels> models_;
+};
+
+// The same decisions to coder 1 (docs/format.md 15.4).
+class RansSink {
+ public:
+  void plan_mode(int bit) { rans_.symbol(kLosslessPlanMode, bit); }
+  void plan_scale(std::int64_t r) { rans_.length_residual(kLosslessPlanScale, r); }
+  void plan_order(int i, int bit) { rans_.symbol(kLosslessPlanOrder + i, bit); }
+  void exceptions(std::int64_t r) { rans_.length_residual(kLosslessExceptions, r); }
+  void word(std::uint32_t w) { rans_.raw(w, 32); }
+  void scale(int cls, std::int64_t r) { rans_.length_residual(kLosslessScale + cls, r); }
+  void value(int cls, int b_prev, int, std::int64_t r) {
+    rans_.length_residual(lossless_value_context(cls, b_prev), r);
+  }
+  void negative_zero(int cls, int bit) { rans_.symbol(kLosslessNegativeZero + cls, bit); }
+  std::vector<std::uint8_t> finish() { return rans_.finish(); }
+
+ private:
+  entropy::RansEncoder rans_{kLosslessRansContexts};
+};
+
+// What the encoder decides for a lossless segment before coding it.
+struct LosslessSegment {
+  std::vector<std::vector<double>> rotation;  // per channel: rotation-space predictions per frame (triples)
+  std::vector<ChannelPlanChoice> plans;
+  std::vector<std::int64_t> exception_index;  // frame-major
+};
+
+LosslessSegment plan_lossless(const ChannelSetup& setup, const double* rows, int frames, int stride) {
   const int channels = setup.channels();
-  auto models = std::make_unique<ChannelModels>();
-  RangeEncoder rc;
-  // Rotation-space predictions of every triple channel, per frame.
-  std::vector<std::vector<double>> rotation(static_cast<std::size_t>(channels));
+  LosslessSegment seg;
+  seg.rotation.resize(static_cast<std::size_t>(channels));
   {
     const std::vector<bool> all(setup.triples.size(), true);
     std::vector<std::optional<RotationPredictor>> predictors;
     for (int c = 0; c < channels; ++c) {
       if (setup.triple_of[static_cast<std::size_t>(c)] >= 0)
-        rotation[static_cast<std::size_t>(c)].assign(static_cast<std::size_t>(frames), 0.0);
+        seg.rotation[static_cast<std::size_t>(c)].assign(static_cast<std::size_t>(frames), 0.0);
     }
     for (int f = 2; f < frames; ++f) {
       begin_triples(setup, rows, f, stride, all, &predictors);
       const double* row = rows + static_cast<std::size_t>(f) * stride;
       for (int c = 0; c < channels; ++c) {
-        std::vector<double>& r = rotation[static_cast<std::size_t>(c)];
+        std::vector<double>& r = seg.rotation[static_cast<std::size_t>(c)];
         if (!r.empty()) r[static_cast<std::size_t>(f)] = triple_prediction(setup, predictors, c, row);
       }
     }
   }
-  std::vector<ChannelPlanChoice> plans(static_cast<std::size_t>(channels));
-  int prev_scale = 0;
+  seg.plans.resize(static_cast<std::size_t>(channels));
   for (int c = 0; c < channels; ++c) {
-    ChannelPlanChoice& p = plans[static_cast<std::size_t>(c)];
-    p = choose_plan(rows, frames, stride, c, rotation[static_cast<std::size_t>(c)]);
-    rc.encode_bit(models->plan_mode, p.plan.mode == DecimalMode::kRelative ? 1 : 0);
-    entropy::encode_residual(rc, models->plan_scale, p.plan.scale - prev_scale);
-    prev_scale = p.plan.scale;
-    rc.encode_bit(models->plan_order[0], p.plan.order >= 1 ? 1 : 0);
-    if (p.plan.order >= 1) rc.encode_bit(models->plan_order[1], p.plan.order >= 2 ? 1 : 0);
-    if (p.plan.order >= 2 && setup.triple_of[static_cast<std::size_t>(c)] >= 0) {
-      rc.encode_bit(models->plan_order[2], p.plan.order == kRotationOrder ? 1 : 0);
-    }
+    seg.plans[static_cast<std::size_t>(c)] =
+        choose_plan(rows, frames, stride, c, seg.rotation[static_cast<std::size_t>(c)]);
   }
-  // Exceptions, frame-major index order, raw 64-bit values.
-  std::vector<std::int64_t> exception_index;
   for (int f = 0; f < frames; ++f) {
     for (int c = 0; c < channels; ++c) {
-      if (plans[static_cast<std::size_t>(c)].values[static_cast<std::size_t>(f)].exception) {
-        exception_index.push_back(static_cast<std::int64_t>(f) * channels + c);
+      if (seg.plans[static_cast<std::size_t>(c)].values[static_cast<std::size_t>(f)].exception) {
+        seg.exception_index.push_back(static_cast<std::int64_t>(f) * channels + c);
       }
     }
   }
-  entropy::encode_residual(rc, models->exceptions, static_cast<std::int64_t>(exception_index.size()));
+  return seg;
+}
+
+// Codes a planned segment's decisions, in the order of docs/format.md 7.2, to `out`.
+template <typename Sink>
+void emit_lossless(const ChannelSetup& setup, const LosslessSegment& seg, const double* rows, int frames, int stride,
+                   SymbolLog* log, Sink& out) {
+  const int channels = setup.channels();
+  int prev_scale = 0;
+  for (int c = 0; c < channels; ++c) {
+    const LosslessPlan& p = seg.plans[static_cast<std::size_t>(c)].plan;
+    out.plan_mode(p.mode == DecimalMode::kRelative ? 1 : 0);
+    out.plan_scale(p.scale - prev_scale);
+    prev_scale = p.scale;
+    out.plan_order(0, p.order >= 1 ? 1 : 0);
+    if (p.order >= 1) out.plan_order(1, p.order >= 2 ? 1 : 0);
+    if (p.order >= 2 && setup.triple_of[static_cast<std::size_t>(c)] >= 0) {
+      out.plan_order(2, p.order == kRotationOrder ? 1 : 0);
+    }
+  }
+  // Exceptions, frame-major index order, raw 64-bit values.
+  out.exceptions(static_cast<std::int64_t>(seg.exception_index.size()));
   std::int64_t last = -1;
-  for (std::int64_t idx : exception_index) {
-    entropy::encode_residual(rc, models->exceptions, idx - last - 1);
+  for (std::int64_t idx : seg.exception_index) {
+    out.exceptions(idx - last - 1);
     last = idx;
     const double v = rows[static_cast<std::size_t>(idx / channels) * stride + static_cast<std::size_t>(idx % channels)];
     const std::uint64_t bits = std::bit_cast<std::uint64_t>(v);
-    rc.encode_direct(static_cast<std::uint32_t>(bits >> 32), 32);
-    rc.encode_direct(static_cast<std::uint32_t>(bits), 32);
+    out.word(static_cast<std::uint32_t>(bits >> 32));
+    out.word(static_cast<std::uint32_t>(bits));
   }
   std::vector<History> hist(static_cast<std::size_t>(channels));
   std::vector<int> prev_bucket(static_cast<std::size_t>(channels), 0);
   for (int c = 0; c < channels; ++c) {
-    const LosslessPlan& pl = plans[static_cast<std::size_t>(c)].plan;
+    const LosslessPlan& pl = seg.plans[static_cast<std::size_t>(c)].plan;
     hist[static_cast<std::size_t>(c)].last_scale = pl.mode == DecimalMode::kFixed ? pl.scale : pl.scale - 1;
   }
   for (int f = 0; f < frames; ++f) {
     int frame_bucket = 0;
     for (int c = 0; c < channels; ++c) {
       const std::size_t cu = static_cast<std::size_t>(c);
-      const LosslessPlan& pl = plans[cu].plan;
-      const Scaled& s = plans[cu].values[static_cast<std::size_t>(f)];
+      const LosslessPlan& pl = seg.plans[cu].plan;
+      const Scaled& s = seg.plans[cu].values[static_cast<std::size_t>(f)];
       History& h = hist[cu];
       const int cls = setup.classes[cu];
       if (s.exception) {
         h.push(exception_history_value(rows[static_cast<std::size_t>(f) * stride + cu], h.last_scale), h.last_scale);
         continue;
       }
-      if (pl.mode == DecimalMode::kRelative) entropy::encode_residual(rc, models->scale[cls], s.k - h.last_scale);
-      const double* rot = f >= 2 && !rotation[cu].empty() ? &rotation[cu][static_cast<std::size_t>(f)] : nullptr;
+      if (pl.mode == DecimalMode::kRelative) out.scale(cls, s.k - h.last_scale);
+      const std::vector<double>& rotation = seg.rotation[cu];
+      const double* rot = f >= 2 && !rotation.empty() ? &rotation[static_cast<std::size_t>(f)] : nullptr;
       const std::int64_t r = s.n - predict_value(h, s.k, pl.order, rot);
-      entropy::encode_residual(rc, models->value[cls][prev_bucket[cu]][frame_bucket], r);
-      if (s.n == 0) rc.encode_bit(models->negative_zero[cls], s.negative_zero ? 1 : 0);
+      out.value(cls, prev_bucket[cu], frame_bucket, r);
+      if (s.n == 0) out.negative_zero(cls, s.negative_zero ? 1 : 0);
       if (log) log->by_class[cls].push_back(r);
       prev_bucket[cu] = bucket(r);
       frame_bucket = prev_bucket[cu];
       h.push(s.n, s.k);
     }
   }
-  return with_checksum(values_checksum(rows, frames, channels, stride), rc.finish());
+}
+
+// Coder 0, or coder 1 when it is smaller (or always, favouring decoding speed).
+StatusOr<CodedChunk> encode_lossless(const ChannelSetup& setup, const double* rows, int frames, int stride,
+                                     SymbolLog* log) {
+  const LosslessSegment seg = plan_lossless(setup, rows, frames, stride);
+  const std::uint32_t crc = values_checksum(rows, frames, setup.channels(), stride);
+  CodedChunk out;  // coder 1's bytes, without the checksum
+  if (setup.lossless_coder != LosslessCoder::kRange) {
+    RansSink rans;
+    emit_lossless(setup, seg, rows, frames, stride, log, rans);
+    out.bytes = rans.finish();
+    out.coder = stream::kCoderRans;
+    if (setup.lossless_coder == LosslessCoder::kRans) {
+      out.bytes = with_checksum(crc, out.bytes);
+      pad_for_reader(&out.bytes, frames, setup.channels());
+      return out;
+    }
+    log = nullptr;  // logged once
+  }
+  RangeSink range;
+  emit_lossless(setup, seg, rows, frames, stride, log, range);
+  std::vector<std::uint8_t> bytes = range.finish();
+  std::vector<std::uint8_t> range_chunk = with_checksum(crc, bytes);
+  if (out.coder == stream::kCoderRans) {
+    std::vector<std::uint8_t> rans_chunk = with_checksum(crc, out.bytes);
+    pad_for_reader(&rans_chunk, frames, setup.channels());
+    if (rans_chunk.size() < range_chunk.size()) return CodedChunk{std::move(rans_chunk), stream::kCoderRans};
+  }
+  return CodedChunk{std::move(range_chunk), stream::kCoderRange};
 }
 
 StatusOr<std::vector<std::uint8_t>> encode_quantised(const ChannelSetup& setup, const double* rows, int frames,
@@ -247,10 +335,11 @@ StatusOr<std::vector<std::uint8_t>> encode_quantised(const ChannelSetup& setup, 
 
 }  // namespace
 
-StatusOr<std::vector<std::uint8_t>> encode_channel_segment(const ChannelSetup& setup, const double* rows, int frames,
-                                                           int stride, SymbolLog* log) {
+StatusOr<CodedChunk> encode_channel_segment(const ChannelSetup& setup, const double* rows, int frames, int stride,
+                                            SymbolLog* log) {
   if (setup.mode == CodingMode::kLossless) return encode_lossless(setup, rows, frames, stride, log);
-  return encode_quantised(setup, rows, frames, stride, log);
+  MOTION_ASSIGN_OR_RETURN(std::vector<std::uint8_t> bytes, encode_quantised(setup, rows, frames, stride, log));
+  return CodedChunk{std::move(bytes), stream::kCoderRange};
 }
 
 }  // namespace motion::codecs

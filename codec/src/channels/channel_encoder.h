@@ -7,6 +7,7 @@
 #include "channels/channel_model.h"
 #include "core/encoder_side.h"
 #include "motion/status.h"
+#include "stream/chunk_framing.h"
 
 namespace motion::codecs {
 
@@ -17,9 +18,10 @@ struct SymbolLog {
 };
 
 // Codes `frames` rows starting at `rows` (each row `stride` doubles; the
-// setup's channels are the first ones). Fails with kInvalidArgument when a
-// value cannot be quantised at its step.
-StatusOr<std::vector<std::uint8_t>> encode_channel_segment(const ChannelSetup& setup, const double* rows, int frames,
-                                                           int stride, SymbolLog* log);
+// setup's channels are the first ones): lossless chunks by the coder
+// setup.lossless_coder asks for, step chunks by coder 0. Fails with
+// kInvalidArgument when a value cannot be quantised at its step.
+StatusOr<CodedChunk> encode_channel_segment(const ChannelSetup& setup, const double* rows, int frames, int stride,
+                                            SymbolLog* log);
 
 }  // namespace motion::codecs

@@ -31,10 +31,21 @@ enum TrackClass : int { kRootPosition = 0, kPosition = 1, kRotation = 2, kTrackC
 // Per-channel class from the skeleton.
 std::vector<int> channel_classes(const Skeleton& sk);
 
+// Which coder an encoder gives a lossless chunk (docs/format.md 15.4).
+enum class LosslessCoder : int {
+  kRange,    // coder 0 only (format version 1)
+  kSmaller,  // the smaller of coder 0 and coder 1 (coder 0 on a tie)
+  kRans,     // coder 1, which decodes faster (--favour-speed)
+};
+
+// What a lossless encode uses unless it favours decoding speed.
+inline constexpr LosslessCoder kDefaultLosslessCoder = LosslessCoder::kSmaller;
+
 struct ChannelSetup {
   CodingMode mode = CodingMode::kLossless;
-  std::vector<int> classes;   // per channel
-  std::vector<double> steps;  // per channel, step modes only
+  LosslessCoder lossless_coder = LosslessCoder::kRange;  // encoder only
+  std::vector<int> classes;                              // per channel
+  std::vector<double> steps;                             // per channel, step modes only
   std::vector<RotationTriple> triples;
   std::vector<int> triple_of;  // per channel: index into triples, or -1
   int channels() const { return static_cast<int>(classes.size()); }

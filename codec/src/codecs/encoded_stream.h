@@ -3,6 +3,7 @@
 #pragma once
 
 #include <cstdint>
+#include <type_traits>
 #include <utility>
 #include <vector>
 
@@ -10,6 +11,7 @@
 #include "core/encoder_side.h"
 #include "core/work_budget.h"
 #include "motion/status.h"
+#include "stream/chunk_framing.h"
 #include "stream/stream_header.h"
 
 namespace motion::codecs {
@@ -33,7 +35,8 @@ inline void pad_for_reader(std::vector<std::uint8_t>* chunk, int frames, int cha
 }
 
 // Splits the clip into header.segment_frames-frame segments: for each, adds
-// its chunk entry and the bytes `code(first_frame, frames)` returns.
+// its chunk entry and the bytes `code(first_frame, frames)` returns (a
+// CodedChunk also gives the entry its coder).
 template <typename Code>
 Status encode_segments(int total_frames, stream::StreamHeader& header, EncodedStream& out, Code code) {
   const int seg = static_cast<int>(header.segment_frames);
@@ -44,9 +47,14 @@ Status encode_segments(int total_frames, stream::StreamHeader& header, EncodedSt
     entry.first_frame = static_cast<std::uint32_t>(first);
     entry.frames = static_cast<std::uint32_t>(frames);
     header.chunks.push_back(entry);
-    StatusOr<std::vector<std::uint8_t>> bytes = code(first, frames);
+    auto bytes = code(first, frames);
     if (!bytes.ok()) return bytes.status();
-    out.chunks.push_back(std::move(bytes).value());
+    if constexpr (std::is_same_v<std::decay_t<decltype(*bytes)>, CodedChunk>) {
+      header.chunks.back().coder = bytes->coder;
+      out.chunks.push_back(std::move(bytes->bytes));
+    } else {
+      out.chunks.push_back(std::move(bytes).value());
+    }
   }
   return Status();
 }

@@ -26,12 +26,12 @@ const RansDecodeTable& missing_table() {
 
 // One table: symbol count n, then the frequencies of symbols 0..n-1 as
 // varints, a 0 followed by a varint z standing for z + 1 zero frequencies.
-Status read_table(stream::ByteReader& r, RansDecodeTable* t) {
+Status read_table(stream::ByteReader& r, int alphabet, RansDecodeTable* t) {
   const std::size_t table_at = r.offset();
   const std::uint64_t n = r.varint();
   if (!r.ok()) return r.status();
-  if (n < 1 || n > static_cast<std::uint64_t>(kRansAlphabet)) {
-    return corrupt(table_at, "symbol count " + std::to_string(n) + " is outside 1.." + std::to_string(kRansAlphabet));
+  if (n < 1 || n > static_cast<std::uint64_t>(alphabet)) {
+    return corrupt(table_at, "symbol count " + std::to_string(n) + " is outside 1.." + std::to_string(alphabet));
   }
   std::fill(std::begin(t->freq), std::end(t->freq), std::uint16_t{0});
   std::uint64_t sum = 0;
@@ -66,7 +66,8 @@ Status read_table(stream::ByteReader& r, RansDecodeTable* t) {
 
 }  // namespace
 
-Status RansDecoder::open(const std::uint8_t* data, std::size_t size, std::size_t base, int contexts) {
+Status RansDecoder::open(const std::uint8_t* data, std::size_t size, std::size_t base, int contexts, int alphabet,
+                         const std::uint8_t* limits) {
   stream::ByteReader r(data, size, base);
   const std::size_t count_at = r.offset();
   const std::uint64_t count = r.varint();
@@ -90,7 +91,7 @@ Status RansDecoder::open(const std::uint8_t* data, std::size_t size, std::size_t
       return corrupt(at, "the table of context " + std::to_string(context) + " is out of order or repeated");
     }
     last = static_cast<std::int64_t>(context);
-    MOTION_RETURN_IF_ERROR(read_table(r, &t));
+    MOTION_RETURN_IF_ERROR(read_table(r, limits ? limits[context] : alphabet, &t));
     table_[static_cast<std::size_t>(context)] = &t;
   }
   const std::uint64_t raw_size = r.count(r.remaining(), "rANS raw-bit section size");
@@ -110,29 +111,35 @@ Status RansDecoder::open(const std::uint8_t* data, std::size_t size, std::size_t
   return Status();
 }
 
-std::uint64_t RansDecoder::raw_bits(int count) {
-  if (raw_bit_ + static_cast<std::size_t>(count) > raw_size_ * 8) {
+std::uint64_t RansDecoder::raw_slow(int count) {
+  if (static_cast<std::uint64_t>(count) > static_cast<std::uint64_t>(bits_) + 8 * (raw_size_ - raw_byte_)) {
     failed_ = true;
     what_ = "the raw-bit section ends early";
     return 0;
   }
-  std::uint64_t v = 0;
-  for (int i = 0; i < count;) {
-    const std::size_t byte = raw_bit_ >> 3;
-    const int shift = static_cast<int>(raw_bit_ & 7);
-    const int take = std::min(8 - shift, count - i);
-    const std::uint64_t bits = (static_cast<std::uint64_t>(raw_[byte]) >> shift) & ((1u << take) - 1u);
-    v |= bits << i;
-    i += take;
-    raw_bit_ += static_cast<std::size_t>(take);
+  const int got = bits_;  // bits_ < count <= 64; buffer_'s bits above bits_ are 0
+  std::uint64_t next = 0;
+  int loaded = 0;
+  while (loaded < 64 && raw_byte_ < raw_size_) {
+    next |= static_cast<std::uint64_t>(raw_[raw_byte_++]) << loaded;
+    loaded += 8;
   }
+  const int need = count - got;  // 1..64, at most `loaded` by the check above
+  const std::uint64_t low = need == 64 ? next : next & ((std::uint64_t{1} << need) - 1u);
+  const std::uint64_t v = buffer_ | (low << got);
+  buffer_ = need == 64 ? 0 : next >> need;
+  bits_ = loaded - need;
   return v;
+}
+
+void RansDecoder::no_table() {
+  failed_ = true;
+  what_ = "a symbol in a context the chunk has no table for";
 }
 
 std::int64_t RansDecoder::escape(int s) {
   if (s != kRansEscape) {
-    failed_ = true;
-    what_ = "a symbol in a context the chunk has no table for";
+    no_table();
     return 0;
   }
   const int n = static_cast<int>(raw_bits(kRansLengthBits));
@@ -161,8 +168,8 @@ Status RansDecoder::finish() const {
                   "stream offset " + std::to_string(words_at_) + ": rANS words are left after the last symbol");
   }
   // Every raw bit read, and the last byte's unused bits zero: no raw byte goes unchecked.
-  const bool last_clean = raw_bit_ % 8 == 0 || (raw_[raw_bit_ / 8] >> (raw_bit_ % 8)) == 0;
-  if ((raw_bit_ + 7) / 8 != raw_size_ || !last_clean) {
+  // (Bits left in the buffer once every byte is in it are the last byte's unused ones.)
+  if (raw_byte_ != raw_size_ || bits_ >= 8 || buffer_ != 0) {
     return Status(ErrorCode::kCorrupt,
                   "stream offset " + std::to_string(raw_at_) + ": raw bits are left after the last escaped magnitude");
   }

@@ -20,8 +20,8 @@ std::vector<std::uint32_t> rans_frequencies(const std::vector<std::uint64_t>& co
     if (counts[s] > counts[largest]) largest = s;
   }
   // The rounding's remainder goes to the most frequent symbol (which holds at
-  // least kRansTotal / kRansAlphabet slots, more than the at most kRansAlphabet
-  // the minimum of 1 can add).
+  // least kRansTotal / kRansMaxSymbols = 64 slots, more than the at most 63 the
+  // minimum of 1 can add).
   f[largest] =
       static_cast<std::uint32_t>(static_cast<std::int64_t>(f[largest]) + kRansTotal - static_cast<std::int64_t>(sum));
   return f;
@@ -47,10 +47,23 @@ void RansEncoder::encode(int context, std::int64_t r) {
     raw(v, n - 1);
     raw(r < 0 ? 1 : 0, 1);
   }
+  symbol(context, s);
+}
+
+void RansEncoder::symbol(int context, int s) {
   std::vector<std::uint64_t>& c = counts_[static_cast<std::size_t>(context)];
-  if (c.empty()) c.assign(kRansAlphabet, 0);
+  if (c.empty()) c.assign(kRansMaxSymbols, 0);
   ++c[static_cast<std::size_t>(s)];
-  coded_.push_back(static_cast<std::uint16_t>((context << 5) | s));
+  coded_.push_back(static_cast<std::uint16_t>((context << 6) | s));
+}
+
+void RansEncoder::length_residual(int context, std::int64_t r) {
+  const std::uint64_t mag = r < 0 ? 0 - static_cast<std::uint64_t>(r) : static_cast<std::uint64_t>(r);
+  const int n = static_cast<int>(std::bit_width(mag));
+  symbol(context, n);
+  if (n == 0) return;
+  raw(mag, n - 1);  // the bits below the leading one
+  raw(r < 0 ? 1 : 0, 1);
 }
 
 std::vector<std::uint8_t> RansEncoder::finish() {
@@ -91,8 +104,8 @@ std::vector<std::uint8_t> RansEncoder::finish() {
   std::fill(std::begin(x), std::end(x), kRansLower);
   std::vector<std::uint16_t> words;
   for (std::size_t i = coded_.size(); i-- > 0;) {
-    const std::size_t ctx = coded_[i] >> 5;
-    const std::size_t s = coded_[i] & 31u;
+    const std::size_t ctx = coded_[i] >> 6;
+    const std::size_t s = coded_[i] & 63u;
     const std::uint32_t f = freq[ctx][s];
     std::uint32_t& xi = x[i & (kRansStates - 1)];
     // Keep the state below f x 2^20 so that the decoder's state after this

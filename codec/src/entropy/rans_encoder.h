@@ -23,16 +23,21 @@ class RansEncoder {
  public:
   explicit RansEncoder(int contexts) : counts_(static_cast<std::size_t>(contexts)) {}
 
-  // Records residual r (|r| < 2^62) in `context` (0..contexts - 1).
+  // Records residual r (|r| < 2^62) in `context` (0..contexts - 1), in the
+  // wavelet alphabet (kRansAlphabet).
   void encode(int context, std::int64_t r);
+  // Records symbol s (0..kRansMaxSymbols - 1) in `context`.
+  void symbol(int context, int s);
+  // Records residual r (|r| < 2^62) in the length alphabet (kRansLengthAlphabet).
+  void length_residual(int context, std::int64_t r);
+  // Appends `count` (0..64) bits of `value` to the raw-bit section, least significant first.
+  void raw(std::uint64_t value, int count);
   // The coded bytes; the encoder is then spent.
   std::vector<std::uint8_t> finish();
 
  private:
-  void raw(std::uint64_t value, int count);
-
   std::vector<std::vector<std::uint64_t>> counts_;  // [context][symbol]
-  std::vector<std::uint16_t> coded_;                // context << 5 | symbol, in order
+  std::vector<std::uint16_t> coded_;                // context << 6 | symbol, in order
   std::vector<std::uint8_t> raw_;
   int raw_bits_ = 0;  // bits used in raw_.back()
 };

@@ -26,7 +26,15 @@ inline constexpr int kRansAlphabet = kRansEscape + 1;    // 30
 inline constexpr int kRansLengthBits = 6;
 inline constexpr int kRansMaxLength = 62;  // so |r| < 2^62 + 15
 // The most contexts a codec gives coder 1.
-inline constexpr int kRansMaxContexts = 16;
+inline constexpr int kRansMaxContexts = 32;
+
+// The second alphabet, of lossless channel chunks (docs/format.md 15.4): the
+// symbol of a residual is the bit length n of its magnitude (0..62); the n - 1
+// bits below the leading one and a sign bit follow in the raw-bit section.
+// Binary decisions are symbols 0 and 1 of a table of their own.
+inline constexpr int kRansLengthAlphabet = 63;
+// The widest alphabet (symbols are 6 bits wide in the encoder's record).
+inline constexpr int kRansMaxSymbols = 64;
 
 // The symbol of a residual with |r| <= kRansDirect.
 inline int rans_direct_symbol(std::int64_t r) {

@@ -7,6 +7,12 @@
 
 namespace motion::codecs {
 
+// A chunk's bytes and the coder (stream::kCoderRange, kCoderRans) that wrote them.
+struct CodedChunk {
+  std::vector<std::uint8_t> bytes;
+  std::uint8_t coder = 0;
+};
+
 // Decoded-value checksum that ends every channel chunk: CRC-32C of the
 // segment's decoded doubles (little-endian), so a decoder whose arithmetic
 // differs from the encoder's fails instead of returning wrong values.

@@ -18,11 +18,14 @@ std::string at(std::size_t offset) { return "stream offset " + std::to_string(of
 
 bool known_codec(std::uint8_t c) { return c >= 1 && c <= 5; }
 
-// The streams whose chunks may be coded by coder 1: the wavelet chunks of
-// lossy FKBC and DWT (docs/format.md 15.2). Other chunks are coder 0.
-bool rans_allowed(const StreamHeader& h) {
+// The streams that may have quality layers (docs/format.md 15.3): lossy FKBC and DWT.
+bool layers_allowed(const StreamHeader& h) {
   return (h.codec == CodecId::kFkbc || h.codec == CodecId::kDwt) && h.mode != CodingMode::kLossless;
 }
+// The streams whose chunks may be coded by coder 1: the wavelet chunks of
+// lossy FKBC and DWT (15.2) and the channel chunks of every lossless stream
+// (15.4). Other chunks are coder 0.
+bool rans_allowed(const StreamHeader& h) { return h.mode == CodingMode::kLossless || layers_allowed(h); }
 
 // The layer table after `levels` (docs/format.md 15.3): layers, their steps, the error table.
 Status read_layer_table(ByteReader& r, StreamHeader* h) {
@@ -177,7 +180,7 @@ StatusOr<StreamHeader> parse_stream_header(const std::uint8_t* data, std::size_t
   h.mode = static_cast<CodingMode>(mode);
   h.position_rule = static_cast<PositionRule>(rule);
   if ((flags & kFlagLayers) != 0) {
-    if (!rans_allowed(h)) {
+    if (!layers_allowed(h)) {
       return Status(ErrorCode::kCorrupt, at(6) + "quality layers are used only by lossy FKBC and DWT streams");
     }
     MOTION_RETURN_IF_ERROR(read_layer_table(r, &h));
@@ -226,8 +229,10 @@ StatusOr<StreamHeader> parse_stream_header(const std::uint8_t* data, std::size_t
     if (c.coder > kCoderRans)
       return Status(ErrorCode::kCorrupt, at(key_at) + index + ": unknown coder id " + std::to_string(c.coder));
     if (c.coder == kCoderRans && !rans_allowed(h)) {
-      return Status(ErrorCode::kCorrupt,
-                    at(key_at) + index + ": coder 1 (rANS) is used only by the wavelet chunks of lossy FKBC and DWT");
+      return Status(
+          ErrorCode::kCorrupt,
+          at(key_at) + index +
+              ": coder 1 (rANS) is used only by lossless chunks and the wavelet chunks of lossy FKBC and DWT");
     }
     if (c.frames == 0 || std::uint64_t{c.first_frame} + c.frames > h.frames) {
       return Status(ErrorCode::kCorrupt, at(entry_at) + "chunk frames " + std::to_string(c.first_frame) + "+" +

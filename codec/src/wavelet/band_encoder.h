@@ -5,15 +5,10 @@
 #include <vector>
 
 #include "core/encoder_side.h"
+#include "stream/chunk_framing.h"
 #include "wavelet/band_model.h"
 
 namespace motion::codecs {
-
-// A chunk's bytes and the coder (stream::kCoderRange, kCoderRans) that wrote them.
-struct CodedChunk {
-  std::vector<std::uint8_t> bytes;
-  std::uint8_t coder = 0;
-};
 
 // The bytes of chunk `level` (checksum included) from the tracks' coefficients
 // and their reconstructions at that level (what reconstruct_track returns for

@@ -84,6 +84,12 @@ const Recipe kRecipesV2[] = {
      CodingMode::kMaxError, 0.2, 0, -1, true},
     {"dwt_step_kick_bandai_rans.mot", SynthStyle::kBandai, SynthAction::kKick, 66, CodecId::kDwt, CodingMode::kStep,
      0.5, 32, 2, true},
+    // Lossless channel chunks by coder 1 (docs/format.md 15.4): decode to the hashes of their
+    // version-1 namesakes in tests/data/golden/.
+    {"spblf_lossless_walk_cmu_rans.mot", SynthStyle::kCmu, SynthAction::kWalk, 90, CodecId::kSpblf,
+     CodingMode::kLossless, 0, 32, -1, true},
+    {"ikbp_lossless_kick_bandai_rans.mot", SynthStyle::kBandai, SynthAction::kKick, 66, CodecId::kIkbp,
+     CodingMode::kLossless, 0, 0, -1, true},
     // IKBP revision 2 (docs/format.md, 10.7).
     {"ikbp_step_walk_bandai.mot", SynthStyle::kBandai, SynthAction::kWalk, 96, CodecId::kIkbp, CodingMode::kStep, 0.5,
      32, -1, false, 2},
@@ -262,6 +268,19 @@ TEST(Golden, Version2StreamsHoldRansChunks) {
     int rans = 0;
     for (const ChunkInfo& c : info->chunks) rans += c.coder == 1 ? 1 : 0;
     EXPECT_GT(rans, 0) << r.file;
+  }
+}
+
+// A lossless stream of coder-1 chunks decodes to the very values of its
+// version-1 namesake (coder 0): the coder changes the bytes, not the values.
+TEST(Golden, LosslessRansStreamsDecodeAsTheirVersion1Namesakes) {
+  const std::map<std::string, std::string> v1 = read_manifest(kDir);
+  const std::map<std::string, std::string> v2 = read_manifest(kDirV2);
+  for (const char* name : {"spblf_lossless_walk_cmu", "ikbp_lossless_kick_bandai"}) {
+    const std::string one = std::string(name) + ".mot";
+    const std::string rans = std::string(name) + "_rans.mot";
+    ASSERT_TRUE(v1.count(one) && v2.count(rans)) << name;
+    EXPECT_EQ(v2.at(rans), v1.at(one)) << name;
   }
 }
 

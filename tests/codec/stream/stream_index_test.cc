@@ -26,6 +26,18 @@ std::vector<std::uint8_t> lossless_stream(const Clip& clip, int segment) {
   return s.ok() ? *s : std::vector<std::uint8_t>();
 }
 
+// SPBLF in step mode: coder 0 only, so version 1.
+std::vector<std::uint8_t> step_stream(const Clip& clip, int segment) {
+  EncodeOptions o;
+  o.codec = CodecId::kSpblf;
+  o.mode = CodingMode::kStep;
+  o.step = 0.1;
+  o.segment = segment;
+  StatusOr<std::vector<std::uint8_t>> s = encode_clip(clip, o);
+  EXPECT_TRUE(s.ok());
+  return s.ok() ? *s : std::vector<std::uint8_t>();
+}
+
 // Re-serialises a stream after `edit` changes its header, with fresh checksums.
 template <typename Edit>
 std::vector<std::uint8_t> rewrite(const std::vector<std::uint8_t>& bytes, Edit edit) {
@@ -33,7 +45,7 @@ std::vector<std::uint8_t> rewrite(const std::vector<std::uint8_t>& bytes, Edit e
 }
 
 TEST(FormatVersion, AnEncodeWithoutVersion2FeaturesWritesVersion1) {
-  const std::vector<std::uint8_t> bytes = lossless_stream(synth_clip(SynthStyle::kCmu, SynthAction::kWalk, 30), 20);
+  const std::vector<std::uint8_t> bytes = step_stream(synth_clip(SynthStyle::kCmu, SynthAction::kWalk, 30), 20);
   ASSERT_GT(bytes.size(), 4u);
   EXPECT_EQ(bytes[4], 1);
   StatusOr<stream::StreamHeader> h = stream::parse_stream_header(bytes.data(), bytes.size());
@@ -100,7 +112,8 @@ TEST(ChunkKey, AnUnknownCoderIdIsRefused) {
 }
 
 TEST(ChunkKey, CoderOneOnAChunkThatHasNoRansFormIsRefused) {
-  const std::vector<std::uint8_t> bytes = lossless_stream(synth_clip(SynthStyle::kCmu, SynthAction::kWalk, 60), 20);
+  // A step-mode SPBLF chunk has no coder-1 form (lossless and wavelet chunks have, docs/format.md 15.1).
+  const std::vector<std::uint8_t> bytes = step_stream(synth_clip(SynthStyle::kCmu, SynthAction::kWalk, 60), 20);
   const std::vector<std::uint8_t> bad = rewrite(bytes, [](stream::StreamHeader& h) { h.chunks[0].coder = 1; });
   EXPECT_TRUE(refused_at_key(bad, "chunk 0: coder 1 (rANS) is used only by"));
 }

@@ -208,17 +208,100 @@ class _RotPredictor:
         return wrap_near(p, self.near[2], 360.0)
 
 
+class _RangeSource:
+    """The decisions of 7.2 from coder 0 (adaptive models)."""
+
+    def __init__(self, data):
+        self.rc = RangeDecoder(data, 4)
+        self.value = model_array(3, 6, 6)
+        self.scale_m = model_array(3)
+        self.plan_scale_m = ResidualModel()
+        self.exc_m = ResidualModel()
+        self.plan_mode_m = new_models(1)
+        self.plan_order_m = new_models(3)
+        self.negz = new_models(3)
+
+    def plan_mode(self):
+        return self.rc.bit(self.plan_mode_m, 0)
+
+    def plan_scale(self):
+        return decode_residual(self.rc, self.plan_scale_m)
+
+    def plan_order(self, i):
+        return self.rc.bit(self.plan_order_m, i)
+
+    def exceptions(self):
+        return decode_residual(self.rc, self.exc_m)
+
+    def word(self):
+        return self.rc.direct(32)
+
+    def scale(self, cls):
+        return decode_residual(self.rc, self.scale_m[cls])
+
+    def value_residual(self, cls, bprev, bl):
+        return decode_residual(self.rc, self.value[cls][bprev][bl])
+
+    def negative_zero(self, cls):
+        return self.rc.bit(self.negz, cls)
+
+    def check(self):
+        self.rc.check()
+
+    def finish(self):
+        pass
+
+
+# Coder 1's contexts for lossless chunks (format.md 15.4) and their symbol limits.
+_PLAN_MODE, _PLAN_SCALE, _PLAN_ORDER, _EXCEPTIONS, _NEG_ZERO, _SCALE, _VALUE = 0, 1, 2, 5, 6, 9, 12
+_CONTEXTS = 21
+_LIMITS = [2 if c in (0, 2, 3, 4, 6, 7, 8) else 63 for c in range(_CONTEXTS)]
+
+
+class _RansSource:
+    """The decisions of 7.2 from coder 1 (format.md 15.4)."""
+
+    def __init__(self, data):
+        from .rans import RansDecoder
+        self.d = RansDecoder(data, 4, _CONTEXTS, _LIMITS)
+
+    def plan_mode(self):
+        return self.d.symbol(_PLAN_MODE)
+
+    def plan_scale(self):
+        return self.d.length_residual(_PLAN_SCALE)
+
+    def plan_order(self, i):
+        return self.d.symbol(_PLAN_ORDER + i)
+
+    def exceptions(self):
+        return self.d.length_residual(_EXCEPTIONS)
+
+    def word(self):
+        return self.d.bits(32)
+
+    def scale(self, cls):
+        return self.d.length_residual(_SCALE + cls)
+
+    def value_residual(self, cls, bprev, bl):
+        g = 0 if bprev == 0 else (1 if bprev <= 3 else 2)
+        return self.d.length_residual(_VALUE + 3 * cls + g)
+
+    def negative_zero(self, cls):
+        return self.d.symbol(_NEG_ZERO + cls)
+
+    def check(self):
+        pass
+
+    def finish(self):
+        self.d.finish()
+
+
 def _decode_lossless(stream, p, data, F, e):
     C = p["C"]
     classes = p["classes"]
-    rc = RangeDecoder(data, 4)
-    value = model_array(3, 6, 6)
-    scale_m = model_array(3)
-    plan_scale = ResidualModel()
-    exc_m = ResidualModel()
-    plan_mode = new_models(1)
-    plan_order = new_models(3)
-    negz = new_models(3)
+    src = _RansSource(data) if e.coder == 1 else _RangeSource(data)
+    rc = src
     off = e.offset
 
     def bad(msg):
@@ -235,8 +318,8 @@ def _decode_lossless(stream, p, data, F, e):
     orders = [0] * C
     prev_scale = 0
     for c in range(C):
-        m = rc.bit(plan_mode, 0)
-        ds = decode_residual(rc, plan_scale)
+        m = src.plan_mode()
+        ds = src.plan_scale()
         rc.check()
         if not -64 <= ds <= 64:
             bad("plan scale step out of range")
@@ -246,32 +329,32 @@ def _decode_lossless(stream, p, data, F, e):
         if m == 1 and not 1 <= sc <= 17:
             bad("relative digits out of range")
         prev_scale = sc
-        order = rc.bit(plan_order, 0)
+        order = src.plan_order(0)
         if order == 1:
-            order = 1 + rc.bit(plan_order, 1)
+            order = 1 + src.plan_order(1)
         if order == 2 and c in triple_of:
-            order = 2 + rc.bit(plan_order, 2)
+            order = 2 + src.plan_order(2)
         modes[c], scales[c], orders[c] = m, sc, order
     rc.check()
     if STATS is not None:
         STATS.append(("plans", list(zip(modes, scales, orders))))
 
     # 2. exceptions
-    X = decode_residual(rc, exc_m)
+    X = src.exceptions()
     rc.check()
     if not (0 <= X <= F * C and X <= (len(data) - 4) // 8 + 1):
         bad("exception count out of range")
     exceptions = {}
     idx = -1
     for _ in range(X):
-        g = decode_residual(rc, exc_m)
+        g = src.exceptions()
         if g < 0:
             bad("negative exception gap")
         idx = idx + g + 1
         if idx >= F * C:
             bad("exception index out of range")
-        hi = rc.direct(32)
-        lo = rc.direct(32)
+        hi = src.word()
+        lo = src.word()
         rc.check()
         exceptions[idx] = _bits_to_double((hi << 32) | lo)
 
@@ -307,14 +390,14 @@ def _decode_lossless(stream, p, data, F, e):
             if modes[c] == 0:
                 k = scales[c]
             else:
-                dk = decode_residual(rc, scale_m[cls])
+                dk = src.scale(cls)
                 rc.check()
                 if not -64 <= dk <= 64:
                     bad("scale step out of range")
                 k = last_scale[c] + dk
                 if not 0 <= k <= 22:
                     bad("scale out of range")
-            r = decode_residual(rc, value[cls][bprev[c]][bl])
+            r = src.value_residual(cls, bprev[c], bl)
             rc.check()
             if abs(r) > lim61:
                 bad("residual out of range")
@@ -343,7 +426,7 @@ def _decode_lossless(stream, p, data, F, e):
                 bad("value out of range")
             v = float(n) / POW10[k]
             if n == 0:
-                if rc.bit(negz, cls):
+                if src.negative_zero(cls):
                     v = -0.0
                 rc.check()
             row[c] = v
@@ -352,6 +435,7 @@ def _decode_lossless(stream, p, data, F, e):
             del h[3:]
             last_scale[c] = k
         rows.append(row)
+    src.finish()
     return rows
 
 

@@ -363,8 +363,8 @@ def parse_stream(data):
         e.level = r.u8()
         e.key_at = r.pos if s.version >= 2 else None
         e.layer, e.coder = _read_key(r, s, len(s.chunks)) if s.version >= 2 else (0, 0)
-        if e.coder == 1 and not (s.mode != LOSSLESS and s.codec in (FKBC, DWT)):
-            raise FormatError("stream offset %d: chunk %d: coder 1 outside a lossy FKBC or DWT "
+        if e.coder == 1 and not (s.mode == LOSSLESS or s.codec in (FKBC, DWT)):
+            raise FormatError("stream offset %d: chunk %d: coder 1 outside a lossless, FKBC or DWT "
                               "stream" % (e.key_at, len(s.chunks)))
         e.size = r.varint()
         e.crc = r.u32()

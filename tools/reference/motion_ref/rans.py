@@ -1,10 +1,14 @@
 """Coder 1: static-table interleaved rANS (format.md 15.2).
 
 API
-  class RansDecoder(data: bytes, start: int, contexts: int)
+  class RansDecoder(data: bytes, start: int, contexts: int, limits=None)
       parses the coded data of a coder-1 chunk from data[start:] (tables, raw-bit section,
-      word count, the four states); raises FormatError on any refusal of 15.2
+      word count, the four states); raises FormatError on any refusal of 15.2; limits[c]:
+      the most symbols context c's table may have (default 30, the wavelet alphabet)
       .residual(context) -> int     the next residual (the alphabet of 15.2, escapes included)
+      .symbol(context) -> int       the next symbol, as it is (15.4)
+      .length_residual(context)     the next residual of the length alphabet (15.4)
+      .bits(n) -> int               n raw bits, the first read being bit 0
       .finish()                     the end checks of 15.2 (states, words, raw bits)
 """
 from .container import ByteReader, FormatError
@@ -35,11 +39,11 @@ class _Table:
         raise FormatError("rans: no symbol for slot %d" % slot)
 
 
-def _read_table(r):
+def _read_table(r, limit):
     """n and the frequencies of one table (the varints after `context`)."""
     at = r.pos
     n = r.varint()
-    if not 1 <= n <= MAX_SYMBOLS:
+    if not 1 <= n <= limit:
         raise FormatError("chunk offset %d: rans table: symbol count %d" % (at, n))
     freq = []
     while len(freq) < n:
@@ -60,7 +64,7 @@ def _read_table(r):
 
 
 class RansDecoder:
-    def __init__(self, data, start, contexts):
+    def __init__(self, data, start, contexts, limits=None):
         r = ByteReader(data, start)
         at = r.pos
         T = r.varint()
@@ -73,7 +77,7 @@ class RansDecoder:
             c = r.varint()
             if c >= contexts or c <= last:
                 raise FormatError("chunk offset %d: rans: context %d out of order" % (at, c))
-            self.tables[c] = _read_table(r)
+            self.tables[c] = _read_table(r, limits[c] if limits else MAX_SYMBOLS)
             last = c
         R = r.count("chunk offset %d: rans: raw-bit section longer than the chunk" % r.pos)
         self.raw = r.take(R)
@@ -95,7 +99,7 @@ class RansDecoder:
         self.word_pos = 0
         self.count = 0                         # symbols decoded so far
 
-    def _symbol(self, context):
+    def symbol(self, context):
         t = self.tables[context]
         if t is None:
             raise FormatError("rans: symbol in context %d, which has no table" % context)
@@ -113,7 +117,7 @@ class RansDecoder:
         self.states[lane] = x
         return s
 
-    def _bits(self, n):
+    def bits(self, n):
         """n raw bits, the first read being the value's bit 0."""
         if self.raw_pos + n > 8 * len(self.raw):
             raise FormatError("rans: raw bits exhausted")
@@ -125,15 +129,22 @@ class RansDecoder:
         return v
 
     def residual(self, context):
-        s = self._symbol(context)
+        s = self.symbol(context)
         if s != ESCAPE:
             return (s + 1) // 2 if s & 1 else -(s // 2)
-        n = self._bits(6)
+        n = self.bits(6)
         if not 1 <= n <= 62:
             raise FormatError("rans: escape length %d" % n)
-        v = (1 << (n - 1)) | self._bits(n - 1)
+        v = (1 << (n - 1)) | self.bits(n - 1)
         mag = v + DIRECT
-        return -mag if self._bits(1) else mag
+        return -mag if self.bits(1) else mag
+
+    def length_residual(self, context):
+        n = self.symbol(context)
+        if n == 0:
+            return 0
+        mag = (1 << (n - 1)) | self.bits(n - 1)
+        return -mag if self.bits(1) else mag
 
     def finish(self):
         if any(x != STATE_LOW for x in self.states):

@@ -60,8 +60,8 @@ std::vector<int> select_keys(const ChannelSetup& setup, const std::vector<double
   return keys;
 }
 
-StatusOr<std::vector<std::uint8_t>> encode_segment(const ChannelSetup& setup, const double* rows, int frames,
-                                                   int stride, SymbolLog* log) {
+StatusOr<CodedChunk> encode_segment(const ChannelSetup& setup, const double* rows, int frames, int stride,
+                                    SymbolLog* log) {
   const int channels = setup.channels();
   const std::size_t n = at(frames) * at(channels);
   std::vector<double> target(n);  // rotations unwrapped over the segment
@@ -113,7 +113,7 @@ StatusOr<std::vector<std::uint8_t>> encode_segment(const ChannelSetup& setup, co
   std::vector<std::uint8_t> chunk =
       with_checksum(values_checksum(decoded.data(), frames, channels, channels), rc.finish());
   pad_for_reader(&chunk, frames, channels);
-  return chunk;
+  return CodedChunk{std::move(chunk), stream::kCoderRange};
 }
 
 }  // namespace

@@ -25,13 +25,14 @@ StepPlan spblf_step_plan(const Skeleton& sk, double shell) {
 }
 
 StatusOr<EncodedStream> encode_channel_codec(const Clip& clip, stream::StreamHeader header,
-                                             const std::vector<int>* given, const std::string& codec,
-                                             SegmentCoder code) {
+                                             const std::vector<int>* given, const std::string& codec, SegmentCoder code,
+                                             LosslessCoder lossless) {
   const std::vector<int> exponents = given ? *given : spblf_step_plan(clip.skeleton, header.shell).exponents;
   EncodedStream out;
   const int channels = clip.channel_count();
   header.params = channel_params(header.mode, channels, exponents);
   MOTION_ASSIGN_OR_RETURN(ChannelSetup setup, channel_setup_from_params(header, codec));
+  setup.lossless_coder = lossless;
   MOTION_RETURN_IF_ERROR(encode_segments(clip.frames, header, out, [&](int first, int frames) {
     return code(setup, clip.frame(first), frames, channels, &out.log);
   }));
@@ -39,8 +40,9 @@ StatusOr<EncodedStream> encode_channel_codec(const Clip& clip, stream::StreamHea
   return out;
 }
 
-StatusOr<EncodedStream> encode_spblf(const Clip& clip, stream::StreamHeader header, const std::vector<int>* given) {
-  return encode_channel_codec(clip, std::move(header), given, "SPBLF", encode_channel_segment);
+StatusOr<EncodedStream> encode_spblf(const Clip& clip, stream::StreamHeader header, const std::vector<int>* given,
+                                     LosslessCoder lossless) {
+  return encode_channel_codec(clip, std::move(header), given, "SPBLF", encode_channel_segment, lossless);
 }
 
 }  // namespace motion::codecs

@@ -18,17 +18,19 @@ namespace motion::codecs {
 StepPlan spblf_step_plan(const Skeleton& sk, double shell);
 
 // Codes one segment: (setup, rows, frames, row stride, log) -> chunk bytes.
-using SegmentCoder = StatusOr<std::vector<std::uint8_t>> (*)(const ChannelSetup&, const double*, int, int, SymbolLog*);
+using SegmentCoder = StatusOr<CodedChunk> (*)(const ChannelSetup&, const double*, int, int, SymbolLog*);
 
 // A codec with SPBLF's parameter block and one chunk per segment, each from
 // `code`; `codec` names it in messages. Exponents as encode_spblf's.
 StatusOr<EncodedStream> encode_channel_codec(const Clip& clip, stream::StreamHeader header,
                                              const std::vector<int>* exponents, const std::string& codec,
-                                             SegmentCoder code);
+                                             SegmentCoder code, LosslessCoder lossless = LosslessCoder::kRange);
 
 // Encodes with SPBLF. `header` carries mode, step, shell, segment length and
-// frame data already; step modes use `exponents` (default: spblf_step_plan's).
+// frame data already; step modes use `exponents` (default: spblf_step_plan's);
+// lossless chunks the coder `lossless` asks for.
 StatusOr<EncodedStream> encode_spblf(const Clip& clip, stream::StreamHeader header,
-                                     const std::vector<int>* exponents = nullptr);
+                                     const std::vector<int>* exponents = nullptr,
+                                     LosslessCoder lossless = LosslessCoder::kRange);
 
 }  // namespace motion::codecs
