@@ -195,7 +195,7 @@ struct Mode {
   motion::CodingMode mode;
   int segment;
   int levels;
-  bool favour_speed = false;  // format version 2: wavelet chunks by coder 1
+  bool favour_speed = false;  // format version 2: wavelet and lossless chunks by coder 1
   int layers = 0;             // format version 2: quality layers (the default steps)
 };
 
@@ -218,6 +218,8 @@ const Mode kModes[] = {
     {"fkbc_step_layers", motion::CodecId::kFkbc, motion::CodingMode::kStep, 8, 2, false, 3},
     {"fkbc_maxerr_layers_rans", motion::CodecId::kFkbc, motion::CodingMode::kMaxError, 16, 3, true, 2},
     {"ibkf_lossless", motion::CodecId::kIbkf, motion::CodingMode::kLossless, 8, -1},
+    {"spblf_lossless_rans", motion::CodecId::kSpblf, motion::CodingMode::kLossless, 8, -1, true},
+    {"ikbp_lossless_rans", motion::CodecId::kIkbp, motion::CodingMode::kLossless, 12, -1, true},
     {"ibkf_step", motion::CodecId::kIbkf, motion::CodingMode::kStep, 12, -1},
     {"ibkf_maxerr", motion::CodecId::kIbkf, motion::CodingMode::kMaxError, 12, -1},
 };

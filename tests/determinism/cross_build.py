@@ -36,6 +36,8 @@ CONFIGS = [
     # Format version 2: every wavelet chunk by coder 1 (static-table rANS).
     ("fkbc_max_error_rans", ["--codec", "fkbc", "--max-error", "0.2", "--levels", "3", "--favour-speed"]),
     ("dwt_step_rans", ["--codec", "dwt", "--step", "0.5", "--levels", "2", "--favour-speed"]),
+    # Every lossless chunk by coder 1 (docs/format.md 15.4); spblf_lossless above mixes both coders.
+    ("spblf_lossless_rans", ["--codec", "spblf", "--lossless", "--favour-speed"]),
 ]
 PROGRESSIVE = ("fkbc_", "dwt_")
 

@@ -107,7 +107,7 @@ Status decode_lossless(Source& src, const ChannelSetup& setup, std::size_t size,
   for (std::size_t c = 0; c < plans.size(); ++c) {
     if (plans[c].order == kRotationOrder) wanted[static_cast<std::size_t>(setup.triple_of[c])] = true;
   }
-  std::vector<std::optional<RotationPredictor>> predictors;
+  TriplePredictors predictors;
   const std::int64_t total = static_cast<std::int64_t>(frames) * channels;
   const std::int64_t count = src.exceptions();
   if (count < 0 || count > total) return corrupt(base, "exception count " + std::to_string(count) + " out of range");
@@ -137,7 +137,7 @@ Status decode_lossless(Source& src, const ChannelSetup& setup, std::size_t size,
   for (int f = 0; f < frames; ++f) {
     int frame_bucket = 0;
     double* row = rows + static_cast<std::size_t>(f) * stride;
-    if (f >= 2) begin_triples(setup, rows, f, stride, wanted, &predictors);
+    if (f >= 2) predictors.begin(setup, rows, f, stride, wanted);
     for (int c = 0; c < channels; ++c, ++index) {
       const std::size_t cu = static_cast<std::size_t>(c);
       History& h = hist[cu];
@@ -160,7 +160,7 @@ Status decode_lossless(Source& src, const ChannelSetup& setup, std::size_t size,
       const std::int64_t r = src.value(cls, prev_bucket[cu], frame_bucket);
       if (r > kResidualLimit || r < -kResidualLimit) return corrupt(base, "residual out of range");
       double rotation = 0.0;
-      if (f >= 2 && pl.order == kRotationOrder) rotation = triple_prediction(setup, predictors, c, row);
+      if (f >= 2 && pl.order == kRotationOrder) rotation = predictors.prediction(setup, c, row);
       const std::int64_t n = predict_value(h, k, pl.order, f >= 2 ? &rotation : nullptr) + r;
       if (n >= quant::kMaxExact || n <= -quant::kMaxExact) return corrupt(base, "decoded value out of range");
       row[cu] = quant::from_scaled(n, k);

@@ -183,17 +183,17 @@ LosslessSegment plan_lossless(const ChannelSetup& setup, const double* rows, int
   seg.rotation.resize(static_cast<std::size_t>(channels));
   {
     const std::vector<bool> all(setup.triples.size(), true);
-    std::vector<std::optional<RotationPredictor>> predictors;
+    TriplePredictors predictors;
     for (int c = 0; c < channels; ++c) {
       if (setup.triple_of[static_cast<std::size_t>(c)] >= 0)
         seg.rotation[static_cast<std::size_t>(c)].assign(static_cast<std::size_t>(frames), 0.0);
     }
     for (int f = 2; f < frames; ++f) {
-      begin_triples(setup, rows, f, stride, all, &predictors);
+      predictors.begin(setup, rows, f, stride, all);
       const double* row = rows + static_cast<std::size_t>(f) * stride;
       for (int c = 0; c < channels; ++c) {
         std::vector<double>& r = seg.rotation[static_cast<std::size_t>(c)];
-        if (!r.empty()) r[static_cast<std::size_t>(f)] = triple_prediction(setup, predictors, c, row);
+        if (!r.empty()) r[static_cast<std::size_t>(f)] = predictors.prediction(setup, c, row);
       }
     }
   }

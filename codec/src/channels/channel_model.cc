@@ -48,13 +48,16 @@ void describe_channels(const Skeleton& sk, ChannelSetup* setup) {
 
 std::int64_t scaled_prediction(double v, int k) { return exception_history_value(v, k); }
 
-void begin_triples(const ChannelSetup& setup, const double* rows, int f, int stride, const std::vector<bool>& wanted,
-                   std::vector<std::optional<RotationPredictor>>* out) {
+void TriplePredictors::begin(const ChannelSetup& setup, const double* rows, int f, int stride,
+                             const std::vector<bool>& wanted) {
   const double* r1 = rows + static_cast<std::size_t>(f - 1) * stride;
   const double* r2 = rows + static_cast<std::size_t>(f - 2) * stride;
-  out->clear();
-  out->resize(setup.triples.size());
-  for (std::size_t i = 0; i < setup.triples.size(); ++i) {
+  const std::size_t n = setup.triples.size();
+  predictors_.resize(n);
+  last_.resize(n);
+  last_row_.resize(n, -1);
+  for (std::size_t i = 0; i < n; ++i) {
+    predictors_[i].reset();
     if (!wanted[i]) continue;
     const RotationTriple& t = setup.triples[i];
     double e1[3];
@@ -63,18 +66,20 @@ void begin_triples(const ChannelSetup& setup, const double* rows, int f, int str
       e1[k] = r1[t.channel[k]];
       e2[k] = r2[t.channel[k]];
     }
-    (*out)[i].emplace(t, e1, e2);
+    const Eigen::Matrix3d m2 = last_row_[i] == f - 2 ? last_[i] : RotationPredictor::matrix(t, e2);
+    last_[i] = RotationPredictor::matrix(t, e1);
+    last_row_[i] = f - 1;
+    predictors_[i].emplace(t, last_[i], m2, e1, e2);
   }
 }
 
-double triple_prediction(const ChannelSetup& setup, const std::vector<std::optional<RotationPredictor>>& predictors,
-                         int c, const double* row) {
+double TriplePredictors::prediction(const ChannelSetup& setup, int c, const double* row) const {
   const int ti = setup.triple_of[static_cast<std::size_t>(c)];
   const RotationTriple& t = setup.triples[static_cast<std::size_t>(ti)];
   const double decoded[3] = {row[t.channel[0]], row[t.channel[1]], 0.0};
   int k = 0;
   while (t.channel[k] != c) ++k;
-  return predictors[static_cast<std::size_t>(ti)]->predict(k, decoded);
+  return predictors_[static_cast<std::size_t>(ti)]->predict(k, decoded);
 }
 
 std::int64_t exception_history_value(double v, int scale) {

@@ -138,14 +138,21 @@ inline std::int64_t predict_value(const History& h, int k, int order, const doub
   return predict_at(h, k, order);
 }
 
-// For each channel of a wanted triple, the RotationPredictor of segment
-// frame f >= 2 (`rows` points at the segment's frame 0); others nullopt.
-void begin_triples(const ChannelSetup& setup, const double* rows, int f, int stride, const std::vector<bool>& wanted,
-                   std::vector<std::optional<RotationPredictor>>* out);
+// The rotation-space predictors of a segment's triples, frame by frame.
+class TriplePredictors {
+ public:
+  // For each wanted triple, the RotationPredictor of segment frame f >= 2
+  // (`rows` points at the segment's frame 0); others none. Reuses the matrix
+  // of row f - 2 computed by begin(f - 1), if it was called.
+  void begin(const ChannelSetup& setup, const double* rows, int f, int stride, const std::vector<bool>& wanted);
+  // The prediction of channel c (a triple channel with a predictor) given the
+  // current row's already-decoded values.
+  double prediction(const ChannelSetup& setup, int c, const double* row) const;
 
-// The prediction of channel c (a triple channel with a predictor) given the
-// current row's already-decoded values.
-double triple_prediction(const ChannelSetup& setup, const std::vector<std::optional<RotationPredictor>>& predictors,
-                         int c, const double* row);
+ private:
+  std::vector<std::optional<RotationPredictor>> predictors_;
+  std::vector<Eigen::Matrix3d> last_;  // per triple: the matrix of row last_row_[i]
+  std::vector<int> last_row_;          // -1: none
+};
 
 }  // namespace motion::codecs

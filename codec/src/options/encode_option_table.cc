@@ -53,8 +53,8 @@ constexpr EncodeOption kOptions[] = {
     {"fk_compensation", "--no-fk-compensation", OptionKind::kSwitch, 0, 0, false, false, false, "", "true",
      "FKBC: whether the FK-compensated angles are coded (false: the true angles, for the ablation)"},
     {"favour_speed", "--favour-speed", OptionKind::kSwitch, 0, 0, false, true, false, "", "false",
-     "FKBC, DWT: code every wavelet chunk with the table-driven rANS coder, which decodes faster, instead of the "
-     "smaller of it and the range coder"},
+     "FKBC, DWT and every lossless stream: code every wavelet or lossless chunk with the table-driven rANS coder, "
+     "which decodes faster, instead of the smaller of it and the range coder"},
     {"layers", "--layers", OptionKind::kInteger, 1, stream::kMaxLayers, false, false, false, "Q", "1",
      "FKBC, DWT: quality layers; a decode at layer q < Q reads only layer_bytes[L][q] (writes a format version-2 "
      "stream when Q > 1)"},

@@ -22,14 +22,19 @@ double unwrap_near(double v, double near) { return v + 360.0 * std::round((near 
 
 }  // namespace
 
-RotationPredictor::RotationPredictor(const RotationTriple& t, const double* e1, const double* e2) : triple_(t) {
-  Eigen::Matrix3d r1 = Eigen::Matrix3d::Identity();
-  Eigen::Matrix3d r2 = Eigen::Matrix3d::Identity();
-  for (int k = 0; k < 3; ++k) {
-    r1 = r1 * axis_rotation(t.axes[k], e1[k]);
-    r2 = r2 * axis_rotation(t.axes[k], e2[k]);
-    near_[k] = 2.0 * e1[k] - e2[k];
-  }
+Eigen::Matrix3d RotationPredictor::matrix(const RotationTriple& t, const double* e) {
+  Eigen::Matrix3d r = Eigen::Matrix3d::Identity();
+  for (int k = 0; k < 3; ++k) r = r * axis_rotation(t.axes[k], e[k]);
+  return r;
+}
+
+RotationPredictor::RotationPredictor(const RotationTriple& t, const double* e1, const double* e2)
+    : RotationPredictor(t, matrix(t, e1), matrix(t, e2), e1, e2) {}
+
+RotationPredictor::RotationPredictor(const RotationTriple& t, const Eigen::Matrix3d& r1, const Eigen::Matrix3d& r2,
+                                     const double* e1, const double* e2)
+    : triple_(t) {
+  for (int k = 0; k < 3; ++k) near_[k] = 2.0 * e1[k] - e2[k];
   target_ = r1 * r2.transpose() * r1;
 }
 

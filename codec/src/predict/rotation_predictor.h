@@ -23,6 +23,12 @@ struct RotationTriple {
 class RotationPredictor {
  public:
   RotationPredictor(const RotationTriple& t, const double* e1, const double* e2);
+  // The same from R1 = matrix(t, e1) and R2 = matrix(t, e2), computed before
+  // (a decoder reuses frame t-1's R1 as frame t's R2).
+  RotationPredictor(const RotationTriple& t, const Eigen::Matrix3d& r1, const Eigen::Matrix3d& r2, const double* e1,
+                    const double* e2);
+  // The rotation matrix of the triple's angles `e` (degrees).
+  static Eigen::Matrix3d matrix(const RotationTriple& t, const double* e);
   // Prediction of angle k (0, 1, 2) given decoded[0..k-1].
   double predict(int k, const double* decoded) const;
 
