@@ -78,8 +78,10 @@ const CodecEntry* find_codec_named(const char* name) {
 StatusOr<EncodedStream> encode_with(const CodecEntry& codec, const Clip& clip, stream::StreamHeader header,
                                     const EncodeExtras& extras, const std::vector<int>* exponents) {
   if (header.mode == CodingMode::kLossless) {
-    return encode_spblf(clip, std::move(header), nullptr,
-                        extras.favour_speed ? LosslessCoder::kRans : kDefaultLosslessCoder);
+    const LosslessCoder coder = extras.favour_speed        ? LosslessCoder::kRans
+                                : extras.lossless_fallback ? LosslessCoder::kRange
+                                                           : kDefaultLosslessCoder;
+    return encode_spblf(clip, std::move(header), nullptr, coder);
   }
   return codec.encode(clip, std::move(header), extras, exponents);
 }

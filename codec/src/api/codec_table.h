@@ -33,6 +33,9 @@ struct EncodeExtras {
   bool fk_compensation = true;
   IkbpSettings ikbp;
   bool favour_speed = false;  // EncodeOptions::favour_speed
+  // The lossless stream a max-error encode falls back to: coder 0 only unless
+  // favour_speed (lossy encodes keep their bytes; docs/format.md 15.4).
+  bool lossless_fallback = false;
 };
 
 // The tips of the end effectors that a codec codes by position, read from

@@ -236,7 +236,9 @@ StatusOr<std::vector<std::uint8_t>> encode_clip(const Clip& clip, const EncodeOp
     exact.layer_steps.clear();
     exact.segment_frames = static_cast<std::uint32_t>(
         options.segment > 0 ? options.segment : default_segment_frames(clip.frame_time, false, 0));
-    trial = encode_once(clip, exact, extras);
+    Extras fallback = extras;
+    fallback.lossless_fallback = true;
+    trial = encode_once(clip, exact, fallback);
     if (trial.ok() && best && best->bytes.size() < trial->bytes.size()) trial = std::move(*best);
   }
   if (!trial.ok()) return trial.status();
