@@ -240,6 +240,10 @@ std::vector<StreamCase> stream_cases() {
   dwt_rans.options.levels = 2;
   dwt_rans.options.favour_speed = true;
   out.push_back(dwt_rans);
+  // Every lossless chunk by coder 1 (docs/format.md 15.4).
+  StreamCase lossless_rans{"spblf_lossless_rans", dance, options(CodecId::kSpblf, CodingMode::kLossless, 0)};
+  lossless_rans.options.favour_speed = true;
+  out.push_back(lossless_rans);
   // IBKF pads a chunk whose values cost almost no bits (docs/format.md, 6b):
   // the walk's root alone (6 channels), standing still for 13312 frames: the
   // one segment has keys at both ends only, 12 bytes of coded data, and the
