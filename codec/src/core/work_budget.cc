@@ -5,8 +5,13 @@
 namespace motion {
 namespace {
 
-thread_local const WorkLimits* g_limits = nullptr;
-thread_local std::uint64_t g_since_poll = 0;
+// Initial-exec: static TLS, so that the loadable extension (a dlopen'ed module
+// with this code inside) never goes through __tls_get_addr. LeakSanitizer's
+// record of such dynamic TLS blocks goes wrong once the module is unloaded and
+// crashed its end-of-process scan (g++ 12, glibc 2.36: "Tracer caught signal 11").
+// 16 bytes fit glibc's surplus of static TLS for dlopen'ed modules.
+__attribute__((tls_model("initial-exec"))) thread_local const WorkLimits* g_limits = nullptr;
+__attribute__((tls_model("initial-exec"))) thread_local std::uint64_t g_since_poll = 0;
 
 }  // namespace
 
