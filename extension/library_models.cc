@@ -103,11 +103,8 @@ StatusOr<std::int64_t> ModelRows::acquire(const std::uint8_t* section, std::size
   if (rc == SQLITE_ROW) {
     const std::int64_t id = sqlite3_column_int64(find, 0);
     sqlite3_reset(find);
-    MOTION_ASSIGN_OR_RETURN(sqlite3_stmt * refer, statement(kRefer, "UPDATE %T SET refs = refs + ?2 WHERE id = ?1"));
-    sqlite3_bind_int64(refer, 1, id);
-    sqlite3_bind_int64(refer, 2, 1);
-    if (sqlite3_step(refer) != SQLITE_DONE) return sqlite_error("counting a reference to a shared skeleton");
-    sqlite3_reset(refer);
+    StatusOr<bool> counted = add_references(id, 1, "counting a reference to a shared skeleton");
+    if (!counted.ok()) return counted.status();
     return id;
   }
   if (rc != SQLITE_DONE) return sqlite_error("looking up a shared skeleton");
@@ -124,17 +121,24 @@ StatusOr<std::int64_t> ModelRows::acquire(const std::uint8_t* section, std::size
   return id;
 }
 
-Status ModelRows::release(std::int64_t model, const std::string& what) {
+StatusOr<bool> ModelRows::add_references(std::int64_t model, int delta, const std::string& what) {
   MOTION_ASSIGN_OR_RETURN(sqlite3_stmt * refer, statement(kRefer, "UPDATE %T SET refs = refs + ?2 WHERE id = ?1"));
   sqlite3_bind_int64(refer, 1, model);
-  sqlite3_bind_int64(refer, 2, -1);
-  if (sqlite3_step(refer) != SQLITE_DONE) return sqlite_error(what + ": releasing its shared skeleton");
-  const int changed = sqlite3_changes(db_);
+  sqlite3_bind_int64(refer, 2, delta);
+  if (sqlite3_step(refer) != SQLITE_DONE) return sqlite_error(what);
+  const bool changed = sqlite3_changes(db_) > 0;
   sqlite3_reset(refer);
-  if (changed == 0) {
-    return Status(ErrorCode::kCorrupt, what + ": its shared skeleton (row " + std::to_string(model) + " of " + table_ +
-                                           "_model) is missing");
-  }
+  return changed;
+}
+
+Status ModelRows::missing(std::int64_t model, const std::string& what) const {
+  return Status(ErrorCode::kCorrupt,
+                what + ": its shared skeleton (row " + std::to_string(model) + " of " + table_ + "_model) is missing");
+}
+
+Status ModelRows::release(std::int64_t model, const std::string& what) {
+  MOTION_ASSIGN_OR_RETURN(const bool counted, add_references(model, -1, what + ": releasing its shared skeleton"));
+  if (!counted) return missing(model, what);
   MOTION_ASSIGN_OR_RETURN(sqlite3_stmt * remove, statement(kRemove, "DELETE FROM %T WHERE id = ?1 AND refs <= 0"));
   sqlite3_bind_int64(remove, 1, model);
   if (sqlite3_step(remove) != SQLITE_DONE) return sqlite_error(what + ": removing its shared skeleton");
@@ -151,10 +155,7 @@ StatusOr<const std::vector<std::uint8_t>*> ModelRows::section(std::int64_t model
   MOTION_ASSIGN_OR_RETURN(sqlite3_stmt * read, statement(kRead, "SELECT data FROM %T WHERE id = ?1"));
   sqlite3_bind_int64(read, 1, model);
   const int rc = sqlite3_step(read);
-  if (rc == SQLITE_DONE) {
-    return Status(ErrorCode::kCorrupt, what + ": its shared skeleton (row " + std::to_string(model) + " of " + table_ +
-                                           "_model) is missing");
-  }
+  if (rc == SQLITE_DONE) return missing(model, what);
   if (rc != SQLITE_ROW) return sqlite_error(what + ": reading its shared skeleton");
   const auto* data = static_cast<const std::uint8_t*>(sqlite3_column_blob(read, 0));
   const auto size = static_cast<std::size_t>(sqlite3_column_bytes(read, 0));

@@ -67,6 +67,10 @@ class ModelRows {
  private:
   StatusOr<sqlite3_stmt*> statement(int which, const char* sql_format);
   Status sqlite_error(const std::string& what) const;
+  // refs += delta on row `model`; whether the row is there (`what` names a failure of SQLite).
+  StatusOr<bool> add_references(std::int64_t model, int delta, const std::string& what);
+  // kCorrupt: `what`'s model row is missing.
+  Status missing(std::int64_t model, const std::string& what) const;
 
   sqlite3* db_;
   std::string schema_;

@@ -22,7 +22,7 @@ std::vector<int> all_chunks(const StreamInfo& info) {
 }
 
 ClipStore::ClipStore(sqlite3* db, std::string schema, std::string table)
-    : db_(db), table_(table), stmts_(db, schema, table, "chunk", kStatements), models_(db, schema, table) {}
+    : db_(db), stmts_(db, schema, table, "chunk", kStatements), models_(db, schema, table) {}
 
 ClipStore::~ClipStore() { close(); }
 
@@ -32,10 +32,8 @@ void ClipStore::close() {
 }
 
 void ClipStore::rename(std::string table) {
-  close();
-  models_.rename(table);
-  stmts_.rename(table);
-  table_ = std::move(table);
+  models_.rename(table);  // each closes its statements first
+  stmts_.rename(std::move(table));
 }
 
 Status ClipStore::sqlite_error(const std::string& what) const { return stmts_.error(what); }

@@ -74,7 +74,6 @@ class ClipStore {
                             const std::string& what, std::vector<std::uint8_t>* header, std::size_t* fetched);
 
   sqlite3* db_;
-  std::string table_;
   ShadowStatements stmts_;  // of <table>_chunk
   ModelRows models_;
 };
